@@ -1,0 +1,154 @@
+"""TorchRL env over N batched arm-and-buttons worlds, with the episode semantics of the Chapter 6 code.
+
+Observation (25): joint positions / range half-width, velocities / velocity limit, actuator forces / torque
+limit, and switch states mapped to -1 (OFF) / +1 (ON). The raw 0/1 goal is the separate key "goal".
+Reward: decrease of the Hamming distance to the goal minus 0.005 * |a|^2. Episodes end by time limit only.
+"""
+from __future__ import annotations
+
+import copy
+
+import mujoco
+import numpy as np
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from components.envs.arm_buttons.model import OFF_RGBA, ON_RGBA, WorldSpec, build_model
+from components.envs.arm_buttons.physics import BatchedWorlds, Latches
+
+CONTROL_PERIOD = 0.2  # s per action (Chapter 6)
+EPISODE_STEPS = 150  # 30 s episodes, truncated by time limit only
+METABOLIC_COST = 0.005  # per unit squared normalised action
+
+
+class ArmButtonsEnv(EnvBase):
+    """N worlds stepped together; only full resets (all worlds at once) are supported."""
+
+    batch_locked = True
+
+    def __init__(self, num_envs: int = 40, seed: int = 0, spec: WorldSpec | None = None,
+                 num_threads: int | None = None):
+        super().__init__(batch_size=torch.Size([num_envs]), device="cpu")
+        self.spec = spec or WorldSpec()
+        self.model, self.layout = build_model(self.spec)
+        substeps = CONTROL_PERIOD / self.model.opt.timestep
+        if abs(substeps - round(substeps)) > 1e-9:
+            raise ValueError(f"timestep {self.model.opt.timestep} must divide the control period {CONTROL_PERIOD}")
+        self.num_envs = num_envs
+        self.episode_steps = EPISODE_STEPS
+        self.control_period = CONTROL_PERIOD
+        self.goal_dim = len(self.spec.actuators)
+        self.action_dim = 7
+        self.obs_dim = 21 + self.goal_dim
+        self.worlds = BatchedWorlds(self.model, num_envs, round(substeps), num_threads)
+        self.latches = Latches(self.spec, self.layout, num_envs)
+        self.goal = np.zeros((num_envs, self.goal_dim), dtype=bool)
+        self._t = 0
+        self._renderer = None
+        self._make_specs()
+        self.set_seed(seed)
+
+    def _make_specs(self) -> None:
+        n = self.num_envs
+        flag = dict(n=2, dtype=torch.bool)
+        self.observation_spec = Composite(
+            observation=Unbounded((n, self.obs_dim), dtype=torch.float32),
+            goal=Bounded(0.0, 1.0, (n, self.goal_dim), dtype=torch.float32),
+            success=Categorical(shape=(n, 1), **flag),
+            toggles=Unbounded((n, 1), dtype=torch.float32),
+            shape=(n,),
+        )
+        self.action_spec = Bounded(-1.0, 1.0, (n, self.action_dim), dtype=torch.float32)
+        self.reward_spec = Unbounded((n, 1), dtype=torch.float32)
+        self.done_spec = Composite(
+            done=Categorical(shape=(n, 1), **flag),
+            terminated=Categorical(shape=(n, 1), **flag),
+            truncated=Categorical(shape=(n, 1), **flag),
+            shape=(n,),
+        )
+
+    def _set_seed(self, seed: int | None) -> None:
+        self.rng = np.random.default_rng(seed)
+
+    # --- episode ---
+
+    def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        if tensordict is not None and "_reset" in tensordict.keys():
+            if not bool(tensordict["_reset"].all()):
+                raise NotImplementedError("ArmButtonsEnv resets all worlds together; partial '_reset' masks are not supported")
+        qpos = np.tile(self.model.qpos0, (self.num_envs, 1))
+        qpos[:, self.layout.arm_qpos] = self.layout.home
+        self.worlds.set(qpos, np.zeros((self.num_envs, self.model.nv)))
+        self.latches.reset(qpos)
+        for _ in range(self.spec.reset_steps):
+            velocity = self.rng.uniform(-1.0, 1.0, (self.num_envs, 7)) * self.layout.vel_scale
+            self.latches.update(self.worlds.step(velocity)[0])
+        self.latches.state[:] = self.rng.integers(0, 2, self.latches.state.shape).astype(bool)
+        self.goal[:] = self.rng.integers(0, 2, self.goal.shape).astype(bool)
+        self._t = 0
+        false = torch.zeros((self.num_envs, 1), dtype=torch.bool)
+        return self._output(toggles=np.zeros(self.num_envs), done=false, terminated=false.clone(),
+                            truncated=false.clone())
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        if self._t >= self.episode_steps:
+            raise RuntimeError("episode is over (time limit); call reset()")
+        action = np.clip(tensordict["action"].detach().cpu().numpy().astype(np.float64), -1.0, 1.0)
+        before = self.distance()
+        qpos, _ = self.worlds.step(action * self.layout.vel_scale)
+        toggles = self.latches.update(qpos).sum(axis=1)
+        reward = before - self.distance() - METABOLIC_COST * np.square(action).sum(axis=1)
+        self._t += 1
+        truncated = torch.full((self.num_envs, 1), self._t >= self.episode_steps, dtype=torch.bool)
+        out = self._output(toggles=toggles, done=truncated.clone(), terminated=torch.zeros_like(truncated),
+                           truncated=truncated)
+        out["reward"] = torch.as_tensor(reward, dtype=torch.float32).unsqueeze(-1)
+        return out
+
+    def distance(self) -> np.ndarray:
+        """Hamming distance between switch states and goal, per world."""
+        return (self.latches.state != self.goal).sum(axis=1).astype(np.float64)
+
+    def observation(self) -> np.ndarray:
+        lay = self.layout
+        parts = (self.worlds.qpos[:, lay.arm_qpos] / lay.pos_scale,
+                 self.worlds.qvel[:, lay.arm_dof] / lay.vel_scale,
+                 self.worlds.sensordata[:, lay.force_sensor] / lay.force_scale,
+                 (self.latches.state - 0.5) / 0.5)
+        return np.concatenate(parts, axis=1).astype(np.float32)
+
+    def _output(self, toggles, **flags) -> TensorDictBase:
+        success = (self.latches.state == self.goal).all(axis=1, keepdims=True)
+        return TensorDict(
+            observation=torch.from_numpy(self.observation()),
+            goal=torch.from_numpy(self.goal.astype(np.float32)),
+            success=torch.from_numpy(success),
+            toggles=torch.as_tensor(toggles, dtype=torch.float32).reshape(self.num_envs, 1),
+            **flags,
+            batch_size=self.batch_size,
+        )
+
+    # --- rendering ---
+
+    def render(self, index: int = 0, width: int = 640, height: int = 480, camera: str = "overview") -> np.ndarray:
+        """RGB frame (uint8 H x W x 3) of world `index`; switch caps are green when ON, red when OFF."""
+        if self._renderer is None or (self._renderer.width, self._renderer.height) != (width, height):
+            self._render_model = copy.copy(self.model)
+            self._render_data = mujoco.MjData(self._render_model)
+            self._renderer = mujoco.Renderer(self._render_model, height, width)
+        for geom, on in zip(self.layout.cap_geom, self.latches.state[index]):
+            self._render_model.geom_rgba[geom] = ON_RGBA if on else OFF_RGBA
+        self._render_data.qpos[:] = self.worlds.qpos[index]
+        self._render_data.qvel[:] = self.worlds.qvel[index]
+        mujoco.mj_forward(self._render_model, self._render_data)
+        self._renderer.update_scene(self._render_data, camera=camera)
+        return self._renderer.render()
+
+    def close(self, *, raise_if_closed: bool = True) -> None:
+        self.worlds.close()
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        super().close(raise_if_closed=raise_if_closed)

@@ -1,0 +1,237 @@
+"""The arm-and-buttons world as MJCF: a KUKA LBR iiwa 14-like 7-DoF arm and latching switches on the floor.
+
+Every choice that Chapter 6 leaves open lives in `WorldSpec`, with the reason for its default.
+"""
+from __future__ import annotations
+
+import dataclasses
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first `import mujoco`
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+from dm_control import mjcf  # noqa: E402
+
+KINDS = ("button", "lever", "tap")
+
+DEFAULT_ACTUATORS = (
+    {"kind": "button", "position": (0.65, 0.0, 0.0)},
+    {"kind": "button", "position": (-0.65, 0.0, 0.0)},
+    {"kind": "button", "position": (0.0, 0.65, 0.0)},
+    {"kind": "button", "position": (0.0, -0.65, 0.0)},
+)
+
+
+@dataclasses.dataclass(frozen=True)
+class WorldSpec:
+    """The world's free parameters. Angles in degrees, lengths in m, masses in kg, torques in N m."""
+
+    # --- physics ---
+    timestep: float = 0.01  # largest dt with no actuator chatter and dt-independent presses (test_timestep_justified)
+    # --- arm (KUKA LBR iiwa 14 R820 datasheet unless noted) ---
+    link_lengths: tuple = (0.36, 0.42, 0.40, 0.126)  # base->J2, J2->J4, J4->J6, J6->flange (iiwa 14)
+    tool_length: float = 0.10  # short rigid end effector, so the hand rather than the flange meets the caps
+    tool_radius: float = 0.04  # a hand-sized tip; thinner would slip between cap edge and housing
+    link_radii: tuple = (0.07, 0.07, 0.065, 0.065, 0.06, 0.055, 0.045)  # capsule radius per moving link (iiwa outline)
+    link_masses: tuple = (5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2)  # iiwa 14 link masses (MuJoCo Menagerie model)
+    joint_range: tuple = (170, 120, 170, 120, 170, 120, 175)  # iiwa 14 joint limits, +- deg
+    velocity_limit: tuple = (85, 85, 100, 75, 130, 135, 135)  # iiwa 14 max joint speeds, deg/s
+    torque_limit: tuple = (320, 320, 176, 176, 110, 40, 40)  # iiwa 14 max joint torques (clamp on the total actuator force)
+    armature: tuple = (0.4, 0.4, 0.2, 0.2, 0.1, 0.1, 0.1)  # reflected rotor inertia of geared joints; keeps kv*dt/I < 1 on the light wrist (no chatter)
+    kv: tuple = (110, 110, 50, 65, 25, 8, 8)  # velocity gain ~ torque_limit / (2 * velocity_limit): saturates only under large loads
+    gravity_compensation: bool = True  # the robot controller cancels gravity (routed through the actuators, so clamped and sensed), as a real velocity-mode arm holds still
+    home: tuple = (0, -30, 0, 105, 0, 45, 0)  # hand ~0.45 m above the floor near the base: every button is one swing away
+    reset_steps: int = 3  # control steps at random velocities after homing (0.6 s, Chapter 6 code)
+    # --- switches ---
+    actuators: tuple = DEFAULT_ACTUATORS  # layout: dicts with kind (button/lever/tap), position (x, y, z) and optional yaw (deg)
+    button_radius: float = 0.10  # a generous cap that a swinging forearm or hand easily hits
+    button_height: float = 0.10  # cap top above the floor at rest: a hand on the floor is below it, so flat sweeps press it
+    button_thickness: float = 0.03  # cap plate thickness
+    button_travel: float = 0.04  # stroke from the top stop to the bottom stop
+    button_mass: float = 0.2  # cap mass
+    button_stiffness: float = 200.0  # spring rate, N/m
+    button_preload: float = 0.03  # spring pre-compression at the top stop (m): 6 N up vs 2 N weight, so the cap rests at the top (no sag)
+    button_damping: float = 5.0  # N s/m, about 0.4 of critical: the cap returns to the top in ~0.1 s
+    toggle_threshold: float = 0.7  # fraction of travel past which a press toggles the state
+    rearm_threshold: float = 0.3  # fraction of travel above which a pressed button re-arms (hysteresis)
+    lever_length: float = 0.30  # stick length above its pivot
+    lever_pivot_height: float = 0.08  # pivot above the floor
+    lever_range: float = 40.0  # +- swing limit, deg
+    lever_threshold: float = 20.0  # deg past centre that sets the side (ON right, OFF left); the centre is the hysteresis band
+    lever_stiffness: float = 5.0  # centring spring, N m/rad: the stick stands up again when released
+    lever_damping: float = 0.5  # N m s/rad
+    tap_height: float = 0.20  # handle height above the floor
+    tap_handle_length: float = 0.30  # full length of the handle bar
+    tap_friction: float = 1.0  # N m dry friction: the tap stays where it is turned
+    tap_damping: float = 0.2  # N m s/rad
+
+    def __post_init__(self):
+        for name in ("link_radii", "link_masses", "joint_range", "velocity_limit", "torque_limit", "armature", "kv", "home"):
+            if len(getattr(self, name)) != 7:
+                raise ValueError(f"WorldSpec.{name} needs 7 values, got {getattr(self, name)!r}")
+        for item in self.actuators:
+            if item.get("kind") not in KINDS:
+                raise ValueError(f"actuator kind must be one of {KINDS}, got {item!r}")
+        if not 0 < self.rearm_threshold < self.toggle_threshold < 1:
+            raise ValueError("need 0 < rearm_threshold < toggle_threshold < 1")
+
+    @classmethod
+    def with_overrides(cls, **overrides) -> "WorldSpec":
+        """Build from keyword overrides (e.g. from a config); unknown keys raise ValueError naming the key."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        for key in overrides:
+            if key not in names:
+                raise ValueError(f"unknown WorldSpec field {key!r}; fields are {', '.join(sorted(names))}")
+        fixed = {k: tuple(v) if isinstance(v, list) else v for k, v in overrides.items()}
+        if "actuators" in fixed:
+            fixed["actuators"] = tuple(dict(a) for a in fixed["actuators"])
+        return cls(**fixed)
+
+
+@dataclasses.dataclass(frozen=True)
+class WorldLayout:
+    """Indices into the compiled model that the batched physics and the env need."""
+
+    arm_qpos: np.ndarray  # qpos address of each arm joint
+    arm_dof: np.ndarray  # qvel address of each arm joint
+    switch_qpos: np.ndarray  # qpos address of each switch's joint
+    switch_kind: tuple  # kind of each switch
+    cap_geom: np.ndarray  # geom whose colour shows each switch's state
+    force_sensor: np.ndarray  # sensordata address of each arm joint's actuator force
+    pos_scale: np.ndarray  # rad, half-width of each joint's range
+    vel_scale: np.ndarray  # rad/s, velocity limit
+    force_scale: np.ndarray  # N m, torque limit
+    home: np.ndarray  # rad
+
+
+ARM_CONTACT = dict(contype=1, conaffinity=0)  # arm links touch the scene but not each other
+SCENE_CONTACT = dict(contype=0, conaffinity=1)  # floor and switches touch only the arm
+OFF_RGBA = (0.85, 0.1, 0.1, 1.0)
+ON_RGBA = (0.1, 0.8, 0.1, 1.0)
+
+
+def build_mjcf(spec: WorldSpec) -> mjcf.RootElement:
+    root = mjcf.RootElement(model="arm_buttons")
+    root.compiler.angle = "radian"
+    root.option.timestep = spec.timestep
+    root.option.integrator = "implicitfast"
+    root.visual.__getattr__("global").offwidth = 1280
+    root.visual.__getattr__("global").offheight = 960
+    root.asset.add("texture", name="grid", type="2d", builtin="checker", rgb1=(0.3, 0.35, 0.4),
+                   rgb2=(0.25, 0.3, 0.35), width=512, height=512)
+    root.asset.add("material", name="grid", texture="grid", texrepeat=(8, 8), reflectance=0.1)
+    world = root.worldbody
+    world.add("light", pos=(0, 0, 3), dir=(0, 0, -1), diffuse=(0.8, 0.8, 0.8))
+    world.add("camera", name="overview", pos=(1.6, -1.6, 1.5), xyaxes=(1, 1, 0, -0.4, 0.4, 0.8))
+    world.add("geom", name="floor", type="plane", size=(2, 2, 0.1), material="grid", **SCENE_CONTACT)
+    _add_arm(world, root.actuator, root.sensor, spec)
+    for i, item in enumerate(spec.actuators):
+        {"button": _add_button, "lever": _add_lever, "tap": _add_tap}[item["kind"]](world, i, item, spec)
+    return root
+
+
+def _add_arm(world, actuator, sensor, spec: WorldSpec) -> None:
+    """Zero pose points straight up; axes z, y, z, y, z, y, z as on the iiwa."""
+    base, upper, fore, flange = spec.link_lengths
+    # joint offsets along the arm (iiwa 14: J1 at 0.1575, J3 at 0.2045 past J2, J5 at 0.1845 past J4, J7 at 0.081 past J6)
+    offsets = (0.1575, base - 0.1575, 0.2045, upper - 0.2045, 0.1845, fore - 0.1845, 0.081)
+    segment = offsets[1:] + (flange - 0.081,)
+    world.add("geom", name="pedestal", type="cylinder", size=(0.09, offsets[0] / 2), pos=(0, 0, offsets[0] / 2),
+              rgba=(0.3, 0.3, 0.3, 1), contype=0, conaffinity=0)
+    parent = world
+    for j in range(7):
+        axis = (0, 0, 1) if j % 2 == 0 else (0, 1, 0)
+        body = parent.add("body", name=f"link{j + 1}", pos=(0, 0, offsets[j]),
+                          gravcomp=1.0 if spec.gravity_compensation else 0.0)
+        rng = np.radians(spec.joint_range[j])
+        joint = body.add("joint", name=f"j{j + 1}", type="hinge", axis=axis, range=(-rng, rng), limited=True,
+                         armature=spec.armature[j], actuatorfrcrange=(-spec.torque_limit[j], spec.torque_limit[j]),
+                         actuatorfrclimited=True, actuatorgravcomp=spec.gravity_compensation)
+        body.add("geom", name=f"link{j + 1}", type="capsule", fromto=(0, 0, 0, 0, 0, segment[j]),
+                 size=(spec.link_radii[j],), mass=spec.link_masses[j], rgba=(0.9, 0.5, 0.1, 1) if j % 2 else
+                 (0.85, 0.85, 0.85, 1), **ARM_CONTACT)
+        vmax = np.radians(spec.velocity_limit[j])
+        actuator.add("velocity", name=f"j{j + 1}", joint=joint, kv=spec.kv[j], ctrlrange=(-vmax, vmax), ctrllimited=True)
+        sensor.add("jointactuatorfrc", name=f"j{j + 1}_force", joint=joint)
+        parent = body
+    tip = segment[6] + spec.tool_length
+    parent.add("geom", name="tool", type="capsule", fromto=(0, 0, segment[6], 0, 0, tip),
+               size=(spec.tool_radius,), mass=0.3, rgba=(0.2, 0.2, 0.2, 1), **ARM_CONTACT)
+    parent.add("site", name="tool_tip", pos=(0, 0, tip), size=(0.01,))
+
+
+def _switch_frame(world, index: int, item: dict, name: str):
+    yaw = np.radians(item.get("yaw", 0.0))
+    return world.add("body", name=f"{name}{index}", pos=tuple(item["position"]),
+                     euler=(0, 0, yaw))
+
+
+def _add_button(world, index: int, item: dict, spec: WorldSpec) -> None:
+    """A cap on a vertical slide: top stop at q = 0, bottom stop at q = -travel, spring preloaded against the top stop."""
+    frame = _switch_frame(world, index, item, "button")
+    half = spec.button_thickness / 2
+    plinth = spec.button_height - spec.button_travel - spec.button_thickness - 0.005  # just below a fully pressed cap
+    frame.add("geom", name=f"housing{index}", type="cylinder", size=(spec.button_radius + 0.02, plinth / 2),
+              pos=(0, 0, plinth / 2), rgba=(0.2, 0.2, 0.25, 1), **SCENE_CONTACT)
+    cap = frame.add("body", name=f"cap{index}", pos=(0, 0, spec.button_height - half))
+    cap.add("joint", name=f"switch{index}", type="slide", axis=(0, 0, 1), range=(-spec.button_travel, 0.0),
+            limited=True, stiffness=spec.button_stiffness, springref=spec.button_preload, damping=spec.button_damping)
+    cap.add("geom", name=f"cap{index}", type="cylinder", size=(spec.button_radius, half), mass=spec.button_mass,
+            rgba=OFF_RGBA, **SCENE_CONTACT)
+
+
+def _add_lever(world, index: int, item: dict, spec: WorldSpec) -> None:
+    """A spring-centred stick on a horizontal hinge (swings along the frame's y axis)."""
+    frame = _switch_frame(world, index, item, "lever")
+    h = spec.lever_pivot_height
+    frame.add("geom", name=f"housing{index}", type="box", size=(0.06, 0.12, h / 2), pos=(0, 0, h / 2),
+              rgba=(0.2, 0.2, 0.25, 1), **SCENE_CONTACT)
+    stick = frame.add("body", name=f"stick{index}", pos=(0, 0, h))
+    rng = np.radians(spec.lever_range)
+    stick.add("joint", name=f"switch{index}", type="hinge", axis=(1, 0, 0), range=(-rng, rng), limited=True,
+              stiffness=spec.lever_stiffness, damping=spec.lever_damping)
+    stick.add("geom", name=f"stick{index}", type="capsule", fromto=(0, 0, 0, 0, 0, spec.lever_length),
+              size=(0.02,), mass=0.2, rgba=(0.5, 0.5, 0.5, 1), **SCENE_CONTACT)
+    stick.add("geom", name=f"cap{index}", type="sphere", pos=(0, 0, spec.lever_length), size=(0.05,),
+              mass=0.1, rgba=OFF_RGBA, **SCENE_CONTACT)
+
+
+def _add_tap(world, index: int, item: dict, spec: WorldSpec) -> None:
+    """A handle bar on a vertical spindle; friction keeps it where the arm turned it."""
+    frame = _switch_frame(world, index, item, "tap")
+    h = spec.tap_height
+    frame.add("geom", name=f"housing{index}", type="cylinder", size=(0.03, h / 2), pos=(0, 0, h / 2),
+              rgba=(0.2, 0.2, 0.25, 1), **SCENE_CONTACT)
+    handle = frame.add("body", name=f"handle{index}", pos=(0, 0, h))
+    handle.add("joint", name=f"switch{index}", type="hinge", axis=(0, 0, 1), frictionloss=spec.tap_friction,
+               damping=spec.tap_damping)
+    half = spec.tap_handle_length / 2
+    handle.add("geom", name=f"cap{index}", type="capsule", fromto=(-half, 0, 0, half, 0, 0), size=(0.03,),
+               mass=0.3, rgba=OFF_RGBA, **SCENE_CONTACT)
+
+
+def build_model(spec: WorldSpec) -> tuple[mujoco.MjModel, WorldLayout]:
+    root = build_mjcf(spec)
+    model = mujoco.MjModel.from_xml_string(root.to_xml_string(), root.get_assets())
+
+    def joint(name):
+        return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
+
+    arm = [joint(f"j{j + 1}") for j in range(7)]
+    switches = [joint(f"switch{i}") for i in range(len(spec.actuators))]
+    layout = WorldLayout(
+        arm_qpos=model.jnt_qposadr[arm].copy(),
+        arm_dof=model.jnt_dofadr[arm].copy(),
+        switch_qpos=model.jnt_qposadr[switches].copy() if switches else np.zeros(0, int),
+        switch_kind=tuple(a["kind"] for a in spec.actuators),
+        cap_geom=np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"cap{i}")
+                           for i in range(len(spec.actuators))], dtype=int),
+        force_sensor=np.array([model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, f"j{j + 1}_force")]
+                               for j in range(7)]),
+        pos_scale=np.radians(np.asarray(spec.joint_range, float)),
+        vel_scale=np.radians(np.asarray(spec.velocity_limit, float)),
+        force_scale=np.asarray(spec.torque_limit, float),
+        home=np.radians(np.asarray(spec.home, float)),
+    )
+    return model, layout

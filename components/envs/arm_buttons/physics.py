@@ -1,0 +1,132 @@
+"""N copies of the world stepped together by `mujoco.rollout` (outside the GIL), and the switches' latches.
+
+One control step is one rollout of `substeps` physics steps per world. The rollout returns every substep's
+state, so the latches see each substep's switch positions: a press and release inside one control step counts.
+"""
+from __future__ import annotations
+
+import os
+
+import mujoco
+import mujoco.rollout
+import numpy as np
+
+from components.envs.arm_buttons.model import WorldLayout, WorldSpec
+
+QUARTER_TURN = np.pi / 2
+
+
+def default_threads() -> int:
+    return len(os.sched_getaffinity(0))
+
+
+class BatchedWorlds:
+    """Full physics state of N worlds as one array; `step` advances all of them with constant controls."""
+
+    def __init__(self, model: mujoco.MjModel, num_worlds: int, substeps: int, num_threads: int | None = None):
+        self.model = model
+        self.num_worlds = num_worlds
+        self.substeps = substeps
+        threads = max(1, min(num_threads or default_threads(), num_worlds))
+        self._datas = [mujoco.MjData(model) for _ in range(threads)]
+        self._rollout = mujoco.rollout.Rollout(nthread=threads if threads > 1 else 0)
+        self._spec = mujoco.mjtState.mjSTATE_FULLPHYSICS.value
+        nstate = mujoco.mj_stateSize(model, self._spec)
+        self._qpos = slice(1, 1 + model.nq)  # FULLPHYSICS state = [time, qpos, qvel, act, ...]
+        self._qvel = slice(1 + model.nq, 1 + model.nq + model.nv)
+        data = mujoco.MjData(model)
+        initial = np.empty(nstate)
+        mujoco.mj_getState(model, data, initial, self._spec)
+        self.state = np.tile(initial, (num_worlds, 1))
+        self._control = np.zeros((num_worlds, substeps, model.nu))
+        self._states = np.empty((num_worlds, substeps, nstate))
+        self._sensors = np.empty((num_worlds, substeps, model.nsensordata))
+        self.sensordata = np.zeros((num_worlds, model.nsensordata))
+
+    @property
+    def qpos(self) -> np.ndarray:
+        return self.state[:, self._qpos]
+
+    @property
+    def qvel(self) -> np.ndarray:
+        return self.state[:, self._qvel]
+
+    def set(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        """Place every world at (qpos, qvel) at rest: time, actuator state and sensors cleared."""
+        self.state[:] = 0.0
+        self.state[:, self._qpos] = qpos
+        self.state[:, self._qvel] = qvel
+        self.sensordata[:] = 0.0
+
+    def step(self, ctrl: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Hold ctrl [N, nu] for one control step; return per-substep qpos [N, S, nq] and sensordata [N, S, ns]."""
+        self._control[:] = ctrl[:, None, :]
+        self._rollout.rollout([self.model] * self.num_worlds, self._datas, self.state, self._control,
+                              control_spec=mujoco.mjtState.mjSTATE_CTRL.value, skip_checks=True,
+                              nstep=self.substeps, state=self._states, sensordata=self._sensors)
+        self.state[:] = self._states[:, -1]
+        self.sensordata[:] = self._sensors[:, -1]
+        return self._states[:, :, self._qpos], self._sensors
+
+    def close(self) -> None:
+        if self._rollout is not None:
+            self._rollout.close()
+            self._rollout = None
+
+
+class Latches:
+    """ON/OFF state of every switch in N worlds, driven by the switch joints' positions substep by substep.
+
+    button: toggles once when pressed past `toggle_threshold` of its travel; re-arms only after it came back
+    above `rearm_threshold` (hysteresis). lever: ON once pushed past +threshold, OFF once past -threshold.
+    tap: toggles every time it has turned a further quarter turn from the angle of its last toggle.
+    """
+
+    def __init__(self, spec: WorldSpec, layout: WorldLayout, num_worlds: int):
+        kinds = np.array(layout.switch_kind)
+        self._qpos = layout.switch_qpos
+        self._button = np.flatnonzero(kinds == "button")
+        self._lever = np.flatnonzero(kinds == "lever")
+        self._tap = np.flatnonzero(kinds == "tap")
+        self._travel = spec.button_travel
+        self._toggle = spec.toggle_threshold
+        self._rearm = spec.rearm_threshold
+        self._lever_threshold = np.radians(spec.lever_threshold)
+        count = len(kinds)
+        self.state = np.zeros((num_worlds, count), dtype=bool)
+        self._armed = np.ones((num_worlds, len(self._button)), dtype=bool)
+        self._quarter = np.zeros((num_worlds, len(self._tap)), dtype=np.int64)
+
+    def press_depth(self, qpos: np.ndarray) -> np.ndarray:
+        """Fraction of travel each button is pressed down, from qpos [..., nq]."""
+        return -qpos[..., self._qpos[self._button]] / self._travel
+
+    def reset(self, qpos: np.ndarray) -> None:
+        """Derive the latch memory (armed, quarter turns) from the switch positions qpos [N, nq]."""
+        self._armed[:] = self.press_depth(qpos) < self._toggle
+        self._quarter[:] = np.round(qpos[:, self._qpos[self._tap]] / QUARTER_TURN)
+
+    def update(self, qpos: np.ndarray) -> np.ndarray:
+        """Advance through per-substep qpos [N, S, nq]; return the number of toggles per world and switch [N, K]."""
+        toggles = np.zeros(self.state.shape, dtype=np.int64)
+        depth = self.press_depth(qpos)
+        lever = qpos[..., self._qpos[self._lever]]
+        tap = qpos[..., self._qpos[self._tap]]
+        for s in range(qpos.shape[1]):
+            flip = np.zeros(self.state.shape, dtype=bool)
+            if len(self._button):
+                fire = self._armed & (depth[:, s] >= self._toggle)
+                self._armed = (self._armed & ~fire) | (depth[:, s] <= self._rearm)
+                flip[:, self._button] = fire
+            if len(self._lever):
+                on = self.state[:, self._lever]
+                flip[:, self._lever] = (~on & (lever[:, s] >= self._lever_threshold)) | (
+                    on & (lever[:, s] <= -self._lever_threshold))
+            if len(self._tap):
+                up = tap[:, s] >= (self._quarter + 1) * QUARTER_TURN
+                down = tap[:, s] <= (self._quarter - 1) * QUARTER_TURN
+                self._quarter += up.astype(np.int64) - down
+                flip[:, self._tap] = up | down
+            self.state ^= flip
+            toggles += flip
+        return toggles

@@ -1,0 +1,130 @@
+"""Critic targets of Chapter 6: 1-step TD (eqs. 6.12-6.13, 6.16) and ada-step TD (eq. 6.20).
+
+Both are one recursion over an episode, with the action sequences of AS/BN laid end to end:
+
+    T[last] = r[last] + gamma * Q'[last+1]
+    T[i]    = r[i] + gamma * (alpha[i] * Q'[i+1] + (1 - alpha[i]) * T[i+1])
+
+where Q'[i+1] is the target critics' minimum at the next state with the target policy's action.
+1-step TD is alpha = 1 everywhere; ada-step TD sets alpha from the exploration noise, so greedy steps
+accumulate rewards Monte-Carlo style until the next exploring step.  This is TD(lambda) with a per-step
+lambda_i = 1 - alpha_i, which TorchRL's `td_lambda_return_estimate` computes.
+
+A target is computed either once, when the episode is stored (`timing=insertion`, the thesis code), or
+again at every update from the current target networks (`timing=sample`, standard TD3).  For sampling
+time, each step stores where its recursion ends: with binary alpha the target is exactly
+    T[i] = G[i] + gamma^m[i] * Q'[k(i)+1],
+the discounted rewards G up to the first bootstrapping step k(i) >= i, and one bootstrap value.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import torch
+from torchrl.objectives.value.functional import td_lambda_return_estimate
+
+from components.registry import register
+
+ALPHAS = ("binary", "soft")
+FLAGS = ("current", "next")
+TIMINGS = ("insertion", "sample")
+
+
+def exploration_alpha(explored: torch.Tensor, noise_norm: torch.Tensor, kind: str, limit: float) -> torch.Tensor:
+    """alpha_i of eq. 6.20 from the noise on step i: 1 on exploring steps, 0 on greedy ones.
+
+    `binary` is the Bernoulli flag of eq. 6.19; `soft` is the thesis code's 1 - exp(-||noise_i|| / limit),
+    which is practically binary for the limit 0.01 of the ada-step runs.
+    """
+    if kind == "binary":
+        return explored.to(torch.float32)
+    return 1.0 - torch.exp(-noise_norm / limit)
+
+
+def continuation(alpha: torch.Tensor, flag: str) -> torch.Tensor:
+    """lambda_i = 1 - alpha_i (`current`, the thesis) or 1 - alpha_{i+1} (`next`, on-policy truncation).
+
+    The last step of an episode always bootstraps: episodes end by time limit only.
+    `alpha` is [episodes, steps]; the result has the same shape.
+    """
+    decider = alpha if flag == "current" else torch.cat([alpha[:, 1:], torch.ones_like(alpha[:, :1])], dim=1)
+    lmbda = 1.0 - decider
+    lmbda[:, -1] = 0.0
+    return lmbda
+
+
+def one_step_targets(reward: torch.Tensor, next_value: torch.Tensor, gamma: float) -> torch.Tensor:
+    """Eq. 6.13 / 6.16: T[i] = r[i] + gamma * Q'[i+1]. Tensors are [episodes, steps]."""
+    return reward + gamma * next_value
+
+
+def ada_step_targets(reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float) -> torch.Tensor:
+    """Eq. 6.20 as TD(lambda) with per-step lambda (from `continuation`). Tensors are [episodes, steps]."""
+    done = torch.zeros(reward.shape + (1,), dtype=torch.bool)
+    done[:, -1] = True
+    returns = td_lambda_return_estimate(
+        gamma, lmbda.unsqueeze(-1), next_value.unsqueeze(-1), reward.unsqueeze(-1), done, torch.zeros_like(done)
+    )
+    return returns.squeeze(-1)
+
+
+def bootstrap_points(reward: torch.Tensor, lmbda: torch.Tensor, gamma: float):
+    """For binary lambda: per step i, the step k(i) whose next state bootstraps, G[i] and gamma^m[i].
+
+    T[i] = G[i] + discount[i] * Q'[k(i)+1]; k(i) is the first step j >= i with lambda_j = 0.
+    """
+    episodes, steps = reward.shape
+    index = torch.empty(episodes, steps, dtype=torch.long)
+    partial_return = torch.empty_like(reward)
+    discount = torch.empty_like(reward)
+    for i in reversed(range(steps)):
+        cut = lmbda[:, i] == 0
+        if i == steps - 1:
+            index[:, i], partial_return[:, i], discount[:, i] = i, reward[:, i], gamma
+            continue
+        index[:, i] = torch.where(cut, i, index[:, i + 1])
+        partial_return[:, i] = reward[:, i] + torch.where(cut, 0.0, gamma * partial_return[:, i + 1])
+        discount[:, i] = torch.where(cut, gamma, gamma * discount[:, i + 1])
+    return index, partial_return, discount
+
+
+@dataclasses.dataclass(frozen=True)
+class CriticTarget:
+    """The configured target rule: which recursion, which alpha, whose flag decides, and when it is computed."""
+
+    name: str
+    alpha: str = "binary"
+    alpha_limit: float = 0.01
+    flag: str = "current"
+    timing: str = "insertion"
+
+    def __post_init__(self):
+        for key, value, allowed in (("alpha", self.alpha, ALPHAS), ("flag", self.flag, FLAGS), ("timing", self.timing, TIMINGS)):
+            if value not in allowed:
+                raise ValueError(f"target.{key}: {value!r} is not one of {', '.join(allowed)}")
+        if self.alpha_limit <= 0:
+            raise ValueError(f"target.alpha_limit: must be > 0, got {self.alpha_limit}")
+        if self.timing == "sample" and self.name == "ada_step" and self.alpha != "binary":
+            raise ValueError("target.alpha: timing=sample recomputes ada-step targets exactly only for alpha=binary")
+
+    def lambdas(self, explored: torch.Tensor, noise_norm: torch.Tensor) -> torch.Tensor:
+        """Per-step lambda [episodes, steps]: all zeros for 1-step TD."""
+        if self.name == "one_step":
+            return torch.zeros(explored.shape, dtype=torch.float32)
+        return continuation(exploration_alpha(explored, noise_norm, self.alpha, self.alpha_limit), self.flag)
+
+    def targets(self, reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float) -> torch.Tensor:
+        if self.name == "one_step":
+            return one_step_targets(reward, next_value, gamma)
+        return ada_step_targets(reward, next_value, lmbda, gamma)
+
+
+@register("target", "one_step", "1-step TD target r + gamma min Q'(s', pi'(s')) (eqs. 6.12-6.13, 6.16)")
+def make_one_step(alpha: str = "binary", alpha_limit: float = 0.01, flag: str = "current", timing: str = "insertion") -> CriticTarget:
+    """`alpha` and `flag` are accepted so presets can set them for any target; 1-step TD ignores them (alpha = 1)."""
+    return CriticTarget("one_step", alpha=alpha, alpha_limit=alpha_limit, flag=flag, timing=timing)
+
+
+@register("target", "ada_step", "ada-step TD: Monte-Carlo accumulation over greedy steps, bootstrap at exploring ones (eq. 6.20)")
+def make_ada_step(alpha: str = "binary", alpha_limit: float = 0.01, flag: str = "current", timing: str = "insertion") -> CriticTarget:
+    return CriticTarget("ada_step", alpha=alpha, alpha_limit=alpha_limit, flag=flag, timing=timing)

@@ -1,0 +1,3 @@
+# Thesis code: random-slot overwrites once full, batches read as consecutive chunks cycling through the buffer.
+name: cycling
+capacity: 100000

@@ -1,0 +1,3 @@
+# Standard TD3: FIFO overwrites, uniform random batches.
+name: uniform
+capacity: 100000

@@ -1,0 +1,34 @@
+# A run is one choice per group plus a few run-level keys:
+#   python -m platform agent=td3 target=ada_step seed=3 budget=smoke
+defaults:
+  - env: arm_buttons
+  - agent: td3
+  - network: mlp
+  - exploration: bernoulli_gaussian
+  - target: ada_step
+  - buffer: cycling
+  - budget: local
+  - preset: thesis
+  - _self_
+  - override hydra/job_logging: stdout
+
+seed: 0
+# auto: continue from this run key's last checkpoint when there is one (a finished run is not rerun);
+# false: start over, in a new MLflow run.
+resume: auto
+threads: 2          # torch intra-op threads; MuJoCo worlds use their own thread pool
+progress: true      # tqdm progress bar
+output_dir: runs    # run directories (checkpoint, metrics.jsonl, config.yaml), one per run key
+tracking:
+  uri: null         # null: a SQLite file mlflow.db in the working directory
+  experiment: default
+
+hydra:
+  run:
+    dir: .
+  sweep:
+    dir: multirun
+    subdir: ${hydra.job.num}
+  output_subdir: null
+  job:
+    chdir: false

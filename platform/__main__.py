@@ -1,0 +1,3 @@
+from platform.cli import main
+
+main()

@@ -1,0 +1,101 @@
+"""From a composed config to components: every group's `name` picks a registered factory.
+
+Validation happens here, before anything runs: an unknown name, a key the factory does not take, a value
+of the wrong type or out of range all become one `ConfigError` line that names the config key.
+"""
+from __future__ import annotations
+
+import inspect
+import typing
+
+from omegaconf import DictConfig, OmegaConf
+
+from components import registry
+
+
+class ConfigError(ValueError):
+    """A bad config value; its message is one line that starts with the dotted config key."""
+
+
+def _check_type(key: str, value, annotation) -> None:
+    origin = typing.get_origin(annotation) or annotation
+    if annotation is inspect.Parameter.empty or origin is typing.Union:
+        return
+    if origin is float:
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    elif origin is int:
+        ok = isinstance(value, int) and not isinstance(value, bool)
+    elif origin is list:
+        ok = isinstance(value, (list, tuple))
+    elif origin in (str, bool):
+        ok = isinstance(value, origin)
+    else:
+        return
+    if not ok:
+        raise ConfigError(f"{key}: expected {origin.__name__}, got {type(value).__name__} {value!r}")
+
+
+def component_kwargs(kind: str, group: str, cfg: DictConfig | dict, **provided) -> tuple[registry.Entry, dict]:
+    """Look up `cfg.name` in the registry and check the remaining keys against the factory's signature."""
+    values = OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else dict(cfg)
+    name = values.pop("name", None)
+    try:
+        entry = registry.get(kind, name)
+    except KeyError as error:
+        raise ConfigError(f"{group}.name: {error.args[0]}") from None
+    parameters = inspect.signature(entry.factory).parameters
+    for key, value in values.items():
+        if key not in parameters:
+            raise ConfigError(f"{group}.{key}: not a parameter of {kind} {name!r} (takes {', '.join(p for p in parameters if p not in provided)})")
+        _check_type(f"{group}.{key}", value, parameters[key].annotation)
+    missing = [p for p, spec in parameters.items() if spec.default is inspect.Parameter.empty and p not in values and p not in provided]
+    if missing:
+        raise ConfigError(f"{group}.{missing[0]}: required by {kind} {name!r} but not set")
+    return entry, {**values, **provided}
+
+
+def build(kind: str, group: str, cfg, **provided):
+    """Call the factory; a ValueError it raises about its own keys is reported under the group's key."""
+    entry, kwargs = component_kwargs(kind, group, cfg, **provided)
+    try:
+        return entry.factory(**kwargs)
+    except ConfigError:
+        raise
+    except ValueError as error:
+        message = str(error).splitlines()[0]
+        raise ConfigError(message if message.startswith(f"{group}.") or "." in message.split(":")[0] else f"{group}: {message}") from None
+
+
+def build_env(cfg: DictConfig, seed: int):
+    return build("env", "env", cfg.env, seed=seed)
+
+
+def build_agent(cfg: DictConfig, observation_dim: int, goal_dim: int, action_dim: int):
+    """Networks, exploration and critic target first, then the agent that is composed of them."""
+    agent_cfg = OmegaConf.to_container(cfg.agent, resolve=True)
+    bottleneck = agent_cfg.pop("bottleneck")
+    networks = build(
+        "network", "network", cfg.network,
+        observation_dim=observation_dim, goal_dim=goal_dim, action_dim=action_dim,
+        n_actions=agent_cfg["n"], bottleneck=bottleneck,
+    )
+    exploration = build("exploration", "exploration", cfg.exploration)
+    target = build("target", "target", cfg.target)
+    return build("agent", "agent", agent_cfg, networks=networks, exploration=exploration, target=target)
+
+
+def build_buffer(cfg: DictConfig):
+    return build("buffer", "buffer", cfg.buffer)
+
+
+def validate(cfg: DictConfig) -> None:
+    """Check a composed config completely without starting the simulator: names, keys, types and ranges."""
+    component_kwargs("env", "env", cfg.env, seed=cfg.seed)
+    build_agent(cfg, observation_dim=4, goal_dim=1, action_dim=2)  # tiny dims: only the config is being checked
+    build_buffer(cfg)
+    budget = cfg.budget
+    for key in ("episodes", "eval_every_rounds"):
+        if not isinstance(budget[key], int) or budget[key] <= 0:
+            raise ConfigError(f"budget.{key}: expected a positive int, got {budget[key]!r}")
+    if cfg.resume not in ("auto", True, False):
+        raise ConfigError(f"resume: expected auto, true or false, got {cfg.resume!r}")

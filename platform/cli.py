@@ -1,0 +1,46 @@
+"""`python -m platform`: Hydra app for runs, plus `python -m platform list`."""
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+os.environ.setdefault("RL_LOGGING_LEVEL", "WARNING")  # TorchRL logs every storage initialisation at INFO
+os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering on the CPU
+
+import hydra  # noqa: E402
+from omegaconf import DictConfig
+
+from platform.build import ConfigError, validate  # noqa: E402
+
+
+def list_components() -> None:
+    from components.registry import KINDS, entries
+
+    for kind in KINDS:
+        for name, entry in sorted(entries(kind).items()):
+            print(f"{kind:<12} {name:<20} {entry.description}")
+
+
+CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
+
+
+@hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="config")
+def app(cfg: DictConfig) -> dict | None:
+    try:
+        validate(cfg)
+    except ConfigError as error:
+        print(f"config error: {error}", file=sys.stderr)
+        sys.exit(2)
+    from platform.run import run
+
+    summary = run(cfg)
+    print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in summary.items()))
+    return summary
+
+
+def main() -> None:
+    if sys.argv[1:2] == ["list"]:
+        list_components()
+        return
+    app()

@@ -1,0 +1,387 @@
+"""Run tracking: a local run directory (the source of truth) mirrored into MLflow (for the UI).
+
+Every metric line is written and fsynced to `run_dir/metrics.jsonl` before MLflow sees it, so a kill
+or an unreachable tracking server never loses data and training never dies because of logging.
+MLflow is imported lazily: the CLI imports this module at start-up and `import mlflow` costs seconds.
+"""
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import logging
+import os
+import socket
+import sqlite3
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, ListConfig, OmegaConf
+
+MAX_PARAM_VALUE_LENGTH = 6000  # mlflow.utils.validation.MAX_PARAM_VAL_LENGTH
+MAX_PARAMS_PER_BATCH = 100  # MAX_PARAMS_TAGS_PER_BATCH
+MAX_METRICS_PER_BATCH = 1000
+RUN_KEY_EXCLUDE = ("tracking", "resume", "progress", "launcher", "hydra")
+METRICS_FILE = "metrics.jsonl"
+_REPO_DIR = Path(__file__).resolve().parents[1]
+
+
+def _plain(cfg: Any) -> Any:
+    """OmegaConf containers -> plain resolved dicts/lists, so hashing and JSON see real values."""
+    if isinstance(cfg, (DictConfig, ListConfig)):
+        return OmegaConf.to_container(cfg, resolve=True)
+    return cfg
+
+
+def flatten_config(cfg: Mapping | DictConfig) -> dict[str, str]:
+    """Dotted-key string params for MLflow; lists stay one JSON value, long values are truncated."""
+    flat: dict[str, str] = {}
+
+    def walk(node: Mapping, prefix: str) -> None:
+        for key, value in node.items():
+            name = f"{prefix}{key}"
+            if isinstance(value, Mapping) and value:
+                walk(value, f"{name}.")
+            else:
+                text = json.dumps(value, default=str) if isinstance(value, (Mapping, list, tuple)) else str(value)
+                flat[name] = text[:MAX_PARAM_VALUE_LENGTH]
+
+    walk(_plain(cfg), "")
+    return flat
+
+
+def run_key(resolved_cfg: Mapping | DictConfig, seed: int, exclude: Iterable[str] = RUN_KEY_EXCLUDE) -> str:
+    """Identity of an experiment run: same config and seed -> same key, whatever the tracking/launch setup."""
+    excluded = set(exclude)
+    cfg = {k: v for k, v in _plain(resolved_cfg).items() if k not in excluded}
+    payload = json.dumps({"config": cfg, "seed": int(seed)}, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(payload.encode()).hexdigest()[:16]
+
+
+def git_info(repo_dir: str | Path) -> dict[str, str]:
+    """Commit and dirtiness of the code that ran; "unknown" where git cannot tell (no git, not a repo)."""
+
+    def git(*args: str) -> str | None:
+        try:
+            result = subprocess.run(
+                ["git", "-C", str(repo_dir), *args], capture_output=True, text=True, timeout=10, check=True
+            )
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return result.stdout.strip()
+
+    commit = git("rev-parse", "HEAD")
+    status = git("status", "--porcelain")
+    return {
+        "git_commit": commit or "unknown",
+        "git_dirty": "unknown" if status is None else str(bool(status)).lower(),
+    }
+
+
+def default_tracking_uri(root: str | Path) -> str:
+    """The platform's default store: one sqlite file under `root` (absolute, so cwd does not matter)."""
+    return f"sqlite:///{Path(root).resolve() / 'mlflow.db'}"
+
+
+def _artifact_location(tracking_uri: str, experiment: str) -> str | None:
+    """Artifacts next to a sqlite db (MLflow would put them under the cwd); servers choose their own."""
+    if not tracking_uri.startswith("sqlite:///"):
+        return None
+    db_path = Path(tracking_uri.removeprefix("sqlite:///")).resolve()
+    return (db_path.parent / "mlartifacts" / experiment).as_uri()
+
+
+def _import_mlflow():
+    import mlflow
+
+    # mlflow configures its loggers at import; quiet them (and alembic's migration chatter) afterwards.
+    for name in ("mlflow", "alembic"):
+        logging.getLogger(name).setLevel(logging.WARNING)
+    # It logs a full traceback per failed db session; our one-line warning already carries the error.
+    logging.getLogger("mlflow.store.db.utils").setLevel(logging.CRITICAL)
+    return mlflow
+
+
+@functools.cache
+def _transient_errors() -> tuple[type[BaseException], ...]:
+    """Errors worth a retry. requests' ConnectionError is an OSError; sqlite "database is locked"
+    reaches us as sqlite3's or SQLAlchemy's OperationalError, or wrapped in an MlflowException."""
+    from mlflow.exceptions import MlflowException
+    from sqlalchemy.exc import OperationalError
+
+    return (MlflowException, sqlite3.OperationalError, OperationalError, OSError)
+
+
+def _warn(what: str, exc: BaseException) -> None:
+    message = " ".join(str(exc).split())[:500]
+    print(f"[tracking] warning: {what}: {type(exc).__name__}: {message}", file=sys.stderr, flush=True)
+
+
+def _chunks(items: Sequence, size: int) -> Iterable[Sequence]:
+    return (items[i : i + size] for i in range(0, len(items), size))
+
+
+class RunTracker:
+    """One run: metrics.jsonl in `run_dir` plus the MLflow run tagged with `run_key` (resumed if it exists).
+
+    `retries` is the number of extra attempts per MLflow call, sleeping backoff_s * 2**attempt between them.
+    """
+
+    def __init__(
+        self,
+        tracking_uri: str,
+        experiment: str,
+        run_dir: Path,
+        run_key: str,
+        run_name: str,
+        tags: dict[str, str],
+        params: dict[str, str],
+        retries: int = 5,
+        backoff_s: float = 0.5,
+    ):
+        self.tracking_uri = tracking_uri
+        self.experiment = experiment
+        self.run_dir = Path(run_dir)
+        self.run_key = run_key
+        self.run_name = run_name
+        self.tags = dict(tags)
+        self.params = dict(params)
+        self.retries = retries
+        self.backoff_s = backoff_s
+        self.run_id: str | None = None
+        self.resumed = False
+        self._client = None
+        self._pending: set[int] = set()  # steps in metrics.jsonl that MLflow has not acknowledged
+        self._finished = False
+        self._dropped: dict[tuple, dict] = {}  # records cut by truncate_history, by (step, metric names)
+
+    @property
+    def metrics_path(self) -> Path:
+        return self.run_dir / METRICS_FILE
+
+    # -- lifecycle ---------------------------------------------------------------------------------
+
+    def start(self, resume: bool = True) -> str:
+        """Resume the latest run tagged run_key (any status) or create one; raises if MLflow stays down.
+
+        `resume=False` always creates a new MLflow run (a run restarted from scratch)."""
+        mlflow = _import_mlflow()
+        # This class is the only retry layer, so `retries`/`backoff_s` bound how long a dead server stalls.
+        os.environ.setdefault("MLFLOW_HTTP_REQUEST_MAX_RETRIES", "0")
+        mlflow.set_tracking_uri(self.tracking_uri)
+        self._client = mlflow.MlflowClient(self.tracking_uri)
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        self._drop_torn_tail()
+
+        experiment_id = self._retry(self._experiment_id)
+        tags = {"run_key": self.run_key, "host": socket.gethostname(), **git_info(_REPO_DIR), **self.tags}
+        existing = self._retry(self._latest_run, experiment_id) if resume else None
+        if existing is None:
+            run = self._retry(self._client.create_run, experiment_id, run_name=self.run_name, tags=tags)
+            self.run_id = run.info.run_id
+            self._log_batch(params=self.params)
+        else:
+            # Params are already there, and MLflow refuses to change a logged param: skip them.
+            self.run_id = existing.info.run_id
+            self.resumed = True
+            self._retry(self._client.update_run, self.run_id, status="RUNNING")
+            self._log_batch(tags=tags)
+        self._finished = False
+        return self.run_id
+
+    def _experiment_id(self) -> str:
+        from mlflow.exceptions import MlflowException
+
+        experiment = self._client.get_experiment_by_name(self.experiment)
+        if experiment is None:
+            try:
+                return self._client.create_experiment(
+                    self.experiment, artifact_location=_artifact_location(self.tracking_uri, self.experiment)
+                )
+            except MlflowException:
+                # Another process may have created it between our lookup and create.
+                experiment = self._client.get_experiment_by_name(self.experiment)
+                if experiment is None:
+                    raise
+        if experiment.lifecycle_stage == "deleted":
+            self._client.restore_experiment(experiment.experiment_id)
+        return experiment.experiment_id
+
+    def _latest_run(self, experiment_id: str):
+        runs = self._client.search_runs(
+            [experiment_id],
+            filter_string=f"tags.run_key = '{self.run_key}'",
+            order_by=["attributes.start_time DESC"],
+            max_results=1,
+        )
+        return runs[0] if runs else None
+
+    def _log_batch(self, params: Mapping[str, str] | None = None, tags: Mapping[str, str] | None = None) -> None:
+        from mlflow.entities import Param, RunTag
+
+        for chunk in _chunks([Param(k, str(v)) for k, v in (params or {}).items()], MAX_PARAMS_PER_BATCH):
+            self._retry(self._client.log_batch, self.run_id, params=chunk)
+        for chunk in _chunks([RunTag(k, str(v)) for k, v in (tags or {}).items()], MAX_PARAMS_PER_BATCH):
+            self._retry(self._client.log_batch, self.run_id, tags=chunk)
+
+    def finish(self, status: str = "FINISHED") -> None:
+        """Flush pending metrics and set the terminal status; failures are warned about, never raised."""
+        if self.run_id is None or self._finished:
+            return
+        self._finished = True
+        if self._pending:
+            try:
+                self._retry(self._send, self._pending_records())
+                self._pending.clear()
+            except _transient_errors() as exc:
+                _warn(f"{len(self._pending)} logged steps never reached MLflow (they are in {self.metrics_path})", exc)
+        try:
+            self._retry(self._client.set_terminated, self.run_id, status)
+        except _transient_errors() as exc:
+            _warn(f"could not set run {self.run_id} to {status}", exc)
+
+    def __enter__(self) -> RunTracker:
+        if self.run_id is None:
+            self.start()
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        if exc_type is None:
+            status = "FINISHED"
+        elif issubclass(exc_type, Exception):
+            status = "FAILED"
+        else:  # KeyboardInterrupt, SystemExit: the run was stopped, not broken
+            status = "KILLED"
+        self.finish(status)
+        return False
+
+    # -- metrics -----------------------------------------------------------------------------------
+
+    def log_metrics(self, metrics: Mapping[str, float], step: int) -> None:
+        """Append to metrics.jsonl (durable), then send to MLflow; on failure keep the step pending."""
+        record = {"step": int(step), "metrics": {k: float(v) for k, v in metrics.items()}, "time": time.time()}
+        replayed = self._dropped.pop((record["step"], tuple(sorted(record["metrics"]))), None)
+        if replayed is not None and replayed["metrics"] == record["metrics"]:
+            # A resumed run re-logging a value MLflow already holds: the same timestamp makes it an exact
+            # duplicate, which MLflow drops, so the MLflow history equals an uninterrupted run's.
+            record["time"] = replayed["time"]
+        with open(self.metrics_path, "a") as f:
+            f.write(json.dumps(record) + "\n")
+            f.flush()
+            os.fsync(f.fileno())
+
+        if self._pending:
+            # Mid-outage: one attempt per call, so a dead server does not stall every training step.
+            self._pending.add(record["step"])
+            records, retries = self._pending_records(), 0
+        else:
+            records, retries = [record], self.retries
+        try:
+            self._retry(self._send, records, retries=retries)
+        except _transient_errors() as exc:
+            if not self._pending:
+                _warn(f"MLflow metric logging failed, will replay from {self.metrics_path}", exc)
+            self._pending.add(record["step"])
+            return
+        self._pending.clear()
+
+    def _pending_records(self) -> list[dict]:
+        # Re-sending an already stored value of the same step is harmless: MLflow drops exact duplicates
+        # (same key, value, step and timestamp, and the timestamp comes from the file).
+        return [r for r in self.metrics_history() if r["step"] in self._pending]
+
+    def _send(self, records: Sequence[dict]) -> None:
+        from mlflow.entities import Metric
+
+        metrics = [
+            Metric(key, value, int(r["time"] * 1000), r["step"]) for r in records for key, value in r["metrics"].items()
+        ]
+        for chunk in _chunks(metrics, MAX_METRICS_PER_BATCH):
+            self._client.log_batch(self.run_id, metrics=chunk)
+
+    def metrics_history(self) -> list[dict]:
+        """All records of metrics.jsonl in order; a torn last line (killed mid-write) is ignored."""
+        if not self.metrics_path.exists():
+            return []
+        lines = self.metrics_path.read_text().split("\n")[:-1]  # drops "" after the last newline, or a torn tail
+        return [json.loads(line) for line in lines if line]
+
+    def truncate_history(self, last_step: int) -> None:
+        """Keep records with step <= last_step, so a run resumed from an older checkpoint logs like an
+        uninterrupted one. MLflow keeps what it already received; re-logging the same values later reuses
+        their timestamps (see log_metrics), so MLflow does not get them twice."""
+        history = self.metrics_history()
+        kept = [r for r in history if r["step"] <= last_step]
+        self._dropped = {(r["step"], tuple(sorted(r["metrics"]))): r for r in history if r["step"] > last_step}
+        tmp = self.metrics_path.with_suffix(".jsonl.tmp")
+        with open(tmp, "w") as f:
+            f.writelines(json.dumps(r) + "\n" for r in kept)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, self.metrics_path)
+        self._pending = {s for s in self._pending if s <= last_step}
+
+    def _drop_torn_tail(self) -> None:
+        """Cut a partial last line left by a kill, so the next append does not glue onto it."""
+        if not self.metrics_path.exists():
+            return
+        data = self.metrics_path.read_bytes()
+        if data and not data.endswith(b"\n"):
+            with open(self.metrics_path, "r+b") as f:
+                f.truncate(data.rfind(b"\n") + 1)
+
+    # -- artifacts ---------------------------------------------------------------------------------
+
+    def log_artifact(self, path: str | Path, artifact_path: str | None = None) -> bool:
+        """Upload a file; returns False (after a warning) if MLflow keeps failing."""
+        try:
+            self._retry(self._client.log_artifact, self.run_id, str(path), artifact_path)
+        except _transient_errors() as exc:
+            _warn(f"could not log artifact {path}", exc)
+            return False
+        return True
+
+    def log_figure_learning_curve(self, x_key: str, y_keys: str | Sequence[str], path: str | Path) -> Path:
+        """PNG of metrics.jsonl's y_keys against x_key ("step" or any metric), saved to path and logged."""
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        if isinstance(y_keys, str):
+            y_keys = [y_keys]
+        history = self.metrics_history()
+        figure = Figure(figsize=(7, 4), layout="constrained")
+        FigureCanvasAgg(figure)  # Agg without pyplot: no global backend switch, no GUI
+        axes = figure.add_subplot()
+        for y_key in y_keys:
+            points = [
+                (r["step"] if x_key == "step" else r["metrics"][x_key], r["metrics"][y_key])
+                for r in history
+                if y_key in r["metrics"] and (x_key == "step" or x_key in r["metrics"])
+            ]
+            if points:
+                axes.plot(*zip(*points), label=y_key)
+        axes.set_xlabel(x_key)
+        axes.grid(alpha=0.3)
+        if axes.lines:
+            axes.legend()
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        figure.savefig(path, dpi=100)
+        self.log_artifact(path)
+        return path
+
+    # -- retries -----------------------------------------------------------------------------------
+
+    def _retry(self, fn: Callable, *args, retries: int | None = None, **kwargs):
+        retries = self.retries if retries is None else retries
+        for attempt in range(retries + 1):
+            try:
+                return fn(*args, **kwargs)
+            except _transient_errors():
+                if attempt == retries:
+                    raise
+                time.sleep(self.backoff_s * 2**attempt)

@@ -1,0 +1,188 @@
+"""platform.tracking against real MLflow on a real sqlite file (no mocks)."""
+import json
+import socket
+import subprocess
+from pathlib import Path
+
+import pytest
+from mlflow import MlflowClient
+from mlflow.exceptions import MlflowException
+from omegaconf import OmegaConf
+
+from platform.tracking import (
+    RunTracker,
+    default_tracking_uri,
+    flatten_config,
+    git_info,
+    run_key,
+)
+
+CFG = {"agent": {"name": "td3", "lr": 0.001, "hidden": [256, 256]}, "env": {"id": "arm"}, "seed": 3}
+
+
+@pytest.fixture(scope="module")
+def store(tmp_path_factory):
+    """One sqlite store for the module: creating one runs MLflow's migrations (seconds)."""
+    return default_tracking_uri(tmp_path_factory.mktemp("store"))
+
+
+def make_tracker(uri, run_dir, key="k0", experiment="exp", params=None, **kwargs):
+    return RunTracker(
+        uri, experiment, run_dir, key, f"run-{key}", {"algo": "td3"}, params or {"agent.lr": "0.001"}, **kwargs
+    )
+
+
+def test_flatten_config_nested_dicts_and_lists():
+    cfg = {**CFG, "empty": {}, "notes": "x" * 7000, "flag": None}
+    flat = flatten_config(OmegaConf.create(cfg))
+    assert flat["agent.name"] == "td3"
+    assert flat["agent.lr"] == "0.001"
+    assert json.loads(flat["agent.hidden"]) == [256, 256]
+    assert flat["env.id"] == "arm" and flat["seed"] == "3"
+    assert flat["empty"] == "{}" and flat["flag"] == "None"
+    assert len(flat["notes"]) == 6000
+    assert flatten_config(cfg) == flat
+
+
+def test_run_key_stable_and_sensitive():
+    key = run_key(CFG, seed=0)
+    assert len(key) == 16 and int(key, 16) >= 0
+    reordered = {"env": CFG["env"], "seed": 3, "agent": dict(reversed(list(CFG["agent"].items())))}
+    assert run_key(reordered, seed=0) == key
+    assert run_key(OmegaConf.create(CFG), seed=0) == key
+    assert run_key(CFG, seed=1) != key
+    assert run_key({**CFG, "agent": {**CFG["agent"], "lr": 0.002}}, seed=0) != key
+    noise = {"tracking": {"uri": "x"}, "resume": True, "progress": False, "launcher": {"n": 2}, "hydra": {}}
+    assert run_key({**CFG, **noise}, seed=0) == key
+
+
+def test_git_info(tmp_path):
+    assert git_info(tmp_path) == {"git_commit": "unknown", "git_dirty": "unknown"}
+    git = ["git", "-C", str(tmp_path), "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run([*git, "init", "-q"], check=True)
+    (tmp_path / "f").write_text("1")
+    subprocess.run([*git, "add", "f"], check=True)
+    subprocess.run([*git, "commit", "-qm", "c"], check=True)
+    info = git_info(tmp_path)
+    assert len(info["git_commit"]) == 40 and info["git_dirty"] == "false"
+    (tmp_path / "f").write_text("2")
+    assert git_info(tmp_path)["git_dirty"] == "true"
+
+
+def test_default_tracking_uri_is_absolute(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert default_tracking_uri("db") == f"sqlite:///{tmp_path / 'db' / 'mlflow.db'}"
+
+
+def test_log_and_read_back(store, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # artifacts must not follow the cwd
+    tracker = make_tracker(store, tmp_path / "run", key="readback")
+    run_id = tracker.start()
+    logged = {step: {"loss": 1.0 / (step + 1), "episodes": float(step * 10)} for step in range(5)}
+    for step, metrics in logged.items():
+        tracker.log_metrics(metrics, step)
+    tracker.finish()
+
+    client = MlflowClient(store)
+    run = client.get_run(run_id)
+    assert run.info.status == "FINISHED"
+    assert run.data.params == {"agent.lr": "0.001"}
+    assert run.data.tags["run_key"] == "readback" and run.data.tags["algo"] == "td3"
+    assert run.data.tags["host"] == socket.gethostname()
+    assert {"git_commit", "git_dirty"} <= run.data.tags.keys()
+    artifacts_root = Path(store.removeprefix("sqlite:///")).parent / "mlartifacts" / "exp"
+    assert run.info.artifact_uri.startswith(artifacts_root.as_uri())
+    for key in ("loss", "episodes"):
+        history = client.get_metric_history(run_id, key)
+        assert sorted((m.step, m.value) for m in history) == [(s, m[key]) for s, m in logged.items()]
+    assert [r["metrics"] for r in tracker.metrics_history()] == list(logged.values())
+
+
+def test_resume_by_run_key(store, tmp_path):
+    first = make_tracker(store, tmp_path / "run", key="resume")
+    run_id = first.start()
+    for step in range(3):
+        first.log_metrics({"loss": float(step)}, step)
+    first.finish("KILLED")
+
+    # A changed param value must not raise on resume: params are skipped there.
+    second = make_tracker(store, tmp_path / "run", key="resume", params={"agent.lr": "0.5"})
+    assert second.start() == run_id and second.resumed
+    client = MlflowClient(store)
+    assert client.get_run(run_id).info.status == "RUNNING"
+    for step in range(3, 5):
+        second.log_metrics({"loss": float(step)}, step)
+    second.finish()
+
+    assert [m.step for m in client.get_metric_history(run_id, "loss")] == [0, 1, 2, 3, 4]
+    assert client.get_run(run_id).data.params == {"agent.lr": "0.001"}
+    assert [r["step"] for r in second.metrics_history()] == [0, 1, 2, 3, 4]
+
+
+def test_truncate_history_and_torn_tail(store, tmp_path):
+    tracker = make_tracker(store, tmp_path / "run", key="truncate")
+    tracker.start()
+    for step in range(5):
+        tracker.log_metrics({"loss": float(step)}, step)
+    tracker.truncate_history(2)
+    assert [r["step"] for r in tracker.metrics_history()] == [0, 1, 2]
+
+    with open(tracker.metrics_path, "a") as f:
+        f.write('{"step": 3, "metr')  # killed mid-write
+    assert [r["step"] for r in tracker.metrics_history()] == [0, 1, 2]
+    tracker.start()  # resume repairs the file before appending
+    tracker.log_metrics({"loss": 3.0}, 3)
+    assert [r["step"] for r in tracker.metrics_history()] == [0, 1, 2, 3]
+    tracker.finish()
+
+
+def test_unreachable_store_never_raises_and_replays(tmp_path, monkeypatch, capsys):
+    # A fresh connection per session, so moving the db away really cuts the store off.
+    monkeypatch.setenv("MLFLOW_SQLALCHEMYSTORE_POOLCLASS", "NullPool")
+    db_dir = tmp_path / "db"
+    tracker = make_tracker(default_tracking_uri(db_dir), tmp_path / "run", retries=1, backoff_s=0.01)
+    run_id = tracker.start()
+    tracker.log_metrics({"loss": 0.0}, 0)
+
+    db_dir.rename(tmp_path / "db_away")
+    for step in range(1, 4):
+        tracker.log_metrics({"loss": float(step)}, step)
+    warnings = [line for line in capsys.readouterr().err.splitlines() if line]
+    assert len(warnings) == 1 and warnings[0].startswith("[tracking] warning:")
+    assert [r["step"] for r in tracker.metrics_history()] == [0, 1, 2, 3]
+
+    (tmp_path / "db_away").rename(db_dir)
+    tracker.log_metrics({"loss": 4.0}, 4)
+    tracker.finish()
+    history = MlflowClient(default_tracking_uri(db_dir)).get_metric_history(run_id, "loss")
+    assert sorted((m.step, m.value) for m in history) == [(s, float(s)) for s in range(5)]
+
+
+def test_start_fails_fast_on_closed_port(tmp_path):
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    tracker = make_tracker(f"http://127.0.0.1:{port}", tmp_path / "run", retries=1, backoff_s=0.01)
+    with pytest.raises(MlflowException):
+        tracker.start()
+    tracker.finish()  # no run: nothing to do, no error
+
+
+@pytest.mark.parametrize(("error", "status"), [(RuntimeError, "FAILED"), (KeyboardInterrupt, "KILLED")])
+def test_context_manager_status(store, tmp_path, error, status):
+    tracker = make_tracker(store, tmp_path / "run", key=f"ctx-{status}")
+    with pytest.raises(error):
+        with tracker:
+            tracker.log_metrics({"loss": 1.0}, 0)
+            raise error()
+    assert MlflowClient(store).get_run(tracker.run_id).info.status == status
+
+
+def test_learning_curve_artifact(store, tmp_path):
+    tracker = make_tracker(store, tmp_path / "run", key="curve")
+    with tracker:
+        for step in range(10):
+            tracker.log_metrics({"episodes": float(step), "return": float(step**2)}, step)
+        png = tracker.log_figure_learning_curve("episodes", ["return"], tmp_path / "run" / "curve.png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "curve.png" in [a.path for a in MlflowClient(store).list_artifacts(tracker.run_id)]
