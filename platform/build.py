@@ -44,11 +44,18 @@ def component_kwargs(kind: str, group: str, cfg: DictConfig | dict, **provided) 
     except KeyError as error:
         raise ConfigError(f"{group}.name: {error.args[0]}") from None
     parameters = inspect.signature(entry.factory).parameters
+    hints = typing.get_type_hints(entry.factory)  # factories use `from __future__ import annotations`
+    open_ended = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values())
     for key, value in values.items():
+        if key not in parameters and open_ended:
+            continue  # the factory checks keys it takes through **kwargs itself
         if key not in parameters:
             raise ConfigError(f"{group}.{key}: not a parameter of {kind} {name!r} (takes {', '.join(p for p in parameters if p not in provided)})")
-        _check_type(f"{group}.{key}", value, parameters[key].annotation)
-    missing = [p for p, spec in parameters.items() if spec.default is inspect.Parameter.empty and p not in values and p not in provided]
+        _check_type(f"{group}.{key}", value, hints.get(key, inspect.Parameter.empty))
+    missing = [
+        p for p, spec in parameters.items()
+        if spec.default is inspect.Parameter.empty and spec.kind is not inspect.Parameter.VAR_KEYWORD and p not in values and p not in provided
+    ]
     if missing:
         raise ConfigError(f"{group}.{missing[0]}: required by {kind} {name!r} but not set")
     return entry, {**values, **provided}
@@ -90,7 +97,9 @@ def build_buffer(cfg: DictConfig):
 
 def validate(cfg: DictConfig) -> None:
     """Check a composed config completely without starting the simulator: names, keys, types and ranges."""
-    component_kwargs("env", "env", cfg.env, seed=cfg.seed)
+    entry, _ = component_kwargs("env", "env", cfg.env, seed=cfg.seed)
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in inspect.signature(entry.factory).parameters.values()):
+        build("env", "env", {**OmegaConf.to_container(cfg.env, resolve=True), "num_envs": 1}, seed=cfg.seed).close()
     build_agent(cfg, observation_dim=4, goal_dim=1, action_dim=2)  # tiny dims: only the config is being checked
     build_buffer(cfg)
     budget = cfg.budget

@@ -26,24 +26,22 @@ METABOLIC_COST = 0.005  # per unit squared normalised action
 class ArmButtonsEnv(EnvBase):
     """N worlds stepped together; only full resets (all worlds at once) are supported."""
 
-    batch_locked = True
-
-    def __init__(self, num_envs: int = 40, seed: int = 0, spec: WorldSpec | None = None,
+    def __init__(self, num_envs: int = 40, seed: int = 0, world: WorldSpec | None = None,
                  num_threads: int | None = None):
         super().__init__(batch_size=torch.Size([num_envs]), device="cpu")
-        self.spec = spec or WorldSpec()
-        self.model, self.layout = build_model(self.spec)
+        self.world_spec = world or WorldSpec()
+        self.model, self.layout = build_model(self.world_spec)
         substeps = CONTROL_PERIOD / self.model.opt.timestep
         if abs(substeps - round(substeps)) > 1e-9:
             raise ValueError(f"timestep {self.model.opt.timestep} must divide the control period {CONTROL_PERIOD}")
         self.num_envs = num_envs
         self.episode_steps = EPISODE_STEPS
         self.control_period = CONTROL_PERIOD
-        self.goal_dim = len(self.spec.actuators)
+        self.goal_dim = len(self.world_spec.actuators)
         self.action_dim = 7
         self.obs_dim = 21 + self.goal_dim
         self.worlds = BatchedWorlds(self.model, num_envs, round(substeps), num_threads)
-        self.latches = Latches(self.spec, self.layout, num_envs)
+        self.latches = Latches(self.world_spec, self.layout, num_envs)
         self.goal = np.zeros((num_envs, self.goal_dim), dtype=bool)
         self._t = 0
         self._renderer = None
@@ -72,17 +70,26 @@ class ArmButtonsEnv(EnvBase):
     def _set_seed(self, seed: int | None) -> None:
         self.rng = np.random.default_rng(seed)
 
+    def rng_state(self) -> dict:
+        """For checkpoints: every episode starts from a full reset, so the generator is the env's whole memory."""
+        return self.rng.bit_generator.state
+
+    def set_rng_state(self, state: dict) -> None:
+        self.rng.bit_generator.state = state
+        self._t = self.episode_steps  # force a reset before stepping
+
     # --- episode ---
 
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
         if tensordict is not None and "_reset" in tensordict.keys():
             if not bool(tensordict["_reset"].all()):
-                raise NotImplementedError("ArmButtonsEnv resets all worlds together; partial '_reset' masks are not supported")
+                raise NotImplementedError(
+                    "ArmButtonsEnv resets all worlds together; partial '_reset' masks are not supported")
         qpos = np.tile(self.model.qpos0, (self.num_envs, 1))
         qpos[:, self.layout.arm_qpos] = self.layout.home
         self.worlds.set(qpos, np.zeros((self.num_envs, self.model.nv)))
         self.latches.reset(qpos)
-        for _ in range(self.spec.reset_steps):
+        for _ in range(self.world_spec.reset_steps):
             velocity = self.rng.uniform(-1.0, 1.0, (self.num_envs, 7)) * self.layout.vel_scale
             self.latches.update(self.worlds.step(velocity)[0])
         self.latches.state[:] = self.rng.integers(0, 2, self.latches.state.shape).astype(bool)
@@ -135,7 +142,9 @@ class ArmButtonsEnv(EnvBase):
     def render(self, index: int = 0, width: int = 640, height: int = 480, camera: str = "overview") -> np.ndarray:
         """RGB frame (uint8 H x W x 3) of world `index`; switch caps are green when ON, red when OFF."""
         if self._renderer is None or (self._renderer.width, self._renderer.height) != (width, height):
-            self._render_model = copy.copy(self.model)
+            if self._renderer is not None:
+                self._renderer.close()
+            self._render_model = copy.copy(self.model)  # own copy: cap colours are set per world
             self._render_data = mujoco.MjData(self._render_model)
             self._renderer = mujoco.Renderer(self._render_model, height, width)
         for geom, on in zip(self.layout.cap_geom, self.latches.state[index]):

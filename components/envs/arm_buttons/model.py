@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from collections.abc import Sequence
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first `import mujoco`
 
@@ -28,46 +29,58 @@ class WorldSpec:
     """The world's free parameters. Angles in degrees, lengths in m, masses in kg, torques in N m."""
 
     # --- physics ---
-    timestep: float = 0.01  # largest dt with no actuator chatter and dt-independent presses (test_timestep_justified)
+    # largest dt whose presses match dt/2; at 2 dt MuJoCo's 2-dt floor on constraint time constants
+    # softens contacts and stops (test_timestep_justified)
+    timestep: float = 0.01
     # --- arm (KUKA LBR iiwa 14 R820 datasheet unless noted) ---
     link_lengths: tuple = (0.36, 0.42, 0.40, 0.126)  # base->J2, J2->J4, J4->J6, J6->flange (iiwa 14)
     tool_length: float = 0.10  # short rigid end effector, so the hand rather than the flange meets the caps
-    tool_radius: float = 0.04  # a hand-sized tip; thinner would slip between cap edge and housing
-    link_radii: tuple = (0.07, 0.07, 0.065, 0.065, 0.06, 0.055, 0.045)  # capsule radius per moving link (iiwa outline)
-    link_masses: tuple = (5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2)  # iiwa 14 link masses (MuJoCo Menagerie model)
+    tool_radius: float = 0.04  # a hand-sized tip
+    link_radii: tuple = (0.07, 0.07, 0.065, 0.065, 0.06, 0.055, 0.045)  # capsules ~ the iiwa's collision spheres
+    link_masses: tuple = (5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2)  # iiwa 14 links (MuJoCo Menagerie kuka_iiwa_14)
     joint_range: tuple = (170, 120, 170, 120, 170, 120, 175)  # iiwa 14 joint limits, +- deg
     velocity_limit: tuple = (85, 85, 100, 75, 130, 135, 135)  # iiwa 14 max joint speeds, deg/s
-    torque_limit: tuple = (320, 320, 176, 176, 110, 40, 40)  # iiwa 14 max joint torques (clamp on the total actuator force)
-    armature: tuple = (0.4, 0.4, 0.2, 0.2, 0.1, 0.1, 0.1)  # reflected rotor inertia of geared joints; keeps kv*dt/I < 1 on the light wrist (no chatter)
-    kv: tuple = (110, 110, 50, 65, 25, 8, 8)  # velocity gain ~ torque_limit / (2 * velocity_limit): saturates only under large loads
-    gravity_compensation: bool = True  # the robot controller cancels gravity (routed through the actuators, so clamped and sensed), as a real velocity-mode arm holds still
-    home: tuple = (0, -30, 0, 105, 0, 45, 0)  # hand ~0.45 m above the floor near the base: every button is one swing away
+    torque_limit: tuple = (320, 320, 176, 176, 110, 40, 40)  # iiwa 14 max torques; clamp the total actuator force
+    # = torque_limit / (2.5 velocity_limit): a full speed reversal does not saturate the actuator
+    kv: tuple = (86, 86, 40, 54, 19, 6.8, 6.8)
+    # reflected rotor inertia of geared joints; kv dt / (armature + least link inertia) <= 1 at dt 0.01,
+    # so the phases where an actuator saturates (MuJoCo then treats it explicitly) do not chatter
+    armature: tuple = (0.8, 0.8, 0.4, 0.4, 0.2, 0.1, 0.1)
+    # the robot controller cancels gravity, as a real velocity-mode arm holds still; routed through the
+    # actuators, so it counts against the torque limits and shows in the sensed joint forces
+    gravity_compensation: bool = True
+    # elbow bent, hand pointing down 0.43 m above cap height near the base: each button is a J1 turn and one reach away
+    home: tuple = (0, -20, 0, 110, 0, 90, 0)
     reset_steps: int = 3  # control steps at random velocities after homing (0.6 s, Chapter 6 code)
     # --- switches ---
-    actuators: tuple = DEFAULT_ACTUATORS  # layout: dicts with kind (button/lever/tap), position (x, y, z) and optional yaw (deg)
+    actuators: tuple = DEFAULT_ACTUATORS  # dicts: kind (button/lever/tap), position (x, y, z), optional yaw (deg)
     button_radius: float = 0.10  # a generous cap that a swinging forearm or hand easily hits
-    button_height: float = 0.10  # cap top above the floor at rest: a hand on the floor is below it, so flat sweeps press it
-    button_thickness: float = 0.03  # cap plate thickness
-    button_travel: float = 0.04  # stroke from the top stop to the bottom stop
-    button_mass: float = 0.2  # cap mass
-    button_stiffness: float = 200.0  # spring rate, N/m
-    button_preload: float = 0.03  # spring pre-compression at the top stop (m): 6 N up vs 2 N weight, so the cap rests at the top (no sag)
-    button_damping: float = 5.0  # N s/m, about 0.4 of critical: the cap returns to the top in ~0.1 s
+    button_height: float = 0.10  # cap top at rest: met by a hand or forearm swung down well before the floor
+    button_thickness: float = 0.03  # cap plate thickness (its plinth sits just below a fully pressed cap)
+    button_travel: float = 0.04  # stroke to the bottom stop: toggling needs a deliberate 2.8 cm press, not a graze
+    button_mass: float = 0.2  # cap mass; light, so a strike rebounds within one control step
+    button_stiffness: float = 200.0  # spring rate, N/m: 6-14 N to press, far below what the arm can push
+    # spring pre-compression at the top stop (m): 6 N up against 2 N of weight, so the cap rests at the top (no sag)
+    button_preload: float = 0.03
+    button_damping: float = 5.0  # N s/m, 0.4 of critical: the cap is back at the top ~0.1 s after a release
     toggle_threshold: float = 0.7  # fraction of travel past which a press toggles the state
     rearm_threshold: float = 0.3  # fraction of travel above which a pressed button re-arms (hysteresis)
-    lever_length: float = 0.30  # stick length above its pivot
+    lever_length: float = 0.30  # stick length above its pivot: its knob stands at hand height of a low reach
     lever_pivot_height: float = 0.08  # pivot above the floor
     lever_range: float = 40.0  # +- swing limit, deg
-    lever_threshold: float = 20.0  # deg past centre that sets the side (ON right, OFF left); the centre is the hysteresis band
+    # deg past centre that sets the side (ON positive, OFF negative); the band between is the hysteresis
+    lever_threshold: float = 20.0
     lever_stiffness: float = 5.0  # centring spring, N m/rad: the stick stands up again when released
-    lever_damping: float = 0.5  # N m s/rad
-    tap_height: float = 0.20  # handle height above the floor
-    tap_handle_length: float = 0.30  # full length of the handle bar
+    lever_damping: float = 0.5  # N m s/rad: no ringing past the threshold after a release
+    tap_height: float = 0.20  # handle height above the floor: clear of the floor for a hand sweeping it round
+    tap_handle_length: float = 0.30  # full length of the handle bar: a long lever arm to push round
     tap_friction: float = 1.0  # N m dry friction: the tap stays where it is turned
-    tap_damping: float = 0.2  # N m s/rad
+    tap_damping: float = 0.2  # N m s/rad: stops the spin soon after the hand lets go
 
     def __post_init__(self):
-        for name in ("link_radii", "link_masses", "joint_range", "velocity_limit", "torque_limit", "armature", "kv", "home"):
+        per_joint = ("link_radii", "link_masses", "joint_range", "velocity_limit", "torque_limit", "armature", "kv",
+                     "home")
+        for name in per_joint:
             if len(getattr(self, name)) != 7:
                 raise ValueError(f"WorldSpec.{name} needs 7 values, got {getattr(self, name)!r}")
         for item in self.actuators:
@@ -83,7 +96,8 @@ class WorldSpec:
         for key in overrides:
             if key not in names:
                 raise ValueError(f"unknown WorldSpec field {key!r}; fields are {', '.join(sorted(names))}")
-        fixed = {k: tuple(v) if isinstance(v, list) else v for k, v in overrides.items()}
+        fixed = {k: tuple(v) if isinstance(v, Sequence) and not isinstance(v, str) else v
+                 for k, v in overrides.items()}
         if "actuators" in fixed:
             fixed["actuators"] = tuple(dict(a) for a in fixed["actuators"])
         return cls(**fixed)
@@ -116,8 +130,8 @@ def build_mjcf(spec: WorldSpec) -> mjcf.RootElement:
     root.compiler.angle = "radian"
     root.option.timestep = spec.timestep
     root.option.integrator = "implicitfast"
-    root.visual.__getattr__("global").offwidth = 1280
-    root.visual.__getattr__("global").offheight = 960
+    offscreen = getattr(root.visual, "global")  # `global` is a Python keyword
+    offscreen.offwidth, offscreen.offheight = 1280, 960
     root.asset.add("texture", name="grid", type="2d", builtin="checker", rgb1=(0.3, 0.35, 0.4),
                    rgb2=(0.25, 0.3, 0.35), width=512, height=512)
     root.asset.add("material", name="grid", texture="grid", texrepeat=(8, 8), reflectance=0.1)
@@ -134,7 +148,7 @@ def build_mjcf(spec: WorldSpec) -> mjcf.RootElement:
 def _add_arm(world, actuator, sensor, spec: WorldSpec) -> None:
     """Zero pose points straight up; axes z, y, z, y, z, y, z as on the iiwa."""
     base, upper, fore, flange = spec.link_lengths
-    # joint offsets along the arm (iiwa 14: J1 at 0.1575, J3 at 0.2045 past J2, J5 at 0.1845 past J4, J7 at 0.081 past J6)
+    # joint offsets along the arm (iiwa 14: J1 at 0.1575, J3 0.2045 past J2, J5 0.1845 past J4, J7 0.081 past J6)
     offsets = (0.1575, base - 0.1575, 0.2045, upper - 0.2045, 0.1845, fore - 0.1845, 0.081)
     segment = offsets[1:] + (flange - 0.081,)
     world.add("geom", name="pedestal", type="cylinder", size=(0.09, offsets[0] / 2), pos=(0, 0, offsets[0] / 2),
@@ -152,7 +166,8 @@ def _add_arm(world, actuator, sensor, spec: WorldSpec) -> None:
                  size=(spec.link_radii[j],), mass=spec.link_masses[j], rgba=(0.9, 0.5, 0.1, 1) if j % 2 else
                  (0.85, 0.85, 0.85, 1), **ARM_CONTACT)
         vmax = np.radians(spec.velocity_limit[j])
-        actuator.add("velocity", name=f"j{j + 1}", joint=joint, kv=spec.kv[j], ctrlrange=(-vmax, vmax), ctrllimited=True)
+        actuator.add("velocity", name=f"j{j + 1}", joint=joint, kv=spec.kv[j], ctrlrange=(-vmax, vmax),
+                     ctrllimited=True)
         sensor.add("jointactuatorfrc", name=f"j{j + 1}_force", joint=joint)
         parent = body
     tip = segment[6] + spec.tool_length
@@ -168,7 +183,7 @@ def _switch_frame(world, index: int, item: dict, name: str):
 
 
 def _add_button(world, index: int, item: dict, spec: WorldSpec) -> None:
-    """A cap on a vertical slide: top stop at q = 0, bottom stop at q = -travel, spring preloaded against the top stop."""
+    """A cap on a vertical slide: top stop at q = 0, bottom stop at q = -travel, spring preloaded upwards."""
     frame = _switch_frame(world, index, item, "button")
     half = spec.button_thickness / 2
     plinth = spec.button_height - spec.button_travel - spec.button_thickness - 0.005  # just below a fully pressed cap

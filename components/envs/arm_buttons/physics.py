@@ -26,6 +26,7 @@ class BatchedWorlds:
     def __init__(self, model: mujoco.MjModel, num_worlds: int, substeps: int, num_threads: int | None = None):
         self.model = model
         self.num_worlds = num_worlds
+        self._models = [model] * num_worlds
         self.substeps = substeps
         threads = max(1, min(num_threads or default_threads(), num_worlds))
         self._datas = [mujoco.MjData(model) for _ in range(threads)]
@@ -52,7 +53,7 @@ class BatchedWorlds:
         return self.state[:, self._qvel]
 
     def set(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
-        """Place every world at (qpos, qvel) at rest: time, actuator state and sensors cleared."""
+        """Place every world at (qpos, qvel); time is cleared, sensor readings stay zero until the next step."""
         self.state[:] = 0.0
         self.state[:, self._qpos] = qpos
         self.state[:, self._qvel] = qvel
@@ -61,7 +62,7 @@ class BatchedWorlds:
     def step(self, ctrl: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Hold ctrl [N, nu] for one control step; return per-substep qpos [N, S, nq] and sensordata [N, S, ns]."""
         self._control[:] = ctrl[:, None, :]
-        self._rollout.rollout([self.model] * self.num_worlds, self._datas, self.state, self._control,
+        self._rollout.rollout(self._models, self._datas, self.state, self._control,
                               control_spec=mujoco.mjtState.mjSTATE_CTRL.value, skip_checks=True,
                               nstep=self.substeps, state=self._states, sensordata=self._sensors)
         self.state[:] = self._states[:, -1]

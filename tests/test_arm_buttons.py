@@ -1,0 +1,276 @@
+"""The arm-and-buttons world: latches, presses by the arm, episode semantics, stability, determinism, specs."""
+import mujoco
+import numpy as np
+import pytest
+import torch
+from tensordict import TensorDict
+from torchrl.envs.utils import check_env_specs
+
+from components import registry
+from components.envs.arm_buttons import ArmButtonsEnv, WorldSpec, make_arm_buttons
+from components.envs.arm_buttons.model import build_model
+from components.envs.arm_buttons.physics import Latches
+
+GAIN = 4.0  # 1/s, joint-space P gain of the scripted motions (x 0.2 s control period < 1: no overshoot)
+
+
+def solve_ik(model, layout, target, seed, iters=200):
+    """Damped least squares for the tool tip at `target` with the tool pointing straight down."""
+    data = mujoco.MjData(model)
+    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "tool_tip")
+    jac_pos, jac_rot = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+    q = np.array(seed, float)
+    for _ in range(iters):
+        data.qpos[layout.arm_qpos] = q
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_jacSite(model, data, jac_pos, jac_rot, site)
+        axis = data.site_xmat[site].reshape(3, 3)[:, 2]
+        err = np.concatenate([target - data.site_xpos[site], 0.3 * np.cross(axis, [0, 0, -1])])
+        jac = np.vstack([jac_pos[:, layout.arm_dof], 0.3 * jac_rot[:, layout.arm_dof]])
+        q = q + jac.T @ np.linalg.solve(jac @ jac.T + 1e-3 * np.eye(6), err)
+        q = np.clip(q, -0.98 * layout.pos_scale, 0.98 * layout.pos_scale)
+    assert np.linalg.norm(target - data.site_xpos[site]) < 1e-3, "IK did not converge"
+    return q
+
+
+def drive(env, target, steps):
+    """P-control every world towards joint targets [N, 7]; return toggles [N, K] summed over the steps."""
+    lay = env.layout
+    toggles = np.zeros(env.latches.state.shape, dtype=int)
+    for _ in range(steps):
+        action = np.clip(GAIN * (target - env.worlds.qpos[:, lay.arm_qpos]) / lay.vel_scale, -1, 1)
+        toggles += env.latches.update(env.worlds.step(action * lay.vel_scale)[0])
+    return toggles
+
+
+def press_poses(env):
+    """Per button: joint targets above its cap and with the tool tip 90% of the travel into it."""
+    spec, lay = env.world_spec, env.layout
+    above, press = [], []
+    for item in spec.actuators:
+        x, y, _ = item["position"]
+        seed, heading = lay.home.copy(), np.arctan2(y, x)
+        if abs(heading) > np.pi / 2:  # behind the base: face away and reach backwards (mirror J2, J4, J6)
+            heading -= np.copysign(np.pi, heading)
+            seed[[1, 3, 5]] *= -1
+        seed[0] = heading
+        top = spec.button_height + spec.tool_radius
+        above.append(solve_ik(env.model, lay, np.array([x, y, top + 0.15]), seed))
+        press.append(solve_ik(env.model, lay, np.array([x, y, top - 0.9 * spec.button_travel]), above[-1]))
+    return np.array(above), np.array(press)
+
+
+def switch_dof(env, index):
+    return env.model.jnt_dofadr[mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_JOINT, f"switch{index}")]
+
+
+@pytest.fixture(scope="module")
+def four_worlds():
+    """World i presses button i: arm starts at home (no reset randomisation)."""
+    env = make_arm_buttons(num_envs=4, seed=0, reset_steps=0, num_threads=1)
+    yield env
+    env.close()
+
+
+def test_arm_presses_every_button_exactly_once_and_it_rearms(four_worlds):
+    env = four_worlds
+    env.reset()
+    start = env.latches.state.copy()
+    above, press = press_poses(env)
+    drive(env, above, 20)
+    toggles = drive(env, press, 20)  # includes 3 s of holding the button down
+    np.testing.assert_array_equal(toggles, np.eye(4, dtype=int), "each world toggles its own button once, others never")
+    drive(env, above, 20)
+    np.testing.assert_array_equal(env.latches.state, start ^ np.eye(4, dtype=bool))
+    depth = env.latches.press_depth(env.worlds.qpos)
+    assert np.all(np.abs(depth) < 0.05), f"buttons must spring back to their top stop, depth {depth}"
+    np.testing.assert_array_equal(drive(env, press, 20), np.eye(4, dtype=int), "a re-armed button toggles again")
+
+
+def test_quick_press_and_release_within_one_control_step(four_worlds):
+    env = four_worlds
+    env.reset()
+    env.worlds.state[3, 1 + env.model.nq + switch_dof(env, 3)] = -3.0  # strike cap 3 downwards at 3 m/s
+    qpos, _ = env.worlds.step(np.zeros((4, 7)))
+    depth = env.latches.press_depth(qpos)[3, :, 3]
+    assert depth.max() > env.world_spec.toggle_threshold and depth[-1] < env.world_spec.rearm_threshold
+    toggles = env.latches.update(qpos)
+    np.testing.assert_array_equal(toggles.sum(axis=0), [0, 0, 0, 1])
+
+
+def test_button_latch_hysteresis():
+    spec = WorldSpec()
+    _, layout = build_model(spec)
+    latches = Latches(spec, layout, 1)
+    depth = [0.0, 0.75, 0.9, 0.6, 0.8, 0.5, 0.75, 0.31, 0.9, 0.29, 0.1, 0.71, 0.0]  # fractions of travel, button 0
+    qpos = np.zeros((1, len(depth), 11))
+    qpos[0, :, layout.switch_qpos[0]] = -np.array(depth) * spec.button_travel
+    latches.reset(qpos[:, 0])
+    toggles = latches.update(qpos)
+    assert toggles[0, 0] == 2, "toggles at 0.75 and, after re-arming at 0.29, at 0.71; held or shallow re-presses never"
+    assert not latches.state[0, 0]
+
+
+def test_lever_and_tap_latches():
+    spec = WorldSpec(actuators=({"kind": "lever", "position": (0.6, 0.2, 0)},
+                                {"kind": "tap", "position": (0.6, -0.2, 0)}))
+    _, layout = build_model(spec)
+    latches = Latches(spec, layout, 1)
+    th = np.radians(spec.lever_threshold)
+    lever = [0, 0.5 * th, 1.1 * th, 0.2 * th, 1.2 * th, -0.5 * th, -1.1 * th, 0]  # ON once, stays, OFF once
+    tap = np.radians([0, 60, 91, 120, 95, 45, -1, -50, -91, -181, -100])  # toggles at 91, back at -1, at -91, at -181
+    n = max(len(lever), len(tap))
+    qpos = np.zeros((1, n, layout.switch_qpos.max() + 1))
+    qpos[0, :, layout.switch_qpos[0]] = np.pad(lever, (0, n - len(lever)), mode="edge")
+    qpos[0, :, layout.switch_qpos[1]] = tap
+    latches.reset(qpos[:, 0])
+    np.testing.assert_array_equal(latches.update(qpos), [[2, 4]])
+    np.testing.assert_array_equal(latches.state, [[False, False]])
+
+
+def test_lever_and_tap_worlds_build_and_step():
+    layout = [{"kind": "button", "position": (0.65, 0, 0)}, {"kind": "lever", "position": (0, 0.65, 0), "yaw": 90},
+              {"kind": "tap", "position": (0, -0.65, 0)}]
+    env = make_arm_buttons(num_envs=2, seed=0, actuators=layout)
+    td = env.reset()
+    assert env.obs_dim == 24 and td["observation"].shape == (2, 24) and td["goal"].shape == (2, 3)
+    td = env.rand_step(td)
+    assert torch.isfinite(td["next", "observation"]).all()
+
+
+def test_reward_success_toggles_consistent_with_button_states():
+    env = make_arm_buttons(num_envs=8, seed=3)
+    gen = torch.Generator().manual_seed(0)
+    td = env.reset()
+    states = td["observation"][:, 21:] > 0
+    goal = td["goal"].bool()
+    assert torch.equal(td["success"][:, 0], (states == goal).all(-1))
+    for t in range(env.episode_steps):
+        action = 1.5 * (2 * torch.rand(8, 7, generator=gen) - 1)  # beyond [-1, 1]: the env clips
+        out = env.step(td.set("action", action))["next"]
+        new_states = out["observation"][:, 21:] > 0
+        assert set(out["observation"][:, 21:].unique().tolist()) <= {-1.0, 1.0}
+        assert torch.equal(out["goal"].bool(), goal), "the goal is fixed for the episode"
+        distance = lambda s: (s != goal).sum(-1).double()  # noqa: E731
+        expected = distance(states) - distance(new_states) - 0.005 * action.clamp(-1, 1).double().square().sum(-1)
+        torch.testing.assert_close(out["reward"][:, 0].double(), expected, rtol=0, atol=1e-5)
+        assert torch.equal(out["success"][:, 0], (new_states == goal).all(-1))
+        changed = (new_states != states).sum(-1).float()
+        assert torch.all(out["toggles"][:, 0] >= changed) and torch.all((out["toggles"][:, 0] - changed) % 2 == 0)
+        last = t == env.episode_steps - 1
+        assert not out["terminated"].any() and torch.equal(out["done"], out["truncated"])
+        assert bool(out["truncated"].all()) == last and bool(out["truncated"].any()) == last
+        states, td = new_states, out
+    with pytest.raises(RuntimeError, match="episode is over"):
+        env.step(td.set("action", torch.zeros(8, 7)))
+
+
+@pytest.mark.parametrize("reset_steps", [0, 3], ids=["home", "reset_poses"])
+def test_zero_command_holds_still_and_toggles_nothing(reset_steps):
+    env = make_arm_buttons(num_envs=40, seed=11, reset_steps=reset_steps)
+    lay = env.layout
+    td = env.reset()
+    zero = td.set("action", torch.zeros(40, 7))
+    env.step(zero)
+    env.step(zero)  # 0.4 s to brake from the reset velocities
+    q0 = env.worlds.qpos[:, lay.arm_qpos].copy()
+    toggles, speed = 0.0, 0.0
+    for _ in range(10):
+        toggles += env.step(zero)["next", "toggles"].sum().item()
+        speed = max(speed, np.abs(env.worlds.qvel[:, lay.arm_dof]).max())
+    assert speed < 1e-3, f"arm moves under zero command (chatter?): max |qvel| {speed} rad/s"
+    assert np.abs(env.worlds.qpos[:, lay.arm_qpos] - q0).max() < 2e-3
+    assert toggles == 0
+
+
+def swing_press_depth(timestep, speeds):
+    """Swing the hand down onto button 0 from above it at `speeds` x limit; return toggles and max depth."""
+    env = make_arm_buttons(num_envs=len(speeds), seed=0, reset_steps=0, timestep=timestep, num_threads=1)
+    env.reset()
+    lay = env.layout
+    drive(env, np.tile(press_poses(env)[0][0], (len(speeds), 1)), 15)
+    toggles, depth = np.zeros(len(speeds), int), np.zeros(len(speeds))
+    for direction in (1, 1, -1, -1):  # J2 forward and J4 opening: the hand drops onto the cap, then lifts off
+        action = np.zeros((len(speeds), 7))
+        action[:, 1], action[:, 3] = direction * speeds, -0.5 * direction * speeds
+        qpos, _ = env.worlds.step(action * lay.vel_scale)
+        toggles += env.latches.update(qpos)[:, 0]
+        depth = np.maximum(depth, env.latches.press_depth(qpos)[:, :, 0].max(axis=1))
+    return toggles, depth
+
+
+def test_timestep_justified():
+    """The default dt presses like dt/2 (same toggles, depth within 0.1 travel); 2 dt does not (soft contacts)."""
+    dt = WorldSpec().timestep
+    speeds = np.linspace(0.5, 1.0, 11)  # from a light touch to a full-speed hit
+    toggles, depth = swing_press_depth(dt, speeds)
+    fine_toggles, fine_depth = swing_press_depth(dt / 2, speeds)
+    _, coarse_depth = swing_press_depth(2 * dt, speeds)
+    assert 0 < toggles.sum() < len(speeds), "speeds must span presses too light to toggle and firm ones"
+    assert toggles.max() == 1
+    np.testing.assert_array_equal(toggles, fine_toggles)
+    assert np.abs(depth - fine_depth).max() < 0.1
+    assert np.abs(coarse_depth - depth).max() > 0.1, "2 dt would be as good: raise the default timestep"
+
+
+def test_determinism():
+    def episode(seed, threads, steps=150):
+        env = make_arm_buttons(num_envs=4, seed=seed, num_threads=threads)
+        gen = torch.Generator().manual_seed(1)
+        td, obs = env.reset(), []
+        for _ in range(steps):
+            td = env.step(td.set("action", 2 * torch.rand(4, 7, generator=gen) - 1))["next"]
+            obs.append(torch.cat([td["observation"], td["goal"]], -1))
+        return torch.stack(obs)
+
+    first = episode(5, threads=2)
+    assert torch.equal(first, episode(5, threads=2))
+    assert torch.equal(first, episode(5, threads=1)), "threading must not change results"
+    assert not torch.equal(first[:10], episode(6, threads=2, steps=10))
+
+
+def test_set_seed_repeats_resets():
+    env = make_arm_buttons(num_envs=4, seed=0)
+    env.set_seed(9)
+    first = env.reset()
+    env.set_seed(9)
+    assert torch.equal(first["observation"], env.reset()["observation"])
+
+
+def test_specs():
+    env = make_arm_buttons(num_envs=3, seed=0)
+    check_env_specs(env)
+    assert (env.num_envs, env.episode_steps, env.obs_dim, env.goal_dim, env.action_dim) == (3, 150, 25, 4, 7)
+    assert env.control_period == pytest.approx(0.2)
+    assert env.observation_spec["observation"].shape == (3, 25) and env.action_spec.shape == (3, 7)
+
+
+def test_partial_reset_rejected():
+    env = make_arm_buttons(num_envs=3, seed=0)
+    env.reset()
+    with pytest.raises(NotImplementedError, match="partial"):
+        env.reset(TensorDict(_reset=torch.tensor([[True], [False], [True]]), batch_size=[3]))
+
+
+def test_factory_registered_and_overrides_checked():
+    assert registry._REGISTRY["env"]["arm_buttons"].factory is make_arm_buttons  # get() would import every kind
+    env = make_arm_buttons(num_envs=2, seed=0, button_radius=0.12)
+    assert isinstance(env, ArmButtonsEnv) and env.world_spec.button_radius == 0.12
+    with pytest.raises(ValueError, match="button_radiuss"):
+        make_arm_buttons(num_envs=2, button_radiuss=0.1)
+
+
+def test_render_shows_button_states():
+    env = make_arm_buttons(num_envs=2, seed=0)
+    env.reset()
+    try:
+        env.latches.state[0] = False
+        off = env.render(index=0, width=160, height=120)
+    except Exception as error:  # noqa: BLE001  (no EGL / GL context on this machine)
+        pytest.skip(f"offscreen rendering unavailable: {error!r}")
+    env.latches.state[0] = True
+    on = env.render(index=0, width=160, height=120)
+    assert off.shape == (120, 160, 3) and off.dtype == np.uint8
+    greener = on[..., 1].astype(int) - off[..., 1]
+    assert (greener > 50).sum() > 20, "ON caps must render green"

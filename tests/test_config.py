@@ -1,0 +1,81 @@
+"""Config composition and validation: bad input is one line naming the key, before anything runs."""
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+from platform.build import ConfigError, validate
+from platform.cli import CONFIG_DIR
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def composed(*overrides):
+    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
+        return compose("config", overrides=list(overrides))
+
+
+def test_default_composition_is_the_thesis_preset():
+    cfg = composed()
+    validate(cfg)
+    assert cfg.preset == "thesis" and cfg.buffer.name == "cycling"
+    assert (cfg.target.timing, cfg.target.flag, cfg.target.alpha) == ("insertion", "current", "soft")
+    assert cfg.agent.actor_schedule == "every_other_round"
+
+
+def test_standard_preset_selects_standard_td3_options():
+    cfg = composed("preset=standard", "target=one_step")
+    validate(cfg)
+    assert cfg.buffer.name == "uniform"
+    assert (cfg.target.timing, cfg.target.flag) == ("sample", "next")
+
+
+def test_command_line_beats_preset():
+    cfg = composed("preset=standard", "buffer=cycling", "target.timing=insertion")
+    assert cfg.buffer.name == "cycling" and cfg.target.timing == "insertion"
+
+
+@pytest.mark.parametrize(
+    "override,key",
+    [
+        ("buffer.name=nonexistent", "buffer.name"),
+        ("agent.name=sac", "agent.name"),
+        ("exploration.p_explore=1.5", "exploration.p_explore"),
+        ("exploration.p_explore=-0.2", "exploration.p_explore"),
+        ("agent.batch_size=many", "agent.batch_size"),
+        ("exploration.p_explore=often", "exploration.p_explore"),
+        ("target.flag=sometimes", "target.flag"),
+        ("+network.dropout=0.1", "network.dropout"),
+        ("budget.episodes=0", "budget.episodes"),
+    ],
+)
+def test_bad_values_are_one_line_naming_the_key(override, key):
+    with pytest.raises(ConfigError) as error:
+        validate(composed(override))
+    message = str(error.value)
+    assert message.startswith(key) and "\n" not in message
+
+
+def test_cli_reports_config_error_before_anything_runs(tmp_path):
+    out = subprocess.run(
+        [sys.executable, "-m", "platform", "exploration.p_explore=1.5", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/m.db"],
+        cwd=ROOT, capture_output=True, text=True,
+    )
+    assert out.returncode == 2
+    assert out.stderr.strip().splitlines() == ["config error: exploration.p_explore: a probability must be in [0, 1], got 1.5"]
+    assert not (tmp_path / "runs").exists() and not (tmp_path / "m.db").exists()
+
+
+def test_cli_list_names_every_kind():
+    out = subprocess.run([sys.executable, "-m", "platform", "list"], cwd=ROOT, capture_output=True, text=True, check=True)
+    kinds = {line.split()[0] for line in out.stdout.splitlines()}
+    assert kinds == {"env", "agent", "network", "buffer", "exploration", "target"}
+    assert any(line.split()[:2] == ["target", "ada_step"] for line in out.stdout.splitlines())
+
+
+def test_cfg_job_prints_the_composition():
+    out = subprocess.run([sys.executable, "-m", "platform", "agent=td3", "target=one_step", "seed=3", "--cfg", "job"],
+                         cwd=ROOT, capture_output=True, text=True, check=True)
+    assert "seed: 3" in out.stdout and "name: one_step" in out.stdout

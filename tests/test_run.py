@@ -1,0 +1,104 @@
+"""Whole runs through the real CLI: real MuJoCo, a real MLflow SQLite store, real subprocesses and kills."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+
+ROOT = Path(__file__).resolve().parents[1]
+# 4 worlds, 6 rounds, evaluation (and checkpoint) every 2 rounds.
+SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false"]
+
+
+def cli(tmp_path, *overrides, experiment="test"):
+    return [sys.executable, "-m", "platform", *SMOKE, f"output_dir={tmp_path}/runs",
+            f"tracking.uri=sqlite:///{tmp_path}/mlflow.db", f"tracking.experiment={experiment}", *overrides]
+
+
+def run_cli(tmp_path, *overrides, **kw):
+    out = subprocess.run(cli(tmp_path, *overrides, **kw), cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return out
+
+
+def run_dirs(tmp_path, experiment="test"):
+    return sorted((tmp_path / "runs" / experiment).iterdir())
+
+
+def deterministic_records(run_dir: Path):
+    """metrics.jsonl without wall-clock quantities (timestamps, steps/s)."""
+    records = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    return [(r["step"], r["metrics"]) for r in records if not any(k.startswith("speed/") for k in r["metrics"])]
+
+
+def mlflow_history(tmp_path, run_id, key):
+    from mlflow import MlflowClient
+
+    return [(m.step, m.value) for m in MlflowClient(f"sqlite:///{tmp_path}/mlflow.db").get_metric_history(run_id, key)]
+
+
+def test_smoke_run_logs_config_curves_and_artifacts(tmp_path):
+    out = run_cli(tmp_path)
+    (run_dir,) = run_dirs(tmp_path)
+    summary = json.loads((run_dir / "finished.json").read_text())
+    from mlflow import MlflowClient
+
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    run = client.get_run(summary["mlflow_run_id"])
+    assert run.info.status == "FINISHED"
+    assert run.data.params["agent.gamma"] == "0.965" and run.data.params["exploration.p_explore"] == "0.1"
+    assert {"run_key", "git_commit", "git_dirty", "host", "preset"} <= set(run.data.tags)
+    assert run.data.tags["run_key"] == run_dir.name and run.data.tags["preset"] == "thesis"
+    for key in ("eval/success", "eval/success_final", "eval/return", "train/critic_loss", "train/actor_loss", "train/mean_q",
+                "train/explore_fraction", "speed/env_steps_per_s", "speed/updates_per_s"):
+        assert key in run.data.metrics, key
+    assert [step for step, _ in mlflow_history(tmp_path, run.info.run_id, "eval/success")] == [0, 8, 16, 24]
+    artifacts = {a.path for a in client.list_artifacts(run.info.run_id)}
+    assert {"config.yaml", "learning_curve.png", "final_agent.pt"} <= artifacts
+    # Re-running the same command finds the finished run by its key and does not train again.
+    again = run_cli(tmp_path)
+    assert "already finished" in again.stdout
+    assert len(client.search_runs([run.info.experiment_id])) == 1
+
+
+def test_same_seed_same_run_bit_for_bit(tmp_path):
+    run_cli(tmp_path / "a")
+    run_cli(tmp_path / "b")
+    (a,), (b,) = run_dirs(tmp_path / "a"), run_dirs(tmp_path / "b")
+    assert a.name == b.name  # same config and seed -> same run key
+    assert deterministic_records(a) == deterministic_records(b)
+    wa, wb = torch.load(a / "final_agent.pt"), torch.load(b / "final_agent.pt")
+    assert all(torch.equal(wa["critic"][k], wb["critic"][k]) for k in wa["critic"])
+
+
+def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
+    run_cli(tmp_path / "whole")
+    (whole,) = run_dirs(tmp_path / "whole")
+
+    # Start the same run, SIGKILL it once its round-2 checkpoint exists, then run the same command again.
+    broken = tmp_path / "broken"
+    process = subprocess.Popen(cli(broken), cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    checkpoint = broken / "runs" / "test" / whole.name / "checkpoint.pt"
+    deadline = time.time() + 240
+    while time.time() < deadline and process.poll() is None:
+        if checkpoint.exists() and torch.load(checkpoint, weights_only=False)["counters"]["round"] >= 2:
+            break
+        time.sleep(0.05)
+    assert process.poll() is None, "the run ended before it could be killed"
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    killed_at = torch.load(checkpoint, weights_only=False)["counters"]["round"]
+    assert 2 <= killed_at < 6
+
+    run_cli(broken)
+    (resumed,) = run_dirs(broken)
+    assert deterministic_records(resumed) == deterministic_records(whole)
+    summary_whole = json.loads((whole / "finished.json").read_text())
+    summary_resumed = json.loads((resumed / "finished.json").read_text())
+    for key in ("eval/success", "eval/return", "train/critic_loss"):
+        assert mlflow_history(broken, summary_resumed["mlflow_run_id"], key) == mlflow_history(tmp_path / "whole", summary_whole["mlflow_run_id"], key), key
