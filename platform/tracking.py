@@ -6,6 +6,8 @@ MLflow is imported lazily: the CLI imports this module at start-up and `import m
 """
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import functools
 import hashlib
 import json
@@ -25,7 +27,7 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 MAX_PARAM_VALUE_LENGTH = 6000  # mlflow.utils.validation.MAX_PARAM_VAL_LENGTH
 MAX_PARAMS_PER_BATCH = 100  # MAX_PARAMS_TAGS_PER_BATCH
 MAX_METRICS_PER_BATCH = 1000
-RUN_KEY_EXCLUDE = ("tracking", "resume", "progress", "launcher", "hydra")
+RUN_KEY_EXCLUDE = ("tracking", "resume", "progress", "launcher", "hydra", "output_dir", "threads")  # where and how, not what
 METRICS_FILE = "metrics.jsonl"
 _REPO_DIR = Path(__file__).resolve().parents[1]
 
@@ -93,6 +95,23 @@ def _artifact_location(tracking_uri: str, experiment: str) -> str | None:
         return None
     db_path = Path(tracking_uri.removeprefix("sqlite:///")).resolve()
     return (db_path.parent / "mlartifacts" / experiment).as_uri()
+
+
+@contextlib.contextmanager
+def _sqlite_creation_lock(tracking_uri: str):
+    """Serialise the first use of a SQLite store across processes: two processes creating the same new
+    database race in MLflow's schema migration ("Online migration expected to match one row")."""
+    if not tracking_uri.startswith("sqlite:///"):
+        yield
+        return
+    lock_path = Path(tracking_uri[len("sqlite:///"):] + ".lock")
+    lock_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock_path, "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
 
 
 def _import_mlflow():
@@ -173,11 +192,12 @@ class RunTracker:
         # This class is the only retry layer, so `retries`/`backoff_s` bound how long a dead server stalls.
         os.environ.setdefault("MLFLOW_HTTP_REQUEST_MAX_RETRIES", "0")
         mlflow.set_tracking_uri(self.tracking_uri)
-        self._client = mlflow.MlflowClient(self.tracking_uri)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self._drop_torn_tail()
 
-        experiment_id = self._retry(self._experiment_id)
+        with _sqlite_creation_lock(self.tracking_uri):
+            self._client = mlflow.MlflowClient(self.tracking_uri)
+            experiment_id = self._retry(self._experiment_id)
         tags = {"run_key": self.run_key, "host": socket.gethostname(), **git_info(_REPO_DIR), **self.tags}
         existing = self._retry(self._latest_run, experiment_id) if resume else None
         if existing is None:

@@ -2,6 +2,7 @@
 import json
 import socket
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -186,3 +187,30 @@ def test_learning_curve_artifact(store, tmp_path):
         png = tracker.log_figure_learning_curve("episodes", ["return"], tmp_path / "run" / "curve.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "curve.png" in [a.path for a in MlflowClient(store).list_artifacts(tracker.run_id)]
+
+
+STARTER = r"""
+import sys
+sys.path.insert(0, sys.argv[1])
+from pathlib import Path
+from platform.tracking import RunTracker
+tracker = RunTracker(sys.argv[2], "race", Path(sys.argv[3]), sys.argv[4], sys.argv[4], {}, {"a": "1"})
+tracker.start()
+tracker.log_metrics({"x": 1.0}, step=0)
+tracker.finish()
+"""
+
+
+def test_processes_creating_one_new_sqlite_store_at_once_all_succeed(tmp_path):
+    """Without the creation lock, MLflow's schema migration races ("Online migration expected...")."""
+    uri = f"sqlite:///{tmp_path}/fresh.db"
+    root = str(Path(__file__).resolve().parents[1])
+    processes = [
+        subprocess.Popen([sys.executable, "-c", STARTER, root, uri, str(tmp_path / f"run{i}"), f"key{i}"], stderr=subprocess.PIPE, text=True)
+        for i in range(3)
+    ]
+    errors = [p.communicate()[1] for p in processes]
+    assert [p.returncode for p in processes] == [0, 0, 0], errors
+    client = MlflowClient(uri)
+    runs = client.search_runs([client.get_experiment_by_name("race").experiment_id])
+    assert sorted(r.data.tags["run_key"] for r in runs) == ["key0", "key1", "key2"]
