@@ -21,7 +21,7 @@ names = ["system", "machine", "node", "release", "version", "processor", "python
 same = {n: repr(getattr(platform, n)()) == repr(getattr(reference, n)()) for n in names}
 print(json.dumps({"same": same, "is_package": hasattr(platform, "__path__"),
                   "file": platform.__file__, "torch_sees": torch.__version__,
-                  "uname_fields": list(platform.uname()._fields)}))
+                  "uname_fields": [list(platform.uname()._fields), list(reference.uname()._fields)]}))
 """
 
 
@@ -31,7 +31,8 @@ def test_stdlib_platform_api_survives_with_torch_numpy_mlflow_optuna_imported():
     assert result["is_package"], "the repository's platform package was not the one imported"
     assert result["file"].startswith(str(ROOT))
     assert all(result["same"].values()), {k: v for k, v in result["same"].items() if not v}
-    assert result["uname_fields"] == ["system", "node", "release", "version", "machine"]
+    ours, stdlib = result["uname_fields"]
+    assert ours == stdlib and ours[:5] == ["system", "node", "release", "version", "machine"]
 
 
 def test_python_dash_m_platform_is_the_cli():
