@@ -365,7 +365,7 @@ class RunTracker:
             return False
         return True
 
-    def log_figure_learning_curve(self, x_key: str, y_keys: str | Sequence[str], path: str | Path) -> Path:
+    def log_figure_learning_curve(self, x_key: str, y_keys: str | Sequence[str], path: str | Path, x_label: str | None = None) -> Path:
         """PNG of metrics.jsonl's y_keys against x_key ("step" or any metric), saved to path and logged."""
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
@@ -384,7 +384,8 @@ class RunTracker:
             ]
             if points:
                 axes.plot(*zip(*points), label=y_key)
-        axes.set_xlabel(x_key)
+        axes.set_xlabel(x_label or x_key)
+        axes.set_title(self.run_name, fontsize=9)
         axes.grid(alpha=0.3)
         if axes.lines:
             axes.legend()
