@@ -96,7 +96,14 @@ def make_mlp_networks(
     policy_lr: float,
     critic_lr: float,
 ) -> dict:
-    """Returns the policy, the twin critics (on state, goal, one action) and their learning rates."""
+    """Returns the policy, the twin critics (on state, goal, one action) and their learning rates.
+
+    `make_critic(d)` builds more twin critics of the same layout on (state, goal, d values), for agents
+    whose critics judge something other than one action: H-TD3's Q_H(s, g, z) (eq. 6.25).
+    """
     policy = SequencePolicy(observation_dim + goal_dim, action_dim, n_actions, list(policy_hidden_high), bottleneck, list(policy_hidden_low))
-    critic = TwinCritic(observation_dim + goal_dim + action_dim, list(critic_hidden))
-    return {"policy": policy, "critic": critic, "policy_lr": policy_lr, "critic_lr": critic_lr}
+
+    def make_critic(judged_dim: int) -> TwinCritic:
+        return TwinCritic(observation_dim + goal_dim + judged_dim, list(critic_hidden))
+
+    return {"policy": policy, "critic": make_critic(action_dim), "make_critic": make_critic, "policy_lr": policy_lr, "critic_lr": critic_lr}

@@ -19,6 +19,7 @@ the discounted rewards G up to the first bootstrapping step k(i) >= i, and one b
 from __future__ import annotations
 
 import dataclasses
+from typing import Callable
 
 import torch
 from torchrl.objectives.value.functional import td_lambda_return_estimate
@@ -107,16 +108,44 @@ class CriticTarget:
         if self.timing == "sample" and self.name == "ada_step" and self.alpha != "binary":
             raise ValueError("target.alpha: timing=sample recomputes ada-step targets exactly only for alpha=binary")
 
+    def alphas(self, explored: torch.Tensor, noise_norm: torch.Tensor) -> torch.Tensor:
+        """Per-step alpha_i of eq. 6.20 under this rule's `alpha` option."""
+        return exploration_alpha(explored, noise_norm, self.alpha, self.alpha_limit)
+
+    def lambdas_from_alphas(self, alpha: torch.Tensor) -> torch.Tensor:
+        """lambda [episodes, steps] from alphas [episodes, steps] (H-TD3's high level has its own alphas)."""
+        if self.name == "one_step":
+            return torch.zeros(alpha.shape, dtype=torch.float32)
+        return continuation(alpha, self.flag)
+
     def lambdas(self, explored: torch.Tensor, noise_norm: torch.Tensor) -> torch.Tensor:
         """Per-step lambda [episodes, steps]: all zeros for 1-step TD."""
-        if self.name == "one_step":
-            return torch.zeros(explored.shape, dtype=torch.float32)
-        return continuation(exploration_alpha(explored, noise_norm, self.alpha, self.alpha_limit), self.flag)
+        return self.lambdas_from_alphas(self.alphas(explored, noise_norm))
 
     def targets(self, reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float) -> torch.Tensor:
         if self.name == "one_step":
             return one_step_targets(reward, next_value, gamma)
         return ada_step_targets(reward, next_value, lmbda, gamma)
+
+    def item_fields(self, reward, lmbda, gamma: float, bootstrap: Callable[..., torch.Tensor], goal, **after) -> dict[str, torch.Tensor]:
+        """What replay items keep of the recursion over [episodes, steps]: "target" (`insertion`), or the
+        bootstrap inputs at each step's bootstrapping point k(i) as "boot_<name>" with G and gamma^m (`sample`).
+
+        `after` holds the inputs of `bootstrap(goal=..., **after)` after every step, all [episodes, steps, ...].
+        """
+        if self.timing == "insertion":
+            return {"target": self.targets(reward, bootstrap(goal=goal, **after), lmbda, gamma)}
+        index, partial_return, discount = bootstrap_points(reward, lmbda, gamma)
+        rows = torch.arange(reward.shape[0])[:, None]
+        fields = {f"boot_{name}": value[rows, index] for name, value in after.items()}
+        return {**fields, "boot_return": partial_return, "boot_discount": discount}
+
+    def item_targets(self, item, bootstrap: Callable[..., torch.Tensor], goal) -> torch.Tensor:
+        """The targets of sampled items: stored (`insertion`) or G + gamma^m * Q' with today's target networks (`sample`)."""
+        if self.timing == "insertion":
+            return item["target"]
+        after = {key[len("boot_"):]: item[key] for key in item.keys() if key.startswith("boot_") and key not in ("boot_return", "boot_discount")}
+        return item["boot_return"] + item["boot_discount"] * bootstrap(goal=goal, **after)
 
 
 @register("target", "one_step", "1-step TD target r + gamma min Q'(s', pi'(s')) (eqs. 6.12-6.13, 6.16)")

@@ -2,10 +2,10 @@
 #   python -m platform agent=td3 target=ada_step seed=3 budget=smoke
 defaults:
   - env: arm_buttons
-  - agent: td3
   - network: mlp
   - exploration: bernoulli_gaussian
   - target: ada_step
+  - agent: td3          # after the groups an agent may override (bn, htd3 select exploration=bottleneck_noise)
   - buffer: cycling
   - budget: local
   - preset: thesis

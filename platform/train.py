@@ -42,11 +42,13 @@ def run_episodes(env, agent, explore: bool) -> tuple[TensorDict, dict[str, float
             observation = nxt["observation"]
     episode = TensorDict({key: torch.stack([s[key] for s in steps], dim=1) for key in steps[0]}, batch_size=[env.num_envs, len(steps)])
     episode["goal"] = goal[:, None].expand(-1, len(steps), -1)
-    # Movement-level noise facts, repeated over the movement's steps.
+    # Movement-level facts (the noise, the executed z), repeated over the movement's steps.
     episode["explored"] = torch.stack([m["explored"] for m in movements], 1).repeat_interleave(agent.n_actions, 1)
     episode["noise_norm"] = torch.cat([m["noise_norm"] for m in movements], 1)
     on_z = torch.stack([m["on_z"] for m in movements], 1)
     on_actions = torch.stack([m["on_actions"] for m in movements], 1)
+    episode["on_z"] = on_z.repeat_interleave(agent.n_actions, 1)
+    episode["z"] = torch.stack([m["z"] for m in movements], 1).repeat_interleave(agent.n_actions, 1)
     stats = {
         "success": success_any.float().mean().item(),
         "success_final": nxt["success"].float().mean().item(),
