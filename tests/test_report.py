@@ -1,0 +1,292 @@
+"""platform.report on hand-computed numbers, the real thesis CSV and a real MLflow sqlite store (no mocks)."""
+import csv
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mlflow import MlflowClient
+
+from platform import report
+from platform.tracking import default_tracking_uri
+
+THESIS_CSV = Path(__file__).resolve().parents[2] / "shared" / "reference" / "table_6_1.csv"  # ../shared, as README
+needs_thesis_csv = pytest.mark.skipif(not THESIS_CSV.exists(), reason=f"no thesis table at {THESIS_CSV}")
+
+
+def test_run_score_is_the_mean_of_all_evaluations_in_percent():
+    assert report.run_score([(0, 0.0), (10, 0.5), (20, 1.0), (30, 0.3)]) == pytest.approx(45.0)
+    with pytest.raises(ValueError):
+        report.run_score([])
+
+
+def test_bootstrap_ci_covers_the_mean_is_deterministic_and_shrinks():
+    sample = np.random.default_rng(3).normal(50.0, 10.0, size=20)
+    low, high = report.bootstrap_ci(sample)
+    assert low < sample.mean() < high
+    assert report.bootstrap_ci(sample, seed=7) == report.bootstrap_ci(sample, seed=7)
+    assert report.bootstrap_ci(sample, seed=7) != report.bootstrap_ci(sample, seed=8)
+    big = np.random.default_rng(3).normal(50.0, 10.0, size=2000)
+    big_low, big_high = report.bootstrap_ci(big)
+    assert big_high - big_low < (high - low) / 4  # width ~ 1/sqrt(n): 10x fewer -> ~sqrt(100)=10x wider
+    narrow = report.bootstrap_ci(sample, confidence=0.5)
+    assert low < narrow[0] < narrow[1] < high
+    assert report.bootstrap_ci([42.0]) == (42.0, 42.0)
+    assert all(math.isnan(x) for x in report.bootstrap_ci([]))
+
+
+def test_difference_ci_sign_and_probability_of_improvement():
+    rng = np.random.default_rng(0)
+    high, low = rng.normal(80, 5, 10), rng.normal(30, 5, 10)
+    ci = report.difference_ci(high, low)
+    assert 0 < ci[0] < high.mean() - low.mean() < ci[1]
+    reverse = report.difference_ci(low, high)
+    assert reverse[1] < 0
+    assert all(math.isnan(x) for x in report.difference_ci([], [1.0]))
+    assert report.probability_of_improvement([2, 3], [1, 2]) == pytest.approx(0.875)
+    assert report.probability_of_improvement([1, 2], [2, 3]) == pytest.approx(0.125)
+    assert report.probability_of_improvement([5, 5], [5]) == pytest.approx(0.5)
+    assert report.probability_of_improvement(high, low) == 1.0
+    assert math.isnan(report.probability_of_improvement([], [1]))
+
+
+def test_cell_statistics_by_hand():
+    stats = report.cell_statistics([5.0, 40.0, 60.0])
+    assert stats["mean"] == pytest.approx(35.0)
+    # deviations -30, 5, 25: (900 + 25 + 625) / 2 = 775
+    assert stats["std"] == pytest.approx(math.sqrt(775.0))
+    assert stats["n_finished"] == 3 and stats["n_failed"] == 1
+    assert stats["ci_low"] < 35.0 < stats["ci_high"]
+    assert report.cell_statistics([10.0, 10.5])["n_failed"] == 1  # the thesis: failed = not exceeding 10 %
+    one = report.cell_statistics([70.0])
+    assert one["mean"] == 70.0 and math.isnan(one["std"]) and (one["ci_low"], one["ci_high"]) == (70.0, 70.0)
+    empty = report.cell_statistics([])
+    assert empty["n_finished"] == 0 and math.isnan(empty["mean"]) and math.isnan(empty["ci_low"])
+
+
+# -- verdicts --------------------------------------------------------------------------------------
+
+RNG = np.random.default_rng(11)
+HIGH = list(RNG.normal(80, 3, 10))
+LOW = list(RNG.normal(30, 3, 10))
+NOISY_A = list(RNG.normal(50, 30, 5))
+NOISY_B = list(RNG.normal(52, 30, 5))
+
+
+def pair(kind, a_scores, b_scores, **kwargs):
+    finding = {"id": "T", "claim": "a vs b", "kind": kind, "a": {"row": "A", "value": 1}, "b": {"row": "B", "value": 1}}
+    return report.evaluate_finding(finding, {("A", 1): a_scores, ("B", 1): b_scores}, **kwargs)
+
+
+def test_greater_verdicts():
+    held = pair("greater", HIGH, LOW)
+    assert held["verdict"] == "holds"
+    assert held["estimate"] == pytest.approx(np.mean(HIGH) - np.mean(LOW))
+    assert 0 < held["ci_low"] < held["estimate"] < held["ci_high"] and held["p_improvement"] == 1.0
+    assert set(held) >= {"id", "claim", "kind", "estimate", "ci_low", "ci_high", "p_improvement", "verdict", "reason"}
+    assert pair("greater", LOW, HIGH)["verdict"] == "contradicted"
+    assert pair("greater", NOISY_A, NOISY_B)["verdict"] == "inconclusive"
+
+
+def test_not_greater_verdicts():
+    assert pair("not_greater", LOW, HIGH)["verdict"] == "holds"  # far below: surely no improvement
+    same = [50.0, 51.0, 49.0, 50.5, 49.5, 50.2]
+    assert pair("not_greater", same, [s + 0.1 for s in same])["verdict"] == "holds"
+    assert pair("not_greater", HIGH, LOW)["verdict"] == "contradicted"
+    assert pair("not_greater", NOISY_A, NOISY_B)["verdict"] == "inconclusive"
+    # a small but certain improvement (CI above 0, below the margin) contradicts "does not improve"
+    small = pair("not_greater", [s + 2.0 for s in same], same)
+    assert small["ci_low"] > 0 and small["ci_high"] < 5.0 and small["verdict"] == "contradicted"
+
+
+def equivalent(groups, **kwargs):
+    finding = {"id": "E", "claim": "same", "kind": "equivalent",
+               "cells": [{"row": "R", "value": v} for v in range(len(groups))]}
+    return report.evaluate_finding(finding, {("R", v): g for v, g in enumerate(groups)}, **kwargs)
+
+
+def test_equivalent_verdicts():
+    base = [80.0, 81.0, 79.0, 80.5, 79.5, 80.2, 79.8, 80.1]
+    close = equivalent([base, [b + 1.0 for b in base], [b - 0.5 for b in base]])
+    assert close["verdict"] == "holds"
+    assert close["estimate"] == pytest.approx(1.5)  # the largest pairwise difference, higher minus lower
+    assert close["ci_low"] < 1.5 < close["ci_high"]
+    far = equivalent([base, [b + 20.0 for b in base], base])
+    assert far["verdict"] == "contradicted" and far["estimate"] == pytest.approx(20.0)
+    assert far["p_improvement"] == 1.0
+    assert equivalent([NOISY_A, NOISY_B, NOISY_A])["verdict"] == "inconclusive"
+    # the margin decides: a certain 3-point difference is equivalent at margin 5, not at margin 1
+    shifted = [base, [b + 3.0 for b in base]]
+    assert equivalent(shifted)["verdict"] == "holds"
+    assert equivalent(shifted, margin=1.0)["verdict"] == "contradicted"
+
+
+def test_missing_cell_is_inconclusive_with_a_reason():
+    result = pair("greater", HIGH, [70.0])
+    assert result["verdict"] == "inconclusive" and "B [1] has 1" in result["reason"]
+    assert math.isnan(result["estimate"])
+    finding = {"id": "M", "claim": "x", "kind": "equivalent", "cells": [{"row": "R", "value": 0}, {"row": "R", "value": 9}]}
+    result = report.evaluate_finding(finding, {("R", 0): HIGH})
+    assert result["verdict"] == "inconclusive" and "R [9] has 0" in result["reason"]
+    with pytest.raises(ValueError):
+        pair("smaller", HIGH, LOW)
+
+
+# -- table -----------------------------------------------------------------------------------------
+
+SWEEP = {
+    "name": "two_rows",
+    "rows": [
+        {"label": "default (ada-step TD)", "param": "exploration.p_explore", "values": [0.1, 1.0]},
+        {"label": "default (1-step TD; low LR)", "param": "exploration.p_explore", "values": ["0.10", 1], "comparable": False},
+    ],
+}
+
+
+@needs_thesis_csv
+def test_build_table_and_renderers_against_the_thesis_csv():
+    scores = {("default (ada-step TD)", 0.1): [5.0, 40.0, 60.0], ("default (1-step TD; low LR)", 1): [50.0, 52.0]}
+    table = report.build_table(SWEEP, scores, THESIS_CSV, "eval/success, smoke")
+    assert [(e["row"], e["value"]) for e in table] == [
+        ("default (ada-step TD)", 0.1), ("default (ada-step TD)", 1.0),
+        ("default (1-step TD; low LR)", "0.10"), ("default (1-step TD; low LR)", 1)]
+    assert [e["thesis"] for e in table] == [48.49, 38.57, 49.99, 58.59]  # values match numerically: "1" == 1.0
+    assert [e["missing"] for e in table] == [False, True, True, False]
+    assert table[0]["mean"] == pytest.approx(35.0) and table[0]["n_failed"] == 1
+
+    markdown = report.to_markdown(table)
+    lines = markdown.splitlines()
+    first = next(line for line in lines if line.startswith("| default (ada-step TD) |") and "| 0.1 |" in line)
+    assert "35.0 ± 27.8 [" in first and "(n=3, failed 1)" in first and "48.49" in first
+    missing = next(line for line in lines if "| default (ada-step TD) |" in line and "| 1 |" in line)
+    assert "missing" in missing and "38.57" in missing
+    assert "| default (1-step TD; low LR)* |" in markdown and "default (ada-step TD)*" not in markdown
+    assert "eval/success, smoke" in lines[0]
+
+    latex = report.to_latex(table)
+    assert r"\begin{tabular}" in latex and r"35.0 $\pm$ 27.8" in latex and "58.59" in latex
+    assert r"exploration.p\_explore" in latex and "low LR)*" in latex and "missing" in latex
+
+    rows = list(csv.DictReader(io.StringIO(report.to_csv(table))))
+    assert len(rows) == 4 and float(rows[0]["mean"]) == pytest.approx(35.0) and rows[1]["missing"] == "True"
+    assert float(rows[3]["thesis"]) == 58.59 and rows[2]["comparable"] == "False"
+
+
+@needs_thesis_csv
+def test_write_report(tmp_path):
+    table = report.build_table(SWEEP, {("default (ada-step TD)", 0.1): [30.0, 40.0]}, THESIS_CSV, "eval/success")
+    findings = [pair("greater", HIGH, LOW), {**pair("greater", HIGH, [1.0]), "claim": "|z| does not matter"}]
+    figure = tmp_path / "figs" / "fig_6_6.png"
+    figure.parent.mkdir()
+    figure.write_bytes(b"png")
+    written = report.write_report(tmp_path / "out", table, findings, [figure])
+    assert {"table.md", "table.tex", "table.csv", "findings.md", "fig_6_6.png"} <= set(written)
+    assert written["table.md"].read_text() == report.to_markdown(table)
+    text = written["findings.md"].read_text()
+    assert report.CAVEAT in text and "| holds |" in text and "inconclusive" in text and "too few finished seeds" in text
+    assert "../figs/fig_6_6.png" in text
+    assert "\\|z\\| does not matter" in text  # a "|" inside a cell does not split the table row
+
+
+# -- figures ---------------------------------------------------------------------------------------
+
+FULL_SWEEP = {"rows": [
+    {"label": "default (1-step TD)", "param": "exploration.p_explore", "values": [0.1, 1.0]},
+    {"label": "default (ada-step TD)", "param": "exploration.p_explore", "values": [0.1, 1.0]},
+    {"label": "default (1-step TD; low LR)", "param": "exploration.p_explore", "values": [0.1], "comparable": False},
+    {"label": "AS (1-step TD)", "param": "agent.n", "values": [1, 5]},
+    {"label": "BN (bottleneck size)", "param": "agent.bottleneck", "values": [5, 200]},
+    {"label": "BN (exploration)", "param": "exploration.p_noise_on_z", "values": [0.0, 0.5]},
+    {"label": "H-TD3", "param": "exploration.p_noise_on_z", "values": [0.5]},
+    {"label": "custom", "param": "x", "values": [1], "figure": ["6.10"]},
+]}
+
+
+def test_figure_rows_come_from_the_figure_key_or_the_label_prefix():
+    chosen = {spec.number: [r["label"] for r in FULL_SWEEP["rows"] if report._in_figure(r, spec)] for spec in report.FIGURES}
+    assert chosen == {
+        "6.6": ["default (1-step TD)", "default (ada-step TD)"],
+        "6.7": ["default (1-step TD)", "default (ada-step TD)"],
+        "6.8": ["AS (1-step TD)"],
+        "6.9": ["BN (bottleneck size)", "BN (exploration)"],
+        "6.10": ["H-TD3", "custom"],
+    }
+
+
+def test_mean_curve_aligns_on_the_steps_every_run_has():
+    steps, mean, std = report.mean_curve([[(0, 0.0), (10, 0.5), (20, 1.0)], [(0, 0.2), (15, 0.9), (20, 0.6)]])
+    assert list(steps) == [0, 20]
+    assert mean == pytest.approx([10.0, 80.0]) and std == pytest.approx([np.std([0, 20], ddof=1), np.std([100, 60], ddof=1)])
+    assert list(report.mean_curve([[(5, 0.4)]])[2]) == [0.0]
+    assert report.mean_curve([[(0, 0.1)], [(1, 0.1)]]) is None and report.mean_curve([]) is None
+
+
+def test_figure_panels_drop_failed_runs_only_in_fig_6_7():
+    good, failed = [(0, 0.2), (10, 0.6)], [(0, 0.0), (10, 0.2)]  # scores 40 % and 10 % (failed: not above 10)
+    curves = {("default (1-step TD)", 0.1): [good, failed], ("default (ada-step TD)", 1.0): [failed]}
+    specs = {spec.number: spec for spec in report.FIGURES}
+    (row, lines), (_, ada_lines) = report.figure_panels(FULL_SWEEP, curves, specs["6.6"])
+    assert row["label"] == "default (1-step TD)" and [(v, n) for v, n, _ in lines] == [(0.1, 2)]
+    assert lines[0][2][1] == pytest.approx([10.0, 40.0]) and [(v, n) for v, n, _ in ada_lines] == [(1.0, 1)]
+    (_, lines), (_, ada_lines) = report.figure_panels(FULL_SWEEP, curves, specs["6.7"])
+    assert [(v, n) for v, n, _ in lines] == [(0.1, 1)] and lines[0][2][1] == pytest.approx([20.0, 60.0])
+    assert ada_lines == []  # every run failed: an empty panel
+    assert [r["label"] for r, _ in report.figure_panels(FULL_SWEEP, curves, specs["6.9"])] == [
+        "BN (bottleneck size)", "BN (exploration)"]
+
+
+def test_learning_curve_figures_write_every_thesis_figure(tmp_path):
+    rng = np.random.default_rng(0)
+
+    def run(level, steps=range(0, 1000, 100)):
+        return [(s, float(np.clip(level * s / 1000 + rng.normal(0, 0.05), 0, 1))) for s in steps]
+
+    curves = {(row["label"], v): [run(0.8), run(0.5, range(0, 1000, 50)), run(0.0)]
+              for row in FULL_SWEEP["rows"] for v in row["values"]}
+    curves[("BN (exploration)", 0.5)] = []  # a cell without runs still gets its panel
+    paths = report.learning_curve_figures(FULL_SWEEP, curves, tmp_path)
+    assert [p.name for p in paths] == ["fig_6_6.png", "fig_6_7.png", "fig_6_8.png", "fig_6_9.png", "fig_6_10.png"]
+    for path in paths:
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and path.stat().st_size > 5000
+    only_as = report.learning_curve_figures({"rows": FULL_SWEEP["rows"][3:4]}, curves, tmp_path / "as")
+    assert [p.name for p in only_as] == ["fig_6_8.png"]
+
+
+# -- MLflow ----------------------------------------------------------------------------------------
+
+
+def test_collect_reads_finished_runs_by_run_key(tmp_path):
+    uri = default_tracking_uri(tmp_path)
+    client = MlflowClient(uri)
+    experiment_id = client.create_experiment("htd3_grid")
+    client.create_run(experiment_id, run_name="sweep parent")  # no run_key: ignored
+
+    def log(key, history, status, start_time=1000):
+        run = client.create_run(experiment_id, start_time=start_time, tags={"run_key": key, "seed": key[-1]})
+        for step, value in history:
+            client.log_metric(run.info.run_id, "eval/success", value, step=step, timestamp=start_time + step)
+            client.log_metric(run.info.run_id, "eval/success_final", 1.0, step=step, timestamp=start_time + step)
+        client.set_terminated(run.info.run_id, status)
+        return run.info.run_id
+
+    log("a0", [(0, 0.0), (100, 0.4), (200, 0.8)], "FINISHED")        # 40 %
+    log("a1", [(0, 0.1), (100, 0.3)], "FINISHED")                    # 20 %
+    log("a2", [(0, 0.9), (100, 0.9)], "FAILED")                      # not a finished seed
+    log("b0", [(0, 0.5), (100, 0.5)], "FINISHED", start_time=1000)   # superseded by the later finished run
+    rerun = log("b0", [(0, 0.6), (100, 0.6)], "FINISHED", start_time=5000)
+    client.log_metric(rerun, "eval/success", 0.9, step=100, timestamp=9999)  # a resumed re-evaluation: last wins
+    log("b1", [(0, 0.2)], "KILLED", start_time=6000)
+    log("b1", [(0, 0.3), (50, 0.5)], "FINISHED", start_time=2000)    # an older finished run still counts
+
+    keys = {("A", 1): ["a0", "a1", "a2"], ("B", 1): ["b0", "b1", "never-ran"], ("AS n=1", 1): ["a0"]}
+    scores, curves = report.collect(uri, "htd3_grid", keys)
+    assert scores[("A", 1)] == pytest.approx([40.0, 20.0])
+    assert scores[("B", 1)] == pytest.approx([100 * (0.6 + 0.9) / 2, 100 * (0.3 + 0.5) / 2])
+    assert scores[("AS n=1", 1)] == pytest.approx([40.0])  # cells that share runs
+    assert curves[("A", 1)][0] == [(0, 0.0), (100, pytest.approx(0.4)), (200, pytest.approx(0.8))]
+    assert curves[("B", 1)][0] == [(0, pytest.approx(0.6)), (100, pytest.approx(0.9))]
+    final, _ = report.collect(uri, "htd3_grid", keys, metric="eval/success_final")
+    assert final[("A", 1)] == [100.0, 100.0]
+    with pytest.raises(ValueError, match="no MLflow experiment"):
+        report.collect(uri, "nope", keys)
