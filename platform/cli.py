@@ -39,8 +39,33 @@ def app(cfg: DictConfig) -> dict | None:
     return summary
 
 
+def sweep_command(args: list[str]) -> None:
+    """`sweep=NAME ...` runs a sweep; `status sweep=NAME ...` and `report sweep=NAME ...` report on it."""
+    from platform import sweep
+
+    command = args[0] if args[:1] in (["status"], ["report"]) else "run"
+    args = args[1:] if command != "run" else args
+    names = [a.partition("=")[2] for a in args if a.startswith("sweep=")]
+    rest = [a for a in args if not a.startswith("sweep=")]
+    try:
+        if len(names) != 1 or not names[0]:
+            raise ConfigError("sweep: name exactly one sweep, e.g. sweep=smoke_grid")
+        if command == "status":
+            print(sweep.status(names[0], rest))
+        elif command == "report":
+            sweep.report(names[0], rest)
+        else:
+            sweep.run_sweep(names[0], rest)
+    except ConfigError as error:
+        print(f"config error: {error}", file=sys.stderr)
+        sys.exit(2)
+
+
 def main() -> None:
-    if sys.argv[1:2] == ["list"]:
+    args = sys.argv[1:]
+    if args[:1] == ["list"]:
         list_components()
-        return
-    app()
+    elif args[:1] in (["status"], ["report"]) or any(a.startswith("sweep=") for a in args):
+        sweep_command(args)
+    else:
+        app()

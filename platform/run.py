@@ -19,8 +19,10 @@ def run_identity(cfg: DictConfig) -> tuple[str, Path]:
     return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
 
 
-def run(cfg: DictConfig) -> dict:
-    """Train one composed config, tracked in MLflow; resumable and idempotent by run key."""
+def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
+    """Train one composed config, tracked in MLflow; resumable and idempotent by run key.
+
+    `extra_tags` label a sweep's child runs (row, param, value, and `mlflow.parentRunId`)."""
     key, run_dir = run_identity(cfg)
     finished = run_dir / FINISHED
     if cfg.resume is False and run_dir.exists():
@@ -38,7 +40,7 @@ def run(cfg: DictConfig) -> dict:
         run_key=key,
         run_name=f"{cfg.agent.name}-{cfg.target.name}-{cfg.env.name}-seed{cfg.seed}",
         tags={"preset": str(cfg.preset), "agent": cfg.agent.name, "env": cfg.env.name, "target": cfg.target.name,
-              "budget": cfg.budget.name, "seed": str(cfg.seed)},
+              "budget": cfg.budget.name, "seed": str(cfg.seed), **(extra_tags or {})},
         params=tracking.flatten_config(resolved),
     )
     with tracker:

@@ -11,7 +11,7 @@ from mlflow import MlflowClient
 from platform import report
 from platform.tracking import default_tracking_uri
 
-THESIS_CSV = Path(__file__).resolve().parents[2] / "shared" / "reference" / "table_6_1.csv"  # ../shared, as README
+THESIS_CSV = Path(__file__).resolve().parents[1] / "sweeps" / "table_6_1.csv"  # a copy of ../shared/reference/table_6_1.csv
 needs_thesis_csv = pytest.mark.skipif(not THESIS_CSV.exists(), reason=f"no thesis table at {THESIS_CSV}")
 
 

@@ -1,0 +1,198 @@
+"""Sweeps: an ablation grid as data (`sweeps/<name>.yaml`), expanded into runs and launched.
+
+A sweep file has a name, rows (label, base composition, one varied parameter and its values), seeds, a
+budget and the metric its table reports. Each (row, value) is a cell; each cell and seed is a run,
+identified by its run key (a hash of the resolved config and seed). Cells that resolve to the same config,
+like AS n = 1 and `default`, share their runs, so each run happens once.
+
+    python -m platform sweep=smoke_grid [seeds=2] [budget=local] [any.hydra=override ...]
+    python -m platform status sweep=smoke_grid
+    python -m platform report sweep=smoke_grid
+"""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import yaml
+from hydra import compose, initialize_config_dir
+from omegaconf import DictConfig, OmegaConf, open_dict
+
+from platform import tracking
+from platform.build import ConfigError, validate
+
+SWEEPS_DIR = Path(__file__).resolve().parents[1] / "sweeps"
+CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
+SWEEP_KEYS = ("seeds",)  # command-line keys that change the sweep itself rather than every run
+
+
+@dataclasses.dataclass(frozen=True)
+class Cell:
+    row: str
+    param: str
+    value: object
+
+
+@dataclasses.dataclass
+class PlannedRun:
+    key: str
+    seed: int
+    cfg: DictConfig
+    cells: list[Cell]
+
+
+def load_sweep(name: str) -> dict:
+    path = SWEEPS_DIR / f"{name}.yaml"
+    if not path.exists():
+        available = ", ".join(sorted(p.stem for p in SWEEPS_DIR.glob("*.yaml")))
+        raise ConfigError(f"sweep: no sweep named {name!r} in {SWEEPS_DIR} (available: {available})")
+    sweep = yaml.safe_load(path.read_text())
+    for key in ("name", "rows", "seeds", "budget", "metric"):
+        if key not in sweep:
+            raise ConfigError(f"sweep.{key}: missing in {path}")
+    return sweep
+
+
+def split_overrides(overrides: list[str]) -> tuple[dict, list[str]]:
+    """`seeds=3` changes the sweep; every other override applies to each run."""
+    sweep_level, per_run = {}, []
+    for override in overrides:
+        key, _, value = override.partition("=")
+        if key in SWEEP_KEYS:
+            if not value.isdigit() or int(value) <= 0:
+                raise ConfigError(f"{key}: expected a positive int, got {value!r}")
+            sweep_level[key] = int(value)
+        else:
+            per_run.append(override)
+    return sweep_level, per_run
+
+
+def compose_run(overrides: list[str]) -> DictConfig:
+    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
+        return compose("config", overrides=overrides)
+
+
+def expand(sweep: dict, overrides: list[str]) -> list[PlannedRun]:
+    """Every run of the sweep, duplicates merged, each config validated before anything starts."""
+    sweep_level, per_run = split_overrides(overrides)
+    seeds = sweep_level.get("seeds", sweep["seeds"])
+    runs: dict[str, PlannedRun] = {}
+    for row in sweep["rows"]:
+        for value in row["values"]:
+            cell = Cell(row["label"], row["param"], value)
+            cfg = compose_run([f"budget={sweep['budget']}", *row["base"], f"{row['param']}={value}", *per_run,
+                               f"tracking.experiment={sweep['name']}"])
+            try:
+                validate(cfg)
+            except ConfigError as error:
+                raise ConfigError(f"{error} (sweep row {row['label']!r}, {row['param']}={value})") from None
+            for seed in range(seeds):
+                seeded = cfg.copy()
+                with open_dict(seeded):
+                    seeded.seed = seed
+                key = tracking.run_key(OmegaConf.to_container(seeded, resolve=True), seed)
+                runs.setdefault(key, PlannedRun(key, seed, seeded, [])).cells.append(cell)
+    return list(runs.values())
+
+
+def keys_by_cell(runs: list[PlannedRun]) -> dict[tuple[str, object], list[str]]:
+    table: dict[tuple[str, object], list[str]] = {}
+    for planned in runs:
+        for cell in planned.cells:
+            table.setdefault((cell.row, cell.value), []).append(planned.key)
+    return table
+
+
+def mlflow_runs_by_key(tracking_uri: str, experiment: str) -> dict[str, object]:
+    """The latest MLflow run of each run key in the sweep's experiment (none if it does not exist yet)."""
+    from mlflow import MlflowClient
+
+    client = MlflowClient(tracking_uri)
+    found = client.get_experiment_by_name(experiment)
+    if found is None:
+        return {}
+    latest: dict[str, object] = {}
+    for run in client.search_runs([found.experiment_id], max_results=50000, order_by=["attributes.start_time ASC"]):
+        if "run_key" in run.data.tags:
+            latest[run.data.tags["run_key"]] = run
+    return latest
+
+
+def tracking_uri_of(cfg: DictConfig) -> str:
+    return cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
+
+
+def run_sweep(name: str, overrides: list[str]) -> list[dict]:
+    """Launch every run not finished yet (in-process, one after another), under a parent MLflow run."""
+    from platform.run import run
+
+    sweep = load_sweep(name)
+    runs = expand(sweep, overrides)
+    first = runs[0].cfg
+    uri = tracking_uri_of(first)
+    finished = {key for key, r in mlflow_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"}
+    todo = [planned for planned in runs if planned.key not in finished]
+    print(f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo)} finished, {len(todo)} to run")
+
+    parent = tracking.RunTracker(uri, sweep["name"], Path(first.output_dir).resolve() / sweep["name"] / "_sweep",
+                                 f"sweep:{sweep['name']}", sweep["name"], {"sweep": sweep["name"], "kind": "sweep"},
+                                 {"sweep.file": str(SWEEPS_DIR / f"{name}.yaml"), "sweep.overrides": " ".join(overrides)})
+    summaries = []
+    with parent:
+        parent_id = parent.start()
+        for index, planned in enumerate(todo):
+            cell = planned.cells[0]
+            print(f"[{index + 1}/{len(todo)}] {cell.row} {cell.param}={cell.value} seed={planned.seed} ({planned.key})")
+            tags = {"row": cell.row, "param": cell.param, "value": str(cell.value), "mlflow.parentRunId": parent_id,
+                    "cells": "; ".join(f"{c.row} {c.param}={c.value}" for c in planned.cells)}
+            summaries.append(run(planned.cfg, extra_tags=tags))
+    report(name, overrides)
+    return summaries
+
+
+def status(name: str, overrides: list[str]) -> str:
+    """Per row: finished, running, failed and missing runs, plus an ETA from the finished runs' durations."""
+    sweep = load_sweep(name)
+    runs = expand(sweep, overrides)
+    by_key = mlflow_runs_by_key(tracking_uri_of(runs[0].cfg), sweep["name"])
+    durations = [(r.info.end_time - r.info.start_time) / 1000 for r in by_key.values()
+                 if r.info.status == "FINISHED" and r.info.end_time]
+    lines = [f"{'row':<34} {'value':>8} {'finished':>8} {'running':>8} {'failed':>7} {'missing':>8}"]
+    for (row, value), keys in keys_by_cell(runs).items():
+        states = [by_key[k].info.status if k in by_key else "MISSING" for k in keys]
+        counts = {s: states.count(s) for s in ("FINISHED", "RUNNING", "FAILED", "KILLED", "MISSING")}
+        lines.append(f"{row:<34} {value!s:>8} {counts['FINISHED']:>8} {counts['RUNNING']:>8} "
+                     f"{counts['FAILED'] + counts['KILLED']:>7} {counts['MISSING']:>8}")
+    remaining = sum(1 for planned in runs if by_key.get(planned.key) is None or by_key[planned.key].info.status != "FINISHED")
+    if durations:
+        eta_hours = remaining * sum(durations) / len(durations) / 3600
+        lines.append(f"{remaining} of {len(runs)} runs left; ETA {eta_hours:.1f} h one at a time "
+                     f"(mean duration of {len(durations)} finished runs)")
+    else:
+        lines.append(f"{remaining} of {len(runs)} runs left; no finished run yet to estimate an ETA")
+    return "\n".join(lines)
+
+
+def report(name: str, overrides: list[str]) -> dict[str, Path]:
+    """Table 6.1 (ours beside the thesis's), the findings' verdicts and Figs. 6.6-6.10, from MLflow."""
+    from platform import report as reporting
+
+    sweep = load_sweep(name)
+    runs = expand(sweep, overrides)
+    uri = tracking_uri_of(runs[0].cfg)
+    out_dir = Path(runs[0].cfg.output_dir).resolve() / sweep["name"] / "_report"
+    scores, curves = reporting.collect(uri, sweep["name"], keys_by_cell(runs), metric=sweep["metric"])
+    thesis_csv = SWEEPS_DIR / sweep.get("thesis_table", "table_6_1.csv")
+    table = reporting.build_table(sweep, scores, thesis_csv, sweep["metric"])
+    findings = [reporting.evaluate_finding(finding, scores) for finding in sweep.get("findings", [])]
+    figures = reporting.learning_curve_figures(sweep, curves, out_dir)
+    files = reporting.write_report(out_dir, table, findings, figures)
+    parent = tracking.RunTracker(uri, sweep["name"], out_dir.parent / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
+                                 {"sweep": sweep["name"], "kind": "sweep"}, {})
+    parent.start()
+    for path in files.values():
+        parent.log_artifact(path, "report")
+    parent.finish()
+    print(files["table.md"].read_text())
+    print(files["findings.md"].read_text())
+    return files
