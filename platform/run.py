@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import signal
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
@@ -17,6 +18,10 @@ def run_identity(cfg: DictConfig) -> tuple[str, Path]:
     resolved = OmegaConf.to_container(cfg, resolve=True)
     key = tracking.run_key(resolved, cfg.seed)
     return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
+
+
+def _exit_on_sigterm(signum, frame):
+    raise SystemExit(128 + signum)
 
 
 def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
@@ -43,6 +48,9 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
               "budget": cfg.budget.name, "seed": str(cfg.seed), **(extra_tags or {})},
         params=tracking.flatten_config(resolved),
     )
+    # SLURM preemption and `kill` send SIGTERM: exit through Python so MLflow marks the run KILLED; the
+    # checkpoint and metrics.jsonl are already on disk, and re-running the command resumes it.
+    signal.signal(signal.SIGTERM, _exit_on_sigterm)
     with tracker:
         tracker.start(resume=cfg.resume is not False)
         run_dir.mkdir(parents=True, exist_ok=True)
