@@ -49,6 +49,8 @@ def test_command_line_beats_preset():
         ("target.flag=sometimes", "target.flag"),
         ("+network.dropout=0.1", "network.dropout"),
         ("budget.episodes=0", "budget.episodes"),
+        ("+env.button_radius_typo=0.1", "env.button_radius_typo"),
+        ("+env.rearm_threshold=0.9", "env.rearm_threshold"),
     ],
 )
 def test_bad_values_are_one_line_naming_the_key(override, key):

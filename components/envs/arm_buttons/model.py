@@ -82,12 +82,12 @@ class WorldSpec:
                      "home")
         for name in per_joint:
             if len(getattr(self, name)) != 7:
-                raise ValueError(f"WorldSpec.{name} needs 7 values, got {getattr(self, name)!r}")
+                raise ValueError(f"env.{name}: needs 7 values, got {getattr(self, name)!r}")
         for item in self.actuators:
             if item.get("kind") not in KINDS:
-                raise ValueError(f"actuator kind must be one of {KINDS}, got {item!r}")
+                raise ValueError(f"env.actuators: kind must be one of {KINDS}, got {item!r}")
         if not 0 < self.rearm_threshold < self.toggle_threshold < 1:
-            raise ValueError("need 0 < rearm_threshold < toggle_threshold < 1")
+            raise ValueError("env.rearm_threshold: need 0 < rearm_threshold < toggle_threshold < 1")
 
     @classmethod
     def with_overrides(cls, **overrides) -> "WorldSpec":
@@ -95,7 +95,7 @@ class WorldSpec:
         names = {f.name for f in dataclasses.fields(cls)}
         for key in overrides:
             if key not in names:
-                raise ValueError(f"unknown WorldSpec field {key!r}; fields are {', '.join(sorted(names))}")
+                raise ValueError(f"env.{key}: not a world parameter; they are {', '.join(sorted(names))}")
         fixed = {k: tuple(v) if isinstance(v, Sequence) and not isinstance(v, str) else v
                  for k, v in overrides.items()}
         if "actuators" in fixed:
