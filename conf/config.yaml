@@ -9,6 +9,7 @@ defaults:
   - buffer: cycling
   - budget: local
   - preset: thesis
+  - launcher: local
   - _self_
   - override hydra/job_logging: stdout
 

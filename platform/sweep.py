@@ -11,6 +11,7 @@ like AS n = 1 and `default`, share their runs, so each run happens once.
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 from pathlib import Path
 
@@ -122,9 +123,9 @@ def tracking_uri_of(cfg: DictConfig) -> str:
     return cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
 
 
-def run_sweep(name: str, overrides: list[str]) -> list[dict]:
-    """Launch every run not finished yet (in-process, one after another), under a parent MLflow run."""
-    from platform.run import run
+def run_sweep(name: str, overrides: list[str]) -> list[int]:
+    """Launch every run not finished yet under a parent MLflow run, then write the report."""
+    from platform.launch import launch_local, local_tracking_server
 
     sweep = load_sweep(name)
     runs = expand(sweep, overrides)
@@ -132,22 +133,29 @@ def run_sweep(name: str, overrides: list[str]) -> list[dict]:
     uri = tracking_uri_of(first)
     finished = {key for key, r in mlflow_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"}
     todo = [planned for planned in runs if planned.key not in finished]
-    print(f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo)} finished, {len(todo)} to run")
+    workers = first.launcher.workers
+    print(f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo)} finished, {len(todo)} to run, {workers} worker(s)")
 
-    parent = tracking.RunTracker(uri, sweep["name"], Path(first.output_dir).resolve() / sweep["name"] / "_sweep",
-                                 f"sweep:{sweep['name']}", sweep["name"], {"sweep": sweep["name"], "kind": "sweep"},
-                                 {"sweep.file": str(SWEEPS_DIR / f"{name}.yaml"), "sweep.overrides": " ".join(overrides)})
-    summaries = []
-    with parent:
-        parent_id = parent.start()
-        for index, planned in enumerate(todo):
-            cell = planned.cells[0]
-            print(f"[{index + 1}/{len(todo)}] {cell.row} {cell.param}={cell.value} seed={planned.seed} ({planned.key})")
-            tags = {"row": cell.row, "param": cell.param, "value": str(cell.value), "mlflow.parentRunId": parent_id,
-                    "cells": "; ".join(f"{c.row} {c.param}={c.value}" for c in planned.cells)}
-            summaries.append(run(planned.cfg, extra_tags=tags))
+    sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
+    parallel_sqlite = workers > 1 and uri.startswith("sqlite:///")
+    with local_tracking_server(uri, sweep_dir / "_server") if parallel_sqlite else contextlib.nullcontext(uri) as shared_uri:
+        parent = tracking.RunTracker(shared_uri, sweep["name"], sweep_dir / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
+                                     {"sweep": sweep["name"], "kind": "sweep"},
+                                     {"sweep.file": str(SWEEPS_DIR / f"{name}.yaml"), "sweep.overrides": " ".join(overrides)})
+        with parent:
+            parent_id = parent.start()
+            jobs = []
+            for planned in todo:
+                cell = planned.cells[0]
+                tags = {"row": cell.row, "param": cell.param, "value": str(cell.value), "mlflow.parentRunId": parent_id,
+                        "cells": "; ".join(f"{c.row} {c.param}={c.value}" for c in planned.cells)}
+                jobs.append((planned.key, planned.cfg, tags))
+            codes = launch_local(jobs, workers, shared_uri)
+    failed = [job[0] for job, code in zip(jobs, codes) if code != 0]
+    if failed:
+        print(f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); re-run the sweep to retry them")
     report(name, overrides)
-    return summaries
+    return codes
 
 
 def status(name: str, overrides: list[str]) -> str:
