@@ -24,10 +24,11 @@ def _exit_on_sigterm(signum, frame):
     raise SystemExit(128 + signum)
 
 
-def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
+def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=None) -> dict:
     """Train one composed config, tracked in MLflow; resumable and idempotent by run key.
 
-    `extra_tags` label a sweep's child runs (row, param, value, and `mlflow.parentRunId`)."""
+    `extra_tags` label a sweep's child runs (row, param, value, and `mlflow.parentRunId`); `should_stop`
+    is asked after every evaluation (see `train`)."""
     key, run_dir = run_identity(cfg)
     finished = run_dir / FINISHED
     if cfg.resume is False and run_dir.exists():
@@ -58,7 +59,7 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
         config_file.write_text(OmegaConf.to_yaml(resolved))
         tracker.log_artifact(config_file)
         print(f"run {key}: {run_dir}  (MLflow run {tracker.run_id}, {tracker.tracking_uri})")
-        summary = train(cfg, run_dir, tracker, resume=cfg.resume is not False)
+        summary = train(cfg, run_dir, tracker, resume=cfg.resume is not False, should_stop=should_stop)
         tracker.log_figure_learning_curve("step", ["eval/success", "eval/success_final"], run_dir / "learning_curve.png",
                                           x_label="training episodes")
         tracker.log_artifact(run_dir / "final_agent.pt")

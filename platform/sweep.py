@@ -24,7 +24,7 @@ from platform.build import ConfigError, validate
 
 SWEEPS_DIR = Path(__file__).resolve().parents[1] / "sweeps"
 CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
-SWEEP_KEYS = ("seeds",)  # command-line keys that change the sweep itself rather than every run
+SWEEP_KEYS = ("seeds", "n_trials")  # command-line keys that change the sweep itself rather than every run
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,14 +48,15 @@ def load_sweep(name: str) -> dict:
         available = ", ".join(sorted(p.stem for p in SWEEPS_DIR.glob("*.yaml")))
         raise ConfigError(f"sweep: no sweep named {name!r} in {SWEEPS_DIR} (available: {available})")
     sweep = yaml.safe_load(path.read_text())
-    for key in ("name", "rows", "seeds", "budget", "metric"):
+    required = ("name", "base", "space", "n_trials", "budget", "metric") if sweep.get("kind") == "optuna" else ("name", "rows", "seeds", "budget", "metric")
+    for key in required:
         if key not in sweep:
             raise ConfigError(f"sweep.{key}: missing in {path}")
     return sweep
 
 
 def split_overrides(overrides: list[str]) -> tuple[dict, list[str]]:
-    """`seeds=3` changes the sweep; every other override applies to each run."""
+    """`seeds=3` and `n_trials=8` change the sweep; every other override applies to each run."""
     sweep_level, per_run = {}, []
     for override in overrides:
         key, _, value = override.partition("=")
@@ -128,6 +129,11 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     from platform.launch import launch_local, local_tracking_server
 
     sweep = load_sweep(name)
+    if sweep.get("kind") == "optuna":
+        from platform.optimize import optimize
+
+        optimize(sweep, overrides)
+        return []
     runs = expand(sweep, overrides)
     first = runs[0].cfg
     uri = tracking_uri_of(first)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import torch
@@ -77,7 +78,9 @@ def load_checkpoint(path: Path, agent, buffer, env) -> dict:
     return state["counters"]
 
 
-def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool) -> dict[str, float]:
+def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
+          should_stop: Callable[[int, dict[str, float]], bool] | None = None) -> dict[str, float]:
+    """`should_stop(episodes, evaluation)` is asked after every evaluation (a hyper-parameter search's pruner)."""
     torch.set_num_threads(cfg.threads)
     torch.manual_seed(cfg.seed)  # network initialisation
     env = build_env(cfg, seed=cfg.seed)
@@ -94,7 +97,7 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool) -> 
         tracker.truncate_history(counters["episodes"])
 
     progress = tqdm(total=rounds * env.num_envs, initial=counters["episodes"], unit="ep", disable=not cfg.progress, dynamic_ncols=True)
-    evaluation = {}
+    evaluation, stopped_early = {}, False
     for round_index in range(counters["round"], rounds + 1):
         if round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds:
             if counters["evaluated_round"] != round_index:
@@ -102,7 +105,8 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool) -> 
                 tracker.log_metrics({f"eval/{k}": evaluation[k] for k in ("success", "success_final", "return", "toggles_per_episode")}, step=counters["episodes"])
                 counters.update(round=round_index, evaluated_round=round_index)
                 save_checkpoint(checkpoint, agent, buffer, env, counters)
-        if round_index == rounds:
+                stopped_early = should_stop is not None and round_index < rounds and bool(should_stop(counters["episodes"], evaluation))
+        if round_index == rounds or stopped_early:
             break
 
         started = time.perf_counter()
@@ -136,7 +140,8 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool) -> 
     progress.close()
     env.close()
     torch.save(agent.state_dict(), run_dir / "final_agent.pt")
-    return {"rounds": rounds, "episodes": counters["episodes"], "updates": counters["updates"], **{f"final_eval/{k}": v for k, v in evaluation.items()}}
+    return {"rounds": rounds, "episodes": counters["episodes"], "updates": counters["updates"], "stopped_early": stopped_early,
+            **{f"final_eval/{k}": v for k, v in evaluation.items()}}
 
 
 def resolved(cfg: DictConfig) -> dict:
