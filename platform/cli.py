@@ -1,4 +1,4 @@
-"""`python -m platform`: Hydra app for runs, plus `python -m platform list`."""
+"""`python -m platform`: the Hydra app for one run; `list`; and sweeps (`sweep=NAME`, `status`, `report`)."""
 from __future__ import annotations
 
 import os
@@ -9,7 +9,7 @@ os.environ.setdefault("RL_LOGGING_LEVEL", "WARNING")  # TorchRL logs every stora
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering on the CPU
 
 import hydra  # noqa: E402
-from omegaconf import DictConfig
+from omegaconf import DictConfig  # noqa: E402
 
 from platform.build import ConfigError, validate  # noqa: E402
 
