@@ -148,13 +148,20 @@ def soft_update(pairs: Iterable[tuple[nn.Module, nn.Module]], tau: float) -> Non
         torch._foreach_lerp_(list(target.parameters()), list(online.parameters()), tau)
 
 
-def agent_state(agent, modules: Iterable[str], generators: dict[str, torch.Generator]) -> dict:
-    """Checkpoint of the named networks/optimisers and the random generators."""
-    return {**{name: getattr(agent, name).state_dict() for name in modules}, **{name: g.get_state() for name, g in generators.items()}}
+class Checkpointed:
+    """state_dict / load_state_dict over the agent's `MODULES` (networks, optimisers) and its random generators."""
 
+    MODULES: tuple[str, ...] = ()
 
-def load_agent_state(agent, state: dict, modules: Iterable[str], generators: dict[str, torch.Generator]) -> None:
-    for name in modules:
-        getattr(agent, name).load_state_dict(state[name])
-    for name, generator in generators.items():
-        generator.set_state(state[name])
+    def _generators(self) -> dict[str, torch.Generator]:
+        return {"exploration_generator": self.exploration.generator, "smoothing_generator": self.smoothing_generator}
+
+    def state_dict(self) -> dict:
+        return {**{name: getattr(self, name).state_dict() for name in self.MODULES},
+                **{name: g.get_state() for name, g in self._generators().items()}}
+
+    def load_state_dict(self, state: dict) -> None:
+        for name in self.MODULES:
+            getattr(self, name).load_state_dict(state[name])
+        for name, generator in self._generators().items():
+            generator.set_state(state[name])

@@ -18,21 +18,21 @@ from tensordict import TensorDict
 from torch import nn
 
 from components.agents.common import (
-    UpdateSchedule, agent_state, huber_critic_loss, inputs, load_agent_state, optimize, per_step_goal, plan_movement,
+    Checkpointed, UpdateSchedule, huber_critic_loss, inputs, optimize, per_step_goal, plan_movement,
     sequence_bootstrap, sequence_items, smoothed, soft_update, twin_min, twin_objective_loss,
 )
 from components.exploration import BernoulliGaussianNoise
 from components.registry import register
 from components.targets import CriticTarget
 
-MODULES = (
-    "policy", "critic_low", "critic_high", "policy_target", "critic_low_target", "critic_high_target",
-    "policy_high_optimizer", "policy_low_optimizer", "critic_low_optimizer", "critic_high_optimizer",
-)
 
-
-class HTD3Agent(UpdateSchedule):
+class HTD3Agent(Checkpointed, UpdateSchedule):
     """Two TD3s chained at z: own critics, target networks and optimisers per level; one policy network."""
+
+    MODULES = (
+        "policy", "critic_low", "critic_high", "policy_target", "critic_low_target", "critic_high_target",
+        "policy_high_optimizer", "policy_low_optimizer", "critic_low_optimizer", "critic_high_optimizer",
+    )
 
     def __init__(
         self,
@@ -173,16 +173,6 @@ class HTD3Agent(UpdateSchedule):
         """Eqs. 6.8-6.10 for both levels, after every training step."""
         pairs = ((self.critic_low_target, self.critic_low), (self.critic_high_target, self.critic_high), (self.policy_target, self.policy))
         soft_update(pairs, self.tau)
-
-    # -- checkpoints --------------------------------------------------------------------------------------
-    def _generators(self) -> dict[str, torch.Generator]:
-        return {"exploration_generator": self.exploration.generator, "smoothing_generator": self.smoothing_generator}
-
-    def state_dict(self) -> dict:
-        return agent_state(self, MODULES, self._generators())
-
-    def load_state_dict(self, state: dict) -> None:
-        load_agent_state(self, state, MODULES, self._generators())
 
 
 @register("agent", "htd3", "H-TD3: the BN policy sliced at z into two chained TD3s, critics Q_H(s, g, z) and Q_L(s_i, g, v_i) (6.4.5)")

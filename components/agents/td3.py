@@ -13,18 +13,18 @@ from tensordict import TensorDict
 from torch import nn
 
 from components.agents.common import (
-    UpdateSchedule, agent_state, huber_critic_loss, inputs, load_agent_state, optimize, per_step_goal, plan_movement,
+    Checkpointed, UpdateSchedule, huber_critic_loss, inputs, optimize, per_step_goal, plan_movement,
     sequence_bootstrap, sequence_items, soft_update, twin_objective_loss,
 )
 from components.exploration import BernoulliGaussianNoise
 from components.registry import register
 from components.targets import CriticTarget
 
-MODULES = ("policy", "critic", "policy_target", "critic_target", "policy_optimizer", "critic_optimizer")
 
-
-class TD3Agent(UpdateSchedule):
+class TD3Agent(Checkpointed, UpdateSchedule):
     """Twin critics on (state, goal, one action); a policy that plans n actions from a movement's first state."""
+
+    MODULES = ("policy", "critic", "policy_target", "critic_target", "policy_optimizer", "critic_optimizer")
 
     def __init__(
         self,
@@ -108,16 +108,6 @@ class TD3Agent(UpdateSchedule):
     def soft_update_targets(self) -> None:
         """Eqs. 6.8-6.10, after every training step."""
         soft_update(((self.critic_target, self.critic), (self.policy_target, self.policy)), self.tau)
-
-    # -- checkpoints --------------------------------------------------------------------------------------
-    def _generators(self) -> dict[str, torch.Generator]:
-        return {"exploration_generator": self.exploration.generator, "smoothing_generator": self.smoothing_generator}
-
-    def state_dict(self) -> dict:
-        return agent_state(self, MODULES, self._generators())
-
-    def load_state_dict(self, state: dict) -> None:
-        load_agent_state(self, state, MODULES, self._generators())
 
 
 @register("agent", "td3", "TD3 family of Chapter 6: default (n=1), AS (n>1), BN (small bottleneck, noise on z or actions)")
