@@ -44,6 +44,7 @@ rows:
     base: [agent=as, target=ada_step]
     param: agent.n
     values: [1, 3, 5, 6]
+  # The text says BN used 1-step TD, but Table 6.1's BN |z| = 200 value (83.01) is AS ada-step n = 5's: the code used ada-step.
   - label: BN (bottleneck size)
     base: [agent=bn, target=ada_step, exploration.p_noise_on_z=0.0]
     param: agent.bottleneck
