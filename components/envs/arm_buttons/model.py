@@ -99,7 +99,7 @@ class WorldSpec:
         fixed = {k: tuple(v) if isinstance(v, Sequence) and not isinstance(v, str) else v
                  for k, v in overrides.items()}
         if "actuators" in fixed:
-            fixed["actuators"] = tuple(dict(a) for a in fixed["actuators"])
+            fixed["actuators"] = tuple({**a, "position": tuple(a["position"])} for a in fixed["actuators"])
         return cls(**fixed)
 
 
