@@ -17,6 +17,10 @@ seed: 0
 # auto: continue from this run key's last checkpoint when there is one (a finished run is not rerun);
 # false: start over, in a new MLflow run.
 resume: auto
+# A finished run of this same config at a smaller budget (its run directory): this run starts from that
+# run's last checkpoint instead of from scratch. The result is the run a fresh start would give, because
+# nothing before the smaller budget's end depends on the total budget; see platform/run.py.
+extend_from: null
 threads: 2          # torch intra-op threads; MuJoCo worlds use their own thread pool
 progress: true      # tqdm progress bar
 output_dir: runs    # run directories (checkpoint, metrics.jsonl, config.yaml), one per run key

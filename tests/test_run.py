@@ -102,3 +102,33 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
     summary_resumed = json.loads((resumed / "finished.json").read_text())
     for key in ("eval/success", "eval/return", "train/critic_loss"):
         assert mlflow_history(broken, summary_resumed["mlflow_run_id"], key) == mlflow_history(tmp_path / "whole", summary_whole["mlflow_run_id"], key), key
+
+
+def test_extending_a_shorter_run_gives_the_longer_run(tmp_path):
+    """extend_from: 16 episodes (4 rounds) started from a finished 8-episode run's checkpoint equal a fresh
+    16-episode run, in metrics.jsonl and in MLflow, which gets the copied history too."""
+    run_cli(tmp_path, "budget.episodes=8", experiment="short")
+    (short_dir,) = run_dirs(tmp_path, "short")
+    run_cli(tmp_path, "budget.episodes=16", experiment="fresh")
+    (fresh_dir,) = run_dirs(tmp_path, "fresh")
+    out = run_cli(tmp_path, "budget.episodes=16", f"extend_from={short_dir}", experiment="extended")
+    (extended_dir,) = run_dirs(tmp_path, "extended")
+    assert extended_dir.name == fresh_dir.name  # the same run, so the same run key
+    assert deterministic_records(extended_dir) == deterministic_records(fresh_dir)
+    ids = {d: json.loads((d / "finished.json").read_text())["mlflow_run_id"] for d in (fresh_dir, extended_dir)}
+    for key in ("eval/success", "eval/return", "train/critic_loss"):
+        assert mlflow_history(tmp_path, ids[extended_dir], key) == mlflow_history(tmp_path, ids[fresh_dir], key)
+    from mlflow import MlflowClient
+
+    assert MlflowClient(f"sqlite:///{tmp_path}/mlflow.db").get_run(ids[extended_dir]).data.tags["extended_from"] == short_dir.name
+    assert "run " in out.stdout
+
+
+def test_extend_from_refuses_another_config_or_a_run_between_evaluations(tmp_path):
+    run_cli(tmp_path, "budget.episodes=12", experiment="short")  # 3 rounds: round 3 is not an evaluation round
+    (short_dir,) = run_dirs(tmp_path, "short")
+    for overrides, message in ((["budget.episodes=24"], "not an evaluation round"),
+                               (["budget.episodes=24", "seed=1"], "another config")):
+        out = subprocess.run(cli(tmp_path, *overrides, f"extend_from={short_dir}", experiment="long"), cwd=ROOT,
+                             capture_output=True, text=True)
+        assert out.returncode != 0 and message in out.stderr, out.stderr[-2000:]
