@@ -27,7 +27,7 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 MAX_PARAM_VALUE_LENGTH = 6000  # mlflow.utils.validation.MAX_PARAM_VAL_LENGTH
 MAX_PARAMS_PER_BATCH = 100  # MAX_PARAMS_TAGS_PER_BATCH
 MAX_METRICS_PER_BATCH = 1000
-RUN_KEY_EXCLUDE = ("tracking", "resume", "progress", "launcher", "hydra", "output_dir", "threads")  # where and how, not what
+RUN_KEY_EXCLUDE = ("tracking", "resume", "extend_from", "progress", "launcher", "hydra", "output_dir", "threads")  # where and how, not what
 METRICS_FILE = "metrics.jsonl"
 _REPO_DIR = Path(__file__).resolve().parents[1]
 
@@ -204,6 +204,8 @@ class RunTracker:
             run = self._retry(self._client.create_run, experiment_id, run_name=self.run_name, tags=tags)
             self.run_id = run.info.run_id
             self._log_batch(params=self.params)
+            # A run directory that outlived its MLflow run (a new store, an extended run): MLflow gets its history.
+            self._retry(self._send, self.metrics_history())
         else:
             # Params are already there, and MLflow refuses to change a logged param: skip them.
             self.run_id = existing.info.run_id
@@ -354,7 +356,17 @@ class RunTracker:
             with open(self.metrics_path, "r+b") as f:
                 f.truncate(data.rfind(b"\n") + 1)
 
-    # -- artifacts ---------------------------------------------------------------------------------
+    # -- tags and artifacts ------------------------------------------------------------------------
+
+    def set_tags(self, tags: Mapping[str, object]) -> bool:
+        """Tags learnt after start, such as where a resumed run picked up; returns False (after a
+        warning) if MLflow keeps failing: a tag is not worth a training run."""
+        try:
+            self._log_batch(tags={key: str(value) for key, value in tags.items()})
+        except _transient_errors() as exc:
+            _warn(f"could not set tags {sorted(tags)}", exc)
+            return False
+        return True
 
     def log_artifact(self, path: str | Path, artifact_path: str | None = None) -> bool:
         """Upload a file; returns False (after a warning) if MLflow keeps failing."""
