@@ -26,6 +26,14 @@ fi
 export MUJOCO_GL=${MUJOCO_GL:-egl}   # headless rendering on the CPU
 case "$mode" in
   run) exec .venv/bin/python -m platform "$@" ;;
-  test) exec .venv/bin/python -m pytest "$@" ;;
+  test)
+    # tests/test_launchers.py starts a one-node SLURM cluster on loopback from Debian's packages.
+    if ! command -v sbatch >/dev/null; then
+      echo "installing SLURM and munge for the launcher tests (apt-get)"
+      sudo=$([ "$(id -u)" -eq 0 ] || echo sudo)
+      $sudo apt-get update -qq
+      $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurmctld slurmd slurm-client munge >/dev/null
+    fi
+    exec .venv/bin/python -m pytest "$@" ;;
   *) echo "usage: ./quickstart.sh run|test [args...]" >&2; exit 2 ;;
 esac

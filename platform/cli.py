@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -9,6 +10,7 @@ os.environ.setdefault("RL_LOGGING_LEVEL", "WARNING")  # TorchRL logs every stora
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering on the CPU
 
 import hydra  # noqa: E402
+from hydra.errors import ConfigCompositionException, MissingConfigException  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
 from platform.build import ConfigError, validate  # noqa: E402
@@ -27,12 +29,14 @@ CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 
 @hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="config")
 def app(cfg: DictConfig) -> dict | None:
+    from platform.run import check_extension, run
+
     try:
         validate(cfg)
+        check_extension(cfg)
     except ConfigError as error:
         print(f"config error: {error}", file=sys.stderr)
         sys.exit(2)
-    from platform.run import run
 
     summary = run(cfg)
     print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in summary.items()))
@@ -55,10 +59,22 @@ def sweep_command(args: list[str]) -> None:
         elif command == "report":
             sweep.report(names[0], rest)
         else:
-            sweep.run_sweep(names[0], rest)
-    except ConfigError as error:
-        print(f"config error: {error}", file=sys.stderr)
+            if any(sweep.run_sweep(names[0], rest)):
+                sys.exit(1)  # the failed runs were listed; re-running the sweep retries them
+    except (ConfigError, ConfigCompositionException) as error:
+        print(f"config error: {error if isinstance(error, ConfigError) else composition_error(error)}", file=sys.stderr)
         sys.exit(2)
+
+
+def composition_error(error: ConfigCompositionException) -> str:
+    """Hydra's multi-line composition error as one line that starts with the config key, like a ConfigError."""
+    if isinstance(error, MissingConfigException) and "/" in (error.missing_cfg_file or ""):
+        group, _, choice = error.missing_cfg_file.rpartition("/")
+        return f"{group}: no {choice!r} in conf/{group}/ (available: {', '.join(error.options or [])})"
+    unknown = re.match(r"Could not override '([^']+)'", str(error))
+    if unknown:
+        return f"{unknown[1]}: not a key of the config (+{unknown[1]}=... would add it)"
+    return " ".join(str(error).split())
 
 
 def main() -> None:

@@ -126,7 +126,7 @@ def tracking_uri_of(cfg: DictConfig) -> str:
 
 def run_sweep(name: str, overrides: list[str]) -> list[int]:
     """Launch every run not finished yet under a parent MLflow run, then write the report."""
-    from platform.launch import launch_local, local_tracking_server
+    from platform.launch import launch, local_tracking_server, validate_launcher
 
     sweep = load_sweep(name)
     if sweep.get("kind") == "optuna":
@@ -136,6 +136,7 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
         return []
     runs = expand(sweep, overrides)
     first = runs[0].cfg
+    validate_launcher(first.launcher)
     uri = tracking_uri_of(first)
     finished = {key for key, r in mlflow_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"}
     todo = [planned for planned in runs if planned.key not in finished]
@@ -143,8 +144,10 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     print(f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo)} finished, {len(todo)} to run, {workers} worker(s)")
 
     sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
-    parallel_sqlite = workers > 1 and uri.startswith("sqlite:///")
-    with local_tracking_server(uri, sweep_dir / "_server") if parallel_sqlite else contextlib.nullcontext(uri) as shared_uri:
+    # Jobs in processes of their own (workers, submitit) must not write one SQLite file at once: one server does.
+    parallel_sqlite = (workers > 1 or first.launcher.name != "local") and uri.startswith("sqlite:///")
+    host = first.launcher.get("tracking_host", "127.0.0.1")
+    with local_tracking_server(uri, sweep_dir / "_server", host) if parallel_sqlite else contextlib.nullcontext(uri) as shared_uri:
         parent = tracking.RunTracker(shared_uri, sweep["name"], sweep_dir / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
                                      {"sweep": sweep["name"], "kind": "sweep"},
                                      {"sweep.file": str(SWEEPS_DIR / f"{name}.yaml"), "sweep.overrides": " ".join(overrides)})
@@ -156,7 +159,7 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
                 tags = {"row": cell.row, "param": cell.param, "value": str(cell.value), "mlflow.parentRunId": parent_id,
                         "cells": "; ".join(f"{c.row} {c.param}={c.value}" for c in planned.cells)}
                 jobs.append((planned.key, planned.cfg, tags))
-            codes = launch_local(jobs, workers, shared_uri)
+            codes = launch(jobs, first.launcher, shared_uri)
     failed = [job[0] for job, code in zip(jobs, codes) if code != 0]
     if failed:
         print(f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); re-run the sweep to retry them")
@@ -187,20 +190,38 @@ def status(name: str, overrides: list[str]) -> str:
     return "\n".join(lines)
 
 
+PRESETS = ("thesis", "standard")  # conf/preset/: critic targets at insertion (the thesis), at sampling (standard TD3)
+
+
+def split_preset(overrides: list[str]) -> tuple[str, list[str]]:
+    """The preset asked for (the last `preset=`, else conf/config.yaml's default) and the other overrides:
+    the report expands the sweep once per preset, whichever preset the command named."""
+    asked = [o.partition("=")[2] for o in overrides if o.partition("=")[0] == "preset"]
+    return (asked[-1] if asked else PRESETS[0]), [o for o in overrides if o.partition("=")[0] != "preset"]
+
+
 def report(name: str, overrides: list[str]) -> dict[str, Path]:
-    """Table 6.1 (ours beside the thesis's), the findings' verdicts and Figs. 6.6-6.10, from MLflow."""
+    """Table 6.1 for the preset asked for (ours beside the thesis's), each finding's verdict under every preset
+    (does it still hold with standard TD3's targets?) and Figs. 6.6-6.10, from MLflow."""
     from platform import report as reporting
 
     sweep = load_sweep(name)
-    runs = expand(sweep, overrides)
-    uri = tracking_uri_of(runs[0].cfg)
-    out_dir = Path(runs[0].cfg.output_dir).resolve() / sweep["name"] / "_report"
-    scores, curves = reporting.collect(uri, sweep["name"], keys_by_cell(runs), metric=sweep["metric"])
+    asked, rest = split_preset(overrides)
+    presets = [asked, *(p for p in PRESETS if p != asked)]
+    runs = {preset: expand(sweep, [*rest, f"preset={preset}"]) for preset in presets}
+    first = runs[asked][0].cfg
+    uri = tracking_uri_of(first)
+    out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
+    collected = {preset: reporting.collect(uri, sweep["name"], keys_by_cell(runs[preset]), metric=sweep["metric"])
+                 for preset in presets}
     thesis_csv = SWEEPS_DIR / sweep.get("thesis_table", "table_6_1.csv")
-    table = reporting.build_table(sweep, scores, thesis_csv, sweep["metric"])
-    findings = [reporting.evaluate_finding(finding, scores) for finding in sweep.get("findings", [])]
-    figures = reporting.learning_curve_figures(sweep, curves, out_dir)
-    files = reporting.write_report(out_dir, table, findings, figures)
+    tables = {preset: reporting.build_table(sweep, scores, thesis_csv, f"{sweep['metric']}, preset={preset}")
+              for preset, (scores, _) in collected.items()}
+    findings = {preset: [reporting.evaluate_finding(finding, scores) for finding in sweep.get("findings", [])]
+                for preset, (scores, _) in collected.items()}
+    other_tables = {p: tables[p] for p in presets[1:] if not all(entry["missing"] for entry in tables[p])}
+    figures = reporting.learning_curve_figures(sweep, collected[asked][1], out_dir)
+    files = reporting.write_report(out_dir, tables[asked], findings, figures, other_tables)
     parent = tracking.RunTracker(uri, sweep["name"], out_dir.parent / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
                                  {"sweep": sweep["name"], "kind": "sweep"}, {})
     parent.start()

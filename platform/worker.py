@@ -1,4 +1,4 @@
-"""`python -m platform.worker RUN.yaml TAGS.json`: one run of a sweep in its own process.
+"""`python -m platform.worker RUN.yaml TAGS.json`, or a submitit job: one run of a sweep in its own process.
 
 The launcher writes each run's resolved config, so a worker trains exactly what the sweep expanded, without
 composing it again. It runs from the repository root, where `platform` is this package.
@@ -7,10 +7,31 @@ import json
 import sys
 from pathlib import Path
 
+import submitit
 from omegaconf import OmegaConf
 
 from platform.run import run
 
+
+def run_files(config_file: str, tags_file: str) -> dict:
+    """The run of a config file written by the launcher, tagged with the sweep's tags; its summary."""
+    return run(OmegaConf.load(config_file), extra_tags=json.loads(Path(tags_file).read_text()))
+
+
+class SweepJob(submitit.helpers.Checkpointable):
+    """One sweep run as a submitit job (launchers submitit_local and slurm): `run_files` in the job process.
+
+    Checkpointable, so a job is requeued instead of lost: when SLURM's time limit nears or a preemption
+    sends submitit's USR2 signal, submitit calls `checkpoint` (the default: this same call again), requeues
+    the job and exits through SystemExit, which run() reports to MLflow as KILLED. The requeued job calls
+    run() again, and run() resumes the run from its last checkpoint (saved at every evaluation) in the same
+    MLflow run. run() installs its own SIGTERM handler over submitit's (which only logs the signal): SIGTERM
+    from `scancel`, `scontrol requeue` or a preemption without the user signal also stops the run as KILLED,
+    and if SLURM requeues the job it resumes the same way."""
+
+    def __call__(self, config_file: str, tags_file: str) -> dict:
+        return run_files(config_file, tags_file)
+
+
 if __name__ == "__main__":
-    config_file, tags_file = map(Path, sys.argv[1:3])
-    run(OmegaConf.load(config_file), extra_tags=json.loads(tags_file.read_text()))
+    run_files(*sys.argv[1:3])

@@ -1,0 +1,189 @@
+"""The submitit launchers: a sweep's runs as submitit jobs on this machine, and as SLURM jobs on a real
+one-node cluster on loopback that the test setup starts (tests/slurm_cluster.py)."""
+import importlib.util
+import json
+import subprocess
+import sys
+import sysconfig
+import threading
+import time
+from pathlib import Path
+
+import cloudpickle
+import pytest
+import slurm_cluster
+from mlflow import MlflowClient
+
+from platform.build import ConfigError
+from platform.launch import launch, local_tracking_server, submitit_executor, validate_launcher, wait_for_slurm
+from platform.run import run_identity
+from platform.sweep import compose_run, run_sweep
+
+ROOT = Path(__file__).resolve().parents[1]
+SLURM_RESOURCES = ["launcher=slurm", f"launcher.partition={slurm_cluster.PARTITION}", "launcher.cpus_per_task=1",
+                   "launcher.mem_gb=1", "launcher.timeout_min=30"]
+
+
+@pytest.fixture(scope="module")
+def slurm(tmp_path_factory):
+    """The loopback cluster's client environment (SLURM_CONF); a clear failure, not a skip, without SLURM."""
+    missing = slurm_cluster.missing_programs()
+    if missing:
+        pytest.fail(f"SLURM is not installed (missing {', '.join(missing)}); .ci/run installs it: "
+                    "apt-get install slurmctld slurmd slurm-client munge", pytrace=False)
+    with slurm_cluster.loopback_cluster(tmp_path_factory.mktemp("slurm")) as env:
+        yield env
+
+
+def sweep_command(tmp_path: Path, *overrides: str) -> list[str]:
+    return [sys.executable, "-m", "platform", "sweep=smoke_grid", "seeds=1", "budget.episodes=4", "progress=false",
+            "threads=1", "env.num_threads=1", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+            *overrides]
+
+
+def assert_sweep_runs_once(tmp_path: Path, command: list[str], env: dict | None = None) -> str:
+    """All 3 runs of the smoke grid finish once, tagged as the sweep's children; a rerun skips them all."""
+    first = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True)
+    assert first.returncode == 0, first.stdout[-3000:] + first.stderr[-3000:]
+    assert "3 runs, 0 finished, 3 to run" in first.stdout
+    assert "run(s) failed" not in first.stdout, first.stdout[-3000:]
+    second = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True)
+    assert second.returncode == 0, second.stderr[-3000:]
+    assert "3 runs, 3 finished, 0 to run" in second.stdout
+
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    experiment = client.get_experiment_by_name("smoke_grid")
+    runs = client.search_runs([experiment.experiment_id])
+    children = [r for r in runs if r.data.tags.get("kind") != "sweep"]
+    parents = [r for r in runs if r.data.tags.get("kind") == "sweep"]
+    assert len(parents) == 1
+    assert len(children) == 3 and len({r.data.tags["run_key"] for r in children}) == 3
+    for child in children:
+        assert child.info.status == "FINISHED"
+        assert child.data.tags["mlflow.parentRunId"] == parents[0].info.run_id
+        assert {"row", "param", "value", "seed", "run_key"} <= set(child.data.tags)
+    return first.stdout
+
+
+def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
+    where = [f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+    bad = {"launcher=submitit_local launcher.workers=0": "launcher.workers: expected a positive int",
+           "launcher=slurm launcher.mem_gb=-2": "launcher.mem_gb: expected a positive number",
+           "launcher=slurm launcher.timeout_min=1.5": "launcher.timeout_min: expected a positive int",
+           "launcher=slurm launcher.partition=''": "launcher.partition: expected a partition name",
+           "launcher=slurm launcher.tracking_host=0.0.0.0": "launcher.tracking_host: expected an address",
+           "launcher.name=pbs": "launcher: unknown launcher 'pbs'"}
+    for overrides, message in bad.items():
+        with pytest.raises(ConfigError, match=f"^{message}"):
+            validate_launcher(compose_run(overrides.split()).launcher)
+    with pytest.raises(ConfigError, match="^launcher.workers: expected a positive int"):
+        run_sweep("smoke_grid", ["launcher=slurm", "launcher.workers=-1", *where])
+    assert not (tmp_path / "mlflow.db").exists()  # the sweep checked before it started anything
+    out = subprocess.run([sys.executable, "-m", "platform", "sweep=smoke_grid", "launcher=pbs", *where],
+                         cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 2
+    assert out.stderr.strip().splitlines() == ["config error: launcher: no 'pbs' in conf/launcher/ (available: local, slurm, submitit_local)"]
+
+
+@pytest.mark.slow
+def test_submitit_local_runs_the_sweep_once_and_rerun_skips(tmp_path):
+    assert_sweep_runs_once(tmp_path, sweep_command(tmp_path, "launcher=submitit_local"))
+    folder = tmp_path / "runs" / "smoke_grid" / "_submitit"
+    assert len(list(folder.glob("*_result.pkl"))) == 3  # each run was a submitit job
+
+
+@pytest.mark.slow
+def test_slurm_runs_the_sweep_once_and_rerun_skips(tmp_path, slurm):
+    stdout = assert_sweep_runs_once(tmp_path, sweep_command(tmp_path, *SLURM_RESOURCES, "launcher.workers=2"), env=slurm)
+    array_id = stdout.split("submitted 3 SLURM job(s) as job ")[1].split(" ")[0]
+    script = (tmp_path / "runs" / "smoke_grid" / "_submitit" / f"{array_id}_submission.sh").read_text()
+    assert "#SBATCH --array=0-2%2" in script and f"#SBATCH --partition={slurm_cluster.PARTITION}" in script
+    assert f"#SBATCH --chdir={ROOT}" in script
+    listed = subprocess.run(["squeue", "--noheader", "--array", "--states=all", "--format=%i %T", f"--jobs={array_id}"],
+                            env=slurm, capture_output=True, text=True, check=True).stdout.split("\n")
+    assert sorted(line for line in listed if line) == [f"{array_id}_{i} COMPLETED" for i in range(3)]
+
+
+def job_platform_probe() -> dict:
+    """Runs inside a SLURM job: the stdlib platform API through whichever `platform` the job imported."""
+    import os
+    import platform
+
+    import mlflow
+    import numpy
+    import torch
+
+    return {"file": platform.__file__, "is_package": hasattr(platform, "__path__"), "cwd": os.getcwd(),
+            "job_id": os.environ.get("SLURM_JOB_ID"), "system": platform.system(), "python_version": platform.python_version(),
+            "uname": list(platform.uname()), "machine": platform.machine(),
+            "versions": [torch.__version__, mlflow.__version__, numpy.__version__]}
+
+
+@pytest.mark.slow
+def test_stdlib_platform_api_inside_a_slurm_job(tmp_path, slurm, monkeypatch):
+    monkeypatch.setenv("SLURM_CONF", slurm["SLURM_CONF"])
+    launcher = compose_run([*SLURM_RESOURCES, f"output_dir={tmp_path}"]).launcher
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])  # the job cannot import this test module
+    try:
+        job = submitit_executor(launcher, "platform-probe").submit(job_platform_probe)
+    finally:
+        cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
+    assert wait_for_slurm([job], poll_s=1) == [None]
+    result = job.result()
+
+    spec = importlib.util.spec_from_file_location("stdlib_platform", Path(sysconfig.get_paths()["stdlib"]) / "platform.py")
+    stdlib = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(stdlib)
+    import mlflow
+    import numpy
+    import torch
+
+    assert result["is_package"] and result["file"] == str(ROOT / "platform" / "__init__.py") and result["cwd"] == str(ROOT)
+    assert result["job_id"] == job.job_id
+    assert (result["system"], result["python_version"], result["machine"]) == (stdlib.system(), stdlib.python_version(), stdlib.machine())
+    assert result["uname"] == list(stdlib.uname())
+    assert result["versions"] == [torch.__version__, mlflow.__version__, numpy.__version__]
+
+
+def wait_for_checkpoint_after_eval(run_dir: Path, step: int, timeout_s: float = 600) -> None:
+    """Until the checkpoint saved right after the evaluation at `step` is on disk (it is replaced atomically)."""
+    deadline = time.time() + timeout_s
+    while time.time() < deadline:
+        metrics, checkpoint = run_dir / "metrics.jsonl", run_dir / "checkpoint.pt"
+        lines = metrics.read_text().split("\n")[:-1] if metrics.exists() else []  # not a line being written
+        records = [json.loads(line) for line in lines]
+        evaluated = [r["time"] for r in records if r["step"] == step and "eval/success" in r["metrics"]]
+        if evaluated and checkpoint.exists() and checkpoint.stat().st_mtime > evaluated[0]:
+            return
+        time.sleep(0.5)
+    raise AssertionError(f"no checkpoint after the evaluation at step {step} in {run_dir}")
+
+
+@pytest.mark.slow
+def test_preempted_slurm_job_is_requeued_and_resumes_from_its_checkpoint(tmp_path, slurm, monkeypatch):
+    """submitit's preemption signal (USR2) mid-run: the job requeues itself, the run resumes from its last
+    checkpoint in the same MLflow run and finishes once, with every evaluation logged once."""
+    monkeypatch.setenv("SLURM_CONF", slurm["SLURM_CONF"])
+    cfg = compose_run([*SLURM_RESOURCES, "budget=smoke", "budget.episodes=12", "budget.eval_every_rounds=1", "progress=false",
+                       "threads=1", "env.num_threads=1", f"output_dir={tmp_path}/runs", "tracking.experiment=preemption"])
+    key, run_dir = run_identity(cfg)
+    codes = []
+    with local_tracking_server(f"sqlite:///{tmp_path}/mlflow.db", tmp_path / "_server") as uri:
+        sweep = threading.Thread(target=lambda: codes.extend(launch([(key, cfg, {"row": "preempted"})], cfg.launcher, uri)),
+                                 daemon=True)
+        sweep.start()
+        wait_for_checkpoint_after_eval(run_dir, step=4)  # then rounds 2 and 3 of 3 are still to train
+        job_id = next((tmp_path / "runs" / "preemption" / "_submitit").glob("*_submission.sh")).name.split("_")[0]
+        subprocess.run(["scancel", "--signal=USR2", job_id], env=slurm, check=True)
+        sweep.join(timeout=600)
+    assert codes == [0]
+    log = (tmp_path / "runs" / "preemption" / "_submitit" / f"{job_id}_0_log.out").read_text()  # both attempts
+    assert "this job is preempted" in log and f"Requeued job {job_id}" in log
+    assert log.count("Starting with JobEnvironment") == 2 and log.count("Job completed successfully") == 1
+
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    runs = client.search_runs([client.get_experiment_by_name("preemption").experiment_id])
+    assert len(runs) == 1 and runs[0].info.status == "FINISHED" and runs[0].data.tags["run_key"] == key
+    records = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    assert [r["step"] for r in records if "eval/success" in r["metrics"]] == [0, 4, 8, 12]  # resumed, not restarted
+    assert sorted(m.step for m in client.get_metric_history(runs[0].info.run_id, "eval/success")) == [0, 4, 8, 12]
