@@ -12,6 +12,7 @@ Verdict rules (`evaluate_finding`), on the bootstrap CI of a difference of cell 
 - equivalent (the cells do not differ): contradicted if some pairwise CI lies entirely outside
   [-margin, margin]; holds if every pairwise CI lies inside (-margin, margin).
 - anything else, or a cell with fewer than 2 finished seeds: inconclusive.
+- no finished run in any of the finding's cells: no runs (e.g. a preset nobody ran).
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ History = list[tuple[int, float]]  # (training episodes, success rate in [0, 1])
 
 FAILED_THRESHOLD = 10.0  # percent: the thesis's "failed experiment" (Fig. 6.7)
 MIN_SEEDS = 2  # below this a cell has no spread, so no verdict
-HOLDS, CONTRADICTED, INCONCLUSIVE = "holds", "contradicted", "inconclusive"
+HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
 CAVEAT = "At budgets below `thesis` or with few seeds, verdicts are not evidence about the thesis."
 
 
@@ -154,6 +155,8 @@ def evaluate_finding(finding: Mapping, scores_by_cell: Mapping[Cell, Sequence[fl
     scores = {cell: list(scores_by_cell.get(cell, [])) for cell in cells}
     result = {"id": finding["id"], "claim": finding["claim"], "kind": kind,
               "estimate": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_improvement": math.nan}
+    if not any(scores.values()):
+        return {**result, "verdict": NO_RUNS, "reason": "no finished run in any of its cells"}
     short = [cell for cell in cells if len(scores[cell]) < MIN_SEEDS]
     if short:
         names = ", ".join(f"{_cell_name(cell)} has {len(scores[cell])}" for cell in short)
@@ -432,28 +435,53 @@ def _number(x: float, digits: int = 1) -> str:
     return f"{x:.{digits}f}" if math.isfinite(x) else "n/a"
 
 
-def _findings_markdown(findings: Sequence[Mapping], figures: Sequence[Path], out_dir: Path) -> str:
-    lines = ["# Findings of Table 6.1", "", CAVEAT, "",
+PRESET_NOTE = ("preset=thesis: each critic target computed once, when its item enters the buffer (the thesis's "
+               "code). preset=standard: targets recomputed from the current target networks whenever a batch is "
+               "sampled, with standard TD3's other choices (conf/preset/standard.yaml).")
+
+
+def _verdicts_by_preset(findings_by_preset: Mapping[str, Sequence[Mapping]]) -> list[str]:
+    """One row per finding, one verdict column per preset: does the claim survive the other targets?"""
+    presets = list(findings_by_preset)
+    lines = [_md_row("ID", "Claim", "Kind", *(f"Verdict (preset={p})" for p in presets)), "|---" * (3 + len(presets)) + "|"]
+    for same_finding in zip(*findings_by_preset.values()):
+        first = same_finding[0]
+        lines.append(_md_row(first["id"], first["claim"], first["kind"], *(f["verdict"] for f in same_finding)))
+    return lines
+
+
+def _finding_details(findings: Sequence[Mapping]) -> list[str]:
+    """Estimates and reasons of one preset; one line instead of a table of n/a when nothing ran under it."""
+    if findings and all(f["verdict"] == NO_RUNS for f in findings):
+        return ["No finished runs."]
+    lines = [_md_row("ID", "Estimate", "CI", "P(improvement)", "Verdict", "Why"), "|---|---|---|---|---|---|"]
+    lines += [_md_row(f["id"], _number(f["estimate"]), f"[{_number(f['ci_low'])}, {_number(f['ci_high'])}]",
+                      _number(f["p_improvement"], 2), f["verdict"], f["reason"]) for f in findings]
+    return lines
+
+
+def _findings_markdown(findings_by_preset: Mapping[str, Sequence[Mapping]], figures: Sequence[Path], out_dir: Path) -> str:
+    lines = ["# Findings of Table 6.1", "", CAVEAT, "", PRESET_NOTE, "", *_verdicts_by_preset(findings_by_preset), "",
              "Differences are in percentage points of the run score (mean of all evaluations); CIs are "
-             "percentile-bootstrap intervals; P(improvement) = P(a random a-run scores above a random b-run).", "",
-             _md_row("ID", "Claim", "Kind", "Estimate", "CI", "P(improvement)", "Verdict", "Why"),
-             "|---|---|---|---|---|---|---|---|"]
-    lines += [_md_row(f["id"], f["claim"], f["kind"], _number(f["estimate"]),
-                      f"[{_number(f['ci_low'])}, {_number(f['ci_high'])}]", _number(f["p_improvement"], 2),
-                      f["verdict"], f["reason"]) for f in findings]
+             "percentile-bootstrap intervals; P(improvement) = P(a random a-run scores above a random b-run)."]
+    for preset, findings in findings_by_preset.items():
+        lines += ["", f"## preset={preset}", "", *_finding_details(findings)]
     if figures:
         lines += ["", "## Figures", ""]
         lines += [f"- [{Path(p).name}]({os.path.relpath(p, out_dir)})" for p in figures]
     return "\n".join(lines) + "\n"
 
 
-def write_report(out_dir: str | Path, table: Sequence[Mapping], findings: Sequence[Mapping],
-                 figures: Sequence[Path] = ()) -> dict[str, Path]:
-    """table.md/.tex/.csv and findings.md (which links the figures); returns every file by name, figures too."""
+def write_report(out_dir: str | Path, table: Sequence[Mapping], findings_by_preset: Mapping[str, Sequence[Mapping]],
+                 figures: Sequence[Path] = (), other_tables: Mapping[str, Sequence[Mapping]] | None = None) -> dict[str, Path]:
+    """table.md/.tex/.csv (the preset asked for), findings.md (a verdict column per preset, linking the
+    figures), and table_<preset>.md/.csv for each of `other_tables`; returns every file by name, figures too."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     texts = {"table.md": to_markdown(table), "table.tex": to_latex(table), "table.csv": to_csv(table),
-             "findings.md": _findings_markdown(findings, figures, out_dir)}
+             "findings.md": _findings_markdown(findings_by_preset, figures, out_dir)}
+    for preset, other in (other_tables or {}).items():
+        texts[f"table_{preset}.md"], texts[f"table_{preset}.csv"] = to_markdown(other), to_csv(other)
     written = {}
     for name, text in texts.items():
         written[name] = out_dir / name

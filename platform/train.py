@@ -95,6 +95,11 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
     if resume and checkpoint.exists():
         counters = load_checkpoint(checkpoint, agent, buffer, env)
         tracker.truncate_history(counters["episodes"])
+        # Where it picked up, in the log and in MLflow: a resumed run must be told apart from one restarted.
+        print(f"resumed from {checkpoint} at {counters['episodes']} episodes (round {counters['round']})", flush=True)
+        tracker.set_tags({"resumed_from_episodes": counters["episodes"]})
+    else:  # a fresh start, or a run killed before its first checkpoint: what it logged is redone
+        tracker.truncate_history(-1)
 
     progress = tqdm(total=rounds * env.num_envs, initial=counters["episodes"], unit="ep", disable=not cfg.progress, dynamic_ncols=True)
     evaluation, stopped_early = {}, False

@@ -133,6 +133,47 @@ def test_missing_cell_is_inconclusive_with_a_reason():
         pair("smaller", HIGH, LOW)
 
 
+HTD3_GRID = Path(__file__).resolve().parents[1] / "sweeps" / "htd3_grid.yaml"
+
+
+def thesis_like_scores(means: dict) -> dict:
+    """10 seeds per cell, spread ±1.5 points around the given cell means: tight enough for clear verdicts."""
+    return {cell: list(mean + np.linspace(-1.5, 1.5, 10)) for cell, mean in means.items()}
+
+
+@needs_thesis_csv
+def test_the_thesis_numbers_satisfy_the_htd3_grid_findings_and_flipped_numbers_contradict_them():
+    """F1-F6 exactly as sweeps/htd3_grid.yaml states them (greater, not_greater, equivalent), on scores around
+    Table 6.1's means: the thesis's own table must support its conclusions; each number moved against its
+    claim must contradict it; a preset without runs gives "no runs"."""
+    import yaml
+
+    sweep = yaml.safe_load(HTD3_GRID.read_text())
+    findings = {f["id"]: f for f in sweep["findings"]}
+    assert {f: findings[f]["kind"] for f in findings} == {"F1": "greater", "F2": "greater", "F3": "not_greater",
+                                                         "F4": "equivalent", "F5": "greater", "F6": "greater"}
+    sweep_cells = {(row["label"], value) for row in sweep["rows"] for value in row["values"]}
+    for finding in findings.values():
+        refs = finding.get("cells") or [finding["a"], finding["b"]]
+        assert {(ref["row"], ref["value"]) for ref in refs} <= sweep_cells, finding["id"]  # a typo would read "no runs"
+
+    with open(THESIS_CSV, newline="") as f:
+        means = {(r["row"], float(r["value"])): float(r["mean_success_rate_percent"]) for r in csv.DictReader(f)}
+    thesis = {i: report.evaluate_finding(f, thesis_like_scores(means))["verdict"] for i, f in findings.items()}
+    assert thesis == {"F1": "holds", "F2": "holds", "F3": "holds", "F4": "holds", "F5": "holds", "F6": "holds"}
+
+    flipped = {**means,
+               ("default (ada-step TD)", 0.1): 30.0,   # F1: ada-step now below 1-step's 38.92
+               ("AS (ada-step TD)", 5.0): 40.0,        # F2: n = 5 below n = 1's 48.49
+               ("AS (1-step TD)", 5.0): 50.0,          # F3: n = 5 improves on n = 1's 38.92
+               ("BN (bottleneck size)", 200.0): 60.0,  # F4: |z| = 200 far from 80.92 and 83.75
+               ("BN (exploration)", 0.0): 90.0,        # F5: no noise beats p = 0.5's 84.66
+               ("H-TD3", 0.5): 95.0}                   # F6: H-TD3 above BN's 84.66
+    verdicts = {i: report.evaluate_finding(f, thesis_like_scores(flipped))["verdict"] for i, f in findings.items()}
+    assert verdicts == {i: "contradicted" for i in findings}
+    assert {report.evaluate_finding(f, {})["verdict"] for f in findings.values()} == {"no runs"}
+
+
 # -- table -----------------------------------------------------------------------------------------
 
 SWEEP = {
@@ -176,17 +217,28 @@ def test_build_table_and_renderers_against_the_thesis_csv():
 @needs_thesis_csv
 def test_write_report(tmp_path):
     table = report.build_table(SWEEP, {("default (ada-step TD)", 0.1): [30.0, 40.0]}, THESIS_CSV, "eval/success")
-    findings = [pair("greater", HIGH, LOW), {**pair("greater", HIGH, [1.0]), "claim": "|z| does not matter"}]
+    standard = report.build_table(SWEEP, {("default (ada-step TD)", 1.0): [70.0, 80.0]}, THESIS_CSV, "eval/success")
+    findings = {"thesis": [pair("greater", HIGH, LOW), {**pair("greater", HIGH, [1.0]), "claim": "|z| does not matter"}],
+                "standard": [pair("greater", LOW, HIGH), pair("greater", [], [])]}
     figure = tmp_path / "figs" / "fig_6_6.png"
     figure.parent.mkdir()
     figure.write_bytes(b"png")
-    written = report.write_report(tmp_path / "out", table, findings, [figure])
-    assert {"table.md", "table.tex", "table.csv", "findings.md", "fig_6_6.png"} <= set(written)
+    written = report.write_report(tmp_path / "out", table, findings, [figure], {"standard": standard})
+    assert {"table.md", "table.tex", "table.csv", "findings.md", "fig_6_6.png", "table_standard.md",
+            "table_standard.csv"} <= set(written)
     assert written["table.md"].read_text() == report.to_markdown(table)
+    assert written["table_standard.csv"].read_text() == report.to_csv(standard)
     text = written["findings.md"].read_text()
-    assert report.CAVEAT in text and "| holds |" in text and "inconclusive" in text and "too few finished seeds" in text
+    assert report.CAVEAT in text and report.PRESET_NOTE in text and "too few finished seeds" in text
+    assert "| ID | Claim | Kind | Verdict (preset=thesis) | Verdict (preset=standard) |" in text
+    assert "| T | a vs b | greater | holds | contradicted |" in text
+    assert "| T | \\|z\\| does not matter | greater | inconclusive | no runs |" in text  # a "|" inside a cell does not split the row
+    thesis_part, standard_part = text.split("## preset=thesis")[1].split("## preset=standard")
+    assert "| T | " in thesis_part and "| holds | the CI of a - b lies above 0 |" in thesis_part
+    assert "| contradicted | the CI of a - b lies below 0 |" in standard_part and "no finished run" in standard_part
     assert "../figs/fig_6_6.png" in text
-    assert "\\|z\\| does not matter" in text  # a "|" inside a cell does not split the table row
+    nothing = report.write_report(tmp_path / "none", table, {"thesis": findings["thesis"], "standard": [pair("greater", [], [])]})
+    assert nothing["findings.md"].read_text().split("## preset=standard")[1].strip() == "No finished runs."
 
 
 # -- figures ---------------------------------------------------------------------------------------

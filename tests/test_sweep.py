@@ -1,12 +1,21 @@
 """Sweeps as data: expansion of Table 6.1's grid, duplicates run once, re-running skips finished runs."""
+import csv
+import json
+import os
+import re
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+import torch
+from mlflow import MlflowClient
 
 from platform.build import ConfigError
-from platform.sweep import expand, keys_by_cell, load_sweep
+from platform.sweep import expand, keys_by_cell, load_sweep, report
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -71,3 +80,214 @@ def test_smoke_grid_runs_once_and_rerun_skips_finished(tmp_path):
                             cwd=ROOT, capture_output=True, text=True)
     assert status.returncode == 0, status.stderr[-3000:]
     assert "0 of 3 runs left" in status.stdout
+
+
+# -- the report: both presets, the numbers, determinism ----------------------------------------------
+
+F1_ROW = "| F1 | ada-step beats 1-step for default at p_explore = 0.1 | greater |"
+
+
+def log_finished_runs(client: MlflowClient, experiment_id: str, runs, levels: dict[str, list[float]]) -> None:
+    """A FINISHED MLflow run for each planned run whose first cell's row is in `levels`: seed i evaluates
+    levels[row][i] at steps 0 and 4, so its score is 100 * that level."""
+    for planned in runs:
+        row = planned.cells[0].row
+        if row in levels:
+            run = client.create_run(experiment_id, tags={"run_key": planned.key, "row": row})
+            for step in (0, 4):
+                client.log_metric(run.info.run_id, "eval/success", levels[row][planned.seed], step=step)
+            client.set_terminated(run.info.run_id, "FINISHED")
+
+
+def table_means(path: Path) -> dict[tuple[str, str], float | None]:
+    return {(r["row"], r["value"]): None if r["missing"] == "True" else float(r["mean"]) for r in csv.DictReader(path.open())}
+
+
+def test_report_gives_each_finding_a_verdict_per_preset(tmp_path):
+    """Runs of preset=thesis and preset=standard share one experiment; the report expands the sweep for each,
+    so each finding gets a verdict column per preset ("no runs" until that preset ran), while the main table
+    is the preset the command asked for and the other preset's table goes to table_<preset>.csv."""
+    overrides = ["seeds=2", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    experiment_id = client.create_experiment("smoke_grid", artifact_location=(tmp_path / "artifacts").as_uri())
+    sweep = load_sweep("smoke_grid")
+    thesis_runs, standard_runs = (expand(sweep, [*overrides, f"preset={p}"]) for p in ("thesis", "standard"))
+    assert not {r.key for r in thesis_runs} & {r.key for r in standard_runs}
+    assert {r.key for r in thesis_runs} == {r.key for r in expand(sweep, overrides)}  # thesis is the default
+
+    log_finished_runs(client, experiment_id, thesis_runs,
+                      {"default (1-step TD)": [0.2, 0.3], "default (ada-step TD)": [0.6, 0.7], "AS (ada-step TD)": [0.5, 0.5]})
+    files = report("smoke_grid", overrides)
+    assert f"{F1_ROW} holds | no runs |" in files["findings.md"].read_text()
+    assert "table_standard.csv" not in files
+    thesis_means = {("default (1-step TD)", "0.1"): pytest.approx(25.0), ("default (ada-step TD)", "0.1"): pytest.approx(65.0),
+                    ("AS (ada-step TD)", "1"): pytest.approx(65.0), ("AS (ada-step TD)", "3"): pytest.approx(50.0)}
+    assert table_means(files["table.csv"]) == thesis_means
+
+    log_finished_runs(client, experiment_id, standard_runs, {"default (1-step TD)": [0.6, 0.7], "default (ada-step TD)": [0.2, 0.3]})
+    standard_means = {("default (1-step TD)", "0.1"): pytest.approx(65.0), ("default (ada-step TD)", "0.1"): pytest.approx(25.0),
+                      ("AS (ada-step TD)", "1"): pytest.approx(25.0), ("AS (ada-step TD)", "3"): None}
+    files = report("smoke_grid", overrides)
+    findings = files["findings.md"].read_text()
+    assert "| ID | Claim | Kind | Verdict (preset=thesis) | Verdict (preset=standard) |" in findings
+    assert f"{F1_ROW} holds | contradicted |" in findings
+    assert table_means(files["table.csv"]) == thesis_means and "preset=thesis" in files["table.md"].read_text()
+    assert table_means(files["table_standard.csv"]) == standard_means
+
+    files = report("smoke_grid", [*overrides, "preset=standard"])
+    findings = files["findings.md"].read_text()
+    assert f"{F1_ROW} contradicted | holds |" in findings  # the preset asked for comes first
+    assert table_means(files["table.csv"]) == standard_means and "preset=standard" in files["table.md"].read_text()
+    assert table_means(files["table_thesis.csv"]) == thesis_means
+
+    (parent,) = client.search_runs([experiment_id], filter_string="tags.run_key = 'sweep:smoke_grid'")
+    logged = client.download_artifacts(parent.info.run_id, "report/findings.md", str(tmp_path / "download"))
+    assert Path(logged).read_text() == findings  # MLflow holds the same verdict columns
+
+
+# One button: an agent that has barely trained succeeds whenever its goal is "off", so scores are neither all 0
+# nor equal across cells (with 4 buttons, seconds of training score 0 everywhere, and a mix-up would go unseen).
+ONE_BUTTON = "++env.actuators=[{kind:button,position:[0.65,0.0,0.0]}]"
+
+
+def child_runs(client: MlflowClient, experiment: str) -> list:
+    found = client.get_experiment_by_name(experiment)
+    return [r for r in client.search_runs([found.experiment_id], max_results=1000) if r.data.tags.get("kind") != "sweep"]
+
+
+def cells_of(run) -> list[tuple[str, str]]:
+    """(row, value) of every cell a run counts for, from its `cells` tag: "ROW PARAM=VALUE; ROW PARAM=VALUE"."""
+    cells = []
+    for text in run.data.tags["cells"].split("; "):
+        row, _, assignment = text.rpartition(" ")
+        cells.append((row, assignment.partition("=")[2]))
+    return cells
+
+
+@pytest.mark.slow
+def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
+    """A really finished sweep (6 runs of 2 rounds, 3 evaluations each, about a minute), then every number of
+    table.csv recomputed by hand from MLflow's eval/success histories; a second report gives the same bytes."""
+    args = ["sweep=smoke_grid", "seeds=2", "budget.episodes=8", "budget.eval_every_rounds=1", "threads=1",
+            "env.num_threads=1", ONE_BUTTON, f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+    swept = subprocess.run([sys.executable, "-m", "platform", *args, "progress=false"], cwd=ROOT, capture_output=True, text=True)
+    assert swept.returncode == 0, swept.stderr[-3000:]
+    assert "6 runs, 0 finished, 6 to run" in swept.stdout and "run(s) failed" not in swept.stdout
+    report_dir = tmp_path / "runs" / "smoke_grid" / "_report"
+    table_text, findings_text = (report_dir / "table.csv").read_text(), (report_dir / "findings.md").read_text()
+
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    children = child_runs(client, "smoke_grid")
+    assert len(children) == 6 and {r.info.status for r in children} == {"FINISHED"}
+    scores: dict[tuple[str, str], list[float]] = {}
+    for run in children:
+        history = client.get_metric_history(run.info.run_id, "eval/success")
+        assert sorted(m.step for m in history) == [0, 4, 8], run.data.tags["run_key"]  # each evaluation once
+        score = 100.0 * np.mean([m.value for m in history])
+        assert (run.data.tags["row"], run.data.tags["value"]) == cells_of(run)[0]
+        for cell in cells_of(run):
+            scores.setdefault(cell, []).append(score)
+    assert sorted(scores[("AS (ada-step TD)", "1")]) == sorted(scores[("default (ada-step TD)", "0.1")])  # shared runs
+
+    table = list(csv.DictReader(table_text.splitlines()))
+    assert {(r["row"], r["value"]) for r in table} == set(scores)
+    for entry in table:
+        mine = np.array(scores[(entry["row"], entry["value"])])
+        where = f"{entry['row']} = {entry['value']}"
+        assert int(entry["n_finished"]) == mine.size == 2, where
+        assert float(entry["mean"]) == pytest.approx(mine.mean()), where
+        assert float(entry["std"]) == pytest.approx(mine.std(ddof=1)), where
+        assert int(entry["n_failed"]) == int((mine <= 10.0).sum()), where
+        assert mine.min() <= float(entry["ci_low"]) <= mine.mean() <= float(entry["ci_high"]) <= mine.max(), where
+    assert len({entry["mean"] for entry in table}) > 1, "every cell has the same mean: a cell mix-up would go unseen"
+    assert re.search(re.escape(F1_ROW) + r" (holds|contradicted|inconclusive) \| no runs \|", findings_text)  # no standard runs
+
+    again = subprocess.run([sys.executable, "-m", "platform", "report", *args], cwd=ROOT, capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert (report_dir / "table.csv").read_text() == table_text  # bootstrap CIs from a fixed seed
+    assert (report_dir / "findings.md").read_text() == findings_text
+
+
+# -- idempotency under a real SIGKILL ----------------------------------------------------------------
+
+
+def our_workers(tmp_path: Path) -> dict[int, str]:
+    """pid -> run key of each live `platform.worker` process training a run under tmp_path (its config file
+    is <tmp_path>/.../_launch/<key>.yaml): other processes on the machine are never candidates."""
+    found = {}
+    for proc in Path("/proc").iterdir():
+        try:
+            args = [a.decode() for a in (proc / "cmdline").read_bytes().split(b"\0") if a] if proc.name.isdigit() else []
+        except OSError:  # it ended while we looked
+            continue
+        configs = [a for a in args if a.endswith(".yaml") and a.startswith(str(tmp_path))]
+        if "platform.worker" in args and configs:
+            found[int(proc.name)] = Path(configs[0]).stem
+    return found
+
+
+def kill_a_worker_after_its_first_trained_checkpoint(tmp_path: Path, run_root: Path, timeout_s: float) -> tuple[str, int]:
+    """SIGKILL one worker whose checkpoint is past round 0 and before the last round (so resuming and
+    restarting differ, and the run is not done); returns its run key and the checkpoint's episodes."""
+    deadline, seen = time.time() + timeout_s, {}
+    while time.time() < deadline:
+        for pid, key in our_workers(tmp_path).items():
+            checkpoint = run_root / key / "checkpoint.pt"
+            if not checkpoint.exists() or seen.get(key) == checkpoint.stat().st_mtime:
+                continue
+            seen[key] = checkpoint.stat().st_mtime
+            counters = torch.load(checkpoint, weights_only=False)["counters"]
+            if 1 <= counters["round"] < 4:
+                os.kill(pid, signal.SIGKILL)
+                return key, torch.load(checkpoint, weights_only=False)["counters"]["episodes"]
+        time.sleep(0.1)
+    raise AssertionError(f"no worker reached a checkpoint past round 0 within {timeout_s:.0f} s")
+
+
+def eval_steps_in_metrics_file(run_dir: Path) -> list[int]:
+    return [r["step"] for r in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines()) if "eval/success" in r["metrics"]]
+
+
+@pytest.mark.slow
+def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path):
+    """Two workers behind the sweep's MLflow server; one is SIGKILLed after a checkpoint (its MLflow run stays
+    RUNNING, the sweep reports it failed). Re-running the command resumes that run from its checkpoint, in the
+    same MLflow run: every run key once, all FINISHED, each evaluation step logged once."""
+    overrides = ["seeds=1", "launcher.workers=2", "budget.episodes=16", "budget.eval_every_rounds=1", "threads=1",
+                 "env.num_threads=1", "progress=false", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+    command = [sys.executable, "-m", "platform", "sweep=smoke_grid", *overrides]
+    run_root = tmp_path / "runs" / "smoke_grid"
+    with open(tmp_path / "first.log", "w") as log:
+        sweep = subprocess.Popen(command, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        killed, killed_at = kill_a_worker_after_its_first_trained_checkpoint(tmp_path, run_root, timeout_s=300)
+        sweep.wait(timeout=600)
+    finally:
+        if sweep.poll() is None:
+            os.killpg(sweep.pid, signal.SIGKILL)  # only on failure: the sweep we started, and its workers
+    first = (tmp_path / "first.log").read_text()
+    assert not (run_root / killed / "finished.json").exists(), f"run {killed} finished before the kill took effect"
+    assert f"1 run(s) failed: {killed}" in first, first[-3000:]
+
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    (broken,) = [r for r in child_runs(client, "smoke_grid") if r.data.tags["run_key"] == killed]
+    assert broken.info.status == "RUNNING"  # SIGKILL: nothing could mark it
+
+    second = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert second.returncode == 0, second.stderr[-3000:]
+    assert "3 runs, 2 finished, 1 to run" in second.stdout and "run(s) failed" not in second.stdout, second.stdout[-3000:]
+
+    children = child_runs(client, "smoke_grid")
+    keys = sorted(r.data.tags["run_key"] for r in children)
+    planned = sorted(p.key for p in expand(load_sweep("smoke_grid"), overrides))
+    assert keys == planned, "every run key exactly once among the MLflow child runs"
+    assert {r.info.status for r in children} == {"FINISHED"}
+    resumed = next(r for r in children if r.data.tags["run_key"] == killed)
+    assert resumed.info.run_id == broken.info.run_id  # the same MLflow run, not a second one
+    assert resumed.data.tags.get("resumed_from_episodes") == str(killed_at)
+    assert [r.data.tags.get("resumed_from_episodes") for r in children if r.data.tags["run_key"] != killed] == [None, None]
+    assert re.search(rf"resumed from \S+checkpoint\.pt at {killed_at} episodes", (run_root / "_launch" / f"{killed}.log").read_text())
+    for child in children:
+        key = child.data.tags["run_key"]
+        assert eval_steps_in_metrics_file(run_root / key) == [0, 4, 8, 12, 16], key
+        assert sorted(m.step for m in client.get_metric_history(child.info.run_id, "eval/success")) == [0, 4, 8, 12, 16], key
