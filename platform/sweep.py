@@ -24,7 +24,8 @@ from platform.build import ConfigError, validate
 
 SWEEPS_DIR = Path(__file__).resolve().parents[1] / "sweeps"
 CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
-SWEEP_KEYS = ("seeds", "n_trials")  # command-line keys that change the sweep itself rather than every run
+SWEEP_KEYS = ("seeds", "n_trials", "metric")  # command-line keys that change the sweep itself rather than every run
+METRICS = ("eval/success", "eval/success_final")  # the thesis code's success (any observation) and the text's (last step)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -56,11 +57,16 @@ def load_sweep(name: str) -> dict:
 
 
 def split_overrides(overrides: list[str]) -> tuple[dict, list[str]]:
-    """`seeds=3` and `n_trials=8` change the sweep; every other override applies to each run."""
+    """`seeds=3`, `n_trials=8` and `metric=eval/success_final` (the table's success definition) change the
+    sweep; every other override applies to each run."""
     sweep_level, per_run = {}, []
     for override in overrides:
         key, _, value = override.partition("=")
-        if key in SWEEP_KEYS:
+        if key == "metric":
+            if value not in METRICS:
+                raise ConfigError(f"metric: expected one of {', '.join(METRICS)}, got {value!r}")
+            sweep_level[key] = value
+        elif key in SWEEP_KEYS:
             if not value.isdigit() or int(value) <= 0:
                 raise ConfigError(f"{key}: expected a positive int, got {value!r}")
             sweep_level[key] = int(value)
@@ -206,6 +212,7 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
     from platform import report as reporting
 
     sweep = load_sweep(name)
+    sweep["metric"] = split_overrides(overrides)[0].get("metric", sweep["metric"])
     asked, rest = split_preset(overrides)
     presets = [asked, *(p for p in PRESETS if p != asked)]
     runs = {preset: expand(sweep, [*rest, f"preset={preset}"]) for preset in presets}

@@ -291,3 +291,12 @@ def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path):
         key = child.data.tags["run_key"]
         assert eval_steps_in_metrics_file(run_root / key) == [0, 4, 8, 12, 16], key
         assert sorted(m.step for m in client.get_metric_history(child.info.run_id, "eval/success")) == [0, 4, 8, 12, 16], key
+
+
+def test_metric_override_picks_the_success_definition_for_the_whole_sweep():
+    from platform.sweep import split_overrides
+
+    assert split_overrides(["metric=eval/success_final", "seeds=3", "budget=quick"]) == (
+        {"metric": "eval/success_final", "seeds": 3}, ["budget=quick"])
+    with pytest.raises(ConfigError, match=r"^metric: expected one of eval/success, eval/success_final"):
+        split_overrides(["metric=eval/return"])
