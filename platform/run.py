@@ -52,7 +52,7 @@ def start_from_shorter_run(cfg: DictConfig, run_dir: Path) -> str:
     check_extension(cfg)
     source = Path(cfg.extend_from)
     run_dir.mkdir(parents=True, exist_ok=True)
-    for name in (CHECKPOINT, "metrics.jsonl"):
+    for name in (CHECKPOINT, tracking.METRICS_FILE):
         shutil.copyfile(source / name, run_dir / name)
     return source.name
 
