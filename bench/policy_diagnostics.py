@@ -5,7 +5,7 @@
 
 For each run directory (its final agent, or its last checkpoint if it has not finished):
 - greedy episodes: success, toggles, the fraction of action components at the tanh limits (|a| >= 0.99),
-  the mean joint speed (fraction of each joint's limit) and the fraction of steps with a joint at the end of its
+  the policy's output pre-activations and the mean tanh derivative there, the mean joint speed (fraction of each joint's limit) and the fraction of steps with a joint at the end of its
   range. A saturated policy drives the arm into its joint limits and then holds it there, as still as a zero policy.
 - exploring episodes (the training behaviour): the step critic's mean value (over the twins) of the steps that
   made a right toggle (reward about +1), a wrong one (about -1) or none, and Q(greedy action) - Q(zero action) in
@@ -53,6 +53,14 @@ def step_values(agent, observation, goal, action) -> torch.Tensor:
     return critic(inputs(observation, goal, action)).mean(0)
 
 
+@torch.no_grad()
+def output_preactivations(agent, observation, goal) -> torch.Tensor:
+    """The policy's output layer before its tanh, at the given states: where tanh' = 1 - tanh^2 is about 0,
+    the actor's gradient cannot move the action, whatever the critic says."""
+    policy = agent.policy
+    return policy.low[:-1](policy.high(inputs(observation, goal)))
+
+
 def diagnose(run_dir: Path, rounds: int, seed: int) -> dict:
     cfg, env, agent, source = load_agent(run_dir, seed)
     result = {"run_dir": str(run_dir), "agent": cfg.agent.name, "n": cfg.agent.n, "weights": source}
@@ -63,6 +71,7 @@ def diagnose(run_dir: Path, rounds: int, seed: int) -> dict:
     episodes = torch.cat([episode for episode, _ in greedy])
     action, observation = episodes["action"], episodes["observation"]
     joints = env.action_dim
+    preactivation = output_preactivations(agent, observation, episodes["goal"])
     result["greedy"] = {
         "success": sum(stats["success"] for _, stats in greedy) / rounds,
         "success_final": sum(stats["success_final"] for _, stats in greedy) / rounds,
@@ -71,6 +80,8 @@ def diagnose(run_dir: Path, rounds: int, seed: int) -> dict:
         "mean_abs_action": action.abs().mean().item(),
         "mean_joint_speed": observation[..., joints:2 * joints].abs().mean().item(),
         "steps_with_a_joint_at_its_limit": (observation[..., :joints].abs() >= 0.98).any(-1).float().mean().item(),
+        "output_preactivation_mean_abs": preactivation.abs().mean().item(),
+        "output_tanh_gradient_mean": (1 - torch.tanh(preactivation) ** 2).mean().item(),
         "q_greedy_minus_q_zero_action": (step_values(agent, observation, episodes["goal"], action)
                                          - step_values(agent, observation, episodes["goal"], torch.zeros_like(action))).mean().item(),
     }
