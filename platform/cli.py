@@ -77,6 +77,22 @@ def composition_error(error: ConfigCompositionException) -> str:
     return " ".join(str(error).split())
 
 
+def check_composition(args: list[str]) -> None:
+    """Compose a single run's config before Hydra's app does, so that an unknown choice (`launcher=nope`)
+    or key is one `config error:` line, as for sweeps, instead of Hydra's multi-line message. Command lines
+    with Hydra flags (`-m`, `--cfg`, ...) go to Hydra unchecked: its own handling of them is what they ask for."""
+    if any(a.startswith("-") for a in args):
+        return
+    from hydra import compose, initialize_config_dir
+
+    try:
+        with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
+            compose(config_name="config", overrides=args)
+    except ConfigCompositionException as error:
+        print(f"config error: {composition_error(error)}", file=sys.stderr)
+        sys.exit(2)
+
+
 def main() -> None:
     args = sys.argv[1:]
     if args[:1] == ["list"]:
@@ -84,4 +100,5 @@ def main() -> None:
     elif args[:1] in (["status"], ["report"]) or any(a.startswith("sweep=") for a in args):
         sweep_command(args)
     else:
+        check_composition(args)
         app()

@@ -70,6 +70,18 @@ def test_cli_reports_config_error_before_anything_runs(tmp_path):
     assert not (tmp_path / "runs").exists() and not (tmp_path / "m.db").exists()
 
 
+@pytest.mark.parametrize("override, line", [
+    ("launcher=nope", "config error: launcher: no 'nope' in conf/launcher/ (available: local, slurm, submitit_local)"),
+    ("budget.nope=3", "config error: budget.nope: not a key of the config (+budget.nope=... would add it)"),
+])
+def test_cli_reports_a_composition_error_of_a_single_run_in_one_line(tmp_path, override, line):
+    out = subprocess.run([sys.executable, "-m", "platform", override, f"output_dir={tmp_path}/runs"],
+                         cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 2
+    assert out.stderr.strip().splitlines() == [line]
+    assert not (tmp_path / "runs").exists()
+
+
 def test_cli_list_names_every_kind():
     out = subprocess.run([sys.executable, "-m", "platform", "list"], cwd=ROOT, capture_output=True, text=True, check=True)
     kinds = {line.split()[0] for line in out.stdout.splitlines()}
