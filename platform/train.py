@@ -55,6 +55,8 @@ def run_episodes(env, agent, explore: bool) -> tuple[TensorDict, dict[str, float
         "success_final": nxt["success"].float().mean().item(),
         "return": episode["reward"].sum(1).mean().item(),
         "toggles_per_episode": episode["toggles"].sum(1).mean().item(),
+        # a policy whose tanh output saturates has a zero actor gradient and cannot come back (bench/results/demo_calibration)
+        "saturated_actions": (episode["action"].abs() >= 0.99).float().mean().item(),
         "explore_fraction": (on_z | on_actions).float().mean().item(),
         "noise_on_z_fraction": on_z.float().mean().item(),
         "noise_on_actions_fraction": on_actions.float().mean().item(),
@@ -107,7 +109,7 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
         if round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds:
             if counters["evaluated_round"] != round_index:
                 _, evaluation = run_episodes(env, agent, explore=False)
-                tracker.log_metrics({f"eval/{k}": evaluation[k] for k in ("success", "success_final", "return", "toggles_per_episode")}, step=counters["episodes"])
+                tracker.log_metrics({f"eval/{k}": evaluation[k] for k in ("success", "success_final", "return", "toggles_per_episode", "saturated_actions")}, step=counters["episodes"])
                 counters.update(round=round_index, evaluated_round=round_index)
                 save_checkpoint(checkpoint, agent, buffer, env, counters)
                 stopped_early = should_stop is not None and round_index < rounds and bool(should_stop(counters["episodes"], evaluation))

@@ -24,8 +24,8 @@ ROOT = Path(__file__).resolve().parents[1]
 OBS, GOAL, ACTION = 4, 1, 2  # tiny env dims; the networks keep the configured layer sizes
 # A smoke budget that still trains: one round of 2 episodes, evaluated before and after.
 SMOKE = ["budget=smoke", "budget.episodes=2", "env.num_envs=2", "budget.eval_every_rounds=1", "progress=false", "threads=1"]
-DEFAULT_AGENT_KEYS = ("eval/success", "eval/success_final", "eval/return", "train/critic_loss", "train/actor_loss", "train/mean_q",
-                      "train/explore_fraction", "speed/env_steps_per_s", "speed/updates_per_s")
+DEFAULT_AGENT_KEYS = ("eval/success", "eval/success_final", "eval/return", "eval/saturated_actions",
+                      "train/critic_loss", "train/actor_loss", "train/mean_q", "train/explore_fraction", "speed/env_steps_per_s", "speed/updates_per_s")
 HTD3_LEVEL_KEYS = tuple(f"train/{name}_{level}" for name in ("critic_loss", "actor_loss", "mean_q") for level in ("high", "low"))
 
 
@@ -320,3 +320,22 @@ def test_smoke_run_logs_what_the_default_agent_logs(sweep, agent_name):
     assert expected <= set(run.data.metrics), expected - set(run.data.metrics)
     assert run.data.params["agent.n"] == "5"
     assert run.data.params["agent.bottleneck"] == ("200" if agent_name == "as" else "5")
+
+
+def test_evaluation_reports_the_fraction_of_saturated_actions():
+    """A policy with a huge output bias commands +1 on every joint (all saturated); a zeroed output layer commands 0."""
+    from components.envs.arm_buttons import make_arm_buttons
+    from platform.train import run_episodes
+
+    env = make_arm_buttons(num_envs=2, seed=0, num_threads=1)
+    agent = build_agent(composed(), env.obs_dim, env.goal_dim, env.action_dim)
+    output = agent.policy.low[-2]
+    with torch.no_grad():
+        output.weight.zero_()
+        output.bias.fill_(100.0)
+        _, saturated = run_episodes(env, agent, explore=False)
+        output.bias[: env.action_dim // 2].zero_()  # 3 of the 7 joints commanded 0, the other 4 still +1
+        _, partly = run_episodes(env, agent, explore=False)
+    env.close()
+    assert saturated["saturated_actions"] == 1.0
+    assert partly["saturated_actions"] == pytest.approx(4 / 7)

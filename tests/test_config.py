@@ -6,7 +6,10 @@ from pathlib import Path
 import pytest
 from hydra import compose, initialize_config_dir
 
+from omegaconf import OmegaConf
+
 from platform.build import ConfigError, validate
+from platform.tracking import run_key
 from platform.cli import CONFIG_DIR
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -30,6 +33,18 @@ def test_standard_preset_selects_standard_td3_options():
     validate(cfg)
     assert cfg.buffer.name == "uniform"
     assert (cfg.target.timing, cfg.target.flag) == ("sample", "next")
+
+
+@pytest.mark.parametrize("overrides, key", [
+    ((), "704b97fd66f5e7d0"),  # the default agent's local-budget run (bench/results/local_budget_4buttons)
+    (("agent=as",), "a407c3990c2f505a"),  # AS n = 5 (bench/results/local_budget_as)
+    (("agent=bn",), "ca720959355c85ea"),
+])
+def test_run_keys_of_measured_runs_are_stable(overrides, key):
+    """A config edit that changes these keys (a new key in a group's YAML, a renamed value) orphans every
+    finished run: sweeps would rerun them and reports would not find them. Such an edit needs a migration."""
+    cfg = composed("budget=local", "env.num_threads=1", *overrides)
+    assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == key
 
 
 def test_command_line_beats_preset():
