@@ -5,8 +5,8 @@
 
 For each run directory (its final agent, or its last checkpoint if it has not finished):
 - greedy episodes: success, toggles, the fraction of action components at the tanh limits (|a| >= 0.99),
-  the policy's output pre-activations and the mean tanh derivative there, the mean joint speed (fraction of each joint's limit) and the fraction of steps with a joint at the end of its
-  range. A saturated policy drives the arm into its joint limits and then holds it there, as still as a zero policy.
+  the policy's output pre-activations and the mean tanh derivative there, the mean joint speed (fraction of
+  each joint's limit) and the fraction of steps with a joint at the end of its range. A saturated policy drives the arm into its joint limits and then holds it there, as still as a zero policy.
 - exploring episodes (the training behaviour): the step critic's mean value (over the twins) of the steps that
   made a right toggle (reward about +1), a wrong one (about -1) or none, and Q(greedy action) - Q(zero action) in
   the greedy episodes' states. A critic that values right presses above the rest has seen what pressing is worth.
@@ -61,6 +61,11 @@ def output_preactivations(agent, observation, goal) -> torch.Tensor:
     return policy.low[:-1](policy.high(inputs(observation, goal)))
 
 
+def mean_statistic(runs: list, key: str) -> float:
+    """Mean over rounds of one of run_episodes' episode statistics (every round has the same number of episodes)."""
+    return sum(stats[key] for _, stats in runs) / len(runs)
+
+
 def diagnose(run_dir: Path, rounds: int, seed: int) -> dict:
     cfg, env, agent, source = load_agent(run_dir, seed)
     result = {"run_dir": str(run_dir), "agent": cfg.agent.name, "n": cfg.agent.n, "weights": source}
@@ -73,10 +78,10 @@ def diagnose(run_dir: Path, rounds: int, seed: int) -> dict:
     joints = env.action_dim
     preactivation = output_preactivations(agent, observation, episodes["goal"])
     result["greedy"] = {
-        "success": sum(stats["success"] for _, stats in greedy) / rounds,
-        "success_final": sum(stats["success_final"] for _, stats in greedy) / rounds,
-        "toggles_per_episode": sum(stats["toggles_per_episode"] for _, stats in greedy) / rounds,
-        "saturated_action_fraction": (action.abs() >= 0.99).float().mean().item(),
+        "success": mean_statistic(greedy, "success"),
+        "success_final": mean_statistic(greedy, "success_final"),
+        "toggles_per_episode": mean_statistic(greedy, "toggles_per_episode"),
+        "saturated_action_fraction": mean_statistic(greedy, "saturated_actions"),
         "mean_abs_action": action.abs().mean().item(),
         "mean_joint_speed": observation[..., joints:2 * joints].abs().mean().item(),
         "steps_with_a_joint_at_its_limit": (observation[..., :joints].abs() >= 0.98).any(-1).float().mean().item(),
@@ -91,7 +96,7 @@ def diagnose(run_dir: Path, rounds: int, seed: int) -> dict:
     reward = episodes["reward"]
     classes = {"right_toggle": reward > 0.5, "wrong_toggle": reward < -0.5, "no_toggle": reward.abs() <= 0.5}
     result["exploring"] = {
-        "toggles_per_episode": sum(stats["toggles_per_episode"] for _, stats in exploring) / rounds,
+        "toggles_per_episode": mean_statistic(exploring, "toggles_per_episode"),
         **{f"steps_{name}": int(mask.sum()) for name, mask in classes.items()},
         **{f"mean_q_{name}": (q[mask].mean().item() if mask.any() else None) for name, mask in classes.items()},
     }
