@@ -4,4 +4,5 @@
 # runs/htd3_grid/_report/ and logged on the sweep's parent run in MLflow experiment "htd3_grid".
 set -euo pipefail
 cd "$(dirname "$0")/.."
-/usr/bin/time -v .venv/bin/python -m platform sweep=htd3_grid budget=quick seeds=2 threads=1 env.num_threads=1 progress=false
+/usr/bin/time -v .venv/bin/python -m platform sweep=htd3_grid budget=quick seeds=2 threads=1 env.num_threads=1 progress=false \
+  network.init=torch_default  # measured before the thesis's glorot-uniform became the default

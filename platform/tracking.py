@@ -28,6 +28,9 @@ MAX_PARAM_VALUE_LENGTH = 6000  # mlflow.utils.validation.MAX_PARAM_VAL_LENGTH
 MAX_PARAMS_PER_BATCH = 100  # MAX_PARAMS_TAGS_PER_BATCH
 MAX_METRICS_PER_BATCH = 1000
 RUN_KEY_EXCLUDE = ("tracking", "resume", "extend_from", "progress", "launcher", "hydra", "output_dir", "threads")  # where and how, not what
+# Config keys added after runs had been measured, each with the value that reproduces those runs. A config that holds
+# exactly that value hashes as if the key did not exist, so the measured runs keep their keys (and their resumes).
+KEYS_ADDED_LATER = {("network", "init"): "torch_default"}
 METRICS_FILE = "metrics.jsonl"
 _REPO_DIR = Path(__file__).resolve().parents[1]
 
@@ -60,6 +63,9 @@ def run_key(resolved_cfg: Mapping | DictConfig, seed: int, exclude: Iterable[str
     """Identity of an experiment run: same config and seed -> same key, whatever the tracking/launch setup."""
     excluded = set(exclude)
     cfg = {k: v for k, v in _plain(resolved_cfg).items() if k not in excluded}
+    for (group, key), value_before_the_key_existed in KEYS_ADDED_LATER.items():
+        if isinstance(cfg.get(group), dict) and cfg[group].get(key) == value_before_the_key_existed:
+            cfg[group] = {k: v for k, v in cfg[group].items() if k != key}
     payload = json.dumps({"config": cfg, "seed": int(seed)}, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]
 

@@ -36,9 +36,14 @@ def test_standard_preset_selects_standard_td3_options():
 
 
 @pytest.mark.parametrize("overrides, key", [
-    ((), "704b97fd66f5e7d0"),  # the default agent's local-budget run (bench/results/local_budget_4buttons)
-    (("agent=as",), "a407c3990c2f505a"),  # AS n = 5 (bench/results/local_budget_as)
-    (("agent=bn",), "ca720959355c85ea"),
+    # measured before network.init existed, with PyTorch's initialisation (bench/results/local_budget_*)
+    (("network.init=torch_default",), "704b97fd66f5e7d0"),
+    (("network.init=torch_default", "agent=as"), "a407c3990c2f505a"),
+    (("network.init=torch_default", "agent=bn"), "ca720959355c85ea"),
+    (("network.init=torch_default", "agent=htd3"), "962fb3e98e98f5d2"),
+    # the thesis's initialisation, the default since
+    ((), "e7e2a0d9816a983a"),
+    (("agent=as",), "d26f84482b52ea69"),
 ])
 def test_run_keys_of_measured_runs_are_stable(overrides, key):
     """A config edit that changes these keys (a new key in a group's YAML, a renamed value) orphans every
@@ -63,6 +68,7 @@ def test_command_line_beats_preset():
         ("exploration.p_explore=often", "exploration.p_explore"),
         ("target.flag=sometimes", "target.flag"),
         ("+network.dropout=0.1", "network.dropout"),
+        ("network.init=xavier", "network.init"),
         ("budget.episodes=0", "budget.episodes"),
         ("+env.button_radius_typo=0.1", "env.button_radius_typo"),
         ("+env.rearm_threshold=0.9", "env.rearm_threshold"),

@@ -14,7 +14,7 @@ TRUNCATED_STD_FACTOR = math.sqrt(1 - 4 * PHI2 / math.erf(2 / math.sqrt(2)))
 
 def zero_policy(n_actions=3, bottleneck=5):
     """A real policy whose output is 0 (last layers zeroed): noise is then the whole action, never clipped."""
-    policy = SequencePolicy(6, 4, n_actions, [8], bottleneck, [8])
+    policy = SequencePolicy(6, 4, n_actions, [8], bottleneck, [8], "glorot_uniform")
     torch.nn.init.zeros_(policy.low[-2].weight)
     torch.nn.init.zeros_(policy.low[-2].bias)
     return policy

@@ -5,3 +5,4 @@ policy_hidden_low: [200, 200]    # after it
 critic_hidden: [500, 500, 500, 500]
 policy_lr: 0.001
 critic_lr: 0.001
+init: glorot_uniform   # Keras Dense's default, as in the thesis's TensorFlow code; torch_default: nn.Linear's
