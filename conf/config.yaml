@@ -11,6 +11,7 @@ defaults:
   - preset: thesis
   - launcher: local
   - _self_
+  - experiment: null    # a small override file in conf/experiment/, e.g. experiment=demo
   - override hydra/job_logging: stdout
 
 seed: 0

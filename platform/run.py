@@ -100,7 +100,7 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
         tracker.log_artifact(config_file)
         print(f"run {key}: {run_dir}  (MLflow run {tracker.run_id}, {tracker.tracking_uri})")
         summary = train(cfg, run_dir, tracker, resume=cfg.resume is not False, should_stop=should_stop)
-        tracker.log_figure_learning_curve("step", ["eval/success", "eval/success_final"], run_dir / "learning_curve.png",
+        tracker.log_figure_learning_curve("step", [["eval/success", "eval/success_final"], "eval/return"], run_dir / "learning_curve.png",
                                           x_label="training episodes")
         tracker.log_artifact(run_dir / "final_agent.pt")
         summary["run_key"], summary["mlflow_run_id"] = key, tracker.run_id

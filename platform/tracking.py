@@ -383,30 +383,34 @@ class RunTracker:
             return False
         return True
 
-    def log_figure_learning_curve(self, x_key: str, y_keys: str | Sequence[str], path: str | Path, x_label: str | None = None) -> Path:
-        """PNG of metrics.jsonl's y_keys against x_key ("step" or any metric), saved to path and logged."""
+    def log_figure_learning_curve(self, x_key: str, panels: str | Sequence[str | Sequence[str]], path: str | Path,
+                                  x_label: str | None = None) -> Path:
+        """PNG of metrics.jsonl's metrics against x_key ("step" or any metric), saved to path and logged.
+
+        `panels`: one key, or one entry per stacked panel, each a key or the keys that share that panel's axes.
+        """
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
-        if isinstance(y_keys, str):
-            y_keys = [y_keys]
+        panels = [[panel] if isinstance(panel, str) else list(panel) for panel in ([panels] if isinstance(panels, str) else panels)]
         history = self.metrics_history()
-        figure = Figure(figsize=(7, 4), layout="constrained")
+        figure = Figure(figsize=(7, 1.5 + 2.5 * len(panels)), layout="constrained")
         FigureCanvasAgg(figure)  # Agg without pyplot: no global backend switch, no GUI
-        axes = figure.add_subplot()
-        for y_key in y_keys:
-            points = [
-                (r["step"] if x_key == "step" else r["metrics"][x_key], r["metrics"][y_key])
-                for r in history
-                if y_key in r["metrics"] and (x_key == "step" or x_key in r["metrics"])
-            ]
-            if points:
-                axes.plot(*zip(*points), label=y_key)
-        axes.set_xlabel(x_label or x_key)
-        axes.set_title(self.run_name, fontsize=9)
-        axes.grid(alpha=0.3)
-        if axes.lines:
-            axes.legend()
+        all_axes = figure.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
+        for axes, y_keys in zip(all_axes, panels):
+            for y_key in y_keys:
+                points = [
+                    (r["step"] if x_key == "step" else r["metrics"][x_key], r["metrics"][y_key])
+                    for r in history
+                    if y_key in r["metrics"] and (x_key == "step" or x_key in r["metrics"])
+                ]
+                if points:
+                    axes.plot(*zip(*points), label=y_key)
+            axes.grid(alpha=0.3)
+            if axes.lines:
+                axes.legend()
+        all_axes[-1].set_xlabel(x_label or x_key)
+        all_axes[0].set_title(self.run_name, fontsize=9)
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         figure.savefig(path, dpi=100)

@@ -339,3 +339,12 @@ def test_evaluation_reports_the_fraction_of_saturated_actions():
     env.close()
     assert saturated["saturated_actions"] == 1.0
     assert partly["saturated_actions"] == pytest.approx(4 / 7)
+
+
+def test_demo_experiment_runs_through_the_cli(tmp_path):
+    """experiment=demo (dm_control cartpole-balance, low-LR policy) is a real run: trains, evaluates, draws both panels."""
+    (run_dir,) = run_dirs(cli(tmp_path, "experiment=demo", "env.num_envs=2", "env.episode_steps=20").stdout)
+    evaluations = [row["metrics"] for row in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())
+                   if "eval/return" in row["metrics"]]
+    assert len(evaluations) == 2 and all(e["eval/return"] > 0 for e in evaluations)  # cartpole pays every upright step
+    assert (run_dir / "learning_curve.png").stat().st_size > 0 and run_dir.parent.name == "demo"

@@ -52,6 +52,13 @@ def test_run_keys_of_measured_runs_are_stable(overrides, key):
     assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == key
 
 
+def test_demo_experiment_is_the_measured_demo_run():
+    """experiment=demo composes to the run measured in bench/results/demo_calibration (eval return 320 -> 747)."""
+    cfg = composed("experiment=demo")
+    assert (cfg.env.name, cfg.env.task, cfg.network.policy_lr, cfg.tracking.experiment) == ("dmc", "cartpole-balance", 1e-4, "demo")
+    assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == "a52a86b955518504"
+
+
 def test_command_line_beats_preset():
     cfg = composed("preset=standard", "buffer=cycling", "target.timing=insertion")
     assert cfg.buffer.name == "cycling" and cfg.target.timing == "insertion"

@@ -189,6 +189,18 @@ def test_learning_curve_artifact(store, tmp_path):
     assert "curve.png" in [a.path for a in MlflowClient(store).list_artifacts(tracker.run_id)]
 
 
+def test_learning_curve_stacks_one_panel_per_entry(store, tmp_path):
+    """Success and return live on different scales: each entry of `panels` gets its own axes, stacked."""
+    tracker = make_tracker(store, tmp_path / "run", key="panels")
+    with tracker:
+        for step in range(5):
+            tracker.log_metrics({"eval/success": 0.1 * step, "eval/success_final": 0.05 * step, "eval/return": 100.0 * step}, step)
+        one = tracker.log_figure_learning_curve("step", [["eval/success", "eval/success_final"]], tmp_path / "one.png")
+        two = tracker.log_figure_learning_curve("step", [["eval/success", "eval/success_final"], "eval/return"], tmp_path / "two.png")
+    height = lambda png: int.from_bytes(png.read_bytes()[20:24], "big")  # PNG IHDR: width, then height
+    assert (height(one), height(two)) == (400, 650)  # 100 dpi x (1.5 + 2.5 per panel) inches
+
+
 STARTER = r"""
 import sys
 sys.path.insert(0, sys.argv[1])
