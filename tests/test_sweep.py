@@ -168,8 +168,11 @@ def cells_of(run) -> list[tuple[str, str]]:
 def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
     """A really finished sweep (6 runs of 2 rounds, 3 evaluations each, about a minute), then every number of
     table.csv recomputed by hand from MLflow's eval/success histories; a second report gives the same bytes."""
+    # PyTorch's initialisation, with which the cells' means differ at this budget; with glorot-uniform all six runs
+    # scored 66.7% in CI (at dc1e408), which would hide a cell mix-up.
     args = ["sweep=smoke_grid", "seeds=2", "budget.episodes=8", "budget.eval_every_rounds=1", "threads=1",
-            "env.num_threads=1", ONE_BUTTON, f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+            "env.num_threads=1", ONE_BUTTON, "network.init=torch_default",
+            f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
     swept = subprocess.run([sys.executable, "-m", "platform", *args, "progress=false"], cwd=ROOT, capture_output=True, text=True)
     assert swept.returncode == 0, swept.stderr[-3000:]
     assert "6 runs, 0 finished, 6 to run" in swept.stdout and "run(s) failed" not in swept.stdout
