@@ -41,6 +41,7 @@ def test_standard_preset_selects_standard_td3_options():
     (("network.init=torch_default", "agent=as"), "a407c3990c2f505a"),
     (("network.init=torch_default", "agent=bn"), "ca720959355c85ea"),
     (("network.init=torch_default", "agent=htd3"), "962fb3e98e98f5d2"),
+    (("network.init=torch_default", "budget.episodes=20000", "preset=standard"), "94ccf71c584a8d2d"),  # bench/results/curve20k_standard
     # the thesis's initialisation, the default since
     ((), "e7e2a0d9816a983a"),
     (("agent=as",), "d26f84482b52ea69"),
