@@ -142,8 +142,8 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
                  "speed/updates_per_s": n_updates / update_seconds if n_updates else 0.0}
         tracker.log_metrics(speed, step=counters["episodes"])
         progress.update(env.num_envs)
-        progress.set_postfix(success=f"{evaluation.get('success', float('nan')):.2f}", env_sps=f"{speed['speed/env_steps_per_s']:.0f}",
-                             upd_s=f"{speed['speed/updates_per_s']:.1f}", refresh=False)
+        progress.set_postfix(success=f"{evaluation.get('success', float('nan')):.2f}", ret=f"{evaluation.get('return', float('nan')):.1f}",
+                             env_sps=f"{speed['speed/env_steps_per_s']:.0f}", upd_s=f"{speed['speed/updates_per_s']:.1f}", refresh=False)
     progress.close()
     env.close()
     torch.save(agent.state_dict(), run_dir / "final_agent.pt")

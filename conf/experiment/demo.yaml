@@ -1,6 +1,6 @@
 # @package _global_
 # DEMO, NOT A THESIS EXPERIMENT: python -m platform experiment=demo
-# The thesis's `default` TD3 agent (thesis preset, ada-step, every thesis hyper-parameter) with Table 6.1's
+# The thesis's `default` TD3 agent (thesis preset, ada-step, every other thesis hyper-parameter) with Table 6.1's
 # low-LR policy (1e-4, the thesis's remedy for a policy that saturates early), on dm_control cartpole-balance
 # (dense reward, action repeat 4: 250 control steps per episode). Its eval return rises from about 320 to about
 # 750 in 2000 episodes (bench/results/demo_calibration/README.md). With the thesis's policy LR (1e-3) the policy
