@@ -82,14 +82,10 @@ class EnsembleLinear(nn.Module):
 
     def __init__(self, members: int, fan_in: int, fan_out: int, init: str):
         super().__init__()
-        if init == "glorot_uniform":
-            bound = glorot_bound(fan_in, fan_out)
-            self.weight = nn.Parameter(torch.empty(members, fan_in, fan_out).uniform_(-bound, bound))
-            self.bias = nn.Parameter(torch.zeros(members, 1, fan_out))
-        else:  # torch_default: nn.Linear's initialisation, per member
-            bound = 1.0 / math.sqrt(fan_in)
-            self.weight = nn.Parameter(torch.empty(members, fan_in, fan_out).uniform_(-bound, bound))
-            self.bias = nn.Parameter(torch.empty(members, 1, fan_out).uniform_(-bound, bound))
+        glorot = init == "glorot_uniform"  # else torch_default: nn.Linear's U(+-1/sqrt(fan_in)) for both, per member
+        bound = glorot_bound(fan_in, fan_out) if glorot else 1.0 / math.sqrt(fan_in)
+        self.weight = nn.Parameter(torch.empty(members, fan_in, fan_out).uniform_(-bound, bound))
+        self.bias = nn.Parameter(torch.zeros(members, 1, fan_out) if glorot else torch.empty(members, 1, fan_out).uniform_(-bound, bound))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return torch.baddbmm(self.bias, x, self.weight)
