@@ -13,19 +13,32 @@ def truncated_normal(shape, std: float, generator: torch.Generator) -> torch.Ten
     return torch.nn.init.trunc_normal_(torch.empty(shape), 0.0, std, -2.0 * std, 2.0 * std, generator=generator)
 
 
+def normal(shape, std: float, generator: torch.Generator) -> torch.Tensor:
+    """Untruncated N(0, std^2) noise, as TD3's exploration (Fujimoto et al. 2018)."""
+    return torch.randn(shape, generator=generator) * std
+
+
+NOISES = {"truncated_normal": truncated_normal, "normal": normal}
+NOISE_NORMS = ("after_clip", "before_clip")
+
+
 @dataclasses.dataclass
 class BernoulliGaussianNoise:
     """Eq. 6.19: per env and per policy call, explore with probability `p_explore`, else act greedily.
 
-    An exploring call puts truncated-normal noise either on the bottleneck z (std `z_std`, z clipped to
-    [-1, 1]) with probability `p_noise_on_z` (Table 6.1's p_explore,H; eq. 6.23) or on every action of the
-    sequence (std `action_std`, drawn per action; eq. 6.24), then clips the actions to [-1, 1].
+    An exploring call puts Gaussian noise (`noise`: truncated at 2 std as the thesis code, or untruncated) either
+    on the bottleneck z (std `z_std`, z clipped to [-1, 1]) with probability `p_noise_on_z` (Table 6.1's
+    p_explore,H; eq. 6.23) or on every action of the sequence (std `action_std`, drawn per action; eq. 6.24), then
+    clips the actions to [-1, 1]. `noise_norm` is the ||noise_i|| that ada-step's soft alpha reads: of the executed
+    deviation clip(a + e) - a (`after_clip`, the thesis code) or of the drawn e (`before_clip`).
     """
 
     p_explore: float
     action_std: float = 0.5
     z_std: float = 0.2
     p_noise_on_z: float = 0.0
+    noise: str = "truncated_normal"
+    noise_norm: str = "after_clip"
     generator: torch.Generator = dataclasses.field(default_factory=torch.Generator, repr=False)
 
     def __post_init__(self):
@@ -36,29 +49,40 @@ class BernoulliGaussianNoise:
         for key in ("action_std", "z_std"):
             if getattr(self, key) < 0:
                 raise ValueError(f"exploration.{key}: a standard deviation must be >= 0, got {getattr(self, key)}")
+        for key, allowed in (("noise", tuple(NOISES)), ("noise_norm", NOISE_NORMS)):
+            if getattr(self, key) not in allowed:
+                raise ValueError(f"exploration.{key}: {getattr(self, key)!r} is not one of {', '.join(allowed)}")
 
     def seed(self, seed: int) -> None:
         self.generator.manual_seed(seed)
 
     def __call__(self, policy, observation_goal: torch.Tensor) -> dict[str, torch.Tensor]:
-        """Noisy action sequences [N, n, A] with what the critic targets and logs need to know about the noise."""
+        """Noisy action sequences [N, n, A] with what the critic targets and logs need to know about the noise,
+        and the greedy plan's output-layer pre-activation ("pre_tanh")."""
         num_envs = observation_goal.shape[0]
+        draw = NOISES[self.noise]
         z = policy.high(observation_goal)
-        greedy = policy.decode(z)
+        pre_tanh = policy.pre_tanh(z)
+        greedy = torch.tanh(pre_tanh)
         explored = torch.rand(num_envs, generator=self.generator) < self.p_explore
         on_z = explored & (torch.rand(num_envs, generator=self.generator) < self.p_noise_on_z)
         on_actions = explored & ~on_z
 
-        z_noise = truncated_normal(z.shape, self.z_std, self.generator) * on_z.unsqueeze(-1)
-        noisy_z = (z + z_noise).clamp(-1.0, 1.0)
+        z_noise = draw(z.shape, self.z_std, self.generator) * on_z.unsqueeze(-1)
+        noisy_z = torch.where(on_z.unsqueeze(-1), (z + z_noise).clamp(-1.0, 1.0), z)  # a plain policy's z is not in [-1, 1]
         decoded = policy.decode(noisy_z) if on_z.any() else greedy
-        action_noise = truncated_normal(greedy.shape, self.action_std, self.generator) * on_actions.view(-1, 1, 1)
+        action_noise = draw(greedy.shape, self.action_std, self.generator) * on_actions.view(-1, 1, 1)
         action = (decoded + action_noise).clamp(-1.0, 1.0)
-        # ||noise_i|| per executed step (soft alpha): the drawn noise, or the deviation that noise on z caused.
-        noise_norm = torch.where(on_z.view(-1, 1), (action - greedy).norm(dim=-1), action_noise.norm(dim=-1))
-        return {"action": action, "z": noisy_z, "explored": explored, "on_z": on_z, "on_actions": on_actions, "noise_norm": noise_norm}
+        # ||noise_i|| per executed step (soft alpha): the executed deviation from the greedy action, or the drawn noise
+        # (noise on z has no drawn action noise: its deviation counts either way).
+        deviation = (action - greedy).norm(dim=-1)
+        noise_norm = deviation if self.noise_norm == "after_clip" else torch.where(on_z.view(-1, 1), deviation, action_noise.norm(dim=-1))
+        return {"action": action, "z": noisy_z, "explored": explored, "on_z": on_z, "on_actions": on_actions, "noise_norm": noise_norm,
+                "pre_tanh": pre_tanh}
 
 
 @register("exploration", "bernoulli_gaussian", "Bernoulli-sparse Gaussian noise on the actions or on z (eqs. 6.19, 6.23-6.24)")
-def make_bernoulli_gaussian(p_explore: float, action_std: float = 0.5, z_std: float = 0.2, p_noise_on_z: float = 0.0) -> BernoulliGaussianNoise:
-    return BernoulliGaussianNoise(p_explore=p_explore, action_std=action_std, z_std=z_std, p_noise_on_z=p_noise_on_z)
+def make_bernoulli_gaussian(p_explore: float, action_std: float = 0.5, z_std: float = 0.2, p_noise_on_z: float = 0.0,
+                            noise: str = "truncated_normal", noise_norm: str = "after_clip") -> BernoulliGaussianNoise:
+    return BernoulliGaussianNoise(p_explore=p_explore, action_std=action_std, z_std=z_std, p_noise_on_z=p_noise_on_z,
+                                  noise=noise, noise_norm=noise_norm)

@@ -1,8 +1,10 @@
-"""Actor and critic networks of Chapter 6 (section 6.5.3 and the facts file's real layer layout).
+"""Actor and critic networks of Chapter 6 (section 6.5.3 and the facts file's real layer layout), and TD3's.
 
-One policy class covers the thesis's three actors: plain (n = 1), action-sequence (n > 1, eq. 6.14) and
-bottleneck (small d_z, eqs. 6.21-6.22).  It is always two halves around a tanh layer z:
-`high` maps (s, g) to z and `low` maps z to n actions, so H-TD3 can train the halves separately.
+Every policy is two halves around a layer z: `high` maps (s, g) to z and `low` maps z to n actions through a
+tanh output layer, so agents plan, explore and read the output layer's pre-activation the same way for all.
+`SequencePolicy` covers the thesis's three actors: plain (n = 1), action-sequence (n > 1, eq. 6.14) and
+bottleneck (small d_z, eqs. 6.21-6.22); its z is a tanh layer, so H-TD3 can train the halves separately.
+`PlainPolicy` is an MLP with no such layer (TD3's actor, and Table 6.1's "shallow" of the thesis code).
 """
 from __future__ import annotations
 
@@ -54,7 +56,34 @@ def mlp(sizes: list[int], out_activation: type[nn.Module] | None, init: str) -> 
     return nn.Sequential(*layers)
 
 
-class SequencePolicy(nn.Module):
+class TanhPolicy(nn.Module):
+    """pi(s, g) = tanh(output layer(z)), z = `high`(s, g): n actions in [-1, 1], as [..., n, action_dim].
+
+    `low` ends with the output layer and its tanh; `pre_tanh` is that layer's pre-activation, where a saturated
+    policy shows: float32 tanh is exactly +-1 beyond about 9, and its gradient there is exactly zero.
+    """
+
+    def __init__(self, high: nn.Sequential, low: nn.Sequential, action_dim: int, n_actions: int, bottleneck: int | None):
+        super().__init__()
+        self.high, self.low = high, low
+        self.action_dim, self.n_actions, self.bottleneck = action_dim, n_actions, bottleneck
+
+    def pre_tanh(self, z: torch.Tensor) -> torch.Tensor:
+        """z [..., d_z] -> the output layer's pre-activation [..., n, action_dim]."""
+        *layers, _tanh = self.low
+        for layer in layers:
+            z = layer(z)
+        return z.unflatten(-1, (self.n_actions, self.action_dim))
+
+    def decode(self, z: torch.Tensor) -> torch.Tensor:
+        """z [..., d_z] -> action sequence [..., n, action_dim]."""
+        return torch.tanh(self.pre_tanh(z))
+
+    def forward(self, observation_goal: torch.Tensor) -> torch.Tensor:
+        return self.decode(self.high(observation_goal))
+
+
+class SequencePolicy(TanhPolicy):
     """pi_theta(s, g) = pi_L(pi_H(s, g)) -> n actions in [-1, 1] (eqs. 6.14, 6.21-6.22).
 
     Thesis layout: Dense 200 ReLU, 200 ReLU, d_z tanh (the bottleneck z), 200 ReLU, 200 ReLU, tanh output.
@@ -63,18 +92,25 @@ class SequencePolicy(nn.Module):
     def __init__(
         self, input_dim: int, action_dim: int, n_actions: int, hidden_high: list[int], bottleneck: int, hidden_low: list[int], init: str
     ):
-        super().__init__()
         check_initialisation(init)
-        self.action_dim, self.n_actions, self.bottleneck = action_dim, n_actions, bottleneck
-        self.high = mlp([input_dim, *hidden_high, bottleneck], nn.Tanh, init)
-        self.low = mlp([bottleneck, *hidden_low, action_dim * n_actions], nn.Tanh, init)
+        super().__init__(mlp([input_dim, *hidden_high, bottleneck], nn.Tanh, init),
+                         mlp([bottleneck, *hidden_low, action_dim * n_actions], nn.Tanh, init), action_dim, n_actions, bottleneck)
 
-    def decode(self, z: torch.Tensor) -> torch.Tensor:
-        """z [..., d_z] -> action sequence [..., n, action_dim]."""
-        return self.low(z).unflatten(-1, (self.n_actions, self.action_dim))
 
-    def forward(self, observation_goal: torch.Tensor) -> torch.Tensor:
-        return self.decode(self.high(observation_goal))
+class PlainPolicy(TanhPolicy):
+    """An MLP policy without a bottleneck layer: Dense ReLU layers, then the tanh output layer.
+
+    TD3's actor (Fujimoto et al. 2018: 400 ReLU, 300 ReLU, tanh) and the thesis code's "shallow" policy (Dense 200
+    ReLU, Dense 200 ReLU, output tanh; facts file). z is the last hidden layer's ReLU output; `bottleneck` is None,
+    so agents that need a bottleneck (noise on z, H-TD3) can refuse it.
+    """
+
+    def __init__(self, input_dim: int, action_dim: int, n_actions: int, hidden: list[int], init: str):
+        check_initialisation(init)
+        if not hidden:
+            raise ValueError("network.policy_hidden: a plain policy needs at least one hidden layer")
+        super().__init__(mlp([input_dim, *hidden], nn.ReLU, init), mlp([hidden[-1], action_dim * n_actions], nn.Tanh, init),
+                         action_dim, n_actions, None)
 
 
 class EnsembleLinear(nn.Module):
@@ -130,16 +166,48 @@ def make_mlp_networks(
     critic_lr: float,
     init: str,
 ) -> dict:
-    """Returns the policy, the twin critics (on state, goal, one action) and their learning rates.
-
-    `make_critic(d)` builds more twin critics of the same layout on (state, goal, d values), for agents
-    whose critics judge something other than one action: H-TD3's Q_H(s, g, z) (eq. 6.25).
-    """
+    """The policy with its bottleneck z, the twin critics and their learning rates (see `networks`)."""
     policy = SequencePolicy(
         observation_dim + goal_dim, action_dim, n_actions, list(policy_hidden_high), bottleneck, list(policy_hidden_low), init
     )
+    return networks(policy, observation_dim + goal_dim, action_dim, critic_hidden, init, policy_lr, critic_lr)
+
+
+def networks(policy: TanhPolicy, observation_goal_dim: int, action_dim: int, critic_hidden: list[int], init: str,
+             policy_lr: float, critic_lr: float) -> dict:
+    """What agents take from a network choice: the policy, the twin critics (on state, goal, one action) and the LRs.
+
+    `make_critic(d)` builds more twin critics of the same layout on (state, goal, d values), for agents whose
+    critics judge something other than one action: H-TD3's Q_H(s, g, z) (eq. 6.25).
+    """
 
     def make_critic(judged_dim: int) -> TwinCritic:
-        return TwinCritic(observation_dim + goal_dim + judged_dim, list(critic_hidden), init)
+        return TwinCritic(observation_goal_dim + judged_dim, list(critic_hidden), init)
 
     return {"policy": policy, "critic": make_critic(action_dim), "make_critic": make_critic, "policy_lr": policy_lr, "critic_lr": critic_lr}
+
+
+# The default and AS agents' d_z (facts file: "`default` and AS use the same network with d_z = 200"): a z as wide as
+# the hidden layers, no bottleneck. A network without a z layer accepts this value only.
+NO_BOTTLENECK = 200
+
+
+@register("network", "plain", "MLP policy without a bottleneck layer (ReLU layers, tanh output) and twin critics: TD3's, or the thesis code's shallow")
+def make_plain_networks(
+    observation_dim: int,
+    goal_dim: int,
+    action_dim: int,
+    n_actions: int,
+    bottleneck: int,
+    policy_hidden: list[int],
+    critic_hidden: list[int],
+    policy_lr: float,
+    critic_lr: float,
+    init: str,
+) -> dict:
+    """`bottleneck` is the agent's d_z, which this network does not have: BN (d_z = 5) and H-TD3 need `mlp`."""
+    if bottleneck != NO_BOTTLENECK:
+        raise ValueError(f"agent.bottleneck: network 'plain' has no bottleneck layer for d_z = {bottleneck} "
+                         f"(BN and H-TD3 need network=mlp, low_lr or shallow_bottleneck)")
+    policy = PlainPolicy(observation_dim + goal_dim, action_dim, n_actions, list(policy_hidden), init)
+    return networks(policy, observation_dim + goal_dim, action_dim, critic_hidden, init, policy_lr, critic_lr)

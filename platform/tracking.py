@@ -30,7 +30,24 @@ MAX_METRICS_PER_BATCH = 1000
 RUN_KEY_EXCLUDE = ("tracking", "resume", "extend_from", "progress", "launcher", "hydra", "output_dir", "threads")  # where and how, not what
 # Config keys added after runs had been measured, each with the value that reproduces those runs. A config that holds
 # exactly that value hashes as if the key did not exist, so the measured runs keep their keys (and their resumes).
-KEYS_ADDED_LATER = {("network", "init"): "torch_default"}
+KEYS_ADDED_LATER = {
+    ("network", "init"): "torch_default",
+    # the learner options of the thesis code and of TD3 (conf/agent/td3.yaml, conf/exploration/bernoulli_gaussian.yaml)
+    ("agent", "actor_first_round"): 0,
+    ("agent", "actor_loss_reduction"): "mean",
+    ("agent", "actor_critics"): "mean",
+    ("agent", "critic_loss"): "huber",
+    ("agent", "target_smoothing_noise"): "truncated_normal",
+    ("agent", "target_smoothing_clip"): 0.5,
+    ("agent", "clip_smoothed_action"): True,
+    ("agent", "target_update"): "every_step",
+    ("agent", "optimizer"): "torch_adam",
+    ("agent", "schedule"): "rounds",
+    ("agent", "update_every_steps"): 1,
+    ("agent", "random_warmup_steps"): 0,
+    ("exploration", "noise"): "truncated_normal",
+    ("exploration", "noise_norm"): "before_clip",
+}
 METRICS_FILE = "metrics.jsonl"
 _REPO_DIR = Path(__file__).resolve().parents[1]
 

@@ -85,7 +85,7 @@ def test_agent_configs_compose_as_the_thesis_describes():
     assert composed("agent=htd3", "exploration.p_noise_on_z=0.8").exploration.p_noise_on_z == 0.8
 
 
-@pytest.mark.parametrize("network,high,low", [("mlp", 3, 3), ("shallow", 2, 1), ("low_lr", 3, 3)])
+@pytest.mark.parametrize("network,high,low", [("mlp", 3, 3), ("shallow_bottleneck", 2, 1), ("low_lr", 3, 3)])
 def test_htd3_composes_with_every_network(network, high, low):
     cfg, agent = built("agent=htd3", f"network={network}")
     assert isinstance(agent, HTD3Agent)

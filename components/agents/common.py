@@ -5,6 +5,7 @@ and leave as [N * T/n] replay items of n steps each.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Iterable
 
@@ -12,33 +13,144 @@ import torch
 from tensordict import TensorDict
 from torch import nn
 
-from components.exploration import BernoulliGaussianNoise, truncated_normal
+from components.exploration import BernoulliGaussianNoise, normal, truncated_normal
+from components.optimizers import check_optimizer, make_optimizer
 from components.targets import CriticTarget
 
 ACTOR_SCHEDULES = ("every_other_round", "every_other_update")
+SCHEDULES = ("rounds", "interleaved")
+SMOOTHING_NOISES = ("truncated_normal", "clipped_normal")
+CRITIC_LOSSES = ("huber", "mse")
+ACTOR_CRITICS = ("mean", "q1")
+REDUCTIONS = ("mean", "sum")
+TARGET_UPDATES = ("every_step", "actor_steps")
+
+
+def check_choice(key: str, value, allowed: tuple[str, ...]) -> None:
+    if value not in allowed:
+        raise ValueError(f"{key}: {value!r} is not one of {', '.join(allowed)}")
+
+
+def check_at_least(key: str, value, lowest) -> None:
+    if value < lowest:
+        raise ValueError(f"{key}: must be >= {lowest}, got {value}")
 
 
 def inputs(observation: torch.Tensor, goal: torch.Tensor, *rest: torch.Tensor) -> torch.Tensor:
     return torch.cat([observation, goal, *rest], dim=-1)
 
 
+@dataclasses.dataclass(frozen=True)
 class UpdateSchedule:
-    """How many updates a round gets and which of them train the actor (facts file, "Training schedule")."""
+    """When updates happen and which of them train the actor (facts file, "Training schedule").
 
-    def __init__(self, batch_size: int, critic_uses_per_item: float, actor_schedule: str):
-        if actor_schedule not in ACTOR_SCHEDULES:
-            raise ValueError(f"agent.actor_schedule: {actor_schedule!r} is not one of {', '.join(ACTOR_SCHEDULES)}")
-        self.batch_size, self.critic_uses_per_item, self.actor_schedule = batch_size, critic_uses_per_item, actor_schedule
+    `schedule`: `rounds` (the thesis: collect one round of num_envs episodes, then all its updates) or
+    `interleaved` (TD3: updates after every `update_every_steps` control steps of the world batch). Both keep the
+    replay ratio `critic_uses_per_item`. The actor takes no step in rounds before `actor_first_round` (a round is
+    num_envs episodes); from there it trains in every other round (the thesis) or every other update (TD3's policy
+    delay). The first `random_warmup_steps` control steps act uniformly at random. The training loop reads these.
+    """
+
+    batch_size: int
+    critic_uses_per_item: float
+    actor_schedule: str
+    actor_first_round: int = 0
+    schedule: str = "rounds"
+    update_every_steps: int = 1
+    random_warmup_steps: int = 0
+
+    def __post_init__(self):
+        check_choice("agent.actor_schedule", self.actor_schedule, ACTOR_SCHEDULES)
+        check_choice("agent.schedule", self.schedule, SCHEDULES)
+        check_at_least("agent.batch_size", self.batch_size, 1)
+        check_at_least("agent.actor_first_round", self.actor_first_round, 0)
+        check_at_least("agent.update_every_steps", self.update_every_steps, 1)
+        check_at_least("agent.random_warmup_steps", self.random_warmup_steps, 0)
+        if not self.critic_uses_per_item > 0:
+            raise ValueError(f"agent.critic_uses_per_item: must be > 0, got {self.critic_uses_per_item}")
 
     def updates_due(self, items_collected: int, updates_done: int) -> int:
         """Critic steps until every item collected so far has been used `critic_uses_per_item` times on average."""
         return max(0, math.ceil(self.critic_uses_per_item * items_collected / self.batch_size) - updates_done)
 
     def trains_actor(self, round_index: int, update_index: int) -> bool:
-        """The thesis trains the actor in every other round (about 4 uses per item); TD3 every other step."""
+        """The thesis trains the actor in every other round (about 4 uses per item), TD3 in every other update;
+        neither before round `actor_first_round`. The thesis code's rounds count from 1 and train the actor when
+        round % 2 == 0: 0-based rounds 1, 3, 5, ..., which is `actor_first_round` 1 (facts file)."""
+        if round_index < self.actor_first_round:
+            return False
         if self.actor_schedule == "every_other_round":
-            return round_index % 2 == 0
+            return (round_index - self.actor_first_round) % 2 == 0
         return update_index % 2 == 0
+
+
+@dataclasses.dataclass(frozen=True)
+class TD3Options:
+    """The TD3 choices that the default agent and both levels of H-TD3 share (conf/agent/td3.yaml says each one's
+    thesis-code and TD3-paper values). Eq. numbers: 6.8-6.10 (targets), 6.11/6.18 (actor), 6.13/6.15 (critic)."""
+
+    gamma: float
+    tau: float
+    target_smoothing_std: float
+    target_smoothing_noise: str
+    target_smoothing_clip: float
+    clip_smoothed_action: bool
+    huber_delta: float
+    critic_loss: str
+    actor_critics: str
+    actor_loss_reduction: str
+    target_update: str
+    optimizer: str
+
+    def __post_init__(self):
+        check_choice("agent.target_smoothing_noise", self.target_smoothing_noise, SMOOTHING_NOISES)
+        check_choice("agent.critic_loss", self.critic_loss, CRITIC_LOSSES)
+        check_choice("agent.actor_critics", self.actor_critics, ACTOR_CRITICS)
+        check_choice("agent.actor_loss_reduction", self.actor_loss_reduction, REDUCTIONS)
+        check_choice("agent.target_update", self.target_update, TARGET_UPDATES)
+        check_optimizer(self.optimizer)
+        if not 0.0 <= self.gamma <= 1.0:
+            raise ValueError(f"agent.gamma: a discount must be in [0, 1], got {self.gamma}")
+        if not 0.0 < self.tau <= 1.0:
+            raise ValueError(f"agent.tau: must be in (0, 1], got {self.tau}")
+        for key in ("target_smoothing_std", "target_smoothing_clip", "huber_delta"):
+            check_at_least(f"agent.{key}", getattr(self, key), 0.0)
+
+    def smoothed(self, action: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+        """TD3's target policy smoothing (eqs. 6.13, 6.16): a' + noise, noise truncated at 2 std (the thesis code's
+        TensorFlow truncated_normal) or N(0, std) clipped at +-`target_smoothing_clip` (TD3); the sum clipped to
+        [-1, 1] only with `clip_smoothed_action` (TD3 clips, the thesis code does not)."""
+        if self.target_smoothing_noise == "truncated_normal":
+            noise = truncated_normal(action.shape, self.target_smoothing_std, generator)
+        else:
+            noise = normal(action.shape, self.target_smoothing_std, generator).clamp(-self.target_smoothing_clip, self.target_smoothing_clip)
+        action = action + noise
+        return action.clamp(-1.0, 1.0) if self.clip_smoothed_action else action
+
+    def critic_objective(self, q: torch.Tensor, target: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Eqs. 6.15, 6.25, 6.28 for q [2, B, n] against targets [B, n], summed over the n steps of a movement.
+
+        `huber` (the thesis code): Huber with `huber_delta`, averaged over the batch and the two critics.
+        `mse` (Fujimoto et al. 2018, SB3): squared error averaged over the batch, summed over the two critics.
+        Also returns mean Q for the logs."""
+        if self.critic_loss == "huber":
+            loss = nn.functional.huber_loss(q, target.expand_as(q), reduction="none", delta=self.huber_delta).sum(-1).mean()
+        else:
+            loss = (q - target).square().sum(-1).mean(-1).sum(0)
+        return loss, q.detach().mean()
+
+    def actor_objective(self, q: torch.Tensor) -> torch.Tensor:
+        """Minus eqs. 6.11, 6.18, 6.32, 6.34 for q [2, B, n]: the mean of both critics (the thesis) or Q1 only (TD3),
+        summed over the n planned steps, then averaged (TD3) or summed (the thesis code) over the batch."""
+        value = (q.mean(0) if self.actor_critics == "mean" else q[0]).sum(-1)
+        return -(value.mean() if self.actor_loss_reduction == "mean" else value.sum())
+
+    def make_optimizer(self, params: Iterable, lr: float) -> torch.optim.Optimizer:
+        return make_optimizer(self.optimizer, params, lr)
+
+    def updates_targets(self, train_actor: bool) -> bool:
+        """Soft target updates (eqs. 6.8-6.10) after every update (the thesis code) or after actor updates only (TD3)."""
+        return self.target_update == "every_step" or train_actor
 
 
 @torch.no_grad()
@@ -48,9 +160,10 @@ def plan_movement(policy, exploration: BernoulliGaussianNoise, observation, goal
     if explore:
         return exploration(policy, x)
     z = policy.high(x)
+    pre_tanh = policy.pre_tanh(z)
     none = torch.zeros(x.shape[0], dtype=torch.bool)
-    return {"action": policy.decode(z), "z": z, "explored": none, "on_z": none, "on_actions": none,
-            "noise_norm": torch.zeros(x.shape[0], policy.n_actions)}
+    return {"action": torch.tanh(pre_tanh), "z": z, "explored": none, "on_z": none, "on_actions": none,
+            "noise_norm": torch.zeros(x.shape[0], policy.n_actions), "pre_tanh": pre_tanh}
 
 
 def plan_element(plan: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
@@ -62,21 +175,16 @@ def plan_element(plan: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
     return plan.gather(-2, position[..., None, None].expand(*position.shape, 1, plan.shape[-1])).squeeze(-2)
 
 
-def smoothed(action: torch.Tensor, std: float, generator: torch.Generator) -> torch.Tensor:
-    """TD3's target policy smoothing: truncated-normal noise, clipped back to the tanh range."""
-    return (action + truncated_normal(action.shape, std, generator)).clamp(-1.0, 1.0)
-
-
 def twin_min(critic: nn.Module, x: torch.Tensor) -> torch.Tensor:
     """min_j Q_j(x) over the twin critics."""
     return critic(x).min(dim=0).values
 
 
 @torch.no_grad()
-def sequence_bootstrap(policy_target, critic_target, smoothing_std: float, generator: torch.Generator,
+def sequence_bootstrap(policy_target, critic_target, options: TD3Options, generator: torch.Generator,
                        observation, goal, plan_observation, position) -> torch.Tensor:
     """min_j Q'_j(s, g, v') with v' = element `position` of pi'(plan_observation, g), smoothed (eqs. 6.16-6.17, 6.29-6.31)."""
-    action = smoothed(plan_element(policy_target(inputs(plan_observation, goal)), position), smoothing_std, generator)
+    action = options.smoothed(plan_element(policy_target(inputs(plan_observation, goal)), position), generator)
     return twin_min(critic_target, inputs(observation, goal, action))
 
 
@@ -121,18 +229,6 @@ def per_step_goal(batch: TensorDict, n: int) -> torch.Tensor:
     return batch["goal"][:, None].expand(-1, n, -1)
 
 
-def huber_critic_loss(q: torch.Tensor, target: torch.Tensor, delta: float) -> tuple[torch.Tensor, torch.Tensor]:
-    """Huber version of eqs. 6.15, 6.25, 6.28: q [2, B, n] against targets [B, n], summed over the n steps of a
-    movement, averaged over the batch and the two critics. Also returns mean Q for the logs."""
-    loss = nn.functional.huber_loss(q, target.expand_as(q), reduction="none", delta=delta).sum(-1).mean()
-    return loss, q.detach().mean()
-
-
-def twin_objective_loss(q: torch.Tensor) -> torch.Tensor:
-    """Minus eqs. 6.11, 6.18, 6.32, 6.34: the mean of the two critics q [2, B, n], summed over the n steps."""
-    return -q.mean(0).sum(-1).mean()
-
-
 def optimize(optimizer: torch.optim.Optimizer, loss: torch.Tensor) -> None:
     """One step on `optimizer`'s parameters only. Backpropagating to those alone skips, for an actor loss,
     the critic's weight gradients, which would be computed and thrown away (actor steps ~10% faster)."""
@@ -165,3 +261,35 @@ class Checkpointed:
             getattr(self, name).load_state_dict(state[name])
         for name, generator in self._generators().items():
             generator.set_state(state[name])
+
+
+class Learner(Checkpointed):
+    """What TD3 and H-TD3 share: the options, the exploration, the target rule, and the training loop's interface
+    (platform/train.py reads `batch_size`, `schedule`, `update_every_steps`, `random_warmup_steps`, and calls
+    `updates_due`, `trains_actor`, `act`, `make_items`, `update`)."""
+
+    def __init__(self, exploration: BernoulliGaussianNoise, target_rule: CriticTarget, n_actions: int,
+                 options: TD3Options, update_schedule: UpdateSchedule):
+        self.exploration, self.target_rule, self.n_actions = exploration, target_rule, n_actions
+        self.options, self.update_schedule = options, update_schedule
+        self.gamma, self.tau = options.gamma, options.tau
+        self.batch_size, self.schedule = update_schedule.batch_size, update_schedule.schedule
+        self.update_every_steps, self.random_warmup_steps = update_schedule.update_every_steps, update_schedule.random_warmup_steps
+        self.updates_due, self.trains_actor = update_schedule.updates_due, update_schedule.trains_actor
+        self.smoothing_generator = torch.Generator()
+
+    def seed(self, seed: int) -> None:
+        self.exploration.seed(seed + 1)
+        self.smoothing_generator.manual_seed(seed + 2)
+
+    def act(self, observation: torch.Tensor, goal: torch.Tensor, explore: bool) -> dict[str, torch.Tensor]:
+        """One movement per env: [N, n, A] actions, the noise facts the targets need, and the greedy plan's
+        output-layer pre-activation "pre_tanh" [N, n, A] (H-TD3: the low level's)."""
+        return plan_movement(self.policy, self.exploration, observation, goal, explore)
+
+
+def check_policy_fits(policy, exploration: BernoulliGaussianNoise) -> None:
+    """Noise on z (BN, H-TD3) needs a bottleneck z; a plain policy has none."""
+    if policy.bottleneck is None and exploration.p_noise_on_z > 0:
+        raise ValueError(f"exploration.p_noise_on_z: {exploration.p_noise_on_z} puts noise on a bottleneck z, "
+                         "which a policy without one (network=plain, shallow) does not have")

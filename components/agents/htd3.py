@@ -7,7 +7,8 @@
   (eqs. 6.28-6.31), trained on the z that was executed (the stored, possibly noisy z).
 
 Exploration is BN's: noise on z (std 0.2) or on the actions (std 0.5), one level at a time (eqs. 6.23-6.24).
-Both levels learn from the same replay items (one per movement) in the same update steps.
+Both levels learn from the same replay items (one per movement) in the same update steps, with the same TD3
+options (losses, smoothing, optimiser, target updates; `components.agents.common.TD3Options`).
 """
 from __future__ import annotations
 
@@ -18,15 +19,15 @@ from tensordict import TensorDict
 from torch import nn
 
 from components.agents.common import (
-    Checkpointed, UpdateSchedule, huber_critic_loss, inputs, optimize, per_step_goal, plan_movement,
-    sequence_bootstrap, sequence_items, smoothed, soft_update, twin_min, twin_objective_loss,
+    Learner, TD3Options, UpdateSchedule, check_policy_fits, inputs, optimize, per_step_goal, sequence_bootstrap,
+    sequence_items, soft_update, twin_min,
 )
 from components.exploration import BernoulliGaussianNoise
 from components.registry import register
 from components.targets import CriticTarget
 
 
-class HTD3Agent(Checkpointed, UpdateSchedule):
+class HTD3Agent(Learner):
     """Two TD3s chained at z: own critics, target networks and optimisers per level; one policy network."""
 
     MODULES = (
@@ -34,45 +35,24 @@ class HTD3Agent(Checkpointed, UpdateSchedule):
         "policy_high_optimizer", "policy_low_optimizer", "critic_low_optimizer", "critic_high_optimizer",
     )
 
-    def __init__(
-        self,
-        networks: dict,
-        exploration: BernoulliGaussianNoise,
-        target_rule: CriticTarget,
-        n_actions: int,
-        gamma: float,
-        tau: float,
-        target_smoothing_std: float,
-        huber_delta: float,
-        batch_size: int,
-        critic_uses_per_item: float,
-        actor_schedule: str,
-    ):
-        super().__init__(batch_size, critic_uses_per_item, actor_schedule)
+    def __init__(self, networks: dict, exploration: BernoulliGaussianNoise, target_rule: CriticTarget, n_actions: int,
+                 options: TD3Options, update_schedule: UpdateSchedule):
+        super().__init__(exploration, target_rule, n_actions, options, update_schedule)
         self.policy: nn.Module = networks["policy"]  # .high is pi_theta_H, .low (via .decode) is pi_theta_L
+        if self.policy.bottleneck is None:
+            raise ValueError("network.name: H-TD3 slices the policy at its bottleneck z, which this network does not have (use mlp)")
+        check_policy_fits(self.policy, exploration)
         self.critic_low: nn.Module = networks["critic"]
         self.critic_high: nn.Module = networks["make_critic"](self.policy.bottleneck)
         # One target copy of the policy holds both pi'_H (.high) and pi'_L (.low): eq. 6.10 per half.
         self.policy_target = copy.deepcopy(self.policy).requires_grad_(False)
         self.critic_low_target = copy.deepcopy(self.critic_low).requires_grad_(False)
         self.critic_high_target = copy.deepcopy(self.critic_high).requires_grad_(False)
-        self.policy_high_optimizer = torch.optim.Adam(self.policy.high.parameters(), lr=networks["policy_lr"])
-        self.policy_low_optimizer = torch.optim.Adam(self.policy.low.parameters(), lr=networks["policy_lr"])
-        self.critic_low_optimizer = torch.optim.Adam(self.critic_low.parameters(), lr=networks["critic_lr"])
-        self.critic_high_optimizer = torch.optim.Adam(self.critic_high.parameters(), lr=networks["critic_lr"])
-        self.exploration, self.target_rule = exploration, target_rule
-        self.n_actions, self.gamma, self.tau = n_actions, gamma, tau
-        self.gamma_high = gamma ** n_actions  # gamma_H = gamma^n: one high-level step lasts n low-level steps
-        self.target_smoothing_std, self.huber_delta = target_smoothing_std, huber_delta
-        self.smoothing_generator = torch.Generator()
-
-    def seed(self, seed: int) -> None:
-        self.exploration.seed(seed + 1)
-        self.smoothing_generator.manual_seed(seed + 2)
-
-    def act(self, observation: torch.Tensor, goal: torch.Tensor, explore: bool) -> dict[str, torch.Tensor]:
-        """One movement per env: z = pi_H(s, g), then the n actions pi_L(z), noise on one of the two (eqs. 6.23-6.24)."""
-        return plan_movement(self.policy, self.exploration, observation, goal, explore)
+        self.policy_high_optimizer = options.make_optimizer(self.policy.high.parameters(), networks["policy_lr"])
+        self.policy_low_optimizer = options.make_optimizer(self.policy.low.parameters(), networks["policy_lr"])
+        self.critic_low_optimizer = options.make_optimizer(self.critic_low.parameters(), networks["critic_lr"])
+        self.critic_high_optimizer = options.make_optimizer(self.critic_high.parameters(), networks["critic_lr"])
+        self.gamma_high = self.gamma ** n_actions  # gamma_H = gamma^n: one high-level step lasts n low-level steps
 
     # -- critic targets -------------------------------------------------------------------------------
     def bootstrap_values(self, observation, goal, plan_observation, position) -> torch.Tensor:
@@ -81,13 +61,13 @@ class HTD3Agent(Checkpointed, UpdateSchedule):
         As in AS, the target action at an intermediate state is the element of the sequence planned from
         the movement's first state; at a movement boundary it is element 0 of a new plan.
         """
-        return sequence_bootstrap(self.policy_target, self.critic_low_target, self.target_smoothing_std, self.smoothing_generator,
+        return sequence_bootstrap(self.policy_target, self.critic_low_target, self.options, self.smoothing_generator,
                                   observation, goal, plan_observation, position)
 
     @torch.no_grad()
     def bootstrap_values_high(self, observation, goal) -> torch.Tensor:
         """High level, eqs. 6.26-6.27: min_j Q'_H,j(s', g, z') with z' = pi'_H(s', g) plus target smoothing."""
-        z = smoothed(self.policy_target.high(inputs(observation, goal)), self.target_smoothing_std, self.smoothing_generator)
+        z = self.options.smoothed(self.policy_target.high(inputs(observation, goal)), self.smoothing_generator)
         return twin_min(self.critic_high_target, inputs(observation, goal, z))
 
     def high_level_steps(self, episode: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
@@ -129,30 +109,31 @@ class HTD3Agent(Checkpointed, UpdateSchedule):
 
     # -- updates ----------------------------------------------------------------------------------------
     def critic_loss(self, batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
-        """Low level, Huber version of eq. 6.28: Q_L(s_i, g, v_i) over the n executed steps."""
+        """Low level, eq. 6.28 (Huber or MSE): Q_L(s_i, g, v_i) over the n executed steps."""
         q = self.critic_low(inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"]))  # [2, B, n]
-        return huber_critic_loss(q, self.critic_targets(batch), self.huber_delta)
+        return self.options.critic_objective(q, self.critic_targets(batch))
 
     def critic_loss_high(self, batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
-        """High level, Huber version of eq. 6.25: Q_H(s_0, g, z) with the executed z."""
+        """High level, eq. 6.25 (Huber or MSE): Q_H(s_0, g, z) with the executed z."""
         q = self.critic_high(inputs(batch["observation"][:, 0], batch["goal"], batch["z"]))  # [2, B]
-        return huber_critic_loss(q[..., None], self.critic_targets_high(batch)[..., None], self.huber_delta)
+        return self.options.critic_objective(q[..., None], self.critic_targets_high(batch)[..., None])
 
     def actor_loss_high(self, batch: TensorDict) -> torch.Tensor:
         """Minus eq. 6.32 with z = pi_H(s_0, g) (eq. 6.33); only theta_H is stepped with it."""
         observation, goal = batch["observation"][:, 0], batch["goal"]
         z = self.policy.high(inputs(observation, goal))
-        return twin_objective_loss(self.critic_high(inputs(observation, goal, z))[..., None])
+        return self.options.actor_objective(self.critic_high(inputs(observation, goal, z))[..., None])
 
     def actor_loss_low(self, batch: TensorDict) -> torch.Tensor:
         """Minus eq. 6.34 with v = pi_L(z) (eq. 6.35) for the stored z, at the real intermediate states s_i
         (as eq. 6.18 for AS); z is data here, so the gradient reaches theta_L only."""
         plan = self.policy.decode(batch["z"])  # [B, n, A]
-        return twin_objective_loss(self.critic_low(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan)))
+        return self.options.actor_objective(self.critic_low(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan)))
 
     def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
-        """One TD3 step of each level. `critic_loss`, `mean_q` and `actor_loss` repeat the low level's values
-        under the default agent's names, for dashboards that compare agents."""
+        """One TD3 step of each level, then the soft target updates of both if `agent.target_update` says so.
+        `critic_loss`, `mean_q` and `actor_loss` repeat the low level's values under the default agent's names,
+        for dashboards that compare agents."""
         critic_loss_low, mean_q_low = self.critic_loss(batch)
         optimize(self.critic_low_optimizer, critic_loss_low)
         critic_loss_high, mean_q_high = self.critic_loss_high(batch)
@@ -165,12 +146,13 @@ class HTD3Agent(Checkpointed, UpdateSchedule):
             actor_loss_low = self.actor_loss_low(batch)
             optimize(self.policy_low_optimizer, actor_loss_low)
             metrics.update(actor_loss_high=actor_loss_high.item(), actor_loss_low=actor_loss_low.item())
-        self.soft_update_targets()
+        if self.options.updates_targets(train_actor):
+            self.soft_update_targets()
         metrics.update({name: metrics[f"{name}_low"] for name in ("critic_loss", "mean_q", "actor_loss") if f"{name}_low" in metrics})
         return metrics
 
     def soft_update_targets(self) -> None:
-        """Eqs. 6.8-6.10 for both levels, after every training step."""
+        """Eqs. 6.8-6.10 for both levels."""
         pairs = ((self.critic_low_target, self.critic_low), (self.critic_high_target, self.critic_high), (self.policy_target, self.policy))
         soft_update(pairs, self.tau)
 
@@ -184,9 +166,29 @@ def make_htd3(
     gamma: float,
     tau: float,
     target_smoothing_std: float,
+    target_smoothing_noise: str,
+    target_smoothing_clip: float,
+    clip_smoothed_action: bool,
     huber_delta: float,
+    critic_loss: str,
+    actor_critics: str,
+    actor_loss_reduction: str,
+    target_update: str,
+    optimizer: str,
     batch_size: int,
     critic_uses_per_item: float,
     actor_schedule: str,
+    actor_first_round: int,
+    schedule: str,
+    update_every_steps: int,
+    random_warmup_steps: int,
 ) -> HTD3Agent:
-    return HTD3Agent(networks, exploration, target, n, gamma, tau, target_smoothing_std, huber_delta, batch_size, critic_uses_per_item, actor_schedule)
+    """The keys of conf/agent/td3.yaml, for both levels (conf/agent/htd3.yaml)."""
+    options = TD3Options(gamma=gamma, tau=tau, target_smoothing_std=target_smoothing_std, target_smoothing_noise=target_smoothing_noise,
+                         target_smoothing_clip=target_smoothing_clip, clip_smoothed_action=clip_smoothed_action, huber_delta=huber_delta,
+                         critic_loss=critic_loss, actor_critics=actor_critics, actor_loss_reduction=actor_loss_reduction,
+                         target_update=target_update, optimizer=optimizer)
+    update_schedule = UpdateSchedule(batch_size=batch_size, critic_uses_per_item=critic_uses_per_item, actor_schedule=actor_schedule,
+                                     actor_first_round=actor_first_round, schedule=schedule, update_every_steps=update_every_steps,
+                                     random_warmup_steps=random_warmup_steps)
+    return HTD3Agent(networks, exploration, target, n, options, update_schedule)

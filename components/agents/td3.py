@@ -1,7 +1,7 @@
 """TD3 as the thesis uses it (sections 6.4.1-6.4.4): `default` (n = 1), `AS` (n > 1) and `BN` (small z).
 
 The pieces it is composed of live elsewhere: the networks (`components.networks`), the exploration
-noise (`components.exploration`), the critic-target rule (`components.targets`), and the TD3 losses,
+noise (`components.exploration`), the critic-target rule (`components.targets`), and the TD3 options, losses,
 soft updates and episode-to-items bookkeeping that H-TD3 shares (`components.agents.common`).
 """
 from __future__ import annotations
@@ -13,52 +13,29 @@ from tensordict import TensorDict
 from torch import nn
 
 from components.agents.common import (
-    Checkpointed, UpdateSchedule, huber_critic_loss, inputs, optimize, per_step_goal, plan_movement,
-    sequence_bootstrap, sequence_items, soft_update, twin_objective_loss,
+    Learner, TD3Options, UpdateSchedule, check_policy_fits, inputs, optimize, per_step_goal, sequence_bootstrap,
+    sequence_items, soft_update,
 )
 from components.exploration import BernoulliGaussianNoise
 from components.registry import register
 from components.targets import CriticTarget
 
 
-class TD3Agent(Checkpointed, UpdateSchedule):
+class TD3Agent(Learner):
     """Twin critics on (state, goal, one action); a policy that plans n actions from a movement's first state."""
 
     MODULES = ("policy", "critic", "policy_target", "critic_target", "policy_optimizer", "critic_optimizer")
 
-    def __init__(
-        self,
-        networks: dict,
-        exploration: BernoulliGaussianNoise,
-        target_rule: CriticTarget,
-        n_actions: int,
-        gamma: float,
-        tau: float,
-        target_smoothing_std: float,
-        huber_delta: float,
-        batch_size: int,
-        critic_uses_per_item: float,
-        actor_schedule: str,
-    ):
-        super().__init__(batch_size, critic_uses_per_item, actor_schedule)
+    def __init__(self, networks: dict, exploration: BernoulliGaussianNoise, target_rule: CriticTarget, n_actions: int,
+                 options: TD3Options, update_schedule: UpdateSchedule):
+        super().__init__(exploration, target_rule, n_actions, options, update_schedule)
         self.policy: nn.Module = networks["policy"]
+        check_policy_fits(self.policy, exploration)
         self.critic: nn.Module = networks["critic"]
         self.policy_target = copy.deepcopy(self.policy).requires_grad_(False)
         self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
-        self.policy_optimizer = torch.optim.Adam(self.policy.parameters(), lr=networks["policy_lr"])
-        self.critic_optimizer = torch.optim.Adam(self.critic.parameters(), lr=networks["critic_lr"])
-        self.exploration, self.target_rule = exploration, target_rule
-        self.n_actions, self.gamma, self.tau = n_actions, gamma, tau
-        self.target_smoothing_std, self.huber_delta = target_smoothing_std, huber_delta
-        self.smoothing_generator = torch.Generator()
-
-    def seed(self, seed: int) -> None:
-        self.exploration.seed(seed + 1)
-        self.smoothing_generator.manual_seed(seed + 2)
-
-    def act(self, observation: torch.Tensor, goal: torch.Tensor, explore: bool) -> dict[str, torch.Tensor]:
-        """One movement per env: [N, n, A] actions, plus the noise facts the targets need."""
-        return plan_movement(self.policy, self.exploration, observation, goal, explore)
+        self.policy_optimizer = options.make_optimizer(self.policy.parameters(), networks["policy_lr"])
+        self.critic_optimizer = options.make_optimizer(self.critic.parameters(), networks["critic_lr"])
 
     # -- critic targets -------------------------------------------------------------------------------
     def bootstrap_values(self, observation, goal, plan_observation, position) -> torch.Tensor:
@@ -67,7 +44,7 @@ class TD3Agent(Checkpointed, UpdateSchedule):
         For AS, the target action at an intermediate state is the element of the sequence that the target
         policy plans from the movement's first state (eqs. 6.16-6.17); for n = 1 this is pi'(s, g).
         """
-        return sequence_bootstrap(self.policy_target, self.critic_target, self.target_smoothing_std, self.smoothing_generator,
+        return sequence_bootstrap(self.policy_target, self.critic_target, self.options, self.smoothing_generator,
                                   observation, goal, plan_observation, position)
 
     def make_items(self, episode: TensorDict) -> TensorDict:
@@ -85,16 +62,17 @@ class TD3Agent(Checkpointed, UpdateSchedule):
 
     # -- updates ----------------------------------------------------------------------------------------
     def critic_loss(self, batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
-        """Huber version of eq. 6.15: summed over the n steps of a movement, averaged over the two critics."""
+        """Eq. 6.15 (Huber or MSE, `agent.critic_loss`): summed over the n steps of a movement."""
         q = self.critic(inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"]))  # [2, B, n]
-        return huber_critic_loss(q, self.critic_targets(batch), self.huber_delta)
+        return self.options.critic_objective(q, self.critic_targets(batch))
 
     def actor_loss(self, batch: TensorDict) -> torch.Tensor:
-        """Minus eq. 6.18: the mean of the two critics, summed over the n planned steps at the real states."""
+        """Minus eq. 6.18: the critics' value (both or Q1) of the n planned steps at the real states."""
         plan = self.policy(inputs(batch["observation"][:, 0], batch["goal"]))  # [B, n, A]
-        return twin_objective_loss(self.critic(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan)))
+        return self.options.actor_objective(self.critic(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan)))
 
     def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
+        """One critic step, an actor step if `train_actor`, then the soft target update if `agent.target_update` says so."""
         critic_loss, mean_q = self.critic_loss(batch)
         optimize(self.critic_optimizer, critic_loss)
         metrics = {"critic_loss": critic_loss.item(), "mean_q": mean_q.item()}
@@ -102,11 +80,12 @@ class TD3Agent(Checkpointed, UpdateSchedule):
             actor_loss = self.actor_loss(batch)
             optimize(self.policy_optimizer, actor_loss)
             metrics["actor_loss"] = actor_loss.item()
-        self.soft_update_targets()
+        if self.options.updates_targets(train_actor):
+            self.soft_update_targets()
         return metrics
 
     def soft_update_targets(self) -> None:
-        """Eqs. 6.8-6.10, after every training step."""
+        """Eqs. 6.8-6.10."""
         soft_update(((self.critic_target, self.critic), (self.policy_target, self.policy)), self.tau)
 
 
@@ -119,9 +98,29 @@ def make_td3(
     gamma: float,
     tau: float,
     target_smoothing_std: float,
+    target_smoothing_noise: str,
+    target_smoothing_clip: float,
+    clip_smoothed_action: bool,
     huber_delta: float,
+    critic_loss: str,
+    actor_critics: str,
+    actor_loss_reduction: str,
+    target_update: str,
+    optimizer: str,
     batch_size: int,
     critic_uses_per_item: float,
     actor_schedule: str,
+    actor_first_round: int,
+    schedule: str,
+    update_every_steps: int,
+    random_warmup_steps: int,
 ) -> TD3Agent:
-    return TD3Agent(networks, exploration, target, n, gamma, tau, target_smoothing_std, huber_delta, batch_size, critic_uses_per_item, actor_schedule)
+    """The keys of conf/agent/td3.yaml (what each one is, and its thesis-code and TD3 values, are said there)."""
+    options = TD3Options(gamma=gamma, tau=tau, target_smoothing_std=target_smoothing_std, target_smoothing_noise=target_smoothing_noise,
+                         target_smoothing_clip=target_smoothing_clip, clip_smoothed_action=clip_smoothed_action, huber_delta=huber_delta,
+                         critic_loss=critic_loss, actor_critics=actor_critics, actor_loss_reduction=actor_loss_reduction,
+                         target_update=target_update, optimizer=optimizer)
+    update_schedule = UpdateSchedule(batch_size=batch_size, critic_uses_per_item=critic_uses_per_item, actor_schedule=actor_schedule,
+                                     actor_first_round=actor_first_round, schedule=schedule, update_every_steps=update_every_steps,
+                                     random_warmup_steps=random_warmup_steps)
+    return TD3Agent(networks, exploration, target, n, options, update_schedule)

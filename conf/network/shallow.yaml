@@ -1,6 +1,9 @@
-# Table 6.1 "shallow": a 3-layer policy (200 ReLU, d_z tanh, tanh output).
+# Table 6.1 "shallow", as the thesis code built it (facts file): policy Dense 200 ReLU, Dense 200 ReLU, tanh
+# output, no bottleneck layer; the thesis's critics. The platform's earlier 3-layer policy with a tanh z layer
+# (200 ReLU, d_z tanh, tanh output) is network=shallow_bottleneck.
 defaults:
-  - mlp
+  - plain
   - _self_
-policy_hidden_high: [200]
-policy_hidden_low: []
+policy_hidden: [200, 200]
+critic_hidden: [500, 500, 500, 500]
+init: glorot_uniform
