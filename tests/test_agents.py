@@ -23,7 +23,9 @@ from platform.cli import CONFIG_DIR
 ROOT = Path(__file__).resolve().parents[1]
 OBS, GOAL, ACTION = 4, 1, 2  # tiny env dims; the networks keep the configured layer sizes
 # A smoke budget that still trains: one round of 2 episodes, evaluated before and after.
-SMOKE = ["budget=smoke", "budget.episodes=2", "env.num_envs=2", "budget.eval_every_rounds=1", "progress=false", "threads=1"]
+# The actor starts in round 0 (agent.actor_first_round=0, not the thesis code's 1) so that the one round trains it.
+SMOKE = ["budget=smoke", "budget.episodes=2", "env.num_envs=2", "budget.eval_every_rounds=1", "progress=false", "threads=1",
+         "agent.actor_first_round=0"]
 DEFAULT_AGENT_KEYS = ("eval/success", "eval/success_final", "eval/return", "eval/saturated_actions",
                       "train/critic_loss", "train/actor_loss", "train/mean_q", "train/explore_fraction", "speed/env_steps_per_s", "speed/updates_per_s")
 HTD3_LEVEL_KEYS = tuple(f"train/{name}_{level}" for name in ("critic_loss", "actor_loss", "mean_q") for level in ("high", "low"))
@@ -348,3 +350,171 @@ def test_demo_experiment_runs_through_the_cli(tmp_path):
                    if "eval/return" in row["metrics"]]
     assert len(evaluations) == 2 and all(e["eval/return"] > 0 for e in evaluations)  # cartpole pays every upright step
     assert (run_dir / "learning_curve.png").stat().st_size > 0 and run_dir.parent.name == "demo"
+
+
+# -- learner options (conf/agent/td3.yaml): the thesis code's and TD3's -----------------------------------------------
+def items_of(agent, cfg, n, batch_size=4):
+    buffer = build_buffer(cfg)
+    buffer.seed(0)
+    movements = 3
+    buffer.extend(agent.make_items(hand_episode(n, explored=[True, True, False][:movements], on_z=[False, True, False], reward=[0.5] * (n * movements))))
+    return buffer.sample(batch_size)
+
+
+@pytest.mark.parametrize("agent_name", ["td3", "htd3"])
+def test_the_actor_starts_in_round_actor_first_round_under_both_schedules(agent_name):
+    _, thesis = built(f"agent={agent_name}")  # the thesis code: rounds 1, 3, 5, ... (its 1-based rounds 2, 4, 6)
+    assert thesis.update_schedule.actor_first_round == 1
+    assert [thesis.trains_actor(r, 0) for r in range(6)] == [False, True, False, True, False, True]
+    _, delayed = built(f"agent={agent_name}", "agent.actor_schedule=every_other_update")
+    assert not any(delayed.trains_actor(0, u) for u in range(8))
+    assert [delayed.trains_actor(1, u) for u in range(8, 12)] == [True, False, True, False]
+    _, previous = built(f"agent={agent_name}", "agent.actor_first_round=0")
+    assert [previous.trains_actor(r, 0) for r in range(4)] == [True, False, True, False]
+    _, later = built(f"agent={agent_name}", "agent.actor_first_round=3")
+    assert [later.trains_actor(r, 0) for r in range(6)] == [False, False, False, True, False, True]
+
+
+def test_schedule_values_are_what_the_training_loop_reads():
+    _, agent = built("agent.schedule=interleaved", "agent.update_every_steps=3", "agent.random_warmup_steps=250")
+    assert (agent.schedule, agent.update_every_steps, agent.random_warmup_steps, agent.batch_size) == ("interleaved", 3, 250, 256)
+    _, thesis = built()
+    assert (thesis.schedule, thesis.update_every_steps, thesis.random_warmup_steps) == ("rounds", 1, 0)
+
+
+@pytest.mark.parametrize("agent_name", ["td3", "as", "htd3"])
+def test_summed_actor_loss_is_batch_size_times_the_mean(agent_name):
+    """The thesis code: -sum over the batch of (Q1 + Q2)/2 (summed over the n planned steps); TD3: the batch mean."""
+    n = 1 if agent_name == "td3" else 3
+    cfg, summed = built(f"agent={agent_name}", f"agent.n={n}", "agent.actor_loss_reduction=sum")
+    _, mean = built(f"agent={agent_name}", f"agent.n={n}", "agent.actor_loss_reduction=mean")
+    batch = items_of(summed, cfg, n, batch_size=6)
+    losses = ("actor_loss_high", "actor_loss_low") if agent_name == "htd3" else ("actor_loss",)
+    for loss in losses:
+        s, m = getattr(summed, loss)(batch), getattr(mean, loss)(batch)
+        assert s.item() == pytest.approx(6 * m.item(), rel=1e-5) and abs(m.item()) > 1e-6, loss
+
+
+def test_actor_objective_on_q1_or_on_the_mean_of_both_critics():
+    cfg, q1 = built("agent=as", "agent.n=3", "agent.actor_critics=q1", "agent.actor_loss_reduction=mean")
+    _, both = built("agent=as", "agent.n=3", "agent.actor_critics=mean", "agent.actor_loss_reduction=mean")
+    batch = items_of(q1, cfg, 3)
+    with torch.no_grad():
+        plan = q1.policy(torch.cat([batch["observation"][:, 0], batch["goal"]], -1))  # [B, 3, A]
+        q = q1.critic(torch.cat([batch["observation"], batch["goal"][:, None].expand(-1, 3, -1), plan], -1))  # [2, B, 3]
+    assert q1.actor_loss(batch).item() == pytest.approx(-q[0].sum(-1).mean().item(), rel=1e-6)
+    assert both.actor_loss(batch).item() == pytest.approx(-(q[0] + q[1]).div(2).sum(-1).mean().item(), rel=1e-6)
+    assert abs(q[0] - q[1]).max() > 1e-3  # the two critics differ, so the two objectives do
+
+
+def test_critic_loss_mse_or_huber_by_hand():
+    """q [2, B, n] against y [B, n]: MSE summed over the n steps, batch-averaged, summed over the two critics (TD3);
+    Huber (delta 1) averaged over the batch and both critics (the thesis code)."""
+    from components.agents.common import TD3Options
+
+    q = torch.tensor([[[0.0, 2.0], [1.0, -1.0]], [[3.0, 0.5], [1.0, 1.0]]])  # critic, item, step
+    y = torch.tensor([[1.0, 0.0], [0.5, 1.0]])
+    # errors: critic 0: [[-1, 2], [0.5, -2]], critic 1: [[2, 0.5], [0.5, 0]]
+    mse = (1 + 4 + 0.25 + 4) / 2 + (4 + 0.25 + 0.25 + 0) / 2
+    huber = ((0.5 + 1.5) + (0.125 + 1.5) + (1.5 + 0.125) + (0.125 + 0)) / 4  # 0.5 e^2 if |e| <= 1, else |e| - 0.5
+    options = dict(gamma=0.99, tau=0.005, target_smoothing_std=0.2, target_smoothing_noise="clipped_normal", target_smoothing_clip=0.5,
+                   clip_smoothed_action=True, huber_delta=1.0, actor_critics="q1", actor_loss_reduction="mean", target_update="actor_steps",
+                   optimizer="torch_adam")
+    assert TD3Options(critic_loss="mse", **options).critic_objective(q, y)[0].item() == pytest.approx(mse)
+    assert TD3Options(critic_loss="huber", **options).critic_objective(q, y)[0].item() == pytest.approx(huber)
+    _, agent = built("agent.critic_loss=mse")
+    assert agent.options.critic_loss == "mse"
+
+
+@pytest.mark.parametrize("noise,clip_action", [("truncated_normal", False), ("truncated_normal", True), ("clipped_normal", True), ("clipped_normal", False)])
+def test_target_smoothing_noise_and_its_clip_by_hand(noise, clip_action):
+    _, agent = built(f"agent.target_smoothing_noise={noise}", f"agent.clip_smoothed_action={str(clip_action).lower()}",
+                     "agent.target_smoothing_std=0.4", "agent.target_smoothing_clip=0.3")
+    action = torch.full((2000, 1, ACTION), 0.9)
+    state = agent.smoothing_generator.get_state()
+    smoothed = agent.options.smoothed(action, agent.smoothing_generator)
+    replay = torch.Generator()
+    replay.set_state(state)
+    if noise == "truncated_normal":  # truncated at 2 std = 0.8
+        drawn = torch.nn.init.trunc_normal_(torch.empty(action.shape), 0.0, 0.4, -0.8, 0.8, generator=replay)
+    else:  # N(0, 0.4) clipped at +-0.3
+        drawn = (torch.randn(action.shape, generator=replay) * 0.4).clamp(-0.3, 0.3)
+    expected = (0.9 + drawn).clamp(-1, 1) if clip_action else 0.9 + drawn
+    assert torch.allclose(smoothed, expected, atol=1e-7)
+    assert (smoothed.max() <= 1.0) == clip_action  # 0.9 + noise passes 1 unless clipped
+    assert (smoothed - 0.9).abs().max() <= (0.8 if noise == "truncated_normal" else 0.3) + 1e-6
+
+
+@pytest.mark.parametrize("agent_name", ["td3", "htd3"])
+def test_target_updates_on_actor_steps_only(agent_name):
+    n = 1 if agent_name == "td3" else 3
+    targets = ("policy_target", "critic_target") if agent_name == "td3" else ("policy_target", "critic_low_target", "critic_high_target")
+    for target_update, moves_on_critic_steps in (("actor_steps", False), ("every_step", True)):
+        cfg, agent = built(f"agent={agent_name}", f"agent.n={n}", f"agent.target_update={target_update}")
+        batch = items_of(agent, cfg, n)
+
+        def snapshot():
+            return {name: [p.clone() for p in getattr(agent, name).parameters()] for name in targets}
+
+        agent.update(batch, train_actor=True)  # so the policy and its target differ
+        before = snapshot()
+        agent.update(batch, train_actor=False)
+        after_critic_step = snapshot()
+        for name in targets:
+            unchanged = all(torch.equal(a, b) for a, b in zip(before[name], after_critic_step[name]))
+            assert unchanged != moves_on_critic_steps, (target_update, name)
+        agent.update(batch, train_actor=True)
+        for name in targets:
+            assert not all(torch.equal(a, b) for a, b in zip(after_critic_step[name], snapshot()[name])), (target_update, name)
+
+
+@pytest.mark.parametrize("overrides", [("agent=td3",), ("agent=bn",), ("agent=htd3",), ("preset=reference",), ("network=shallow",)])
+def test_act_returns_the_greedy_plans_pre_tanh(overrides):
+    _, agent = built(*overrides)
+    observation, goal = torch.randn(64, OBS) * 3, torch.ones(64, GOAL)
+    greedy = agent.act(observation, goal, explore=False)
+    assert greedy["pre_tanh"].shape == greedy["action"].shape == (64, agent.n_actions, ACTION)
+    unsaturated = greedy["action"].abs() < 0.999
+    assert unsaturated.any()
+    assert torch.allclose(greedy["pre_tanh"][unsaturated], torch.atanh(greedy["action"][unsaturated]), atol=1e-3)
+    exploring = agent.act(observation, goal, explore=True)
+    assert torch.equal(exploring["pre_tanh"], greedy["pre_tanh"])  # of the greedy plan, whatever the noise did
+
+
+def test_keras_adam_agent_checkpoint_round_trip_continues_identically():
+    cfg, agent = built("agent=as", "agent.n=3")
+    assert agent.options.optimizer == "keras_adam" and type(agent.policy_optimizer).__name__ == "KerasAdam"
+    batch = items_of(agent, cfg, 3)
+    agent.update(batch, train_actor=True)
+    _, restored = built("agent=as", "agent.n=3", seed=1)
+    checkpoint = io.BytesIO()
+    torch.save(agent.state_dict(), checkpoint)
+    checkpoint.seek(0)
+    restored.load_state_dict(torch.load(checkpoint))
+    assert agent.update(batch, train_actor=True) == restored.update(batch, train_actor=True)
+    assert all(torch.equal(a, b) for a, b in zip(agent.policy.parameters(), restored.policy.parameters()))
+
+
+@pytest.mark.parametrize("overrides, key", [
+    (("agent=bn", "network=plain"), "agent.bottleneck"),
+    (("agent=htd3", "network=plain"), "agent.bottleneck"),
+    (("agent=htd3", "network=plain", "agent.bottleneck=200"), "network.name"),
+    (("network=shallow", "exploration=bottleneck_noise"), "exploration.p_noise_on_z"),
+])
+def test_a_policy_without_a_bottleneck_refuses_what_needs_one(overrides, key):
+    from platform.build import ConfigError
+
+    with pytest.raises(ConfigError) as error:
+        built(*overrides)
+    assert str(error.value).startswith(f"{key}:") and "\n" not in str(error.value)
+
+
+@pytest.mark.parametrize("agent_name", ["td3", "htd3"])
+def test_every_reference_option_runs_on_every_agent(agent_name):
+    """TD3's options with the thesis's bottleneck network (H-TD3 needs one), through one actor and one critic update."""
+    n = 1 if agent_name == "td3" else 3
+    cfg, agent = built("preset=reference", f"agent={agent_name}", f"agent.n={n}", "network=mlp", "agent.bottleneck=5")
+    assert (agent.options.critic_loss, agent.options.actor_critics, agent.options.target_update) == ("mse", "q1", "actor_steps")
+    batch = items_of(agent, cfg, n)
+    for train_actor in (True, False):
+        assert all(math.isfinite(v) for v in agent.update(batch, train_actor).values())

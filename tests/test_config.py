@@ -28,6 +28,28 @@ def test_default_composition_is_the_thesis_preset():
     assert cfg.agent.actor_schedule == "every_other_round"
 
 
+def test_thesis_preset_has_the_original_codes_agent_and_schedule():
+    """Facts file, "Agent and schedule": the actor from round 1, the summed actor loss, Keras's Adam, an unclipped
+    smoothed target action, ada-step's noise norm after clipping, no warm-up; for every agent."""
+    for agent in ("td3", "as", "bn", "htd3"):
+        cfg = composed(f"agent={agent}")
+        validate(cfg)
+        a, e = cfg.agent, cfg.exploration
+        assert (a.actor_first_round, a.actor_loss_reduction, a.optimizer, a.clip_smoothed_action) == (1, "sum", "keras_adam", False), agent
+        assert (a.schedule, a.random_warmup_steps, a.target_update, a.critic_loss, a.actor_critics) == ("rounds", 0, "every_step", "huber", "mean"), agent
+        assert (a.target_smoothing_noise, e.noise, e.noise_norm) == ("truncated_normal", "truncated_normal", "after_clip"), agent
+
+
+def test_previous_defaults_hold_every_learner_key_added_later_at_its_previous_value():
+    from platform.tracking import KEYS_ADDED_LATER
+
+    cfg = composed("experiment=previous_defaults", "preset=reference")  # even over the preset that changes them most
+    for (group, key), previous in KEYS_ADDED_LATER.items():
+        if group in ("agent", "exploration"):
+            assert cfg[group][key] == previous, (group, key)
+    assert composed("experiment=previous_defaults").network.init == "glorot_uniform"  # network.init is not a learner key here
+
+
 def test_standard_preset_selects_standard_td3_options():
     cfg = composed("preset=standard", "target=one_step")
     validate(cfg)
@@ -78,6 +100,17 @@ def test_command_line_beats_preset():
         ("target.flag=sometimes", "target.flag"),
         ("+network.dropout=0.1", "network.dropout"),
         ("network.init=xavier", "network.init"),
+        ("agent.critic_loss=l1", "agent.critic_loss"),
+        ("agent.optimizer=sgd", "agent.optimizer"),
+        ("agent.schedule=sometimes", "agent.schedule"),
+        ("agent.update_every_steps=0", "agent.update_every_steps"),
+        ("agent.random_warmup_steps=-1", "agent.random_warmup_steps"),
+        ("agent.actor_first_round=-1", "agent.actor_first_round"),
+        ("agent.clip_smoothed_action=maybe", "agent.clip_smoothed_action"),
+        ("exploration.noise=uniform", "exploration.noise"),
+        ("exploration.noise_norm=never", "exploration.noise_norm"),
+        ("network=plain agent=bn", "agent.bottleneck"),
+        ("network=plain agent=htd3", "agent.bottleneck"),
         ("budget.episodes=0", "budget.episodes"),
         ("+env.button_radius_typo=0.1", "env.button_radius_typo"),
         ("+env.rearm_threshold=0.9", "env.rearm_threshold"),
@@ -85,7 +118,7 @@ def test_command_line_beats_preset():
 )
 def test_bad_values_are_one_line_naming_the_key(override, key):
     with pytest.raises(ConfigError) as error:
-        validate(composed(override))
+        validate(composed(*override.split()))
     message = str(error.value)
     assert message.startswith(key) and "\n" not in message
 

@@ -4,7 +4,7 @@ import math
 import pytest
 import torch
 
-from components.exploration import BernoulliGaussianNoise
+from components.exploration import BernoulliGaussianNoise, truncated_normal
 from components.networks import SequencePolicy
 
 # Std of a normal truncated at +-2 sigma, relative to sigma: sqrt(1 - 2 * 2 phi(2) / (2 Phi(2) - 1)).
@@ -63,3 +63,51 @@ def test_same_seed_same_noise():
 def test_out_of_range_values_name_their_key(key, value):
     with pytest.raises(ValueError, match=f"exploration.{key}"):
         BernoulliGaussianNoise(**{"p_explore": 0.1, key: value})
+
+
+def test_normal_noise_is_untruncated():
+    """exploration.noise=normal: N(0, 0.5^2) has |e| > 2 std = 1 in 4.6% of draws; the thesis's truncated noise never."""
+    outs = {}
+    for kind in ("normal", "truncated_normal"):
+        noise = BernoulliGaussianNoise(p_explore=1.0, action_std=0.5, noise=kind, noise_norm="before_clip")
+        noise.seed(0)
+        outs[kind] = draw(noise, calls=500)
+    # The zero policy's action is the noise itself, clipped to [-1, 1]; noise_norm (before_clip) is ||e|| of the drawn e.
+    beyond = (outs["normal"]["action"].abs() == 1.0).float().mean().item()
+    assert beyond == pytest.approx(math.erfc(2 / math.sqrt(2)), abs=0.005)  # P(|e| > 2 sigma) = 0.0455
+    assert (outs["truncated_normal"]["action"].abs() < 1.0).all()
+    # ||e|| of 4 actions beyond 2 = ||(1, 1, 1, 1) x 2 std||, the most a truncated draw can reach (P = 0.3% here).
+    assert outs["normal"]["noise_norm"].max() > 2.0 >= outs["truncated_normal"]["noise_norm"].max()
+    assert math.sqrt(outs["normal"]["noise_norm"].square().mean().item() / 4) == pytest.approx(0.5, rel=0.02)  # E||e||^2 = 4 sigma^2
+
+
+def test_noise_norm_after_clip_is_the_executed_deviation():
+    """A policy that commands 0.9 everywhere: noise e moves it to clip(0.9 + e, -1, 1); after_clip measures
+    ||clip(0.9 + e) - 0.9|| (the thesis code), before_clip ||e||. Same seed, same draws, so the same e."""
+    policy = zero_policy(n_actions=1)
+    torch.nn.init.constant_(policy.low[-2].bias, math.atanh(0.9))
+    x = torch.randn(200, 6)
+    results = {}
+    for kind in ("after_clip", "before_clip"):
+        noise = BernoulliGaussianNoise(p_explore=1.0, action_std=0.5, noise_norm=kind)
+        noise.seed(3)
+        with torch.no_grad():
+            results[kind] = noise(policy, x)
+    assert torch.equal(results["after_clip"]["action"], results["before_clip"]["action"])
+    # Replay e: the call draws explore flags [N], noise-on-z flags [N], the z noise, then the action noise.
+    generator = torch.Generator().manual_seed(3)
+    torch.rand(200, generator=generator), torch.rand(200, generator=generator)
+    truncated_normal((200, 5), 0.2, generator)
+    e = truncated_normal((200, 1, 4), 0.5, generator)
+    greedy = torch.full((200, 1, 4), 0.9)
+    assert torch.allclose(results["before_clip"]["noise_norm"], e.norm(dim=-1), atol=1e-6)
+    assert torch.allclose(results["after_clip"]["noise_norm"], ((greedy + e).clamp(-1, 1) - greedy).norm(dim=-1), atol=1e-6)
+    clipped = ((greedy + e).abs() > 1).any(-1)
+    assert clipped.float().mean() > 0.3  # e > 0.1 on one of 4 actions, often
+    assert (results["after_clip"]["noise_norm"][clipped] < results["before_clip"]["noise_norm"][clipped] - 1e-4).all()
+
+
+@pytest.mark.parametrize("key,value", [("noise", "uniform"), ("noise_norm", "sometimes")])
+def test_unknown_noise_choices_name_their_key(key, value):
+    with pytest.raises(ValueError, match=f"exploration.{key}: '{value}' is not one of"):
+        BernoulliGaussianNoise(p_explore=0.1, **{key: value})

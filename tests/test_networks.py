@@ -5,7 +5,7 @@ import pytest
 import torch
 from torch import nn
 
-from components.networks import EnsembleLinear, SequencePolicy, TwinCritic, glorot_bound
+from components.networks import EnsembleLinear, PlainPolicy, SequencePolicy, TwinCritic, glorot_bound
 
 
 def layers_of(policy: SequencePolicy, critic: TwinCritic):
@@ -58,3 +58,58 @@ def test_torch_default_ensemble_layer_uses_nn_linear_bounds():
 def test_unknown_initialisation_is_refused():
     with pytest.raises(ValueError, match="network.init: 'xavier' is not one of glorot_uniform, torch_default"):
         TwinCritic(4, [8], "xavier")
+
+
+def layout(module: nn.Sequential):
+    """(kind, size) per layer: ("Linear", out_features) or (activation name, None)."""
+    return [(type(m).__name__, m.out_features if isinstance(m, nn.Linear) else None) for m in module]
+
+
+def composed_networks(network, **dims):
+    from hydra import compose, initialize_config_dir
+
+    from platform.build import build
+    from platform.cli import CONFIG_DIR
+
+    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=[f"network={network}"])
+    return cfg, build("network", "network", cfg.network, observation_dim=25, goal_dim=4, action_dim=7, n_actions=1, bottleneck=200)
+
+
+def test_plain_network_is_td3s_400_300_without_a_bottleneck():
+    cfg, networks = composed_networks("plain")
+    policy, critic = networks["policy"], networks["critic"]
+    assert isinstance(policy, PlainPolicy) and policy.bottleneck is None
+    assert layout(policy.high) == [("Linear", 400), ("ReLU", None), ("Linear", 300), ("ReLU", None)]
+    assert layout(policy.low) == [("Linear", 7), ("Tanh", None)]  # the output layer, no z layer before it
+    assert [layer.weight.shape[2] for layer in critic.layers] == [400, 300, 1] and critic.layers[0].weight.shape[1] == 29 + 7
+    assert cfg.network.init == "torch_default" and policy.high[0].bias.abs().min() > 0  # nn.Linear's, biases drawn
+
+
+def test_shallow_network_is_the_thesis_codes_200_relu_200_relu_tanh():
+    cfg, networks = composed_networks("shallow")
+    policy, critic = networks["policy"], networks["critic"]
+    assert layout(policy.high) == [("Linear", 200), ("ReLU", None), ("Linear", 200), ("ReLU", None)]
+    assert layout(policy.low) == [("Linear", 7), ("Tanh", None)]
+    assert [layer.weight.shape[2] for layer in critic.layers] == [500, 500, 500, 500, 1]
+    assert cfg.network.init == "glorot_uniform" and all(m.bias.abs().max() == 0 for m in policy.modules() if isinstance(m, nn.Linear))
+    # The platform's earlier shallow, with a tanh z layer, is still there under its own name.
+    _, earlier = composed_networks("shallow_bottleneck")
+    assert layout(earlier["policy"].high) == [("Linear", 200), ("ReLU", None), ("Linear", 200), ("Tanh", None)]
+    assert layout(earlier["policy"].low) == [("Linear", 7), ("Tanh", None)]
+
+
+@pytest.mark.parametrize("policy", [SequencePolicy(6, 3, 2, [16], 5, [16], "glorot_uniform"), PlainPolicy(6, 3, 2, [16, 12], "torch_default")])
+def test_pre_tanh_is_the_output_layers_pre_activation(policy):
+    torch.manual_seed(0)
+    x = torch.randn(64, 6) * 3
+    with torch.no_grad():
+        z = policy.high(x)
+        pre_tanh, action = policy.pre_tanh(z), policy(x)
+        assert pre_tanh.shape == action.shape == (64, 2, 3)
+        assert torch.equal(torch.tanh(pre_tanh), action)
+        by_hand = policy.low[:-1](z)  # up to the last Linear's output
+        assert torch.equal(pre_tanh, by_hand.unflatten(-1, (2, 3)))
+        unsaturated = action.abs() < 0.999
+        assert unsaturated.float().mean() > 0.5
+        assert torch.allclose(pre_tanh[unsaturated], torch.atanh(action[unsaturated]), atol=1e-3)
