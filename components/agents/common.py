@@ -54,10 +54,10 @@ class UpdateSchedule:
     batch_size: int
     critic_uses_per_item: float
     actor_schedule: str
-    actor_first_round: int = 0
-    schedule: str = "rounds"
-    update_every_steps: int = 1
-    random_warmup_steps: int = 0
+    actor_first_round: int
+    schedule: str
+    update_every_steps: int
+    random_warmup_steps: int
 
     def __post_init__(self):
         check_choice("agent.actor_schedule", self.actor_schedule, ACTOR_SCHEDULES)
