@@ -1,9 +1,11 @@
-"""One training run, top to bottom: the thesis's schedule (facts file, "Training schedule").
+"""One training run, top to bottom: the thesis's schedule (facts file, "Training schedule") or TD3's.
 
 Rounds of N parallel episodes. Every `eval_every_rounds` rounds, before that round's collection, one
-noiseless episode per env is evaluated and the run checkpoints. After each collection the episodes become
-replay items, and critic steps run until every item collected so far was used 8 times on average; the
-actor trains in every other round. Metrics go to `metrics.jsonl` in the run directory and to MLflow.
+noiseless episode per env is evaluated and the run checkpoints. The episodes become replay items and the
+learner takes critic steps until every item collected so far was used `critic_uses_per_item` times on
+average: all of them after the round (`agent.schedule=rounds`, the thesis code), or a few after every
+`agent.update_every_steps` control steps (`interleaved`, TD3 as in Fujimoto et al. 2018). Metrics go to
+`metrics.jsonl` in the run directory and to MLflow.
 """
 from __future__ import annotations
 
@@ -14,7 +16,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import torch
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 from tensordict import TensorDict
 from tqdm import tqdm
 
@@ -22,41 +24,83 @@ from platform.build import build_agent, build_buffer, build_env
 from platform.tracking import RunTracker
 
 CHECKPOINT = "checkpoint.pt"
+EVAL_METRICS = ("success", "success_final", "return", "toggles_per_episode", "saturated_actions", "dead_tanh_fraction",
+                "median_abs_pre_tanh")
+# |a| at which an action counts as at its limit in `saturated_actions` (the tanh output, not yet exactly 1)
+NEAR_LIMIT = 0.99
+
+
+class EpisodeRecord:
+    """The steps and movements of one synchronous episode in each of the N envs, as they happen."""
+
+    def __init__(self, goal: torch.Tensor, n_actions: int):
+        self.goal, self.n_actions = goal, n_actions
+        self.steps: list[dict[str, torch.Tensor]] = []
+        self.movements: list[dict[str, torch.Tensor]] = []
+
+    def episode(self, first_movement: int = 0, end_movement: int | None = None) -> TensorDict:
+        """Movements [first, end) as steps [N, T]: what `agent.make_items` turns into replay items."""
+        n = self.n_actions
+        movements = self.movements[first_movement:end_movement]
+        steps = self.steps[first_movement * n:(first_movement + len(movements)) * n]
+        episode = TensorDict({key: torch.stack([s[key] for s in steps], dim=1) for key in steps[0]}, batch_size=[self.goal.shape[0], len(steps)])
+        episode["goal"] = self.goal[:, None].expand(-1, len(steps), -1)
+        # Movement-level facts (the noise, the executed z), repeated over the movement's steps.
+        episode["explored"] = torch.stack([m["explored"] for m in movements], 1).repeat_interleave(n, 1)
+        episode["noise_norm"] = torch.cat([m["noise_norm"] for m in movements], 1)
+        episode["on_z"] = torch.stack([m["on_z"] for m in movements], 1).repeat_interleave(n, 1)
+        episode["z"] = torch.stack([m["z"] for m in movements], 1).repeat_interleave(n, 1)
+        return episode
+
+
+def uniform_random_plan(plan: dict[str, torch.Tensor], generator: torch.Generator) -> dict[str, torch.Tensor]:
+    """TD3's warm-up: uniform-random actions in [-1, 1] instead of the policy's, marked as explored on the actions
+    with the deviation from the greedy plan as the noise (so ada-step bootstraps there)."""
+    greedy = plan["action"]
+    action = torch.rand(greedy.shape, generator=generator) * 2.0 - 1.0
+    explored = torch.ones(greedy.shape[0], dtype=torch.bool)
+    return {**plan, "action": action, "explored": explored, "on_z": ~explored, "on_actions": explored,
+            "noise_norm": (action - greedy).norm(dim=-1)}
 
 
 @torch.no_grad()
-def run_episodes(env, agent, explore: bool) -> tuple[TensorDict, dict[str, float]]:
-    """One synchronous episode in each of the N envs; returns the steps [N, T] and episode statistics."""
+def run_episodes(env, agent, explore: bool, warmup_movements: int = 0,
+                 after_movement: Callable[[EpisodeRecord, int], None] | None = None) -> tuple[TensorDict, dict[str, float]]:
+    """One synchronous episode in each of the N envs; returns the steps [N, T] and episode statistics.
+
+    The first `warmup_movements` movements act uniformly at random; `after_movement(record, m)` is called after
+    each movement's steps (the interleaved schedule stores and updates there)."""
     td = env.reset()
     goal = td["goal"]
     success_any = td["success"].squeeze(-1).clone()  # the thesis code counts the first observation too
-    steps, movements = [], []
+    record = EpisodeRecord(goal, agent.n_actions)
     observation = td["observation"]
-    for _ in range(env.episode_steps // agent.n_actions):
+    for m in range(env.episode_steps // agent.n_actions):
         plan = agent.act(observation, goal, explore)
-        movements.append(plan)
+        if m < warmup_movements:
+            plan = uniform_random_plan(plan, agent.exploration.generator)
+        record.movements.append(plan)
         for k in range(agent.n_actions):
             nxt = env.step(TensorDict(action=plan["action"][:, k], batch_size=env.batch_size))["next"]
-            steps.append({"observation": observation, "action": plan["action"][:, k], "reward": nxt["reward"].squeeze(-1),
-                          "next_observation": nxt["observation"], "toggles": nxt["toggles"].squeeze(-1)})
+            record.steps.append({"observation": observation, "action": plan["action"][:, k], "reward": nxt["reward"].squeeze(-1),
+                                 "next_observation": nxt["observation"], "toggles": nxt["toggles"].squeeze(-1)})
             success_any |= nxt["success"].squeeze(-1)
             observation = nxt["observation"]
-    episode = TensorDict({key: torch.stack([s[key] for s in steps], dim=1) for key in steps[0]}, batch_size=[env.num_envs, len(steps)])
-    episode["goal"] = goal[:, None].expand(-1, len(steps), -1)
-    # Movement-level facts (the noise, the executed z), repeated over the movement's steps.
-    episode["explored"] = torch.stack([m["explored"] for m in movements], 1).repeat_interleave(agent.n_actions, 1)
-    episode["noise_norm"] = torch.cat([m["noise_norm"] for m in movements], 1)
-    on_z = torch.stack([m["on_z"] for m in movements], 1)
-    on_actions = torch.stack([m["on_actions"] for m in movements], 1)
-    episode["on_z"] = on_z.repeat_interleave(agent.n_actions, 1)
-    episode["z"] = torch.stack([m["z"] for m in movements], 1).repeat_interleave(agent.n_actions, 1)
+        if after_movement is not None:
+            after_movement(record, m)
+    episode = record.episode()
+    on_z = torch.stack([m["on_z"] for m in record.movements], 1)
+    on_actions = torch.stack([m["on_actions"] for m in record.movements], 1)
+    # The greedy plan's pre-activations: where float32 tanh is exactly +-1, the actor's gradient is exactly zero.
+    pre_tanh = torch.stack([m["pre_tanh"] for m in record.movements], 1)
     stats = {
         "success": success_any.float().mean().item(),
         "success_final": nxt["success"].float().mean().item(),
         "return": episode["reward"].sum(1).mean().item(),
         "toggles_per_episode": episode["toggles"].sum(1).mean().item(),
-        # a policy whose tanh output saturates has a zero actor gradient and cannot come back (bench/results/demo_calibration)
-        "saturated_actions": (episode["action"].abs() >= 0.99).float().mean().item(),
+        "saturated_actions": (episode["action"].abs() >= NEAR_LIMIT).float().mean().item(),
+        "dead_tanh_fraction": (torch.tanh(pre_tanh).abs() == 1.0).float().mean().item(),
+        "median_abs_pre_tanh": pre_tanh.abs().median().item(),
         "explore_fraction": (on_z | on_actions).float().mean().item(),
         "noise_on_z_fraction": on_z.float().mean().item(),
         "noise_on_actions_fraction": on_actions.float().mean().item(),
@@ -78,6 +122,81 @@ def load_checkpoint(path: Path, agent, buffer, env) -> dict:
     buffer.load_state_dict(state["buffer"])
     env.set_rng_state(state["env_rng"])
     return state["counters"]
+
+
+class RoundUpdates:
+    """The replay buffer and the learner's steps, with the counters they advance and what they logged.
+
+    The replay ratio counts the items stored after the warm-up (`learning_start_items`); no step is taken
+    before the buffer holds one batch (facts file: "training starts as soon as the buffer holds 256 items").
+    """
+
+    def __init__(self, agent, buffer, counters: dict, learning_start_items: int):
+        self.agent, self.buffer, self.counters = agent, buffer, counters
+        self.learning_start_items = learning_start_items
+        self.losses: dict[str, list[float]] = {}
+        self.seconds = 0.0
+
+    def store(self, episode: TensorDict) -> None:
+        items = self.agent.make_items(episode)
+        self.buffer.extend(items)
+        self.counters["items"] += items.batch_size[0]
+
+    def update(self, round_index: int) -> None:
+        """The critic steps due now; the actor steps with those that `trains_actor` picks."""
+        agent, counters = self.agent, self.counters
+        if len(self.buffer) < agent.batch_size:
+            return
+        started = time.perf_counter()
+        with torch.enable_grad():  # the interleaved schedule steps from inside the no-grad collection
+            for _ in range(agent.updates_due(max(0, counters["items"] - self.learning_start_items), counters["updates"])):
+                batch = self.buffer.sample(agent.batch_size)
+                for key, value in agent.update(batch, agent.trains_actor(round_index, counters["updates"])).items():
+                    self.losses.setdefault(key, []).append(value)
+                counters["updates"] += 1
+        self.seconds += time.perf_counter() - started
+
+
+def stores_each_movement(agent) -> bool:
+    """A 1-step target needs only the movement's own next state, so its items can be stored as soon as the
+    movement ends; an ada-step target runs back from the episode's end, so its items wait for it."""
+    return agent.target_rule.name == "one_step"
+
+
+def train_round(env, agent, learner: RoundUpdates, round_index: int) -> dict[str, float]:
+    """One round: collect an episode per env, store it as replay items, and take the learner's steps."""
+    movements = env.episode_steps // agent.n_actions
+    first_movement = round_index * movements  # movements per env so far, for the warm-up
+    warmup_movements = max(0, math.ceil(agent.random_warmup_steps / agent.n_actions) - first_movement)
+    after_movement = None
+    if agent.schedule == "interleaved":
+        stored = {"movements": 0}
+
+        def after_movement(record: EpisodeRecord, m: int) -> None:
+            if stores_each_movement(agent):
+                learner.store(record.episode(stored["movements"], m + 1))
+                stored["movements"] = m + 1
+            steps_before, steps_now = (first_movement + m) * agent.n_actions, (first_movement + m + 1) * agent.n_actions
+            if steps_now // agent.update_every_steps > steps_before // agent.update_every_steps:
+                learner.update(round_index)
+
+    started = time.perf_counter()
+    episode, collection = run_episodes(env, agent, explore=True, warmup_movements=warmup_movements, after_movement=after_movement)
+    collect_seconds = time.perf_counter() - started - learner.seconds  # without the steps taken in between
+    if agent.schedule == "rounds" or not stores_each_movement(agent):
+        learner.store(episode)
+    learner.update(round_index)
+    return {**{f"train/{k}": v for k, v in collection.items()},
+            **{f"train/{k}": sum(v) / len(v) for k, v in learner.losses.items()},
+            "speed/env_steps_per_s": env.num_envs * env.episode_steps / collect_seconds,
+            "speed/updates_per_s": len(learner.losses.get("critic_loss", [])) / learner.seconds if learner.seconds else 0.0}
+
+
+def show_progress(progress: tqdm, evaluation: dict[str, float], speed: dict[str, float]) -> None:
+    progress.set_postfix(success=f"{evaluation.get('success', float('nan')):.2f}", ret=f"{evaluation.get('return', float('nan')):.1f}",
+                         dead=f"{evaluation.get('dead_tanh_fraction', float('nan')):.2f}",
+                         env_sps=f"{speed.get('speed/env_steps_per_s', float('nan')):.0f}",
+                         upd_s=f"{speed.get('speed/updates_per_s', float('nan')):.1f}", refresh=True)
 
 
 def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
@@ -102,54 +221,33 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
         tracker.set_tags({"resumed_from_episodes": counters["episodes"]})
     else:  # a fresh start, or a run killed before its first checkpoint: what it logged is redone
         tracker.truncate_history(-1)
+    warmup_items = math.ceil(agent.random_warmup_steps / agent.n_actions) * env.num_envs  # the warm-up's movements
 
     progress = tqdm(total=rounds * env.num_envs, initial=counters["episodes"], unit="ep", disable=not cfg.progress, dynamic_ncols=True)
-    evaluation, stopped_early = {}, False
+    evaluation, speed, stopped_early = {}, {}, False
     for round_index in range(counters["round"], rounds + 1):
         if round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds:
             if counters["evaluated_round"] != round_index:
                 _, evaluation = run_episodes(env, agent, explore=False)
-                tracker.log_metrics({f"eval/{k}": evaluation[k] for k in ("success", "success_final", "return", "toggles_per_episode", "saturated_actions")}, step=counters["episodes"])
+                tracker.log_metrics({f"eval/{k}": evaluation[k] for k in EVAL_METRICS}, step=counters["episodes"])
                 counters.update(round=round_index, evaluated_round=round_index)
                 save_checkpoint(checkpoint, agent, buffer, env, counters)
+                show_progress(progress, evaluation, speed)
                 stopped_early = should_stop is not None and round_index < rounds and bool(should_stop(counters["episodes"], evaluation))
         if round_index == rounds or stopped_early:
             break
 
-        started = time.perf_counter()
-        episode, collection = run_episodes(env, agent, explore=True)
-        collect_seconds = time.perf_counter() - started
-        items = agent.make_items(episode)
-        buffer.extend(items)
-        counters["items"] += items.batch_size[0]
-
-        started = time.perf_counter()
-        losses: dict[str, list[float]] = {}
-        for _ in range(agent.updates_due(counters["items"], counters["updates"])):
-            batch = buffer.sample(agent.batch_size)
-            for key, value in agent.update(batch, agent.trains_actor(round_index, counters["updates"])).items():
-                losses.setdefault(key, []).append(value)
-            counters["updates"] += 1
-        update_seconds = time.perf_counter() - started
-        n_updates = len(losses.get("critic_loss", []))
-
+        learner = RoundUpdates(agent, buffer, counters, learning_start_items=warmup_items)
+        metrics = train_round(env, agent, learner, round_index)
         counters["episodes"] += env.num_envs
         counters["round"] = round_index + 1
-        train_metrics = {f"train/{k}": v for k, v in collection.items()}
-        train_metrics.update({f"train/{k}": sum(v) / len(v) for k, v in losses.items()})
-        tracker.log_metrics(train_metrics, step=counters["episodes"])
-        speed = {"speed/env_steps_per_s": env.num_envs * env.episode_steps / collect_seconds,
-                 "speed/updates_per_s": n_updates / update_seconds if n_updates else 0.0}
+        speed = {k: v for k, v in metrics.items() if k.startswith("speed/")}
+        tracker.log_metrics({k: v for k, v in metrics.items() if not k.startswith("speed/")}, step=counters["episodes"])
         tracker.log_metrics(speed, step=counters["episodes"])
         progress.update(env.num_envs)
-        progress.set_postfix(success=f"{evaluation.get('success', float('nan')):.2f}", ret=f"{evaluation.get('return', float('nan')):.1f}",
-                             env_sps=f"{speed['speed/env_steps_per_s']:.0f}", upd_s=f"{speed['speed/updates_per_s']:.1f}", refresh=False)
+        show_progress(progress, evaluation, speed)
     progress.close()
     env.close()
     torch.save(agent.state_dict(), run_dir / "final_agent.pt")
     return {"rounds": rounds, "episodes": counters["episodes"], "updates": counters["updates"], "stopped_early": stopped_early,
             **{f"final_eval/{k}": v for k, v in evaluation.items()}}
-
-
-def resolved(cfg: DictConfig) -> dict:
-    return OmegaConf.to_container(cfg, resolve=True)
