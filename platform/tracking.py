@@ -30,7 +30,19 @@ MAX_METRICS_PER_BATCH = 1000
 RUN_KEY_EXCLUDE = ("tracking", "resume", "extend_from", "progress", "launcher", "hydra", "output_dir", "threads")  # where and how, not what
 # Config keys added after runs had been measured, each with the value that reproduces those runs. A config that holds
 # exactly that value hashes as if the key did not exist, so the measured runs keep their keys (and their resumes).
-KEYS_ADDED_LATER = {("network", "init"): "torch_default"}
+KEYS_ADDED_LATER = {
+    ("network", "init"): "torch_default",
+    # the world before the Chapter 6 code's details (conf/experiment/previous_defaults.yaml)
+    ("env", "buttons"): "mechanical",
+    ("env", "base_z"): 0.0,
+    ("env", "home"): [0, -20, 0, 110, 0, 90, 0],
+    ("env", "velocity_limit"): [85, 85, 100, 75, 130, 135, 135],
+    ("env", "torque_limit"): [320, 320, 176, 176, 110, 40, 40],
+    ("env", "kv"): [86, 86, 40, 54, 19, 6.8, 6.8],
+    ("env", "armature"): [0.8, 0.8, 0.4, 0.4, 0.2, 0.1, 0.1],
+    ("env", "gravity_compensation"): True,
+    ("env", "state_scales"): "limits",
+}
 METRICS_FILE = "metrics.jsonl"
 _REPO_DIR = Path(__file__).resolve().parents[1]
 

@@ -1,4 +1,5 @@
-"""The arm-and-buttons world: latches, presses by the arm, episode semantics, stability, determinism, specs."""
+"""The arm-and-buttons world: sensor buttons and mechanical latches, presses by the arm, episode semantics,
+stability, determinism, specs. Tests of the mechanical buttons run in the previous world (PREVIOUS_WORLD)."""
 import mujoco
 import numpy as np
 import pytest
@@ -12,6 +13,12 @@ from components.envs.arm_buttons.model import build_model
 from components.envs.arm_buttons.physics import Latches
 
 GAIN = 4.0  # 1/s, joint-space P gain of the scripted motions (x 0.2 s control period < 1: no overshoot)
+# the world before the Chapter 6 code's details (conf/experiment/previous_defaults.yaml)
+PREVIOUS_WORLD = dict(buttons="mechanical", base_z=0.0, home=(0, -20, 0, 110, 0, 90, 0),
+                      velocity_limit=(85, 85, 100, 75, 130, 135, 135), torque_limit=(320, 320, 176, 176, 110, 40, 40),
+                      kv=(86, 86, 40, 54, 19, 6.8, 6.8), armature=(0.8, 0.8, 0.4, 0.4, 0.2, 0.1, 0.1),
+                      gravity_compensation=True, state_scales="limits")
+REACH_SEED = np.radians([0, -20, 0, 110, 0, 90, 0])  # elbow bent, hand down: IK starts away from the upright singularity
 
 
 def solve_ik(model, layout, target, seed, iters=200):
@@ -29,7 +36,7 @@ def solve_ik(model, layout, target, seed, iters=200):
         err = np.concatenate([target - data.site_xpos[site], 0.3 * np.cross(axis, [0, 0, -1])])
         jac = np.vstack([jac_pos[:, layout.arm_dof], 0.3 * jac_rot[:, layout.arm_dof]])
         q = q + jac.T @ np.linalg.solve(jac @ jac.T + 1e-3 * np.eye(6), err)
-        q = np.clip(q, -0.98 * layout.pos_scale, 0.98 * layout.pos_scale)
+        q = np.clip(q, -0.98 * layout.joint_range, 0.98 * layout.joint_range)
     assert np.linalg.norm(target - data.site_xpos[site]) < 1e-3, "IK did not converge"
     return q
 
@@ -39,9 +46,33 @@ def drive(env, target, steps):
     lay = env.layout
     toggles = np.zeros(env.latches.state.shape, dtype=int)
     for _ in range(steps):
-        action = np.clip(GAIN * (target - env.worlds.qpos[:, lay.arm_qpos]) / lay.vel_scale, -1, 1)
-        toggles += env.latches.update(env.worlds.step(action * lay.vel_scale)[0])
+        action = np.clip(GAIN * (target - env.worlds.qpos[:, lay.arm_qpos]) / lay.velocity_limit, -1, 1)
+        toggles += env.latches.update(env.worlds.step(action * lay.velocity_limit)[0])
     return toggles
+
+
+def reach_seed(x, y):
+    """IK seed facing (x, y); behind the base: face away and reach backwards (mirror J2, J4, J6)."""
+    seed, heading = REACH_SEED.copy(), np.arctan2(y, x)
+    if abs(heading) > np.pi / 2:
+        heading -= np.copysign(np.pi, heading)
+        seed[[1, 3, 5]] *= -1
+    seed[0] = heading
+    return seed
+
+
+def band_poses(env, lowest=None, above=0.15):
+    """Per sensor button: joint targets with the tool pointing down, its lowest point `above` m over the band's
+    top, and with its lowest point at height `lowest` (default: the middle of the band)."""
+    spec, lay = env.world_spec, env.layout
+    lowest = np.mean(spec.sensor_z) if lowest is None else lowest
+    over, touch = [], []
+    for item in spec.actuators:
+        x, y, _ = item["position"]
+        over.append(solve_ik(env.model, lay, np.array([x, y, spec.sensor_z[1] + above + spec.tool_radius]),
+                             reach_seed(x, y)))
+        touch.append(solve_ik(env.model, lay, np.array([x, y, lowest + spec.tool_radius]), over[-1]))
+    return np.array(over), np.array(touch)
 
 
 def press_poses(env):
@@ -67,8 +98,8 @@ def switch_dof(env, index):
 
 @pytest.fixture(scope="module")
 def four_worlds():
-    """World i presses button i: arm starts at home (no reset randomisation)."""
-    env = make_arm_buttons(num_envs=4, seed=0, reset_steps=0, num_threads=1)
+    """World i presses button i: arm starts at home (no reset randomisation); mechanical buttons."""
+    env = make_arm_buttons(num_envs=4, seed=0, reset_steps=0, num_threads=1, **PREVIOUS_WORLD)
     yield env
     env.close()
 
@@ -100,7 +131,7 @@ def test_quick_press_and_release_within_one_control_step(four_worlds):
 
 
 def test_button_latch_hysteresis():
-    spec = WorldSpec()
+    spec = WorldSpec(buttons="mechanical")
     _, layout = build_model(spec)
     latches = Latches(spec, layout, 1)
     depth = [0.0, 0.75, 0.9, 0.6, 0.8, 0.5, 0.75, 0.31, 0.9, 0.29, 0.1, 0.71, 0.0]  # fractions of travel, button 0
@@ -166,9 +197,10 @@ def test_reward_success_toggles_consistent_with_button_states():
         env.step(td.set("action", torch.zeros(8, 7)))
 
 
+@pytest.mark.parametrize("world", [{}, PREVIOUS_WORLD], ids=["chapter6", "previous"])
 @pytest.mark.parametrize("reset_steps", [0, 3], ids=["home", "reset_poses"])
-def test_zero_command_holds_still_and_toggles_nothing(reset_steps):
-    env = make_arm_buttons(num_envs=40, seed=11, reset_steps=reset_steps)
+def test_zero_command_holds_still_and_toggles_nothing(reset_steps, world):
+    env = make_arm_buttons(num_envs=40, seed=11, reset_steps=reset_steps, **world)
     lay = env.layout
     td = env.reset()
     zero = td.set("action", torch.zeros(40, 7))
@@ -186,7 +218,8 @@ def test_zero_command_holds_still_and_toggles_nothing(reset_steps):
 
 def swing_press_depth(timestep, speeds):
     """Swing the hand down onto button 0 from above it at `speeds` x limit; return toggles and max depth."""
-    env = make_arm_buttons(num_envs=len(speeds), seed=0, reset_steps=0, timestep=timestep, num_threads=1)
+    env = make_arm_buttons(num_envs=len(speeds), seed=0, reset_steps=0, timestep=timestep, num_threads=1,
+                           **PREVIOUS_WORLD)
     env.reset()
     lay = env.layout
     drive(env, np.tile(press_poses(env)[0][0], (len(speeds), 1)), 15)
@@ -194,14 +227,15 @@ def swing_press_depth(timestep, speeds):
     for direction in (1, 1, -1, -1):  # J2 forward and J4 opening: the hand drops onto the cap, then lifts off
         action = np.zeros((len(speeds), 7))
         action[:, 1], action[:, 3] = direction * speeds, -0.5 * direction * speeds
-        qpos, _ = env.worlds.step(action * lay.vel_scale)
+        qpos, _ = env.worlds.step(action * lay.velocity_limit)
         toggles += env.latches.update(qpos)[:, 0]
         depth = np.maximum(depth, env.latches.press_depth(qpos)[:, :, 0].max(axis=1))
     return toggles, depth
 
 
 def test_timestep_justified():
-    """The default dt presses like dt/2 (same toggles, depth within 0.1 travel); 2 dt does not (soft contacts)."""
+    """Mechanical buttons: the default dt presses like dt/2 (same toggles, depth within 0.1 travel); 2 dt does not
+    (soft contacts)."""
     dt = WorldSpec().timestep
     speeds = np.linspace(0.5, 1.0, 11)  # from a light touch to a full-speed hit
     toggles, depth = swing_press_depth(dt, speeds)
@@ -261,8 +295,9 @@ def test_factory_registered_and_overrides_checked():
         make_arm_buttons(num_envs=2, button_radiuss=0.1)
 
 
-def test_render_shows_button_states():
-    env = make_arm_buttons(num_envs=2, seed=0)
+@pytest.mark.parametrize("world", [{}, PREVIOUS_WORLD], ids=["sensor", "mechanical"])
+def test_render_shows_button_states(world):
+    env = make_arm_buttons(num_envs=2, seed=0, **world)
     env.reset()
     try:
         env.latches.state[0] = False

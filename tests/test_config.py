@@ -48,8 +48,9 @@ def test_standard_preset_selects_standard_td3_options():
 ])
 def test_run_keys_of_measured_runs_are_stable(overrides, key):
     """A config edit that changes these keys (a new key in a group's YAML, a renamed value) orphans every
-    finished run: sweeps would rerun them and reports would not find them. Such an edit needs a migration."""
-    cfg = composed("budget=local", "env.num_threads=1", *overrides)
+    finished run: sweeps would rerun them and reports would not find them. Such an edit needs a migration.
+    They were measured before the Chapter 6 code's world and agent details: experiment=previous_defaults."""
+    cfg = composed("budget=local", "env.num_threads=1", "experiment=previous_defaults", *overrides)
     assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == key
 
 

@@ -1,8 +1,10 @@
 """TorchRL env over N batched arm-and-buttons worlds, with the episode semantics of the Chapter 6 code.
 
-Observation (25): joint positions / range half-width, velocities / velocity limit, actuator forces / torque
-limit, and switch states mapped to -1 (OFF) / +1 (ON). The raw 0/1 goal is the separate key "goal".
-Reward: decrease of the Hamming distance to the goal minus 0.005 * |a|^2. Episodes end by time limit only.
+Observation (25): joint positions, velocities and actuator forces, each divided by a fixed per-joint scale
+(`WorldSpec.state_scales`), and switch states mapped to -1 (OFF) / +1 (ON). The raw 0/1 goal is the separate
+key "goal". Reward: decrease of the Hamming distance to the goal minus 0.005 * |a|^2, with `a` the executed
+action: the agent passes its noisy, clipped action (eq. 6.24), and the env clips again, so the cost is on what
+the arm was commanded, as in the Chapter 6 code. Episodes end by time limit only.
 """
 from __future__ import annotations
 
@@ -41,7 +43,7 @@ class ArmButtonsEnv(EnvBase):
         self.action_dim = 7
         self.obs_dim = 21 + self.goal_dim
         self.worlds = BatchedWorlds(self.model, num_envs, round(substeps), num_threads)
-        self.latches = Latches(self.world_spec, self.layout, num_envs)
+        self.latches = Latches(self.world_spec, self.layout, num_envs, self.model)
         self.goal = np.zeros((num_envs, self.goal_dim), dtype=bool)
         self._t = 0
         self._renderer = None
@@ -89,22 +91,34 @@ class ArmButtonsEnv(EnvBase):
         qpos[:, self.layout.arm_qpos] = self.layout.home
         self.worlds.set(qpos, np.zeros((self.num_envs, self.model.nv)))
         self.latches.reset(qpos)
-        for _ in range(self.world_spec.reset_steps):
-            velocity = self.rng.uniform(-1.0, 1.0, (self.num_envs, 7)) * self.layout.vel_scale
-            self.latches.update(self.worlds.step(velocity)[0])
-        self.latches.state[:] = self.rng.integers(0, 2, self.latches.state.shape).astype(bool)
-        self.goal[:] = self.rng.integers(0, 2, self.goal.shape).astype(bool)
+        if self.world_spec.buttons == "sensor":
+            # Chapter 6 code: home, set the buttons and the goal, then the random steps, with the sensors live
+            # (a button the arm reaches in these steps toggles; the episode starts from the state after them)
+            self._draw_buttons_and_goal()
+            self._random_steps()
+        else:  # the mechanical world's order: the random steps, then the buttons and the goal
+            self._random_steps()
+            self._draw_buttons_and_goal()
         self._t = 0
         false = torch.zeros((self.num_envs, 1), dtype=torch.bool)
         return self._output(toggles=np.zeros(self.num_envs), done=false, terminated=false.clone(),
                             truncated=false.clone())
+
+    def _random_steps(self) -> None:
+        for _ in range(self.world_spec.reset_steps):
+            velocity = self.rng.uniform(-1.0, 1.0, (self.num_envs, 7)) * self.layout.velocity_limit
+            self.latches.update(self.worlds.step(velocity)[0])
+
+    def _draw_buttons_and_goal(self) -> None:
+        self.latches.set_state(self.rng.integers(0, 2, self.latches.state.shape).astype(bool))
+        self.goal[:] = self.rng.integers(0, 2, self.goal.shape).astype(bool)
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         if self._t >= self.episode_steps:
             raise RuntimeError("episode is over (time limit); call reset()")
         action = np.clip(tensordict["action"].detach().cpu().numpy().astype(np.float64), -1.0, 1.0)
         before = self.distance()
-        qpos, _ = self.worlds.step(action * self.layout.vel_scale)
+        qpos, _ = self.worlds.step(action * self.layout.velocity_limit)
         toggles = self.latches.update(qpos).sum(axis=1)
         reward = before - self.distance() - METABOLIC_COST * np.square(action).sum(axis=1)
         self._t += 1
@@ -119,10 +133,10 @@ class ArmButtonsEnv(EnvBase):
         return (self.latches.state != self.goal).sum(axis=1).astype(np.float64)
 
     def observation(self) -> np.ndarray:
-        lay = self.layout
-        parts = (self.worlds.qpos[:, lay.arm_qpos] / lay.pos_scale,
-                 self.worlds.qvel[:, lay.arm_dof] / lay.vel_scale,
-                 self.worlds.sensordata[:, lay.force_sensor] / lay.force_scale,
+        lay, scale = self.layout, self.layout.obs_scale
+        parts = (self.worlds.qpos[:, lay.arm_qpos] / scale["position"],
+                 self.worlds.qvel[:, lay.arm_dof] / scale["velocity"],
+                 self.worlds.sensordata[:, lay.force_sensor] / scale["force"],
                  (self.latches.state - 0.5) / 0.5)
         return np.concatenate(parts, axis=1).astype(np.float32)
 
@@ -140,7 +154,8 @@ class ArmButtonsEnv(EnvBase):
     # --- rendering ---
 
     def render(self, index: int = 0, width: int = 640, height: int = 480, camera: str = "overview") -> np.ndarray:
-        """RGB frame (uint8 H x W x 3) of world `index`; switch caps are green when ON, red when OFF."""
+        """RGB frame (uint8 H x W x 3) of world `index`; switch caps (sensor buttons' discs) are green when ON,
+        red when OFF."""
         if self._renderer is None or (self._renderer.width, self._renderer.height) != (width, height):
             if self._renderer is not None:
                 self._renderer.close()

@@ -15,6 +15,15 @@ import numpy as np  # noqa: E402
 from dm_control import mjcf  # noqa: E402
 
 KINDS = ("button", "lever", "tap")
+BUTTON_KINDS = ("sensor", "mechanical")
+STATE_SCALES = ("original", "limits")
+# The Chapter 6 code's fixed observation scales, "measured from random movements" (offsets 0):
+# joint positions (rad), velocities (rad/s) and forces (N m) are divided by these per-joint values.
+ORIGINAL_STATE_SCALES = {
+    "position": (1.6, 1.3, 1.6, 1.3, 2.2, 1.7, 2.3),
+    "velocity": (1.1, 1.2, 1.4, 1.3, 2.4, 1.7, 2.1),
+    "force": (91, 94, 43, 67, 12, 8.7, 2.3),
+}
 
 DEFAULT_ACTUATORS = (
     {"kind": "button", "position": (0.65, 0.0, 0.0)},
@@ -29,31 +38,55 @@ class WorldSpec:
     """The world's free parameters. Angles in degrees, lengths in m, masses in kg, torques in N m."""
 
     # --- physics ---
-    # largest dt whose presses match dt/2; at 2 dt MuJoCo's 2-dt floor on constraint time constants
-    # softens contacts and stops (test_timestep_justified)
+    # largest dt whose presses (mechanical) and band readings (sensor) match dt/2 (test_timestep_justified)
     timestep: float = 0.01
     # --- arm (KUKA LBR iiwa 14 R820 datasheet unless noted) ---
     link_lengths: tuple = (0.36, 0.42, 0.40, 0.126)  # base->J2, J2->J4, J4->J6, J6->flange (iiwa 14)
-    tool_length: float = 0.10  # short rigid end effector, so the hand rather than the flange meets the caps
+    tool_length: float = 0.10  # short rigid end effector, so the hand rather than the flange meets the buttons
     tool_radius: float = 0.04  # a hand-sized tip
     link_radii: tuple = (0.07, 0.07, 0.065, 0.065, 0.06, 0.055, 0.045)  # capsules ~ the iiwa's collision spheres
     link_masses: tuple = (5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2)  # iiwa 14 links (MuJoCo Menagerie kuka_iiwa_14)
-    joint_range: tuple = (170, 120, 170, 120, 170, 120, 175)  # iiwa 14 joint limits, +- deg
-    velocity_limit: tuple = (85, 85, 100, 75, 130, 135, 135)  # iiwa 14 max joint speeds, deg/s
-    torque_limit: tuple = (320, 320, 176, 176, 110, 40, 40)  # iiwa 14 max torques; clamp the total actuator force
-    # = torque_limit / (2.5 velocity_limit): a full speed reversal does not saturate the actuator
-    kv: tuple = (86, 86, 40, 54, 19, 6.8, 6.8)
-    # reflected rotor inertia of geared joints; kv dt / (armature + least link inertia) <= 1 at dt 0.01,
-    # so the phases where an actuator saturates (MuJoCo then treats it explicitly) do not chatter
+    # arm base height relative to the floor top: the Chapter 6 code's base bottom sits 7.9 cm below the floor,
+    # which puts J2 0.28 m above it (0.0: J2 at 0.36 m)
+    base_z: float = -0.079
+    joint_range: tuple = (170, 120, 170, 120, 170, 120, 175)  # iiwa 14 joint limits, +- deg (as the Chapter 6 code)
+    # Chapter 6 code's joint speeds, deg/s (an action of +-1 is the limit); iiwa 14 datasheet: 85 85 100 75 130 135 135
+    velocity_limit: tuple = (110, 110, 128, 128, 204, 184, 184)
+    # Chapter 6 code's max joint torques, N m; clamp the total actuator force (datasheet: 320 320 176 176 110 40 40)
+    torque_limit: tuple = (176, 176, 100, 100, 100, 38, 38)
+    # velocity gain, N m s/rad. The Chapter 6 code's joints reach the target velocity at max torque; the stiffest
+    # gain without chatter is kv = (armature + least link inertia over random poses) / dt at dt 0.01: the velocity
+    # error decays within one substep, and a saturated step (MuJoCo treats it explicitly) cannot overshoot.
+    # Least link inertias (kg m^2): 0.07 1.40 0.024 0.82 0.010 0.033 0.001. (Mechanical world: 86 86 40 54 19 6.8
+    # 6.8 = torque_limit / (2.5 velocity_limit), so a full speed reversal did not saturate.)
+    kv: tuple = (87, 220, 42, 122, 21, 13, 10)
+    # reflected rotor inertia of geared joints, kg m^2: it bounds the stable kv above
     armature: tuple = (0.8, 0.8, 0.4, 0.4, 0.2, 0.1, 0.1)
-    # the robot controller cancels gravity, as a real velocity-mode arm holds still; routed through the
-    # actuators, so it counts against the torque limits and shows in the sensed joint forces
+    # The controller holds gravity through the actuators: it counts against the torque limits and shows in the
+    # sensed joint forces, so a joint can lift only what its torque limit leaves. This is how a finite-gain
+    # MuJoCo velocity servo holds still like the Chapter 6 code's motors, which reach the target velocity (0:
+    # hold) at up to max torque. False removes it: the servo alone then lets the arm sag, about 0.25 rad/s at J2,
+    # and a do-nothing arm falls onto the buttons (README, "The world").
     gravity_compensation: bool = True
-    # elbow bent, hand pointing down 0.43 m above cap height near the base: each button is a J1 turn and one reach away
-    home: tuple = (0, -20, 0, 110, 0, 90, 0)
+    home: tuple = (0, 0, 0, 0, 0, 0, 0)  # deg; the Chapter 6 code's home: all joints at 0, the arm upright
     reset_steps: int = 3  # control steps at random velocities after homing (0.6 s, Chapter 6 code)
+    # observation scales: "original" (ORIGINAL_STATE_SCALES, the Chapter 6 code) or "limits" (range half-width,
+    # velocity limit, torque limit)
+    state_scales: str = "original"
     # --- switches ---
     actuators: tuple = DEFAULT_ACTUATORS  # dicts: kind (button/lever/tap), position (x, y, z), optional yaw (deg)
+    # "sensor" (Chapter 6 code): a static disc under a proximity band; "mechanical": a cap on a spring slide
+    buttons: str = "sensor"
+    # sensor buttons (Chapter 6 code's button model): a static disc z 0.001-0.011 m inside a cup (visual only),
+    # and a sensing band above the disc; any arm geom overlapping the band at a control-step instant is contact
+    disc_radius: float = 0.100
+    disc_z: tuple = (0.001, 0.011)  # disc bottom and top above the floor
+    cup_radius: float = 0.12  # the cup's outer radius at the floor
+    cup_height: float = 0.020  # its rim top
+    sensor_radius: float = 0.088  # outer radius of the sensing ring (its 1 mm inner radius no arm geom fits into)
+    sensor_z: tuple = (0.011, 0.021)  # the sensing band's bottom and top above the floor
+    debounce_steps: int = 5  # a rising edge toggles only if more than this many control steps passed since the last
+    # mechanical buttons
     button_radius: float = 0.10  # a generous cap that a swinging forearm or hand easily hits
     button_height: float = 0.10  # cap top at rest: met by a hand or forearm swung down well before the floor
     button_thickness: float = 0.03  # cap plate thickness (its plinth sits just below a fully pressed cap)
@@ -86,6 +119,12 @@ class WorldSpec:
         for item in self.actuators:
             if item.get("kind") not in KINDS:
                 raise ValueError(f"env.actuators: kind must be one of {KINDS}, got {item!r}")
+        if self.buttons not in BUTTON_KINDS:
+            raise ValueError(f"env.buttons: must be one of {BUTTON_KINDS}, got {self.buttons!r}")
+        if self.state_scales not in STATE_SCALES:
+            raise ValueError(f"env.state_scales: must be one of {STATE_SCALES}, got {self.state_scales!r}")
+        if not isinstance(self.debounce_steps, int) or self.debounce_steps < 0:
+            raise ValueError(f"env.debounce_steps: needs an int >= 0, got {self.debounce_steps!r}")
         if not 0 < self.rearm_threshold < self.toggle_threshold < 1:
             raise ValueError("env.rearm_threshold: need 0 < rearm_threshold < toggle_threshold < 1")
 
@@ -109,18 +148,23 @@ class WorldLayout:
 
     arm_qpos: np.ndarray  # qpos address of each arm joint
     arm_dof: np.ndarray  # qvel address of each arm joint
-    switch_qpos: np.ndarray  # qpos address of each switch's joint
-    switch_kind: tuple  # kind of each switch
+    arm_geoms: np.ndarray  # every arm geom (links and tool): what a sensor button detects
+    switch_qpos: np.ndarray  # qpos address of each switch's joint (-1: a sensor button has none)
+    switch_kind: tuple  # kind of each switch: "sensor" (a sensor button), "button" (mechanical), "lever", "tap"
+    sensor_geom: np.ndarray  # each switch's sensing-band geom (-1 where it is not a sensor button)
     cap_geom: np.ndarray  # geom whose colour shows each switch's state
     force_sensor: np.ndarray  # sensordata address of each arm joint's actuator force
-    pos_scale: np.ndarray  # rad, half-width of each joint's range
-    vel_scale: np.ndarray  # rad/s, velocity limit
-    force_scale: np.ndarray  # N m, torque limit
+    joint_range: np.ndarray  # rad, half-width of each joint's range
+    velocity_limit: np.ndarray  # rad/s: an action of +-1 commands this velocity
+    torque_limit: np.ndarray  # N m
+    obs_scale: dict  # "position", "velocity", "force": per-joint divisors of the observation
     home: np.ndarray  # rad
 
 
 ARM_CONTACT = dict(contype=1, conaffinity=0)  # arm links touch the scene but not each other
 SCENE_CONTACT = dict(contype=0, conaffinity=1)  # floor and switches touch only the arm
+NO_CONTACT = dict(contype=0, conaffinity=0)
+SENSOR_GROUP = 4  # geom group of the sensing bands: not drawn by default
 OFF_RGBA = (0.85, 0.1, 0.1, 1.0)
 ON_RGBA = (0.1, 0.8, 0.1, 1.0)
 
@@ -140,8 +184,9 @@ def build_mjcf(spec: WorldSpec) -> mjcf.RootElement:
     world.add("camera", name="overview", pos=(1.6, -1.6, 1.5), xyaxes=(1, 1, 0, -0.4, 0.4, 0.8))
     world.add("geom", name="floor", type="plane", size=(2, 2, 0.1), material="grid", **SCENE_CONTACT)
     _add_arm(world, root.actuator, root.sensor, spec)
+    button = _add_sensor_button if spec.buttons == "sensor" else _add_button
     for i, item in enumerate(spec.actuators):
-        {"button": _add_button, "lever": _add_lever, "tap": _add_tap}[item["kind"]](world, i, item, spec)
+        {"button": button, "lever": _add_lever, "tap": _add_tap}[item["kind"]](world, i, item, spec)
     return root
 
 
@@ -151,12 +196,12 @@ def _add_arm(world, actuator, sensor, spec: WorldSpec) -> None:
     # joint offsets along the arm (iiwa 14: J1 at 0.1575, J3 0.2045 past J2, J5 0.1845 past J4, J7 0.081 past J6)
     offsets = (0.1575, base - 0.1575, 0.2045, upper - 0.2045, 0.1845, fore - 0.1845, 0.081)
     segment = offsets[1:] + (flange - 0.081,)
-    world.add("geom", name="pedestal", type="cylinder", size=(0.09, offsets[0] / 2), pos=(0, 0, offsets[0] / 2),
-              rgba=(0.3, 0.3, 0.3, 1), contype=0, conaffinity=0)
+    world.add("geom", name="pedestal", type="cylinder", size=(0.09, offsets[0] / 2),
+              pos=(0, 0, spec.base_z + offsets[0] / 2), rgba=(0.3, 0.3, 0.3, 1), **NO_CONTACT)
     parent = world
     for j in range(7):
         axis = (0, 0, 1) if j % 2 == 0 else (0, 1, 0)
-        body = parent.add("body", name=f"link{j + 1}", pos=(0, 0, offsets[j]),
+        body = parent.add("body", name=f"link{j + 1}", pos=(0, 0, offsets[j] + (spec.base_z if j == 0 else 0.0)),
                           gravcomp=1.0 if spec.gravity_compensation else 0.0)
         rng = np.radians(spec.joint_range[j])
         joint = body.add("joint", name=f"j{j + 1}", type="hinge", axis=axis, range=(-rng, rng), limited=True,
@@ -196,6 +241,37 @@ def _add_button(world, index: int, item: dict, spec: WorldSpec) -> None:
             rgba=OFF_RGBA, **SCENE_CONTACT)
 
 
+def _add_sensor_button(world, index: int, item: dict, spec: WorldSpec) -> None:
+    """The Chapter 6 code's button: nothing moves. A static disc (which the arm can touch) inside a cup-shaped
+    visual, and a non-colliding, invisible cylinder for the sensing band (read by physics.ProximityButtons)."""
+    frame = _switch_frame(world, index, item, "button")
+    bottom, top = spec.disc_z
+    frame.add("geom", name=f"cup{index}", type="mesh", mesh=f"cup{index}", rgba=(0.2, 0.2, 0.25, 1), **NO_CONTACT)
+    frame.add("geom", name=f"cap{index}", type="cylinder", size=(spec.disc_radius, (top - bottom) / 2),
+              pos=(0, 0, (top + bottom) / 2), rgba=OFF_RGBA, **SCENE_CONTACT)
+    low, high = spec.sensor_z
+    frame.add("geom", name=f"band{index}", type="cylinder", size=(spec.sensor_radius, (high - low) / 2),
+              pos=(0, 0, (low + high) / 2), group=SENSOR_GROUP, rgba=(0.2, 0.6, 1.0, 0.3), **NO_CONTACT)
+    vertex, face = _cup_mesh(spec)
+    world.root.asset.add("mesh", name=f"cup{index}", vertex=vertex.ravel(), face=face.ravel(), inertia="shell")
+
+
+def _cup_mesh(spec: WorldSpec, sides: int = 48) -> tuple[np.ndarray, np.ndarray]:
+    """The cup's wall as a surface of revolution: from cup_radius at the floor up to a 1 cm wide rim at
+    cup_height, then down inside, just outside the disc, to the floor. Visual only, so it may be non-convex."""
+    rim = spec.disc_radius + 0.006
+    profile = ((spec.cup_radius, 0.0), (rim + 0.005, spec.cup_height), (rim, spec.cup_height),
+               (spec.disc_radius + 0.001, 0.0))
+    angles = np.linspace(0.0, 2 * np.pi, sides, endpoint=False)
+    vertex = np.array([(r * np.cos(a), r * np.sin(a), z) for a in angles for r, z in profile])
+    rings, face = len(profile), []
+    for k in range(sides):
+        this, after = k * rings, ((k + 1) % sides) * rings
+        for p in range(rings - 1):
+            face += [(this + p, after + p, after + p + 1), (this + p, after + p + 1, this + p + 1)]
+    return vertex, np.array(face)
+
+
 def _add_lever(world, index: int, item: dict, spec: WorldSpec) -> None:
     """A spring-centred stick on a horizontal hinge (swings along the frame's y axis)."""
     frame = _switch_frame(world, index, item, "lever")
@@ -233,20 +309,32 @@ def build_model(spec: WorldSpec) -> tuple[mujoco.MjModel, WorldLayout]:
     def joint(name):
         return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
 
+    def geom(name):
+        return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
+
     arm = [joint(f"j{j + 1}") for j in range(7)]
-    switches = [joint(f"switch{i}") for i in range(len(spec.actuators))]
+    sensor = spec.buttons == "sensor"
+    kinds = tuple("sensor" if a["kind"] == "button" and sensor else a["kind"] for a in spec.actuators)
+    switches = [-1 if kind == "sensor" else joint(f"switch{i}") for i, kind in enumerate(kinds)]
+    velocity_limit = np.radians(np.asarray(spec.velocity_limit, float))
+    torque_limit = np.asarray(spec.torque_limit, float)
+    joint_range = np.radians(np.asarray(spec.joint_range, float))
+    obs_scale = ({k: np.asarray(v, float) for k, v in ORIGINAL_STATE_SCALES.items()} if spec.state_scales == "original"
+                 else {"position": joint_range, "velocity": velocity_limit, "force": torque_limit})
     layout = WorldLayout(
         arm_qpos=model.jnt_qposadr[arm].copy(),
         arm_dof=model.jnt_dofadr[arm].copy(),
-        switch_qpos=model.jnt_qposadr[switches].copy() if switches else np.zeros(0, int),
-        switch_kind=tuple(a["kind"] for a in spec.actuators),
-        cap_geom=np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"cap{i}")
-                           for i in range(len(spec.actuators))], dtype=int),
+        arm_geoms=np.array([geom(f"link{j + 1}") for j in range(7)] + [geom("tool")]),
+        switch_qpos=np.array([model.jnt_qposadr[s] if s >= 0 else -1 for s in switches], dtype=int),
+        switch_kind=kinds,
+        sensor_geom=np.array([geom(f"band{i}") if kind == "sensor" else -1 for i, kind in enumerate(kinds)], dtype=int),
+        cap_geom=np.array([geom(f"cap{i}") for i in range(len(kinds))], dtype=int),
         force_sensor=np.array([model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, f"j{j + 1}_force")]
                                for j in range(7)]),
-        pos_scale=np.radians(np.asarray(spec.joint_range, float)),
-        vel_scale=np.radians(np.asarray(spec.velocity_limit, float)),
-        force_scale=np.asarray(spec.torque_limit, float),
+        joint_range=joint_range,
+        velocity_limit=velocity_limit,
+        torque_limit=torque_limit,
+        obs_scale=obs_scale,
         home=np.radians(np.asarray(spec.home, float)),
     )
     return model, layout

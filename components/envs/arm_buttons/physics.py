@@ -1,7 +1,8 @@
 """N copies of the world stepped together by `mujoco.rollout` (outside the GIL), and the switches' latches.
 
 One control step is one rollout of `substeps` physics steps per world. The rollout returns every substep's
-state, so the latches see each substep's switch positions: a press and release inside one control step counts.
+state, so the mechanical latches see each substep's switch positions: a press and release inside one control
+step counts. Sensor buttons (the Chapter 6 code's) are read once per control step, at its last substep.
 """
 from __future__ import annotations
 
@@ -75,16 +76,90 @@ class BatchedWorlds:
             self._rollout = None
 
 
-class Latches:
-    """ON/OFF state of every switch in N worlds, driven by the switch joints' positions substep by substep.
+class ProximityButtons:
+    """The Chapter 6 code's proximity-sensor buttons in N worlds, read once per control step.
 
-    button: toggles once when pressed past `toggle_threshold` of its travel; re-arms only after it came back
+    Contact: any arm geom (links and tool) overlaps a button's sensing band, by the exact signed distance of
+    MuJoCo's `mj_geomDistance` between the arm capsule and the band's (non-colliding) cylinder. A cheap bound
+    (the capsule's height span and its horizontal distance from the band's axis) skips the pairs that cannot
+    overlap; only the rest are measured. The state flips on a rising edge of contact (contact now, none at the
+    previous reading) and only if more than `debounce_steps` readings passed since the last change, so the
+    earliest re-toggle is debounce_steps + 2 readings after a toggle. `rearm` (at reset) allows the next edge.
+    """
+
+    def __init__(self, model: mujoco.MjModel, layout: WorldLayout, num_worlds: int, debounce_steps: int):
+        self.model = model
+        self.index = np.flatnonzero(np.array(layout.switch_kind) == "sensor")
+        self._bands = layout.sensor_geom[self.index]
+        self._arm = layout.arm_geoms
+        if np.any(model.geom_type[self._arm] != mujoco.mjtGeom.mjGEOM_CAPSULE):
+            raise ValueError("ProximityButtons bounds capsule arm geoms only")
+        self._radius = model.geom_size[self._arm, 0]
+        self._half = model.geom_size[self._arm, 1]
+        self._datas = [mujoco.MjData(model) for _ in range(num_worlds)]
+        mujoco.mj_kinematics(model, self._datas[0])
+        self._band_xyz = self._datas[0].geom_xpos[self._bands].copy()  # static: the world body's geoms
+        self._band_radius = model.geom_size[self._bands, 0]
+        self._band_half = model.geom_size[self._bands, 1]
+        self.debounce_steps = debounce_steps
+        self.previous = np.zeros((num_worlds, len(self.index)), dtype=bool)
+        self.quiet = np.zeros((num_worlds, len(self.index)), dtype=np.int64)  # readings since the last change
+        self.rearm()
+
+    def rearm(self) -> None:
+        self.previous[:] = False
+        self.quiet[:] = self.debounce_steps + 1
+
+    def contact(self, qpos: np.ndarray) -> np.ndarray:
+        """[N, B]: whether any arm geom overlaps each sensing band with the worlds at qpos [N, nq]."""
+        centre = np.empty((len(self._datas), len(self._arm), 3))
+        axis = np.empty_like(centre)
+        for w, data in enumerate(self._datas):
+            data.qpos[:] = qpos[w]
+            mujoco.mj_kinematics(self.model, data)
+            centre[w] = data.geom_xpos[self._arm]
+            axis[w] = data.geom_xmat[self._arm][:, 6:9]  # capsule axis: the frame's z (row-major xmat column 2)
+        reach = self._half[:, None] * np.abs(axis[..., 2:3])
+        lowest = centre[..., 2:3] - reach - self._radius[:, None]  # [N, G, 1]
+        highest = centre[..., 2:3] + reach + self._radius[:, None]
+        band_z = self._band_xyz[:, 2]
+        near_z = (lowest <= band_z + self._band_half) & (highest >= band_z - self._band_half)  # [N, G, B]
+        start = centre[..., :2] - self._half[:, None] * axis[..., :2]
+        span = 2 * self._half[:, None] * axis[..., :2]
+        offset = self._band_xyz[None, None, :, :2] - start[:, :, None, :]  # [N, G, B, 2]
+        length2 = np.maximum((span ** 2).sum(-1), 1e-12)[..., None]
+        t = np.clip((offset * span[:, :, None, :]).sum(-1) / length2, 0.0, 1.0)
+        gap = np.linalg.norm(offset - t[..., None] * span[:, :, None, :], axis=-1)
+        near_xy = gap <= self._band_radius + self._radius[:, None]
+        touching = np.zeros((len(self._datas), len(self.index)), dtype=bool)
+        for w, g, b in zip(*np.nonzero(near_z & near_xy)):
+            if not touching[w, b]:
+                touching[w, b] = mujoco.mj_geomDistance(self.model, self._datas[w], self._arm[g], self._bands[b],
+                                                        1.0, None) < 0.0
+        return touching
+
+    def update(self, qpos: np.ndarray) -> np.ndarray:
+        """One reading at qpos [N, nq]; return which buttons flip [N, B]."""
+        touching = self.contact(qpos)
+        flip = touching & ~self.previous & (self.quiet > self.debounce_steps)
+        self.quiet = np.where(flip, 0, self.quiet + 1)
+        self.previous = touching
+        return flip
+
+
+class Latches:
+    """ON/OFF state of every switch in N worlds, driven by the switch joints' positions substep by substep
+    (sensor buttons: by ProximityButtons, once per control step).
+
+    button (mechanical): toggles once when pressed past `toggle_threshold` of its travel; re-arms only after it came back
     above `rearm_threshold` (hysteresis). lever: ON once pushed past +threshold, OFF once past -threshold.
     tap: toggles every time it has turned a further quarter turn from the angle of its last toggle.
     """
 
-    def __init__(self, spec: WorldSpec, layout: WorldLayout, num_worlds: int):
+    def __init__(self, spec: WorldSpec, layout: WorldLayout, num_worlds: int, model: mujoco.MjModel | None = None):
         kinds = np.array(layout.switch_kind)
+        self.sensors = (ProximityButtons(model, layout, num_worlds, spec.debounce_steps)
+                        if np.any(kinds == "sensor") else None)
         self._qpos = layout.switch_qpos
         self._button = np.flatnonzero(kinds == "button")
         self._lever = np.flatnonzero(kinds == "lever")
@@ -106,6 +181,14 @@ class Latches:
         """Derive the latch memory (armed, quarter turns) from the switch positions qpos [N, nq]."""
         self._armed[:] = self.press_depth(qpos) < self._toggle
         self._quarter[:] = np.round(qpos[:, self._qpos[self._tap]] / QUARTER_TURN)
+        if self.sensors is not None:
+            self.sensors.rearm()
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Set every switch's state [N, K] (at reset); sensor buttons re-arm, as the Chapter 6 code's do."""
+        self.state[:] = state
+        if self.sensors is not None:
+            self.sensors.rearm()
 
     def update(self, qpos: np.ndarray) -> np.ndarray:
         """Advance through per-substep qpos [N, S, nq]; return the number of toggles per world and switch [N, K]."""
@@ -130,4 +213,8 @@ class Latches:
                 flip[:, self._tap] = up | down
             self.state ^= flip
             toggles += flip
+        if self.sensors is not None:  # read once, at the control-step instant
+            flip = self.sensors.update(qpos[:, -1])
+            self.state[:, self.sensors.index] ^= flip
+            toggles[:, self.sensors.index] += flip
         return toggles
