@@ -309,3 +309,207 @@ def test_render_shows_button_states(world):
     assert off.shape == (120, 160, 3) and off.dtype == np.uint8
     greener = on[..., 1].astype(int) - off[..., 1]
     assert (greener > 50).sum() > 20, "ON caps must render green"
+
+
+# --- sensor buttons (the Chapter 6 code's) ---
+
+@pytest.fixture(scope="module")
+def sensor_worlds():
+    """World i reaches button i; the arm starts at the upright home (no reset randomisation)."""
+    env = make_arm_buttons(num_envs=4, seed=0, reset_steps=0, num_threads=1)
+    yield env
+    env.close()
+
+
+def with_arm(env, arm_q):
+    """Full qpos [N, nq] with the arm joints at arm_q [N, 7]."""
+    qpos = np.tile(env.model.qpos0, (len(arm_q), 1))
+    qpos[:, env.layout.arm_qpos] = arm_q
+    return qpos
+
+
+def test_sensor_band_geometry_is_exact(sensor_worlds):
+    """Tool (capsule radius 0.04) pointing down over button 0. Height: contact iff its lowest point is below the
+    band's top, 0.021 m. Sideways, with its lowest point at 0.016 m: its end cap reaches sqrt(0.04^2 - 0.035^2)
+    = 0.01936 m from its axis at the band's top, so contact iff the axis is within 0.088 + 0.01936 = 0.10736 m
+    of the button's centre."""
+    env = sensor_worlds
+    spec, sensors, r = env.world_spec, env.latches.sensors, env.world_spec.tool_radius
+    x0 = spec.actuators[0]["position"][0]
+    seed = reach_seed(x0, 0.0)
+    cases = {(0.0, 0.021 - 0.002): True, (0.0, 0.021 + 0.002): False,
+             (0.10736 - 0.002, 0.016): True, (0.10736 + 0.002, 0.016): False}
+    poses = np.array([solve_ik(env.model, env.layout, np.array([x0 + dx, 0.0, low + r]), seed) for dx, low in cases])
+    assert sensors.contact(with_arm(env, poses))[:, 0].tolist() == list(cases.values())
+    assert not sensors.contact(with_arm(env, poses))[:, 1:].any(), "the other buttons are far away"
+
+
+def sensor_readings(env, poses, pattern):
+    """Feed world 0 one reading per entry of `pattern` (1: pose in button 0's band, 0: above it); return the
+    readings at which button 0 flipped."""
+    over, touch = poses
+    flips = []
+    for k, inside in enumerate(pattern):
+        q = with_arm(env, np.tile(touch[0] if inside else over[0], (env.num_envs, 1)))
+        if env.latches.update(q[:, None, :])[0, 0]:
+            flips.append(k)
+    return flips
+
+
+def test_sensor_rising_edge_and_debounce(sensor_worlds):
+    """A toggle at reading t; the next rising edge toggles only if more than 5 readings passed: at t + 7, not at
+    t + 6; held contact toggles once; an entry within the debounce is spent (no toggle when the debounce ends)."""
+    env = sensor_worlds
+    env.reset()
+    poses = band_poses(env)
+    start = env.latches.state[0, 0]
+    assert sensor_readings(env, poses, [0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0]) == [1], "held in the band: once"
+    env.latches.set_state(env.latches.state)  # re-arm
+    assert sensor_readings(env, poses, [1, 0, 0, 0, 0, 0, 1, 0]) == [0], "re-entry 6 readings after: too early"
+    env.latches.set_state(env.latches.state)
+    assert sensor_readings(env, poses, [1, 0, 0, 0, 0, 0, 0, 1]) == [0, 7], "re-entry 7 readings after: toggles"
+    env.latches.set_state(env.latches.state)
+    assert sensor_readings(env, poses, [1, 0, 1, 1, 1, 1, 1, 1, 1, 1]) == [0], "an entry within the debounce is spent"
+    assert env.latches.state[0, 0] == start ^ True  # flips: 1 + 1 + 2 + 1 = 5, odd
+
+
+def test_setting_the_state_rearms_the_sensor(sensor_worlds):
+    env = sensor_worlds
+    env.reset()
+    poses = band_poses(env)
+    assert sensor_readings(env, poses, [1, 0]) == [0]
+    assert sensor_readings(env, poses, [1]) == [], "within the debounce"
+    env.latches.set_state(np.zeros_like(env.latches.state))
+    assert sensor_readings(env, poses, [0, 1]) == [1], "set at reset: the next rising edge toggles"
+    assert env.latches.state[0, 0] and not env.latches.state[0, 1:].any()
+
+
+def test_band_crossed_between_two_readings_does_not_toggle(sensor_worlds):
+    """J1 at full speed (1.92 rad/s, 0.384 rad per control step) sweeps the tool, held at the band's height on a
+    0.65 m circle, across button 0. Contact needs the tool within 0.10736 m of the centre: |J1| < 2 asin(0.10736
+    / 1.3) = 0.165 rad. Readings at -0.192 and +0.192 rad miss it, though substeps between them touch the band."""
+    env = sensor_worlds
+    env.reset()
+    _, touch = band_poses(env)
+    step = env.layout.velocity_limit[0] * env.control_period
+    q = np.tile(touch[0], (env.num_envs, 1))
+    q[:, 0] = -1.5 * step  # one step before the first reading at -step / 2
+    velocity = np.zeros((env.num_envs, env.model.nv))
+    velocity[:, env.layout.arm_dof[0]] = env.layout.velocity_limit[0]
+    env.worlds.set(with_arm(env, q), velocity)
+    command = np.zeros((env.num_envs, 7))
+    command[:, 0] = env.layout.velocity_limit[0]
+    flips, touched, readings = 0, 0, []
+    for _ in range(3):
+        qpos, _ = env.worlds.step(command)
+        touched += sum(env.latches.sensors.contact(qpos[:, s])[0, 0] for s in range(qpos.shape[1]))
+        flips += env.latches.update(qpos)[0, 0]
+        readings.append(qpos[0, -1, env.layout.arm_qpos[0]])
+    np.testing.assert_allclose(readings[:2], [-step / 2, step / 2], atol=0.01)
+    assert touched >= 10, "the tool passes through the band between the readings"
+    assert flips == 0
+
+
+def test_arm_touches_every_sensor_button(sensor_worlds):
+    """From the upright home, each world reaches its own button's band: it toggles once while held there (4 s),
+    not again on lifting, and again on a second entry after the debounce."""
+    env = sensor_worlds
+    env.reset()
+    start = env.latches.state.copy()
+    over, touch = band_poses(env)
+    assert drive(env, over, 20).sum() == 0
+    np.testing.assert_array_equal(drive(env, touch, 20), np.eye(4, dtype=int), "each world its own button, once")
+    assert drive(env, over, 20).sum() == 0
+    np.testing.assert_array_equal(env.latches.state, start ^ np.eye(4, dtype=bool))
+    np.testing.assert_array_equal(drive(env, touch, 20), np.eye(4, dtype=int), "a second entry toggles again")
+
+
+def swing_into_band(timestep, speeds):
+    """Swing the hand down towards button 0 from 0.15 m over its band at `speeds` x limit and back up; return
+    the toggles, the band readings and the tool tip at each control-step instant."""
+    env = make_arm_buttons(num_envs=len(speeds), seed=0, reset_steps=0, timestep=timestep, num_threads=1)
+    env.reset()
+    lay = env.layout
+    drive(env, np.tile(band_poses(env)[0][0], (len(speeds), 1)), 15)
+    site = mujoco.mj_name2id(env.model, mujoco.mjtObj.mjOBJ_SITE, "tool_tip")
+    data = mujoco.MjData(env.model)
+    toggles, readings, tips = np.zeros(len(speeds), int), [], []
+    for direction in (1, 1, -1, -1):  # J2 forward and J4 opening: the hand drops towards the disc, then lifts
+        action = np.zeros((len(speeds), 7))
+        action[:, 1], action[:, 3] = direction * speeds, -0.5 * direction * speeds
+        toggles += env.latches.update(env.worlds.step(action * lay.velocity_limit)[0])[:, 0]
+        readings.append(env.latches.sensors.previous[:, 0].copy())
+        for w in range(len(speeds)):
+            data.qpos[:] = env.worlds.qpos[w]
+            mujoco.mj_kinematics(env.model, data)
+            tips.append(data.site_xpos[site].copy())
+    env.close()
+    return toggles, np.array(readings), np.array(tips)
+
+
+def test_timestep_justified_for_sensor_buttons():
+    """The default dt reads the bands like dt/2 (same readings, tool within half the band's 1 cm thickness at
+    every reading); at 2 dt the tool is off by more than that."""
+    dt = WorldSpec().timestep
+    speeds = np.linspace(0.2, 1.0, 9)  # from swings that stop short of the band to full-speed hits on the disc
+    toggles, readings, tips = swing_into_band(dt, speeds)
+    fine_toggles, fine_readings, fine_tips = swing_into_band(dt / 2, speeds)
+    _, _, coarse_tips = swing_into_band(2 * dt, speeds)
+    half_band = (WorldSpec().sensor_z[1] - WorldSpec().sensor_z[0]) / 2
+    assert 0 < toggles.sum() < len(speeds), "speeds must span swings that miss the band and ones that reach it"
+    np.testing.assert_array_equal(toggles, fine_toggles)
+    np.testing.assert_array_equal(readings, fine_readings)
+    assert np.abs(tips - fine_tips).max() < half_band
+    assert np.abs(coarse_tips - tips).max() > half_band, "2 dt would be as good: raise the default timestep"
+
+
+def test_sensor_reset_order_sets_buttons_before_the_random_steps():
+    """Chapter 6 code: home, buttons and goal, then 3 random steps with the sensors live. The draws come in that
+    order: states and goal from the generator first, then the velocities; a toggle in those steps stays."""
+    env = make_arm_buttons(num_envs=40, seed=21, num_threads=1)
+    rng = np.random.default_rng(21)
+    states = rng.integers(0, 2, (40, 4)).astype(bool)
+    goal = rng.integers(0, 2, (40, 4)).astype(bool)
+    td = env.reset()
+    np.testing.assert_array_equal(env.goal, goal)
+    # from the upright home, 0.6 s of random speeds reach no band: the states are the drawn ones
+    np.testing.assert_array_equal(env.latches.state, states)
+    np.testing.assert_array_equal(td["observation"][:, 21:].numpy() > 0, states)
+    assert np.abs(env.worlds.qvel[:, env.layout.arm_dof]).max() > 0.5, "the random steps ran after the draws"
+
+
+def test_previous_world_repeats_the_previous_code():
+    """experiment=previous_defaults's world is the one measured before: 2 episodes of 4 worlds under random
+    actions give the previous code's trajectory (sum of |observation, goal, reward, toggles| 14442.0977,
+    measured with the previous code on the same seeds)."""
+    env = make_arm_buttons(num_envs=4, seed=5, num_threads=1, **PREVIOUS_WORLD)
+    gen = torch.Generator().manual_seed(1)
+    total = 0.0
+    for _ in range(2):
+        td = env.reset()
+        total += torch.cat([td["observation"], td["goal"]], -1).abs().sum().item()
+        for _ in range(150):
+            td = env.step(td.set("action", 2 * torch.rand(4, 7, generator=gen) - 1))["next"]
+            total += torch.cat([td["observation"], td["goal"], td["reward"]], -1)[:, :29].abs().sum().item()
+            total += torch.cat([td["reward"], td["toggles"]], -1).abs().sum().item()
+    assert total == pytest.approx(14442.0976697281, rel=1e-7)
+
+
+def test_observation_scales():
+    """state_scales=original divides by the Chapter 6 code's constants; limits by range, speed and torque limits."""
+    original = make_arm_buttons(num_envs=2, seed=4, num_threads=1)
+    limits = make_arm_buttons(num_envs=2, seed=4, num_threads=1, state_scales="limits")
+    a, b = original.reset()["observation"], limits.reset()["observation"]
+    q = original.worlds.qpos[0, original.layout.arm_qpos]
+    np.testing.assert_allclose(a[0, :7], q / [1.6, 1.3, 1.6, 1.3, 2.2, 1.7, 2.3], rtol=1e-6)
+    np.testing.assert_allclose(b[0, :7], q / np.radians([170, 120, 170, 120, 170, 120, 175]), rtol=1e-6)
+    force = original.worlds.sensordata[0, original.layout.force_sensor]
+    np.testing.assert_allclose(a[0, 14:21], force / [91, 94, 43, 67, 12, 8.7, 2.3], rtol=1e-5, atol=1e-7)
+    np.testing.assert_allclose(b[0, 14:21], force / [176, 176, 100, 100, 100, 38, 38], rtol=1e-5, atol=1e-7)
+
+
+def test_bad_world_choices_name_the_key():
+    with pytest.raises(ValueError, match="^env.buttons"):
+        WorldSpec(buttons="pneumatic")
+    with pytest.raises(ValueError, match="^env.state_scales"):
+        WorldSpec(state_scales="running")
