@@ -1,78 +1,24 @@
 """The arm-and-buttons world: sensor buttons and mechanical latches, presses by the arm, episode semantics,
 stability, determinism, specs. Tests of the mechanical buttons run in the previous world (PREVIOUS_WORLD)."""
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pytest
 import torch
+from omegaconf import OmegaConf
 from tensordict import TensorDict
 from torchrl.envs.utils import check_env_specs
 
 from components import registry
 from components.envs.arm_buttons import ArmButtonsEnv, WorldSpec, make_arm_buttons
+from components.envs.arm_buttons.difficulty import band_poses, drive, reach_seed, solve_ik
 from components.envs.arm_buttons.model import build_model
 from components.envs.arm_buttons.physics import Latches
 
-GAIN = 4.0  # 1/s, joint-space P gain of the scripted motions (x 0.2 s control period < 1: no overshoot)
-# the world before the Chapter 6 code's details (conf/experiment/previous_defaults.yaml)
-PREVIOUS_WORLD = dict(buttons="mechanical", base_z=0.0, home=(0, -20, 0, 110, 0, 90, 0),
-                      velocity_limit=(85, 85, 100, 75, 130, 135, 135), torque_limit=(320, 320, 176, 176, 110, 40, 40),
-                      kv=(86, 86, 40, 54, 19, 6.8, 6.8), armature=(0.8, 0.8, 0.4, 0.4, 0.2, 0.1, 0.1),
-                      gravity_compensation=True, state_scales="limits")
-REACH_SEED = np.radians([0, -20, 0, 110, 0, 90, 0])  # elbow bent, hand down: IK starts away from the upright singularity
-
-
-def solve_ik(model, layout, target, seed, iters=200):
-    """Damped least squares for the tool tip at `target` with the tool pointing straight down."""
-    data = mujoco.MjData(model)
-    site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "tool_tip")
-    jac_pos, jac_rot = np.zeros((3, model.nv)), np.zeros((3, model.nv))
-    q = np.array(seed, float)
-    for _ in range(iters):
-        data.qpos[layout.arm_qpos] = q
-        mujoco.mj_kinematics(model, data)
-        mujoco.mj_comPos(model, data)
-        mujoco.mj_jacSite(model, data, jac_pos, jac_rot, site)
-        axis = data.site_xmat[site].reshape(3, 3)[:, 2]
-        err = np.concatenate([target - data.site_xpos[site], 0.3 * np.cross(axis, [0, 0, -1])])
-        jac = np.vstack([jac_pos[:, layout.arm_dof], 0.3 * jac_rot[:, layout.arm_dof]])
-        q = q + jac.T @ np.linalg.solve(jac @ jac.T + 1e-3 * np.eye(6), err)
-        q = np.clip(q, -0.98 * layout.joint_range, 0.98 * layout.joint_range)
-    assert np.linalg.norm(target - data.site_xpos[site]) < 1e-3, "IK did not converge"
-    return q
-
-
-def drive(env, target, steps):
-    """P-control every world towards joint targets [N, 7]; return toggles [N, K] summed over the steps."""
-    lay = env.layout
-    toggles = np.zeros(env.latches.state.shape, dtype=int)
-    for _ in range(steps):
-        action = np.clip(GAIN * (target - env.worlds.qpos[:, lay.arm_qpos]) / lay.velocity_limit, -1, 1)
-        toggles += env.latches.update(env.worlds.step(action * lay.velocity_limit)[0])
-    return toggles
-
-
-def reach_seed(x, y):
-    """IK seed facing (x, y); behind the base: face away and reach backwards (mirror J2, J4, J6)."""
-    seed, heading = REACH_SEED.copy(), np.arctan2(y, x)
-    if abs(heading) > np.pi / 2:
-        heading -= np.copysign(np.pi, heading)
-        seed[[1, 3, 5]] *= -1
-    seed[0] = heading
-    return seed
-
-
-def band_poses(env, lowest=None, above=0.15):
-    """Per sensor button: joint targets with the tool pointing down, its lowest point `above` m over the band's
-    top, and with its lowest point at height `lowest` (default: the middle of the band)."""
-    spec, lay = env.world_spec, env.layout
-    lowest = np.mean(spec.sensor_z) if lowest is None else lowest
-    over, touch = [], []
-    for item in spec.actuators:
-        x, y, _ = item["position"]
-        over.append(solve_ik(env.model, lay, np.array([x, y, spec.sensor_z[1] + above + spec.tool_radius]),
-                             reach_seed(x, y)))
-        touch.append(solve_ik(env.model, lay, np.array([x, y, lowest + spec.tool_radius]), over[-1]))
-    return np.array(over), np.array(touch)
+# the world measured before the Chapter 6 code's details: the env block of experiment=previous_defaults
+PREVIOUS_WORLD = OmegaConf.to_container(
+    OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "experiment" / "previous_defaults.yaml").env)
 
 
 def press_poses(env):
