@@ -54,6 +54,17 @@ def test_run_keys_of_measured_runs_are_stable(overrides, key):
     assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == key
 
 
+def test_the_chapter6_world_has_new_run_keys():
+    """Without experiment=previous_defaults the world is the Chapter 6 code's: its runs must not share keys with
+    the runs of the previous world; each world key alone changes the key."""
+    previous = ("budget=local", "env.num_threads=1", "experiment=previous_defaults")
+    key = lambda *o: run_key(OmegaConf.to_container(composed(*o), resolve=True), 0)  # noqa: E731
+    assert key(*previous) == "e7e2a0d9816a983a"
+    assert key("budget=local", "env.num_threads=1") != "e7e2a0d9816a983a"
+    assert key(*previous, "env.buttons=sensor") != "e7e2a0d9816a983a"
+    assert key(*previous, "env.buttons=mechanical") == "e7e2a0d9816a983a"
+
+
 def test_demo_experiment_is_the_measured_demo_run():
     """experiment=demo composes to the run measured in bench/results/demo_calibration (eval return 320 -> 747)."""
     cfg = composed("experiment=demo")
