@@ -65,8 +65,8 @@ class WorldSpec:
     # The controller holds gravity through the actuators: it counts against the torque limits and shows in the
     # sensed joint forces, so a joint can lift only what its torque limit leaves. This is how a finite-gain
     # MuJoCo velocity servo holds still like the Chapter 6 code's motors, which reach the target velocity (0:
-    # hold) at up to max torque. False removes it: the servo alone then lets the arm sag, about 0.25 rad/s at J2,
-    # and a do-nothing arm falls onto the buttons (README, "The world").
+    # hold) at up to max torque. False removes it: the servo alone then lets the arm sag at gravity torque / kv
+    # (J2: ~54 N m / 220 = 0.25 rad/s), and a do-nothing arm falls onto the buttons (README, "The world").
     gravity_compensation: bool = True
     home: tuple = (0, 0, 0, 0, 0, 0, 0)  # deg; the Chapter 6 code's home: all joints at 0, the arm upright
     reset_steps: int = 3  # control steps at random velocities after homing (0.6 s, Chapter 6 code)
