@@ -35,10 +35,16 @@ DEFAULT_ACTUATORS = (
 
 @dataclasses.dataclass(frozen=True)
 class WorldSpec:
-    """The world's free parameters. Angles in degrees, lengths in m, masses in kg, torques in N m."""
+    """The world's free parameters. Angles in degrees, lengths in m, masses in kg, torques in N m.
+
+    The defaults are the Chapter 6 code's world; conf/experiment/previous_defaults.yaml lists the fields of the
+    world measured before it (mechanical buttons, bent home, the iiwa datasheet's limits).
+    """
 
     # --- physics ---
-    # largest dt whose presses (mechanical) and band readings (sensor) match dt/2 (test_timestep_justified)
+    # largest dt whose band readings (sensor buttons) and presses (mechanical) match dt/2; at 2 dt the tool is off
+    # by more than half the band at the readings, and MuJoCo's 2-dt floor on constraint time constants softens
+    # the caps' contacts (test_timestep_justified*)
     timestep: float = 0.01
     # --- arm (KUKA LBR iiwa 14 R820 datasheet unless noted) ---
     link_lengths: tuple = (0.36, 0.42, 0.40, 0.126)  # base->J2, J2->J4, J4->J6, J6->flange (iiwa 14)
