@@ -71,9 +71,20 @@ def test_standard_preset_selects_standard_td3_options():
 def test_run_keys_of_measured_runs_are_stable(overrides, key):
     """A config edit that changes these keys (a new key in a group's YAML, a renamed value) orphans every
     finished run: sweeps would rerun them and reports would not find them. Such an edit needs a migration.
-    The runs were measured before the learner options of experiment=previous_defaults existed."""
+    They were measured before the Chapter 6 code's world and learner details existed: experiment=previous_defaults."""
     cfg = composed("budget=local", "env.num_threads=1", "experiment=previous_defaults", *overrides)
     assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == key
+
+
+def test_the_chapter6_world_has_new_run_keys():
+    """Without experiment=previous_defaults the world is the Chapter 6 code's: its runs must not share keys with
+    the runs of the previous world; each world key alone changes the key."""
+    previous = ("budget=local", "env.num_threads=1", "experiment=previous_defaults")
+    key = lambda *o: run_key(OmegaConf.to_container(composed(*o), resolve=True), 0)  # noqa: E731
+    assert key(*previous) == "e7e2a0d9816a983a"
+    assert key("budget=local", "env.num_threads=1") != "e7e2a0d9816a983a"
+    assert key(*previous, "env.buttons=sensor") != "e7e2a0d9816a983a"
+    assert key(*previous, "env.buttons=mechanical") == "e7e2a0d9816a983a"
 
 
 def test_demo_experiment_is_the_measured_demo_run():
