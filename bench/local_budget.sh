@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 common=(budget=local threads=1 env.num_threads=1 progress=false tracking.experiment=local-budget
-        network.init=torch_default)  # measured before the thesis's glorot-uniform became the default
+        experiment=previous_defaults network.init=torch_default)  # measured in the previous world and learner, before glorot-uniform
 .venv/bin/python -m platform "${common[@]}" > bench/logs/local_4buttons.log 2>&1 &
 .venv/bin/python -m platform "${common[@]}" '+env.actuators=[{kind:button,position:[0.65,0.0,0.0]}]' > bench/logs/local_1button.log 2>&1 &
 wait

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 common=(budget=local threads=1 env.num_threads=1 progress=false tracking.experiment=local-budget
-        network.init=torch_default)  # measured before the thesis's glorot-uniform became the default
+        experiment=previous_defaults network.init=torch_default)  # measured in the previous world and learner, before glorot-uniform
 /usr/bin/time -v .venv/bin/python -m platform "${common[@]}" agent=as > bench/logs/local_as.log 2>&1 &
 for agent in bn htd3; do
   /usr/bin/time -v .venv/bin/python -m platform "${common[@]}" agent=$agent > bench/logs/local_$agent.log 2>&1

@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 common=(budget=local budget.episodes=20000 threads=1 env.num_threads=1 progress=false tracking.experiment=local-budget
-        network.init=torch_default)  # measured before the thesis's glorot-uniform became the default
+        experiment=previous_defaults network.init=torch_default)  # measured in the previous world and learner, before glorot-uniform
 wait_for() { if [ -n "${1:-}" ]; then while kill -0 "$1" 2>/dev/null; do sleep 20; done; fi; }
 run() { local log=$1; shift; /usr/bin/time -v .venv/bin/python -m platform "${common[@]}" "$@" > "bench/logs/$log.log" 2>&1; }
 (
