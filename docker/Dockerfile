@@ -1,21 +1,57 @@
-# Image for cluster runs: torch 2.13.0 (pinned), MuJoCo with headless EGL rendering, the platform.
-#   docker build -f docker/Dockerfile -t hrl-platform .
-#   docker run --rm -v $PWD/runs:/app/runs hrl-platform python -m platform budget=smoke
-FROM python:3.11-slim
+# Image of the platform for machines and clusters that run containers (Apptainer: docker/apptainer.def).
+#   docker build -f docker/Dockerfile --build-arg TORCH=cpu --build-arg GIT_COMMIT="$(git rev-parse HEAD)" -t hrl-platform:cpu .
+#   mkdir -p out && docker run --rm --user "$(id -u):$(id -g)" -v "$PWD/out:/data" hrl-platform:cpu python -m platform budget=smoke
+# Every output lands in the mounted /data, the working directory: runs/, mlflow.db and mlartifacts/.
+# The code lives in /opt/hrl-platform, first on PYTHONPATH, so `python -m platform` is this package from any
+# directory (it keeps the standard library's platform API intact).
+#
+# TORCH picks the build target:
+#   cpu  (default) torch 2.13.0 from PyTorch's CPU wheel index: what every run uses until `device=cuda` exists
+#   cuda           torch 2.13.0 as PyPI ships it, the CUDA build (several GB), for GPU nodes once `device=cuda` exists
+# TORCH_INDEX_URL replaces the index of either target, and PIP_FIND_LINKS adds a directory of wheels (e.g. a
+# CPU torch wheel on local disk, mounted at build time) for machines that cannot reach PyTorch's index.
+ARG BASE_IMAGE=debian:bookworm-slim
+FROM ${BASE_IMAGE}
 
+# Versions pinned to bookworm's current ones (`apt-cache policy <package>` shows the candidate to pin).
 RUN apt-get update \
- && apt-get install -y --no-install-recommends git libegl1 libgl1 libglib2.0-0 \
+ && apt-get install -y --no-install-recommends \
+      python3.11=3.11.2-6+deb12u9 python3.11-venv=3.11.2-6+deb12u9 \
+      libegl1=1.6.0-1 libegl-mesa0=22.3.6-1+deb12u2 libgl1=1.6.0-1 \
  && rm -rf /var/lib/apt/lists/*
 
-ENV MUJOCO_GL=egl PYTHONUNBUFFERED=1
-WORKDIR /app
+ENV VIRTUAL_ENV=/opt/venv PATH=/opt/venv/bin:$PATH MUJOCO_GL=egl PYTHONUNBUFFERED=1 \
+    PYTHONPATH=/opt/hrl-platform MPLCONFIGDIR=/tmp/matplotlib
+RUN python3.11 -m venv /opt/venv
+
+ARG TORCH=cpu
+ARG TORCH_INDEX_URL=
+ARG PIP_FIND_LINKS=
 # The pinned torch first, so the project's own dependency on it installs nothing more.
-RUN pip install --no-cache-dir torch==2.13.0
+RUN case "$TORCH" in \
+      cpu) index=https://download.pytorch.org/whl/cpu ;; \
+      cuda) index=https://pypi.org/simple ;; \
+      *) echo "TORCH must be cpu or cuda, not '$TORCH'" >&2; exit 1 ;; \
+    esac \
+ && pip install --no-cache-dir --index-url "${TORCH_INDEX_URL:-$index}" torch==2.13.0
+
+WORKDIR /opt/hrl-platform
 COPY pyproject.toml ./
 COPY platform ./platform
 COPY components ./components
 COPY conf ./conf
 COPY sweeps ./sweeps
 RUN pip install --no-cache-dir -e .
-# Run from /app so that `python -m platform` is this package (it keeps the stdlib platform API intact).
-CMD ["python", "-m", "platform", "--help"]
+
+# The commit the image was built from: runs in it are tagged with it (platform/tracking.py:git_info), since
+# the image holds no .git.
+ARG GIT_COMMIT=unknown
+LABEL org.opencontainers.image.revision=$GIT_COMMIT org.opencontainers.image.title=hrl-platform
+ENV HRL_GIT_COMMIT=$GIT_COMMIT
+
+# Not root, so that the files a run writes on the host are not root's; `--user "$(id -u):$(id -g)"` makes them
+# the caller's, and /data is writable whichever user runs.
+RUN useradd --create-home --uid 1000 hrl && mkdir -p /data && chmod 1777 /data
+USER 1000
+WORKDIR /data
+CMD ["python", "-m", "platform", "help"]

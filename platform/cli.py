@@ -26,6 +26,24 @@ def list_components() -> None:
 
 CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 
+USAGE = """\
+usage: python -m platform COMMAND, from the repository root (any directory in the image: docker/Dockerfile)
+
+  python -m platform [key=value ...]               one run: one choice per config group plus a seed,
+                                                   e.g. agent=htd3 seed=3 budget=smoke (seconds)
+  python -m platform -m seed=0,1,2 [key=value ...] Hydra multirun: several runs, one after another here
+  python -m platform sweep=NAME [key=value ...]    every run of sweeps/NAME.yaml, e.g. sweep=htd3_grid (Table 6.1);
+                                                   launcher=local|submitit_local|slurm chooses where they run
+  python -m platform status sweep=NAME [...]       per cell: finished, running, failed and missing runs; ETA
+  python -m platform report sweep=NAME [...]       the sweep's table beside the thesis's, its findings, figures
+  python -m platform render run=RUN_DIR [...]      evaluation episodes of a saved agent as a video
+  python -m platform list                          every registered component
+  python -m platform --cfg job [key=value ...]     the composed config of a run
+  python -m platform help                          this text
+
+Results: runs/<experiment>/<run key>/ and MLflow (mlflow.db; .venv/bin/mlflow ui --backend-store-uri sqlite:///mlflow.db).
+"""
+
 
 @hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="config")
 def app(cfg: DictConfig) -> dict | None:
@@ -93,12 +111,31 @@ def check_composition(args: list[str]) -> None:
         sys.exit(2)
 
 
+# Hydra flags that print instead of running (a launcher override does no harm there).
+HYDRA_INFO_FLAGS = ("--cfg", "-c", "--help", "-h", "--hydra-help", "--info", "-i", "--resolve", "--shell-completion", "-sc")
+
+
+def check_single_run_launcher(args: list[str]) -> None:
+    """`launcher` chooses where a sweep's runs run; a single run or a Hydra multirun runs in this process,
+    so a launcher override there is a one-line error instead of being ignored."""
+    if any(a.split("=")[0] in HYDRA_INFO_FLAGS for a in args):
+        return
+    given = [a for a in args if a.lstrip("+~").partition("=")[0].split(".")[0] == "launcher" and a != "launcher=local"]
+    if given:
+        print(f"config error: launcher: {given[0]!r} applies to sweeps only (python -m platform sweep=NAME {given[0]}); "
+              "a single run or -m runs in this process", file=sys.stderr)
+        sys.exit(2)
+
+
 def main() -> None:
     args = sys.argv[1:]
-    if args[:1] == ["list"]:
+    if args[:1] == ["help"]:
+        print(USAGE, end="")
+    elif args[:1] == ["list"]:
         list_components()
     elif args[:1] in (["status"], ["report"]) or any(a.startswith("sweep=") for a in args):
         sweep_command(args)
     else:
+        check_single_run_launcher(args)
         check_composition(args)
         app()

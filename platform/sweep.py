@@ -132,7 +132,7 @@ def tracking_uri_of(cfg: DictConfig) -> str:
 
 def run_sweep(name: str, overrides: list[str]) -> list[int]:
     """Launch every run not finished yet under a parent MLflow run, then write the report."""
-    from platform.launch import launch, local_tracking_server, validate_launcher
+    from platform.launch import detached_tracking_server, in_flight, launch, local_tracking_server, validate_launcher
 
     sweep = load_sweep(name)
     if sweep.get("kind") == "optuna":
@@ -142,18 +142,33 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
         return []
     runs = expand(sweep, overrides)
     first = runs[0].cfg
-    validate_launcher(first.launcher)
+    launcher = first.launcher
+    validate_launcher(launcher)
     uri = tracking_uri_of(first)
-    finished = {key for key, r in mlflow_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"}
-    todo = [planned for planned in runs if planned.key not in finished]
-    workers = first.launcher.workers
-    print(f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo)} finished, {len(todo)} to run, {workers} worker(s)")
-
     sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
+    finished = {key for key, r in mlflow_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"}
+    # Runs of an earlier detached submission that are still queued or running are not submitted twice.
+    running = {key: job for key, job in in_flight(sweep_dir / "_server").items() if key not in finished} if launcher.name == "slurm" else {}
+    todo = [planned for planned in runs if planned.key not in finished and planned.key not in running]
+    workers = launcher.workers
+    print(f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo) - len(running)} finished, {len(todo)} to run, {workers} worker(s)"
+          + (f"; {len(running)} in flight in SLURM job {', '.join(sorted({j.split('_')[0] for j in running.values()}))}" if running else ""))
+    detach = launcher.get("detach", False)
+    if detach and running and not todo:
+        print(follow_up(name, overrides))
+        return []
+
     # Jobs in processes of their own (workers, submitit) must not write one SQLite file at once: one server does.
-    parallel_sqlite = (workers > 1 or first.launcher.name != "local") and uri.startswith("sqlite:///")
-    host = first.launcher.get("tracking_host", "127.0.0.1")
-    with local_tracking_server(uri, sweep_dir / "_server", host) if parallel_sqlite else contextlib.nullcontext(uri) as shared_uri:
+    parallel_sqlite = (workers > 1 or launcher.name != "local") and uri.startswith("sqlite:///")
+    server = dict(server_dir=sweep_dir / "_server", host=launcher.get("tracking_host", "127.0.0.1"),
+                  port=launcher.get("tracking_port"), auth=launcher.get("tracking_auth", False))
+    if parallel_sqlite and detach and todo:
+        shared_server = detached_tracking_server(uri, **server)
+    elif parallel_sqlite:
+        shared_server = local_tracking_server(uri, **server)
+    else:
+        shared_server = contextlib.nullcontext(uri)
+    with shared_server as shared_uri:
         parent = tracking.RunTracker(shared_uri, sweep["name"], sweep_dir / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
                                      {"sweep": sweep["name"], "kind": "sweep"},
                                      {"sweep.file": str(SWEEPS_DIR / f"{name}.yaml"), "sweep.overrides": " ".join(overrides)})
@@ -165,12 +180,26 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
                 tags = {"row": cell.row, "param": cell.param, "value": str(cell.value), "mlflow.parentRunId": parent_id,
                         "cells": "; ".join(f"{c.row} {c.param}={c.value}" for c in planned.cells)}
                 jobs.append((planned.key, planned.cfg, tags))
-            codes = launch(jobs, first.launcher, shared_uri)
+            codes = launch(jobs, launcher, shared_uri)
+    if detach and todo:
+        print(follow_up(name, overrides))
+        return codes
     failed = [job[0] for job, code in zip(jobs, codes) if code != 0]
     if failed:
         print(f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); re-run the sweep to retry them")
     report(name, overrides)
     return codes
+
+
+def follow_up(name: str, overrides: list[str]) -> str:
+    """How to follow a detached sweep, from any shell in the repository root."""
+    same = " ".join([f"sweep={name}", *(o for o in overrides if not o.lstrip("+").startswith("launcher"))])
+    return "\n".join([
+        "detached: the jobs run on without this shell; the sweep's tracking server stops when they have all ended",
+        f"  follow:  python -m platform status {same}",
+        f"  results: python -m platform report {same}",
+        "  again:   the same sweep command submits only the runs neither finished nor in flight",
+    ])
 
 
 def status(name: str, overrides: list[str]) -> str:

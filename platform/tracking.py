@@ -71,7 +71,9 @@ def run_key(resolved_cfg: Mapping | DictConfig, seed: int, exclude: Iterable[str
 
 
 def git_info(repo_dir: str | Path) -> dict[str, str]:
-    """Commit and dirtiness of the code that ran; "unknown" where git cannot tell (no git, not a repo)."""
+    """Commit and dirtiness of the code that ran; "unknown" where git cannot tell (no git, not a repo).
+
+    Without git, the commit is HRL_GIT_COMMIT's, which an image built from a commit sets (docker/Dockerfile)."""
 
     def git(*args: str) -> str | None:
         try:
@@ -85,7 +87,7 @@ def git_info(repo_dir: str | Path) -> dict[str, str]:
     commit = git("rev-parse", "HEAD")
     status = git("status", "--porcelain")
     return {
-        "git_commit": commit or "unknown",
+        "git_commit": commit or os.environ.get("HRL_GIT_COMMIT") or "unknown",
         "git_dirty": "unknown" if status is None else str(bool(status)).lower(),
     }
 

@@ -72,7 +72,15 @@ def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
            "launcher=slurm launcher.timeout_min=1.5": "launcher.timeout_min: expected a positive int",
            "launcher=slurm launcher.partition=''": "launcher.partition: expected a partition name",
            "launcher=slurm launcher.tracking_host=0.0.0.0": "launcher.tracking_host: expected an address",
-           "launcher.name=pbs": "launcher: unknown launcher 'pbs'"}
+           "launcher.name=pbs": "launcher: unknown launcher 'pbs'",
+           "launcher=slurm +launcher.acount=myproject": "launcher.acount: not a key of launcher slurm",
+           "launcher=slurm launcher.exclusive=yes": "launcher.exclusive: expected true or false",
+           "launcher=slurm launcher.gpus_per_node=-1": "launcher.gpus_per_node: expected a non-negative int",
+           "launcher=slurm launcher.qos=''": "launcher.qos: expected a qos name or null",
+           "launcher=slurm +launcher.additional_parameters.account=p": "launcher.additional_parameters.account: set it through its own launcher key",
+           "launcher=slurm launcher.tracking_port=80": "launcher.tracking_port: expected a port in 1024-65535",
+           "launcher=slurm launcher.detach=1": "launcher.detach: expected true or false",
+           "launcher=submitit_local launcher.python=''": "launcher.python: expected the command"}
     for overrides, message in bad.items():
         with pytest.raises(ConfigError, match=f"^{message}"):
             validate_launcher(compose_run(overrides.split()).launcher)
@@ -83,6 +91,40 @@ def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
                          cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 2
     assert out.stderr.strip().splitlines() == ["config error: launcher: no 'pbs' in conf/launcher/ (available: local, slurm, submitit_local)"]
+    mistyped = subprocess.run([sys.executable, "-m", "platform", "sweep=smoke_grid", "launcher=slurm", "launcher.acount=p", *where],
+                              cwd=ROOT, capture_output=True, text=True)
+    assert mistyped.returncode == 2
+    assert mistyped.stderr.strip().splitlines() == ["config error: launcher.acount: not a key of the config (+launcher.acount=... would add it)"]
+
+
+def test_sbatch_keys_reach_the_job_script(tmp_path):
+    launcher = compose_run(["launcher=slurm", "launcher.account=thesis", "launcher.qos=long", "launcher.gpus_per_node=1",
+                            "launcher.constraint=avx512", "launcher.exclusive=true", "launcher.python=/opt/wrapped/python",
+                            f"output_dir={tmp_path}"]).launcher
+    validate_launcher(launcher)
+    executor = submitit_executor(launcher, "keys")._executor
+    script = executor._make_submission_file_text("COMMAND", "0").splitlines()
+    for line in ("#SBATCH --account=thesis", "#SBATCH --qos=long", "#SBATCH --gpus-per-node=1", "#SBATCH --constraint=avx512",
+                 "#SBATCH --exclusive", f"#SBATCH --chdir={ROOT}"):
+        assert line in script
+    assert executor._submitit_command_str.startswith("/opt/wrapped/python -u -m submitit.core._submit")
+    defaults = submitit_executor(compose_run(["launcher=slurm", f"output_dir={tmp_path}"]).launcher, "keys")._executor
+    default_script = defaults._make_submission_file_text("COMMAND", "0")
+    assert not any(option in default_script for option in ("--account", "--qos", "--gpus", "--constraint", "--exclusive"))
+    assert defaults._submitit_command_str.startswith(f"{sys.executable} -u -m submitit.core._submit")
+
+
+def test_launcher_on_a_single_run_is_one_line_and_help_lists_the_commands(tmp_path):
+    for override in ("launcher=slurm", "launcher.workers=4"):
+        for mode in ([], ["-m"]):
+            out = subprocess.run([sys.executable, "-m", "platform", *mode, "budget=smoke", override, f"output_dir={tmp_path}/runs"],
+                                 cwd=ROOT, capture_output=True, text=True)
+            assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1, out.stderr
+            assert out.stderr.startswith(f"config error: launcher: '{override}' applies to sweeps only")
+    assert not (tmp_path / "runs").exists()
+    usage = subprocess.run([sys.executable, "-m", "platform", "help"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    for command in ("sweep=NAME", "status sweep=NAME", "report sweep=NAME", "list", "render run=", "help"):
+        assert f"python -m platform {command}" in usage
 
 
 @pytest.mark.slow

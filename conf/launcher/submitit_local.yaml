@@ -6,4 +6,7 @@ workers: 2          # jobs at once; submitit starts every job it is given, so th
 timeout_min: 1440   # a job is signalled (USR2) after this long, and restarts from its checkpoint (at most 3 times)
 cpus_per_task: 2    # as in launcher=slurm, so that both take the same overrides; submitit does not limit it locally
 mem_gb: 8           # as in launcher=slurm; not limited locally either
+python: null        # the command that starts the jobs' python; null: this interpreter (e.g. "apptainer exec hrl-platform.sif python")
+tracking_port: null # the tracking server's port; null: a free one
+tracking_auth: false  # true: the server requires the sweep's credentials (generated per sweep) on 127.0.0.1 too
 submitit_folder: ${output_dir}/${tracking.experiment}/_submitit  # job pickles, logs and results
