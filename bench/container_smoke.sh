@@ -4,6 +4,7 @@
 # that the image's default command prints the platform's usage.
 #   bench/container_smoke.sh
 #   TORCH_WHEELS=/dir/with/torch/wheel bench/container_smoke.sh   # no PyTorch CPU index here: the CPU wheel from disk
+# PIP_CERT (pip's CA bundle, when set) is mounted into the build for pip there.
 # Without a reachable image registry the base image is made from Debian's packages (debootstrap) and imported
 # under the name the Dockerfile expects. Where the OCI runtime cannot start containers (inside another
 # container without the right to set rlimits: crun's "setrlimit RLIMIT_NPROC: Operation not permitted"), the
@@ -32,6 +33,9 @@ fi
 build=(--isolation=chroot --network=host -f docker/Dockerfile -t "$tag" --build-arg TORCH=cpu --build-arg GIT_COMMIT="$(git rev-parse HEAD)")
 if [ -n "${TORCH_WHEELS:-}" ]; then
   build+=(--volume "$(realpath "$TORCH_WHEELS"):/wheels:ro" --build-arg PIP_FIND_LINKS=/wheels --build-arg TORCH_INDEX_URL=https://pypi.org/simple)
+fi
+if [ -n "${PIP_CERT:-}" ]; then  # pip's CA bundle here (a TLS-re-signing proxy): the build's pip needs it too
+  build+=(--volume "$(realpath "$PIP_CERT"):/run/host-ca.crt:ro" --build-arg PIP_CERT=/run/host-ca.crt)
 fi
 start=$(date +%s)
 "$engine" build "${build[@]}" . > "$results/build.log" 2>&1 || { tail -30 "$results/build.log"; exit 1; }

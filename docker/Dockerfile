@@ -9,7 +9,8 @@
 #   cpu  (default) torch 2.13.0 from PyTorch's CPU wheel index: what every run uses until `device=cuda` exists
 #   cuda           torch 2.13.0 as PyPI ships it, the CUDA build (several GB), for GPU nodes once `device=cuda` exists
 # TORCH_INDEX_URL replaces the index of either target, and PIP_FIND_LINKS adds a directory of wheels (e.g. a
-# CPU torch wheel on local disk, mounted at build time) for machines that cannot reach PyTorch's index.
+# CPU torch wheel on local disk, mounted at build time) for machines that cannot reach PyTorch's index;
+# PIP_CERT is a CA bundle (mounted at build time) for networks whose proxy re-signs TLS.
 ARG BASE_IMAGE=debian:bookworm-slim
 FROM ${BASE_IMAGE}
 
@@ -26,7 +27,8 @@ RUN python3.11 -m venv /opt/venv
 
 ARG TORCH=cpu
 ARG TORCH_INDEX_URL=
-ARG PIP_FIND_LINKS=
+ARG PIP_FIND_LINKS
+ARG PIP_CERT
 # The pinned torch first, so the project's own dependency on it installs nothing more.
 RUN case "$TORCH" in \
       cpu) index=https://download.pytorch.org/whl/cpu ;; \

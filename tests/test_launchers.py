@@ -2,6 +2,9 @@
 one-node cluster on loopback that the test setup starts (tests/slurm_cluster.py)."""
 import importlib.util
 import json
+import os
+import re
+import signal
 import subprocess
 import sys
 import sysconfig
@@ -229,3 +232,86 @@ def test_preempted_slurm_job_is_requeued_and_resumes_from_its_checkpoint(tmp_pat
     records = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
     assert [r["step"] for r in records if "eval/success" in r["metrics"]] == [0, 4, 8, 12]  # resumed, not restarted
     assert sorted(m.step for m in client.get_metric_history(runs[0].info.run_id, "eval/success")) == [0, 4, 8, 12]
+
+
+def wait_until(condition, what: str, timeout_s: float, poll_s: float = 2):
+    deadline = time.time() + timeout_s
+    while not (value := condition()):
+        if time.time() > deadline:
+            raise AssertionError(f"{what} within {timeout_s:.0f} s")
+        time.sleep(poll_s)
+    return value
+
+
+@pytest.mark.slow
+def test_detached_slurm_sweep_outlives_its_shell_behind_credentials(tmp_path, slurm):
+    """launcher.detach=true: the sweep submits and returns; its whole session is killed right after the
+    submission, yet every run finishes, logs every metric through the credentialed tracking server and is
+    reported from another shell; a second invocation meanwhile submits nothing. The jobs' python is a
+    wrapper in launcher.python's place (as `apptainer exec ... python` would be), which records its use."""
+    used = tmp_path / "wrapper-used.log"
+    wrapper = tmp_path / "python-wrapper"
+    wrapper.write_text(f'#!/bin/sh\necho "$SLURM_JOB_ID $*" >> {used}\nexec {sys.executable} "$@"\n')
+    wrapper.chmod(0o755)
+    command = sweep_command(tmp_path, *SLURM_RESOURCES, "launcher.detach=true", "launcher.tracking_auth=true",
+                            f"launcher.python={wrapper}")
+    env = {**slurm, "PYTHONUNBUFFERED": "1"}
+    submitter = subprocess.Popen(command, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                 start_new_session=True)
+    printed = []
+    for line in submitter.stdout:
+        printed.append(line)
+        if "submitted 3 SLURM job(s)" in line:
+            break
+    os.killpg(submitter.pid, signal.SIGKILL)  # the login shell and everything in its session go away
+    submitter.wait()
+    assert "3 runs, 0 finished, 3 to run" in "".join(printed), "".join(printed)[-3000:]
+    array_id = "".join(printed).split("submitted 3 SLURM job(s) as job ")[1].split(" ")[0]
+
+    again = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True)
+    assert again.returncode == 0, again.stdout[-3000:] + again.stderr[-3000:]
+    assert re.search(r"3 runs, \d finished, 0 to run", again.stdout) and "submitted" not in again.stdout, again.stdout
+
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+
+    def children():
+        experiment = client.get_experiment_by_name("smoke_grid")
+        runs = client.search_runs([experiment.experiment_id]) if experiment else []
+        return [r for r in runs if r.data.tags.get("kind") != "sweep"]
+
+    wait_until(lambda: len(children()) == 3 and all(r.info.status == "FINISHED" for r in children()), "3 FINISHED runs", 900)
+    for child in children():  # every metric of metrics.jsonl reached MLflow through the authenticated server
+        records = (tmp_path / "runs" / "smoke_grid" / child.data.tags["run_key"] / "metrics.jsonl").read_text().splitlines()
+        for key, value in json.loads(records[-1])["metrics"].items():
+            steps = [json.loads(r)["step"] for r in records if key in json.loads(r)["metrics"]]
+            assert sorted(m.step for m in client.get_metric_history(child.info.run_id, key)) == sorted(steps), key
+        assert child.data.tags["mlflow.parentRunId"]
+
+    def array_states():
+        return subprocess.run(["squeue", "--noheader", "--array", "--states=all", "--format=%i %T", f"--jobs={array_id}"],
+                              env=slurm, capture_output=True, text=True).stdout.split()
+
+    wait_until(lambda: array_states()[1::2] == ["COMPLETED"] * 3, "the array's 3 jobs completing", 120)  # each run once
+    jobs_of_wrapper = {line.split()[0] for line in used.read_text().splitlines() if "submitit.core._submit" in line}
+    assert len(jobs_of_wrapper) == 3
+
+    shell = {k: v for k, v in os.environ.items() if not k.startswith(("SLURM", "MLFLOW"))}  # any other shell
+    run_overrides = command[command.index("sweep=smoke_grid") + 1:]
+    for subcommand in ("status", "report"):
+        out = subprocess.run([sys.executable, "-m", "platform", subcommand, "sweep=smoke_grid", *run_overrides],
+                             cwd=ROOT, env=shell, capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr[-3000:]
+    assert (tmp_path / "runs" / "smoke_grid" / "_report").is_dir()
+
+    server_dir = tmp_path / "runs" / "smoke_grid" / "_server"
+    wait_until(lambda: not (server_dir / "server.json").exists(), "the detached server stopping after the jobs", 120)
+    credentials = server_dir / "credentials.json"
+    assert credentials.stat().st_mode & 0o777 == 0o600
+    password = json.loads(credentials.read_text())["password"]
+    logs = [*(tmp_path / "runs" / "smoke_grid" / "_submitit").rglob("*"), *server_dir.glob("*.log"),
+            *(tmp_path / "runs" / "smoke_grid" / "_launch").rglob("*")]
+    assert any(path.name.endswith("_submission.sh") for path in logs)
+    for path in logs:
+        if path.is_file():
+            assert password.encode() not in path.read_bytes(), path
+    assert password not in "".join(printed) + again.stdout + again.stderr
