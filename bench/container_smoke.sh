@@ -17,6 +17,7 @@ engine=${ENGINE:-podman}
 tag=${TAG:-localhost/hrl-platform:cpu}
 base=debian:bookworm-slim
 results=bench/results/container_smoke
+commit=$(git rev-parse HEAD)
 mkdir -p "$results"
 
 if ! "$engine" image exists "$base" && ! timeout 120 "$engine" pull -q "docker.io/library/$base"; then
@@ -30,7 +31,7 @@ if ! "$engine" image exists "$base" && ! timeout 120 "$engine" pull -q "docker.i
   rm -rf "$rootfs"
 fi
 
-build=(--isolation=chroot --network=host -f docker/Dockerfile -t "$tag" --build-arg TORCH=cpu --build-arg GIT_COMMIT="$(git rev-parse HEAD)")
+build=(--isolation=chroot --network=host -f docker/Dockerfile -t "$tag" --build-arg TORCH=cpu --build-arg GIT_COMMIT="$commit")
 if [ -n "${TORCH_WHEELS:-}" ]; then
   build+=(--volume "$(realpath "$TORCH_WHEELS"):/wheels:ro" --build-arg PIP_FIND_LINKS=/wheels --build-arg TORCH_INDEX_URL=https://pypi.org/simple)
 fi
@@ -44,7 +45,7 @@ echo "image built in $(( $(date +%s) - start )) s: $("$engine" image inspect "$t
 data=$(mktemp -d)
 chmod 777 "$data"  # writable for the image's own user too (uid 1000) where --user cannot be given
 # in_image ARGS...: the image's command line, with $data mounted at /data.
-if "$engine" run --rm "$tag" true 2> "$results/oci_runtime.txt"; then
+if "$engine" run --rm --network=host "$tag" true 2> "$results/oci_runtime.txt"; then
   in_image() { "$engine" run --rm --network=host --user "$(id -u):$(id -g)" -v "$data:/data" "$tag" "$@"; }
 else
   container=$(buildah from "$tag")
@@ -64,7 +65,7 @@ for expected in mlflow.db mlartifacts runs/default; do
   [ -e "$data/$expected" ] || { echo "missing in the mounted directory: $expected" >&2; exit 1; }
 done
 ls "$data"/runs/default/*/finished.json > /dev/null
-.venv/bin/python - "$data/mlflow.db" "$(git rev-parse HEAD)" <<'PY' | tee -a "$results/summary.txt"
+.venv/bin/python - "$data/mlflow.db" "$commit" <<'PY' | tee -a "$results/summary.txt"
 import sys
 from mlflow import MlflowClient
 client = MlflowClient(f"sqlite:///{sys.argv[1]}")

@@ -18,7 +18,7 @@ FROM ${BASE_IMAGE}
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       python3.11=3.11.2-6+deb12u9 python3.11-venv=3.11.2-6+deb12u9 \
-      libegl1=1.6.0-1 libegl-mesa0=22.3.6-1+deb12u2 libgl1=1.6.0-1 \
+      libegl1=1.6.0-1 libegl-mesa0=22.3.6-1+deb12u2 libgl1=1.6.0-1 libopengl0=1.6.0-1 \
  && rm -rf /var/lib/apt/lists/*
 
 ENV VIRTUAL_ENV=/opt/venv PATH=/opt/venv/bin:$PATH MUJOCO_GL=egl PYTHONUNBUFFERED=1 \
@@ -37,13 +37,17 @@ RUN case "$TORCH" in \
     esac \
  && pip install --no-cache-dir --index-url "${TORCH_INDEX_URL:-$index}" torch==2.13.0
 
+# The project's dependencies before its code, so that a code change rebuilds only the layers below. The code
+# itself is found through PYTHONPATH (an installed `platform` would lose to the standard library's).
 WORKDIR /opt/hrl-platform
 COPY pyproject.toml ./
+RUN python -c "import tomllib; print('\n'.join(tomllib.load(open('pyproject.toml', 'rb'))['project']['dependencies']))" \
+      > /tmp/requirements.txt \
+ && pip install --no-cache-dir -r /tmp/requirements.txt && rm /tmp/requirements.txt
 COPY platform ./platform
 COPY components ./components
 COPY conf ./conf
 COPY sweeps ./sweeps
-RUN pip install --no-cache-dir -e .
 
 # The commit the image was built from: runs in it are tagged with it (platform/tracking.py:git_info), since
 # the image holds no .git.

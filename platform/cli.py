@@ -136,6 +136,6 @@ def main() -> None:
     elif args[:1] in (["status"], ["report"]) or any(a.startswith("sweep=") for a in args):
         sweep_command(args)
     else:
-        check_single_run_launcher(args)
         check_composition(args)
+        check_single_run_launcher(args)
         app()

@@ -1,7 +1,9 @@
 """Launchers for a sweep's runs: in-process, local worker processes, or submitit jobs (local or SLURM).
 
 Every launcher but the in-process one runs each run in a process of its own, from the run's resolved config
-written to a file, so that the process trains exactly what the sweep expanded.
+written to a file, so that the process trains exactly what the sweep expanded, and logs to the sweep's MLflow
+server: open on loopback, behind the sweep's credentials anywhere else. A detached SLURM sweep's server runs
+in a session of its own and stops when the sweep's jobs have ended.
 """
 from __future__ import annotations
 

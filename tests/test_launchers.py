@@ -18,7 +18,7 @@ import slurm_cluster
 from mlflow import MlflowClient
 
 from platform.build import ConfigError
-from platform.launch import launch, local_tracking_server, submitit_executor, validate_launcher, wait_for_slurm
+from platform.launch import free_port, launch, local_tracking_server, submitit_executor, validate_launcher, wait_for_slurm
 from platform.run import run_identity
 from platform.sweep import compose_run, run_sweep
 
@@ -253,8 +253,9 @@ def test_detached_slurm_sweep_outlives_its_shell_behind_credentials(tmp_path, sl
     wrapper = tmp_path / "python-wrapper"
     wrapper.write_text(f'#!/bin/sh\necho "$SLURM_JOB_ID $*" >> {used}\nexec {sys.executable} "$@"\n')
     wrapper.chmod(0o755)
+    port = free_port()
     command = sweep_command(tmp_path, *SLURM_RESOURCES, "launcher.detach=true", "launcher.tracking_auth=true",
-                            f"launcher.python={wrapper}")
+                            f"launcher.python={wrapper}", f"launcher.tracking_port={port}")
     env = {**slurm, "PYTHONUNBUFFERED": "1"}
     submitter = subprocess.Popen(command, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                  start_new_session=True)
@@ -267,6 +268,11 @@ def test_detached_slurm_sweep_outlives_its_shell_behind_credentials(tmp_path, sl
     submitter.wait()
     assert "3 runs, 0 finished, 3 to run" in "".join(printed), "".join(printed)[-3000:]
     array_id = "".join(printed).split("submitted 3 SLURM job(s) as job ")[1].split(" ")[0]
+    server_dir = tmp_path / "runs" / "smoke_grid" / "_server"
+    server = json.loads((server_dir / "server.json").read_text())
+    assert server["uri"] == f"http://127.0.0.1:{port}"
+    password = json.loads((server_dir / "credentials.json").read_text())["password"]
+    assert password not in Path(f"/proc/{server['pid']}/cmdline").read_text()
 
     again = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True)
     assert again.returncode == 0, again.stdout[-3000:] + again.stderr[-3000:]
@@ -303,11 +309,8 @@ def test_detached_slurm_sweep_outlives_its_shell_behind_credentials(tmp_path, sl
         assert out.returncode == 0, out.stderr[-3000:]
     assert (tmp_path / "runs" / "smoke_grid" / "_report").is_dir()
 
-    server_dir = tmp_path / "runs" / "smoke_grid" / "_server"
     wait_until(lambda: not (server_dir / "server.json").exists(), "the detached server stopping after the jobs", 120)
-    credentials = server_dir / "credentials.json"
-    assert credentials.stat().st_mode & 0o777 == 0o600
-    password = json.loads(credentials.read_text())["password"]
+    assert (server_dir / "credentials.json").stat().st_mode & 0o777 == 0o600
     logs = [*(tmp_path / "runs" / "smoke_grid" / "_submitit").rglob("*"), *server_dir.glob("*.log"),
             *(tmp_path / "runs" / "smoke_grid" / "_launch").rglob("*")]
     assert any(path.name.endswith("_submission.sh") for path in logs)
