@@ -131,7 +131,8 @@ def tracking_uri_of(cfg: DictConfig) -> str:
 
 
 def run_sweep(name: str, overrides: list[str]) -> list[int]:
-    """Launch every run not finished yet under a parent MLflow run, then write the report."""
+    """Launch every run neither finished nor in flight under a parent MLflow run, then write the report;
+    with launcher.detach, submit them and return (see platform/launch.py:detached_tracking_server)."""
     from platform.launch import detached_tracking_server, in_flight, launch, local_tracking_server, validate_launcher
 
     sweep = load_sweep(name)
