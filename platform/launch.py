@@ -206,6 +206,7 @@ def in_flight(server_dir: Path) -> dict[str, str]:
 
 
 def record_detached_jobs(server_dir: Path, submitted: dict[str, str]) -> None:
+    server_dir.mkdir(parents=True, exist_ok=True)  # no server of its own when tracking.uri is a server already
     path = server_dir / DETACHED_JOBS
     partial = path.with_suffix(".tmp")
     partial.write_text(json.dumps({**detached_jobs(server_dir), **submitted}, indent=1))
