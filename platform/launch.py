@@ -133,6 +133,8 @@ def start_tracking_server(backend_uri: str, server_dir: Path, host: str, port: i
             server.terminate()
             raise RuntimeError(f"MLflow server did not start; see {server_dir / f'mlflow-server-{port}.log'}")
         time.sleep(0.5)
+    if credentials is not None:  # its user store holds the password's hash: the owner's alone, like the password
+        (server_dir / "basic_auth.db").chmod(0o600)
     return server, uri
 
 

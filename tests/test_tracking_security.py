@@ -53,6 +53,7 @@ def test_authenticated_server_refuses_anonymous_writes_and_keeps_its_password_pr
         assert post(uri, "runs/log-metric", {"run_id": run_id, "key": "eval/success", "value": 1.0, "timestamp": 0, "step": 1}, credentials) == 200
         assert sorted((m.step, m.value) for m in client.get_metric_history(run_id, "eval/success")) == [(0, 0.5), (1, 1.0)]
     assert "MLFLOW_TRACKING_PASSWORD" not in os.environ  # restored after the server
+    assert (server_dir / "basic_auth.db").stat().st_mode & 0o777 == 0o600  # the password's hash
     for path in server_dir.rglob("*"):
         if path.is_file() and path.name != CREDENTIALS_FILE and not path.suffix == ".db":
             assert credentials["password"] not in path.read_text(errors="replace"), path
