@@ -8,7 +8,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Any, Callable
 
-KINDS = ("env", "agent", "network", "buffer", "exploration", "target")
+KINDS = ("env", "agent", "network", "buffer", "exploration", "target",
+         "encoder_data", "encoder_arch", "encoder_training")  # the last three: Chapter 3's encoders
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,6 +53,7 @@ def load_all() -> None:
     """Import every module that registers components (registration happens at import)."""
     import components.agents  # noqa: F401
     import components.buffers  # noqa: F401
+    import components.encoders  # noqa: F401
     import components.envs  # noqa: F401
     import components.exploration  # noqa: F401
     import components.networks  # noqa: F401
