@@ -1,4 +1,5 @@
-"""`python -m platform`: the Hydra app for one run; `list`; and sweeps (`sweep=NAME`, `status`, `report`)."""
+"""`python -m platform`: the Hydra app for one run; `list`; sweeps (`sweep=NAME`, `status`, `report`); and
+one run of another experiment family (`python -m platform encoders ...`, platform/families/)."""
 from __future__ import annotations
 
 import os
@@ -95,8 +96,12 @@ def check_composition(args: list[str]) -> None:
 
 def main() -> None:
     args = sys.argv[1:]
+    from platform import families
+
     if args[:1] == ["list"]:
         list_components()
+    elif args[:1] and args[0] in families.FAMILIES:
+        families.get(args[0]).main(args[1:])  # another experiment family's single run
     elif args[:1] in (["status"], ["report"]) or any(a.startswith("sweep=") for a in args):
         sweep_command(args)
     else:

@@ -19,7 +19,7 @@ import yaml
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from platform import tracking
+from platform import families, tracking
 from platform.build import ConfigError, validate
 
 SWEEPS_DIR = Path(__file__).resolve().parents[1] / "sweeps"
@@ -49,6 +49,8 @@ def load_sweep(name: str) -> dict:
         available = ", ".join(sorted(p.stem for p in SWEEPS_DIR.glob("*.yaml")))
         raise ConfigError(f"sweep: no sweep named {name!r} in {SWEEPS_DIR} (available: {available})")
     sweep = yaml.safe_load(path.read_text())
+    if "family" in sweep:
+        return sweep  # another experiment family (platform/families/): its module checks its own keys
     required = ("name", "base", "space", "n_trials", "budget", "metric") if sweep.get("kind") == "optuna" else ("name", "rows", "seeds", "budget", "metric")
     for key in required:
         if key not in sweep:
@@ -135,6 +137,8 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     from platform.launch import launch, local_tracking_server, validate_launcher
 
     sweep = load_sweep(name)
+    if families.of(sweep):
+        return families.of(sweep).run_sweep(sweep, overrides)
     if sweep.get("kind") == "optuna":
         from platform.optimize import optimize
 
@@ -176,6 +180,8 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
 def status(name: str, overrides: list[str]) -> str:
     """Per row: finished, running, failed and missing runs, plus an ETA from the finished runs' durations."""
     sweep = load_sweep(name)
+    if families.of(sweep):
+        return families.of(sweep).status(sweep, overrides)
     runs = expand(sweep, overrides)
     by_key = mlflow_runs_by_key(tracking_uri_of(runs[0].cfg), sweep["name"])
     durations = [(r.info.end_time - r.info.start_time) / 1000 for r in by_key.values()
@@ -212,6 +218,8 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
     from platform import report as reporting
 
     sweep = load_sweep(name)
+    if families.of(sweep):
+        return families.of(sweep).report(sweep, overrides)
     sweep["metric"] = split_overrides(overrides)[0].get("metric", sweep["metric"])
     asked, rest = split_preset(overrides)
     presets = [asked, *(p for p in PRESETS if p != asked)]

@@ -8,6 +8,7 @@ estimated on a large sample so that every component of y_i has mean 0 and varian
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import torch
 
@@ -42,7 +43,7 @@ class SyntheticSpec:
         return self.d_m + self.n * self.d_e
 
     def sample(self, seed: int) -> SyntheticData:
-        return SyntheticData(self, seed)
+        return _sample(self, seed)
 
 
 @dataclasses.dataclass
@@ -92,6 +93,12 @@ class SyntheticData:
         x_m, x_e = self._sources(size, stream)
         y = self.views(x_m, x_e)
         return Split(x_m, x_e, y.transpose(0, 1).reshape(size, -1))
+
+
+@functools.lru_cache(maxsize=4)
+def _sample(spec: SyntheticSpec, seed: int) -> SyntheticData:
+    """One process builds each seed's data once (a job's architectures and a benchmark reuse it)."""
+    return SyntheticData(spec, seed)
 
 
 @register("encoder_data", "synthetic", "section 3.3.1: shared and exclusive Gaussian sources seen through random MLPs")

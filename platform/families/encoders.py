@@ -1,0 +1,375 @@
+"""Chapter 3's encoders as a platform family: one run, the sweeps of Figs. 3.4 and 3.5, and their report.
+
+A run (a job) is one architecture on one data configuration, for every d_z of `d_z` and every repetition:
+all its (seed, d_z) networks train at once (components/encoders/training.py). Its run key hashes the
+resolved conf/encoders.yaml; MLflow gets r_m and r_e per seed as metrics whose step is d_z.
+
+    python -m platform encoders encoders_arch=C encoders_data.d_e=10 d_z=[1,4,8] repetitions=3
+    python -m platform sweep=ch3_fig_3_4 [encoders_training=thesis]
+    python -m platform status sweep=ch3_fig_3_4
+    python -m platform report sweep=ch3_fig_3_4
+
+A sweep file (`family: encoders`) lists `architectures`, `panels` (a label and the overrides of one data
+configuration), `d_z`, `repetitions`, `budget` (an encoders_training choice), optional `overrides` for every
+job, and `findings` (below).
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+from hydra import compose, initialize_config_dir
+from hydra.errors import ConfigCompositionException
+from omegaconf import DictConfig, OmegaConf
+
+from platform import tracking
+from platform.build import ConfigError, build
+
+CONFIG_NAME = "encoders"
+CONFIG_DIR = str(Path(__file__).resolve().parents[2] / "conf")
+FINISHED = "finished.json"
+HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
+SWEEP_KEYS = ("family", "name", "architectures", "panels", "d_z", "repetitions", "budget")
+
+
+# -- one run -----------------------------------------------------------------------------------------
+
+
+def compose_job(overrides: list[str]) -> DictConfig:
+    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
+        return compose(CONFIG_NAME, overrides=overrides)
+
+
+def components(cfg: DictConfig):
+    """Data spec, architecture and schedule from their groups; every bad key is one ConfigError line."""
+    spec = build("encoder_data", "encoders_data", cfg.encoders_data)
+    architecture = build("encoder_arch", "encoders_arch", cfg.encoders_arch)
+    schedule = build("encoder_training", "encoders_training", cfg.encoders_training)
+    d_zs = OmegaConf.to_container(cfg.d_z, resolve=True) if not isinstance(cfg.d_z, int) else [cfg.d_z]
+    if not d_zs or not all(isinstance(d, int) and not isinstance(d, bool) and d >= 1 for d in d_zs):
+        raise ConfigError(f"d_z: expected a list of ints >= 1, got {d_zs!r}")
+    if not isinstance(cfg.repetitions, int) or cfg.repetitions < 1:
+        raise ConfigError(f"repetitions: expected an int >= 1, got {cfg.repetitions!r}")
+    return spec, architecture, schedule, sorted(set(d_zs))
+
+
+def job_identity(cfg: DictConfig) -> tuple[str, Path]:
+    key = tracking.run_key(OmegaConf.to_container(cfg, resolve=True), 0)
+    return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
+
+
+def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
+    """Train and read out one job, tracked in MLflow; a finished job (same run key) is not rerun."""
+    spec, architecture, schedule, d_zs = components(cfg)
+    key, run_dir = job_identity(cfg)
+    if (run_dir / FINISHED).exists():
+        print(f"run {key} already finished ({run_dir})")
+        return json.loads((run_dir / FINISHED).read_text())
+    torch.set_num_threads(cfg.threads)
+    resolved = OmegaConf.to_container(cfg, resolve=True)
+    data = cfg.encoders_data
+    tracker = tracking.RunTracker(
+        tracking_uri=cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()), experiment=cfg.tracking.experiment,
+        run_dir=run_dir, run_key=key, run_name=f"{architecture.name}-n{data.n}-dm{data.d_m}-de{data.d_e}",
+        tags={"family": "encoders", "arch": architecture.name, "budget": str(cfg.encoders_training.batches), **(extra_tags or {})},
+        params=tracking.flatten_config(resolved))
+    with tracker:
+        tracker.start(resume=False)
+        (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
+        started = time.perf_counter()
+        from components.encoders.training import train_and_read_out
+
+        results = train_and_read_out(spec, architecture, range(cfg.repetitions), d_zs, schedule)
+        wall = time.perf_counter() - started
+        for d_z in d_zs:
+            per_seed = {s: results[(s, d_z)] for s in range(cfg.repetitions)}
+            metrics = {f"{name}/seed{s}": r[name] for s, r in per_seed.items() for name in ("r_m", "r_e", "reconstruction")}
+            metrics |= {name: float(np.mean([r[name] for r in per_seed.values()])) for name in ("r_m", "r_e")}
+            tracker.log_metrics(metrics, step=d_z)
+        summary = {"run_key": key, "mlflow_run_id": tracker.run_id, "wall_s": wall, "d_min": spec.d_min,
+                   "results": {f"{s},{d_z}": r for (s, d_z), r in results.items()}}
+        tracker.set_tags({"wall_s": f"{wall:.1f}"})
+        (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
+        tracker.log_artifact(run_dir / FINISHED)
+    print(f"run {key}: {architecture.name} n={data.n} d_m={data.d_m} d_e={data.d_e}, {len(d_zs)} d_z x {cfg.repetitions} "
+          f"repetitions in {wall:.0f} s")
+    return summary
+
+
+def main(args: list[str]) -> None:
+    """`python -m platform encoders [overrides]`: one job."""
+    try:
+        cfg = compose_job(args)
+        components(cfg)
+    except ConfigError as error:
+        print(f"config error: {error}", file=sys.stderr)
+        sys.exit(2)
+    except ConfigCompositionException as error:
+        from platform.cli import composition_error
+
+        print(f"config error: {composition_error(error)}", file=sys.stderr)
+        sys.exit(2)
+    run_job(cfg)
+
+
+# -- sweeps ------------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class Job:
+    key: str
+    arch: str
+    panel: str
+    cfg: DictConfig
+
+
+def expand(sweep: dict, overrides: list[str]) -> list[Job]:
+    """One job per (architecture, panel), each config composed and validated before anything runs."""
+    for key in SWEEP_KEYS:
+        if key not in sweep:
+            raise ConfigError(f"sweep.{key}: missing in sweep {sweep.get('name')!r}")
+    jobs = []
+    d_z = "[" + ",".join(str(int(d)) for d in sweep["d_z"]) + "]"
+    for arch in sweep["architectures"]:
+        for panel in sweep["panels"]:
+            cfg = compose_job([f"encoders_training={sweep['budget']}", f"encoders_arch={arch}", *panel["overrides"],
+                               f"d_z={d_z}", f"repetitions={sweep['repetitions']}", *sweep.get("overrides", []), *overrides,
+                               f"tracking.experiment={sweep['name']}"])
+            try:
+                components(cfg)
+            except ConfigError as error:
+                raise ConfigError(f"{error} (sweep panel {panel['label']!r}, architecture {arch})") from None
+            jobs.append(Job(job_identity(cfg)[0], arch, panel["label"], cfg))
+    return jobs
+
+
+def _finished_runs(jobs: list[Job]) -> dict[str, object]:
+    from platform.sweep import mlflow_runs_by_key
+
+    cfg = jobs[0].cfg
+    runs = mlflow_runs_by_key(cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()), cfg.tracking.experiment)
+    return {key: run for key, run in runs.items() if run.info.status == "FINISHED"}
+
+
+def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
+    """Every job not finished yet, one after the other in this process, under a parent MLflow run; then the report."""
+    jobs = expand(sweep, overrides)
+    finished = _finished_runs(jobs)
+    todo = [job for job in jobs if job.key not in finished]
+    print(f"sweep {sweep['name']}: {len(jobs)} runs, {len(jobs) - len(todo)} finished, {len(todo)} to run")
+    first = jobs[0].cfg
+    uri = first.tracking.uri or tracking.default_tracking_uri(Path.cwd())
+    sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
+    parent = tracking.RunTracker(uri, sweep["name"], sweep_dir / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
+                                 {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"},
+                                 {"sweep.overrides": " ".join(overrides)})
+    codes, started = [], time.perf_counter()
+    with parent:
+        parent_id = parent.start()
+        for job in todo:
+            try:
+                run_job(job.cfg, {"row": job.arch, "panel": job.panel, "mlflow.parentRunId": parent_id})
+                codes.append(0)
+            except Exception as error:  # noqa: BLE001 -- one failed job must not lose the others; it is listed and retried
+                print(f"run {job.key} ({job.arch}, {job.panel}) failed: {type(error).__name__}: {error}", file=sys.stderr)
+                codes.append(1)
+        parent.set_tags({"wall_s": f"{time.perf_counter() - started:.1f}"})
+    print(f"sweep {sweep['name']}: {len(todo)} runs in {time.perf_counter() - started:.0f} s")
+    report(sweep, overrides)
+    return codes
+
+
+def status(sweep: dict, overrides: list[str]) -> str:
+    jobs = expand(sweep, overrides)
+    finished = _finished_runs(jobs)
+    lines = [f"{'architecture':<14} {'panel':<12} {'state':<10} key"]
+    lines += [f"{job.arch:<14} {job.panel:<12} {'finished' if job.key in finished else 'missing':<10} {job.key}" for job in jobs]
+    lines.append(f"{sum(job.key not in finished for job in jobs)} of {len(jobs)} runs left")
+    return "\n".join(lines)
+
+
+# -- report ------------------------------------------------------------------------------------------
+
+
+Curves = dict[str, np.ndarray]  # "d_z": (D,), "r_m", "r_e": (repetitions, D)
+
+
+def collect(jobs: list[Job]) -> dict[tuple[str, str], Curves]:
+    """(architecture, panel) -> its curves, from the finished MLflow runs."""
+    from mlflow import MlflowClient
+
+    finished = _finished_runs(jobs) if jobs else {}
+    client = MlflowClient(jobs[0].cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())) if jobs else None
+    curves = {}
+    for job in jobs:
+        if job.key not in finished:
+            continue
+        run_id = finished[job.key].info.run_id
+        per_metric = {}
+        for name in ("r_m", "r_e"):
+            rows = []
+            for seed in range(job.cfg.repetitions):
+                history = sorted((m.step, m.value) for m in client.get_metric_history(run_id, f"{name}/seed{seed}"))
+                rows.append([value for _, value in history])
+                per_metric["d_z"] = np.array([step for step, _ in history])
+            per_metric[name] = np.array(rows)
+        per_metric["d_min"] = components(job.cfg)[0].d_min
+        curves[(job.arch, job.panel)] = per_metric
+    return curves
+
+
+def figure(sweep: dict, curves: dict[tuple[str, str], Curves], path: Path) -> Path:
+    """Figs. 3.4/3.5: r_m red, r_e blue against d_z, mean ± std over repetitions, the point (0, 1) prepended,
+    and the d_min = d_m + n d_e line dotted; one row per architecture, one column per panel."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    archs, panels = sweep["architectures"], [p["label"] for p in sweep["panels"]]
+    fig = Figure(figsize=(3.2 * len(panels), 2.6 * len(archs)), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(len(archs), len(panels), squeeze=False, sharey=True)
+    for row, arch in enumerate(archs):
+        for col, panel in enumerate(panels):
+            ax = axes[row, col]
+            curve = curves.get((arch, panel))
+            ax.set_title(f"{arch}: {panel}", fontsize=9)
+            ax.grid(alpha=0.3)
+            if curve is None:
+                ax.text(0.5, 0.5, "not run", transform=ax.transAxes, ha="center")
+                continue
+            x = np.concatenate([[0], curve["d_z"]])
+            for name, colour in (("r_m", "red"), ("r_e", "blue")):
+                mean = np.concatenate([[1.0], curve[name].mean(axis=0)])
+                std = np.concatenate([[0.0], curve[name].std(axis=0)])
+                ax.plot(x, mean, color=colour, label=name)
+                ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.25, linewidth=0)
+            ax.axvline(curve["d_min"], color="grey", linestyle=":")
+            ax.set_ylim(-0.05, 1.15)
+        axes[row, 0].set_ylabel("readout MSE")
+    for ax in axes[-1]:
+        ax.set_xlabel("d_z")
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle(sweep.get("title", sweep["name"]), fontsize=10)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def _mean(curve: Curves, name: str) -> np.ndarray:
+    return curve[name].mean(axis=0)
+
+
+def shared_below_exclusive(finding: dict, curves: dict) -> tuple[str, str]:
+    """Section 3.4.1, A and B: r_m < r_e at every d_z, the gap r_e - r_m largest below d_min. Contradicted where
+    some d_z has r_m above r_e in every repetition, or the largest gap lies at or above d_min."""
+    reasons, verdict = [], HOLDS
+    for arch in finding["architectures"]:
+        for (a, panel), curve in curves.items():
+            if a != arch:
+                continue
+            gaps = curve["r_e"] - curve["r_m"]  # (repetitions, D), paired by seed
+            mean_gap = gaps.mean(axis=0)
+            below = curve["d_z"] < curve["d_min"]
+            widest = curve["d_z"][int(np.argmax(mean_gap))]
+            reversed_everywhere = [int(d) for d, g in zip(curve["d_z"], gaps.T) if (g < 0).all()]
+            not_below = [int(d) for d, g in zip(curve["d_z"], mean_gap) if g <= 0]
+            if reversed_everywhere or widest >= curve["d_min"]:
+                verdict = CONTRADICTED
+            elif not_below and verdict == HOLDS:
+                verdict = INCONCLUSIVE
+            reasons.append(f"{arch} {panel}: r_m < r_e at {int((mean_gap > 0).sum())}/{len(mean_gap)} d_z, widest gap "
+                           f"{mean_gap.max():.2f} at d_z={widest} (d_min={curve['d_min']})"
+                           + (f", below d_min mean gap {mean_gap[below].mean():.2f} vs {mean_gap[~below].mean():.2f} above" if below.any() and (~below).any() else ""))
+    return verdict, "; ".join(reasons)
+
+
+def exclusive_stays_high(finding: dict, curves: dict) -> tuple[str, str]:
+    """Section 3.4.1, C: r_e stays high (>= `low`) at every d_z; the thesis measured about `about` at large d_z."""
+    curve = curves.get((finding["architecture"], finding["panel"]))
+    if curve is None:
+        return NO_RUNS, "panel not run"
+    r_e = _mean(curve, "r_e")
+    lowest = float(r_e.min())
+    verdict = HOLDS if lowest >= finding["low"] else CONTRADICTED if lowest < finding["low"] - 0.2 else INCONCLUSIVE
+    return verdict, (f"{finding['architecture']} {finding['panel']}: min r_e over d_z {lowest:.2f} (threshold {finding['low']}), "
+                     f"r_e at d_z={int(curve['d_z'][-1])} {r_e[-1]:.2f} (thesis: about {finding['about']})")
+
+
+def faster_decay_with_n(finding: dict, curves: dict) -> tuple[str, str]:
+    """Section 3.4.2: with more modalities r_m decays faster in A and B, not in C. Decay is measured as the mean
+    r_m over the d_z below `d_z_below` (smaller is faster); A and B must fall by more than `margin` from the
+    first to the last panel and never rise by more than `margin` between panels; C must stay within ±margin."""
+    margin, reasons, verdict = finding["margin"], [], HOLDS
+    for arch in [*finding["faster"], *finding["unchanged"]]:
+        panels = [p for (a, p) in curves if a == arch]
+        if len(panels) < 2:
+            return NO_RUNS if not panels else INCONCLUSIVE, f"{arch}: fewer than 2 panels run"
+        decay = [float(_mean(curves[(arch, p)], "r_m")[curves[(arch, p)]["d_z"] < finding["d_z_below"]].mean()) for p in panels]
+        text = ", ".join(f"{p}: {d:.2f}" for p, d in zip(panels, decay))
+        reasons.append(f"{arch} mean r_m for d_z < {finding['d_z_below']}: {text}")
+        if arch in finding["faster"]:
+            falls = decay[-1] < decay[0] - margin and all(b <= a + margin for a, b in zip(decay, decay[1:]))
+            if not falls:
+                verdict = CONTRADICTED if decay[-1] >= decay[0] else (INCONCLUSIVE if verdict == HOLDS else verdict)
+        else:
+            spread = max(decay) - min(decay)
+            if spread > 2 * margin:
+                verdict = CONTRADICTED
+            elif spread > margin and verdict == HOLDS:
+                verdict = INCONCLUSIVE
+    return verdict, "; ".join(reasons)
+
+
+FINDING_KINDS = {"shared_below_exclusive": shared_below_exclusive, "exclusive_stays_high": exclusive_stays_high,
+                 "faster_decay_with_n": faster_decay_with_n}
+
+
+def evaluate(finding: dict, curves: dict) -> dict:
+    if finding["kind"] not in FINDING_KINDS:
+        raise ConfigError(f"findings.{finding['id']}.kind: unknown {finding['kind']!r} (kinds: {', '.join(FINDING_KINDS)})")
+    if not curves:
+        return {**finding, "verdict": NO_RUNS, "reason": "no finished run"}
+    for curve in curves.values():
+        if curve["r_m"].shape[0] < 2:
+            return {**finding, "verdict": INCONCLUSIVE, "reason": "fewer than 2 repetitions: no spread"}
+    verdict, reason = FINDING_KINDS[finding["kind"]](finding, curves)
+    return {**finding, "verdict": verdict, "reason": reason}
+
+
+def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
+    """The figure, a table of r_m, r_e per d_z (mean ± std) and each finding's verdict beside the thesis's words."""
+    jobs = expand(sweep, overrides)
+    curves = collect(jobs)
+    first = jobs[0].cfg
+    out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
+    files = {"figure": figure(sweep, curves, out_dir / f"{sweep.get('figure', sweep['name'])}.png")}
+    schedule = first.encoders_training
+    lines = [f"# {sweep.get('title', sweep['name'])}", "",
+             f"Budget: {schedule.batches} batches of {schedule.batch_size} per network (thesis: 2500 of 128), "
+             f"{first.repetitions} repetitions; d_z in {list(sweep['d_z'])}.", "",
+             "| finding | thesis (Chapter 3) | verdict | evidence |", "|---|---|---|---|"]
+    findings = [evaluate(finding, curves) for finding in sweep.get("findings", [])]
+    lines += [f"| {f['id']} | {f['claim']} | {f['verdict']} | {f['reason']} |" for f in findings]
+    lines += ["", "| architecture | panel | d_z | r_m | r_e |", "|---|---|---|---|---|"]
+    for (arch, panel), curve in curves.items():
+        for i, d_z in enumerate(curve["d_z"]):
+            lines.append(f"| {arch} | {panel} | {int(d_z)} | {curve['r_m'][:, i].mean():.3f} ± {curve['r_m'][:, i].std():.3f} "
+                         f"| {curve['r_e'][:, i].mean():.3f} ± {curve['r_e'][:, i].std():.3f} |")
+    files["findings.md"] = out_dir / "findings.md"
+    files["findings.md"].write_text("\n".join(lines) + "\n")
+    (out_dir / "findings.json").write_text(json.dumps(findings, indent=1, default=str))
+    files["findings.json"] = out_dir / "findings.json"
+    uri = first.tracking.uri or tracking.default_tracking_uri(Path.cwd())
+    parent = tracking.RunTracker(uri, sweep["name"], out_dir.parent / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
+                                 {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"}, {})
+    parent.start()
+    for path in files.values():
+        parent.log_artifact(path, "report")
+    parent.finish()
+    print(files["findings.md"].read_text())
+    return files
