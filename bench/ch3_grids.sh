@@ -1,5 +1,5 @@
 #!/bin/bash
-# Figs. 3.4 and 3.5 at the `local` training budget (150 batches per network), one process at a time, niced;
+# Figs. 3.4 and 3.5 at the `local` training budget (100 batches per network), one process at a time, niced;
 # each grid's log, wall-clock, figure and findings go to bench/results/ch3_fig_3_<k>/.
 #   bench/ch3_grids.sh [encoders_training=thesis ...]
 set -e

@@ -1,12 +1,12 @@
 # Fig. 3.4: r_m and r_e against the latent size d_z, for n = 2, d_m = 4 and d_e in {4, 10, 16, 22}
-# (section 3.3.5), architectures A, B and C. d_min = d_m + n d_e = 12, 24, 36, 48; d_z goes to 64 (7 points, to fit the grid on 2 shared cores).
+# (section 3.3.5), architectures A, B and C. d_min = d_m + n d_e = 12, 24, 36, 48; d_z goes to 64 (6 points, to fit the grid on 2 shared cores).
 name: ch3_fig_3_4
 family: encoders
 title: "Fig. 3.4: readout errors r_m (red) and r_e (blue) against d_z; n = 2, d_m = 4"
 figure: fig_3_4
 budget: local             # conf/encoders_training/; thesis = 2500 batches per network
 repetitions: 3
-d_z: [1, 2, 4, 8, 16, 32, 64]
+d_z: [1, 4, 8, 16, 32, 64]
 architectures: [A, B, C]
 panels:
   - {label: d_e=4, overrides: [encoders_data.n=2, encoders_data.d_e=4]}

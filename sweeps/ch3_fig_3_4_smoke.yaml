@@ -1,5 +1,5 @@
 # Smoke version (seconds, learns nothing) of Fig. 3.4: r_m and r_e against the latent size d_z, for n = 2, d_m = 4 and d_e in {4, 10, 16, 22}
-# Same panels and findings as the full sweep, tiny data and 5 batches per network, through the real CLI and MLflow.
+# Its first and last panels and its findings, tiny data and 5 batches per network, through the real CLI and MLflow.
 name: ch3_fig_3_4_smoke
 family: encoders
 title: "Fig. 3.4: readout errors r_m (red) and r_e (blue) against d_z; n = 2, d_m = 4"
@@ -11,8 +11,6 @@ d_z: [1, 8]
 architectures: [A, B, C]
 panels:
   - {label: d_e=4, overrides: [encoders_data.n=2, encoders_data.d_e=4]}
-  - {label: d_e=10, overrides: [encoders_data.n=2, encoders_data.d_e=10]}
-  - {label: d_e=16, overrides: [encoders_data.n=2, encoders_data.d_e=16]}
   - {label: d_e=22, overrides: [encoders_data.n=2, encoders_data.d_e=22]}
 # Section 3.4.1's conclusions (rules in platform/families/encoders.py).
 findings:

@@ -129,14 +129,15 @@ class Job:
 
 
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
-    """One job per (architecture, panel), each config composed and validated before anything runs."""
+    """One job per (panel, architecture), panel by panel (a partly run grid has whole columns of its figure),
+    each config composed and validated before anything runs."""
     for key in SWEEP_KEYS:
         if key not in sweep:
             raise ConfigError(f"sweep.{key}: missing in sweep {sweep.get('name')!r}")
     jobs = []
     d_z = "[" + ",".join(str(int(d)) for d in sweep["d_z"]) + "]"
-    for arch in sweep["architectures"]:
-        for panel in sweep["panels"]:
+    for panel in sweep["panels"]:
+        for arch in sweep["architectures"]:
             cfg = compose_job([f"encoders_training={sweep['budget']}", f"encoders_arch={arch}", *panel["overrides"],
                                f"d_z={d_z}", f"repetitions={sweep['repetitions']}", *sweep.get("overrides", []), *overrides,
                                f"tracking.experiment={sweep['name']}"])
