@@ -78,8 +78,7 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
         run_dir=run_dir, run_key=key, run_name=f"{architecture.name}-n{data.n}-dm{data.d_m}-de{data.d_e}",
         tags={"family": "encoders", "arch": architecture.name, "budget": str(cfg.encoders_training.batches), **(extra_tags or {})},
         params=tracking.flatten_config(resolved))
-    with tracker:
-        tracker.start(resume=False)
+    with tracker:  # starts the MLflow run, or resumes the one a killed job left
         (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
         started = time.perf_counter()
         from components.encoders.training import train_and_read_out
