@@ -58,6 +58,17 @@ def components(cfg: DictConfig):
     return spec, architecture, schedule, sorted(set(d_zs))
 
 
+def trainer(spec):
+    """The training of a data kind: synthetic (components/encoders/training.py) or two arms (realistic_training.py)."""
+    from components.encoders.realistic import RealisticSpec
+
+    if isinstance(spec, RealisticSpec):
+        from components.encoders.realistic_training import train_and_read_out
+    else:
+        from components.encoders.training import train_and_read_out
+    return train_and_read_out
+
+
 def job_identity(cfg: DictConfig) -> tuple[str, Path]:
     key = tracking.run_key(OmegaConf.to_container(cfg, resolve=True), 0)
     return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
@@ -73,29 +84,29 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     torch.set_num_threads(cfg.threads)
     resolved = OmegaConf.to_container(cfg, resolve=True)
     data = cfg.encoders_data
+    label = f"n{data.n}-dm{data.d_m}-de{data.d_e}" if data.name == "synthetic" else data.name
     tracker = tracking.RunTracker(
         tracking_uri=cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()), experiment=cfg.tracking.experiment,
-        run_dir=run_dir, run_key=key, run_name=f"{architecture.name}-n{data.n}-dm{data.d_m}-de{data.d_e}",
+        run_dir=run_dir, run_key=key, run_name=f"{architecture.name}-{label}",
         tags={"family": "encoders", "arch": architecture.name, "budget": str(cfg.encoders_training.batches), **(extra_tags or {})},
         params=tracking.flatten_config(resolved))
     with tracker:  # starts the MLflow run, or resumes the one a killed job left
         (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
         started = time.perf_counter()
-        from components.encoders.training import train_and_read_out
-
-        results = train_and_read_out(spec, architecture, range(cfg.repetitions), d_zs, schedule)
+        results = trainer(spec)(spec, architecture, range(cfg.repetitions), d_zs, schedule)
         wall = time.perf_counter() - started
         for d_z in d_zs:
             per_seed = {s: results[(s, d_z)] for s in range(cfg.repetitions)}
-            metrics = {f"{name}/seed{s}": r[name] for s, r in per_seed.items() for name in ("r_m", "r_e", "reconstruction")}
-            metrics |= {name: float(np.mean([r[name] for r in per_seed.values()])) for name in ("r_m", "r_e")}
+            names = [k for k, v in per_seed[0].items() if isinstance(v, float)]  # not the realistic data's error maps
+            metrics = {f"{name}/seed{s}": r[name] for s, r in per_seed.items() for name in names}
+            metrics |= {name: float(np.mean([r[name] for r in per_seed.values()])) for name in names}
             tracker.log_metrics(metrics, step=d_z)
-        summary = {"run_key": key, "mlflow_run_id": tracker.run_id, "wall_s": wall, "d_min": spec.d_min,
+        summary = {"run_key": key, "mlflow_run_id": tracker.run_id, "wall_s": wall, "d_min": getattr(spec, "d_min", None),
                    "results": {f"{s},{d_z}": r for (s, d_z), r in results.items()}}
         tracker.set_tags({"wall_s": f"{wall:.1f}"})
         (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
         tracker.log_artifact(run_dir / FINISHED)
-    print(f"run {key}: {architecture.name} n={data.n} d_m={data.d_m} d_e={data.d_e}, {len(d_zs)} d_z x {cfg.repetitions} "
+    print(f"run {key}: {architecture.name} {label}, {len(d_zs)} d_z x {cfg.repetitions} "
           f"repetitions in {wall:.0f} s")
     return summary
 
@@ -344,9 +355,13 @@ def evaluate(finding: dict, curves: dict) -> dict:
 def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     """The figure, a table of r_m, r_e per d_z (mean ± std) and each finding's verdict beside the thesis's words."""
     jobs = expand(sweep, overrides)
-    curves = collect(jobs)
     first = jobs[0].cfg
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
+    if first.encoders_data.name == "two_arms":
+        files = two_arms_report(sweep, jobs, out_dir)
+        _log_report(sweep, first, files, out_dir)
+        return files
+    curves = collect(jobs)
     files = {"figure": figure(sweep, curves, out_dir / f"{sweep.get('figure', sweep['name'])}.png")}
     schedule = first.encoders_training
     lines = [f"# {sweep.get('title', sweep['name'])}", "",
@@ -364,6 +379,11 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     files["findings.md"].write_text("\n".join(lines) + "\n")
     (out_dir / "findings.json").write_text(json.dumps(findings, indent=1, default=str))
     files["findings.json"] = out_dir / "findings.json"
+    _log_report(sweep, first, files, out_dir)
+    return files
+
+
+def _log_report(sweep: dict, first: DictConfig, files: dict[str, Path], out_dir: Path) -> None:
     uri = first.tracking.uri or tracking.default_tracking_uri(Path.cwd())
     parent = tracking.RunTracker(uri, sweep["name"], out_dir.parent / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
                                  {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"}, {})
@@ -372,4 +392,110 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
         parent.log_artifact(path, "report")
     parent.finish()
     print(files["findings.md"].read_text())
+
+
+# -- the two-arm data (sections 3.3.6-3.3.10, Figs. 3.6-3.11) ----------------------------------------
+
+# Fig. 3.6's legend: blue right arm, red left; solid in both modalities, dashed in one, dotted in none (Fig. 3.3).
+READOUT_STYLE = {"pos_r": ("blue", "-"), "ee_r": ("blue", "-"), "vel_r": ("blue", "--"),
+                 "pos_l": ("red", "--"), "ee_l": ("red", "--"), "vel_l": ("red", ":")}
+MARKERS = {"pos": "o", "vel": "s", "ee": "^"}
+
+
+def _finished_results(jobs: list[Job]) -> dict[str, dict]:
+    """arch -> {(seed, d_z): result} from the run directories of finished jobs (error maps are not metrics)."""
+    out = {}
+    for job in jobs:
+        path = job_identity(job.cfg)[1] / FINISHED
+        if path.exists():
+            raw = json.loads(path.read_text())["results"]
+            out[job.arch] = {tuple(int(v) for v in k.split(",")): r for k, r in raw.items()}
+    return out
+
+
+def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Path]:
+    """Figs. 3.6 (readouts), 3.8 (left / right half frame error), 3.10 (error maps) for option 1, and the control:
+    the left arm's velocity, in neither modality, must read out at chance (1.0) at every d_z."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    results = _finished_results(jobs)
+    archs = [a for a in sweep["architectures"] if a in results]
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files: dict[str, Path] = {}
+
+    def series(arch: str, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        d_zs = sorted({d for _, d in results[arch]})
+        values = np.array([[results[arch][(s, d)][name] for s, dd in results[arch] if dd == d] for d in d_zs])
+        return np.array(d_zs), values.mean(axis=1), values.std(axis=1)
+
+    fig = Figure(figsize=(4.5 * max(len(archs), 1), 3.4), layout="constrained")
+    FigureCanvasAgg(fig)
+    for i, arch in enumerate(archs):
+        ax = fig.add_subplot(1, len(archs), i + 1)
+        for name, (colour, style) in READOUT_STYLE.items():
+            x, mean, std = series(arch, f"r_{name}")
+            ax.plot(x, mean, color=colour, linestyle=style, marker=MARKERS[name.split("_")[0]], markersize=3, label=name)
+            ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.15, linewidth=0)
+        ax.set_title(f"{arch}: readout errors (option 1)", fontsize=9)
+        ax.set_xlabel("d_z")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    files["fig_3_6.png"] = out_dir / "fig_3_6.png"
+    fig.savefig(files["fig_3_6.png"], dpi=110)
+
+    fig = Figure(figsize=(4.5 * max(len(archs), 1), 3.2), layout="constrained")
+    FigureCanvasAgg(fig)
+    for i, arch in enumerate(archs):
+        ax = fig.add_subplot(1, len(archs), i + 1)
+        for name, colour in (("frame_left", "red"), ("frame_right", "blue")):
+            x, mean, std = series(arch, name)
+            ax.plot(x, mean, color=colour, label=name.replace("frame_", "") + " half")
+            ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.15, linewidth=0)
+        ax.set_title(f"{arch}: frame reconstruction MSE", fontsize=9)
+        ax.set_xlabel("d_z")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    files["fig_3_8.png"] = out_dir / "fig_3_8.png"
+    fig.savefig(files["fig_3_8.png"], dpi=110)
+
+    d_zs = sorted({d for arch in archs for _, d in results[arch]})
+    fig = Figure(figsize=(1.9 * max(len(d_zs), 1), 1.3 * max(len(archs), 1) + 0.4), layout="constrained")
+    FigureCanvasAgg(fig)
+    for i, arch in enumerate(archs):
+        for j, d_z in enumerate(d_zs):
+            ax = fig.add_subplot(len(archs), len(d_zs), i * len(d_zs) + j + 1)
+            maps = [np.array(r["error_map"]) for (s, d), r in results[arch].items() if d == d_z]
+            image = ax.imshow(np.mean(maps, axis=0), cmap="viridis", vmin=0)
+            ax.set_title(f"{arch}, d_z={d_z}", fontsize=7)
+            ax.axis("off")
+    if archs:
+        fig.colorbar(image, ax=fig.axes, shrink=0.7)
+    files["fig_3_10.png"] = out_dir / "fig_3_10.png"
+    fig.savefig(files["fig_3_10.png"], dpi=110)
+
+    schedule = jobs[0].cfg.encoders_training
+    lines = [f"# {sweep.get('title', sweep['name'])}", "",
+             f"Budget: {schedule.batches} batches of {schedule.batch_size} per network (thesis: 2500 of 128), "
+             f"{jobs[0].cfg.repetitions} repetition(s); data {OmegaConf.to_container(jobs[0].cfg.encoders_data)}.", "",
+             "| finding | thesis (Chapter 3) | verdict | evidence |", "|---|---|---|---|"]
+    control = [series(arch, "r_vel_l") for arch in archs]
+    if not control:
+        verdict, reason = NO_RUNS, "no finished run"
+    else:
+        lowest = min(float(mean.min()) for _, mean, _ in control)
+        verdict = HOLDS if lowest >= 0.9 else CONTRADICTED
+        reason = "; ".join(f"{arch}: r_vel_l from {mean.min():.2f} to {mean.max():.2f}" for arch, (_, mean, _) in zip(archs, control))
+        reason += f" (chance is 1.0; holds if never below 0.9, lowest {lowest:.2f})"
+    lines.append(f"| control | the left arm's velocity, in neither modality, stays at chance (1.0) for every d_z | {verdict} | {reason} |")
+    lines += ["", "| architecture | d_z | " + " | ".join(f"r_{n}" for n in READOUT_STYLE) + " | frame left | frame right |",
+              "|---" * (4 + len(READOUT_STYLE)) + "|"]
+    for arch in archs:
+        for d_z in d_zs:
+            rows = [r for (s, d), r in results[arch].items() if d == d_z]
+            cells = [f"{np.mean([r[f'r_{n}'] for r in rows]):.3f}" for n in READOUT_STYLE]
+            cells += [f"{np.mean([r[k] for r in rows]):.4f}" for k in ("frame_left", "frame_right")]
+            lines.append(f"| {arch} | {d_z} | " + " | ".join(cells) + " |")
+    files["findings.md"] = out_dir / "findings.md"
+    files["findings.md"].write_text("\n".join(lines) + "\n")
     return files
