@@ -1,0 +1,71 @@
+"""The two-arm data of section 3.3.6 (real MuJoCo, EGL frames) and option 1's architectures A and C on it."""
+import numpy as np
+import pytest
+import torch
+
+from components.encoders.architectures import cross_modality, joint_encoding, source_decoding
+from components.encoders.realistic import two_arms_data
+from components.encoders.realistic_training import train_and_read_out
+from components.encoders.training import adam
+from platform.build import ConfigError
+from platform.families.encoders import components, compose_job
+
+
+@pytest.fixture(scope="module")
+def spec(tmp_path_factory):
+    return two_arms_data(size=24, test_size=8, seed=3, cache_dir=str(tmp_path_factory.mktemp("cache")))
+
+
+def test_frames_proprioception_and_targets(spec):
+    data = spec.load()
+    assert data.frames.shape == (32, 3, 32, 64)
+    assert data.frames.min() >= -1 and data.frames.max() <= 1 and data.frames.std() > 0.05  # something is drawn
+    # proprioception is the right arm's positions and velocities, z-scored like the targets' pos_r, vel_r
+    torch.testing.assert_close(data.proprio, data.targets[:, 17:31])
+    assert data.targets.shape == (32, 34)
+    train = data.targets[:-8]
+    torch.testing.assert_close(train.mean(0), torch.zeros(34), atol=1e-5, rtol=0)
+    # the two arms differ (independent poses), and both appear: the frame's halves change between samples
+    assert not torch.allclose(data.targets[:, 0:7], data.targets[:, 17:24])
+    left, right = data.frames[..., :32], data.frames[..., 32:]
+    assert left.std(dim=0).mean() > 0.01 and right.std(dim=0).mean() > 0.01
+    assert data.seconds_per_frame > 0
+
+
+def test_dataset_is_cached_under_its_parameters(spec):
+    path = next(iter(__import__("pathlib").Path(spec.cache_dir).glob("*.npz")))
+    assert path.name == "two_arms_n24_test8_seed3_sep1.2_pose0.5_32x64.npz"
+    first, again = spec.load(), spec.load()
+    torch.testing.assert_close(first.frames, again.frames)
+
+
+def test_option_1_runs_for_a_and_c_and_refuses_b(spec):
+    for architecture in (joint_encoding(), cross_modality()):
+        result = train_and_read_out(spec, architecture, [0], [3], adam(batches=2, batch_size=8))[(0, 3)]
+        assert {"r_pos_l", "r_vel_l", "r_ee_l", "r_pos_r", "r_vel_r", "r_ee_r", "frame_left", "frame_right"} <= set(result)
+        assert np.array(result["error_map"]).shape == (32, 64)
+    with pytest.raises(ValueError, match="^encoders_arch.name: .*architecture B"):
+        train_and_read_out(spec, source_decoding(), [0], [3], adam(batches=2, batch_size=8))
+
+
+def test_bad_two_arms_config_is_one_line():
+    with pytest.raises(ConfigError, match=r"^encoders_data\.pose_fraction: expected a float in \(0, 1\]"):
+        components(compose_job(["encoders_data=two_arms", "encoders_data.pose_fraction=2.0"]))
+
+
+@pytest.mark.slow
+def test_two_arms_smoke_sweep_through_the_cli(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    command = [sys.executable, "-m", "platform", "sweep=ch3_two_arms_smoke", f"output_dir={tmp_path}/runs",
+               f"tracking.uri=sqlite:///{tmp_path}/mlflow.db", f"encoders_data.cache_dir={tmp_path}/cache"]
+    done = subprocess.run(command, cwd=root, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "2 runs, 0 finished, 2 to run" in done.stdout
+    report = tmp_path / "runs" / "ch3_two_arms_smoke" / "_report"
+    assert all((report / name).stat().st_size > 5000 for name in ("fig_3_6.png", "fig_3_8.png", "fig_3_10.png"))
+    control = [line for line in (report / "findings.md").read_text().splitlines() if line.startswith("| control")]
+    assert len(control) == 1 and control[0].split("|")[3].strip() in ("holds", "contradicted")
