@@ -19,9 +19,16 @@ findings:
     kind: shared_below_exclusive
     architectures: [A, B]
   - id: F2
-    claim: in C, r_e stays high, about 0.8 at d_e = 4, for all d_z
+    claim: in C, r_e stays high at d_e = 4, for all d_z
     kind: exclusive_stays_high
     architecture: C
     panel: d_e=4
     low: 0.7
     about: 0.8
+  - id: F2b
+    claim: in C at d_e = 4, r_e converges around 0.8 for high d_z
+    kind: exclusive_level
+    architecture: C
+    panel: d_e=4
+    about: 0.8
+    tolerance: 0.1

@@ -1,12 +1,12 @@
 # Fig. 3.5: r_m and r_e against d_z for n in {2, 3, 4, 5} modalities, d_m = d_e = 4 (section 3.3.5),
-# architectures A, B and C. d_min = d_m + n d_e = 12, 16, 20, 24; d_z goes to 40 (6 points, to fit the grid on 2 shared cores).
+# architectures A, B and C. d_min = d_m + n d_e = 12, 16, 20, 24; d_z goes to 40 (5 points, to fit the grid on 2 shared cores).
 name: ch3_fig_3_5
 family: encoders
 title: "Fig. 3.5: readout errors r_m (red) and r_e (blue) against d_z; d_m = d_e = 4"
 figure: fig_3_5
 budget: local
 repetitions: 3
-d_z: [1, 4, 8, 16, 24, 40]
+d_z: [1, 4, 8, 16, 40]
 architectures: [A, B, C]
 panels:
   - {label: n=2, overrides: [encoders_data.n=2, encoders_data.d_e=4]}

@@ -336,7 +336,20 @@ def faster_decay_with_n(finding: dict, curves: dict) -> tuple[str, str]:
     return verdict, "; ".join(reasons)
 
 
+def exclusive_level(finding: dict, curves: dict) -> tuple[str, str]:
+    """Section 3.4.1, C: r_e converges around `about` at large d_z; holds within ±`tolerance` at the largest d_z."""
+    curve = curves.get((finding["architecture"], finding["panel"]))
+    if curve is None:
+        return NO_RUNS, "panel not run"
+    r_e, spread = _mean(curve, "r_e")[-1], curve["r_e"][:, -1].std()
+    off = abs(r_e - finding["about"])
+    verdict = HOLDS if off <= finding["tolerance"] else CONTRADICTED if off > finding["tolerance"] + 2 * spread else INCONCLUSIVE
+    return verdict, (f"{finding['architecture']} {finding['panel']}: r_e at d_z={int(curve['d_z'][-1])} {r_e:.2f} ± {spread:.2f} "
+                     f"(thesis: about {finding['about']}, tolerance {finding['tolerance']})")
+
+
 FINDING_KINDS = {"shared_below_exclusive": shared_below_exclusive, "exclusive_stays_high": exclusive_stays_high,
+                 "exclusive_level": exclusive_level,
                  "faster_decay_with_n": faster_decay_with_n}
 
 
