@@ -114,7 +114,7 @@ def test_cli_reports_a_composition_error_of_a_single_run_in_one_line(tmp_path, o
 def test_cli_list_names_every_kind():
     out = subprocess.run([sys.executable, "-m", "platform", "list"], cwd=ROOT, capture_output=True, text=True, check=True)
     kinds = {line.split()[0] for line in out.stdout.splitlines()}
-    assert kinds == {"env", "agent", "network", "buffer", "exploration", "target"}
+    assert kinds == {"env", "agent", "network", "buffer", "exploration", "target", "encoder_data", "encoder_arch", "encoder_training"}
     assert any(line.split()[:2] == ["target", "ada_step"] for line in out.stdout.splitlines())
 
 
