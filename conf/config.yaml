@@ -28,6 +28,8 @@ output_dir: runs    # run directories (checkpoint, metrics.jsonl, config.yaml), 
 tracking:
   uri: null         # null: a SQLite file mlflow.db in the working directory
   experiment: default
+  video_episodes: 2   # worlds filmed in the evaluation video logged at the end of a run (evaluation.mp4); 0: none
+  video_every: 0      # also film every k-th evaluation (artifacts videos/); 0: only at the end
 
 hydra:
   run:

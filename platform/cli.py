@@ -1,6 +1,7 @@
-"""`python -m platform`: the Hydra app for one run; `list`; and sweeps (`sweep=NAME`, `status`, `report`)."""
+"""`python -m platform`: the Hydra app for one run; `list`; `render`; and sweeps (`sweep=NAME`, `status`, `report`)."""
 from __future__ import annotations
 
+import logging
 import os
 import re
 import sys
@@ -8,6 +9,10 @@ from pathlib import Path
 
 os.environ.setdefault("RL_LOGGING_LEVEL", "WARNING")  # TorchRL logs every storage initialisation at INFO
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering on the CPU
+# Hydra's job logging prints INFO to stdout: PyOpenGL's "No OpenGL_accelerate module loaded" and dm_control's
+# (absl) "MUJOCO_GL=egl, attempting to import ..." and "MuJoCo library version is: ..." are start-up noise.
+for _noisy in ("OpenGL", "absl"):
+    logging.getLogger(_noisy).setLevel(logging.WARNING)
 
 import hydra  # noqa: E402
 from hydra.errors import ConfigCompositionException, MissingConfigException  # noqa: E402
@@ -38,8 +43,16 @@ def app(cfg: DictConfig) -> dict | None:
         print(f"config error: {error}", file=sys.stderr)
         sys.exit(2)
 
-    summary = run(cfg)
+    from platform import tracking
+    from platform.run import closing_lines, run_identity
+
+    try:
+        summary = run(cfg)
+    except ConfigError as error:  # found once the run directory is known, e.g. a checkpoint that does not load
+        print(f"config error: {error}", file=sys.stderr)
+        sys.exit(2)
     print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in summary.items()))
+    print(closing_lines(cfg, summary, run_identity(cfg)[1], cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())))
     return summary
 
 
@@ -93,10 +106,23 @@ def check_composition(args: list[str]) -> None:
         sys.exit(2)
 
 
+def render_command(args: list[str]) -> None:
+    """`render run=DIR ...`: a video of a saved agent (platform/render.py); bad input is one config error line."""
+    from platform import render
+
+    try:
+        render.main(args)
+    except ConfigError as error:
+        print(f"config error: {error}", file=sys.stderr)
+        sys.exit(2)
+
+
 def main() -> None:
     args = sys.argv[1:]
     if args[:1] == ["list"]:
         list_components()
+    elif args[:1] == ["render"]:
+        render_command(args[1:])
     elif args[:1] in (["status"], ["report"]) or any(a.startswith("sweep=") for a in args):
         sweep_command(args)
     else:

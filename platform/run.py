@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import shutil
 import signal
+import sys
 from pathlib import Path
 
 import torch
@@ -11,7 +12,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from platform import tracking
 from platform.build import ConfigError
-from platform.train import CHECKPOINT, train
+from platform.checkpoint import CHECKPOINT, check_resumable
+from platform.train import train
 
 FINISHED = "finished.json"
 
@@ -57,6 +59,44 @@ def start_from_shorter_run(cfg: DictConfig, run_dir: Path) -> str:
     return source.name
 
 
+def run_name(cfg: DictConfig, tags: dict[str, str]) -> str:
+    """What the run is, as the MLflow runs table shows it: a sweep's child `AS (ada-step TD) n=3 seed0` (row,
+    varied parameter, seed), a single run `td3 ada_step arm_buttons seed0`."""
+    if "row" in tags:
+        return f"{tags['row']} {tags['param'].rsplit('.', 1)[-1]}={tags['value']} seed{cfg.seed}"
+    return f"{cfg.agent.name} {cfg.target.name} {cfg.env.name} seed{cfg.seed}"
+
+
+def log_video(cfg: DictConfig, agent_state: dict, tracker: tracking.RunTracker, path: Path, artifact_path: str | None = None) -> Path | None:
+    """A short evaluation video (platform/render.py; `tracking.video_episodes` worlds) beside the curves in MLflow."""
+    from platform import render
+
+    filmed = render.film(cfg, agent_state, episodes=cfg.tracking.video_episodes)
+    written = render.write_video(filmed.frames, path, fps=filmed.fps)
+    tracker.log_artifact(written, artifact_path)
+    return written
+
+
+def _every_kth_evaluation_video(cfg: DictConfig, run_dir: Path, tracker: tracking.RunTracker, should_stop):
+    """`should_stop` for `train`, filming every `tracking.video_every`-th evaluation from the checkpoint just saved."""
+    every, evaluations = cfg.tracking.video_every, [0]
+
+    def after_evaluation(episodes: int, evaluation: dict) -> bool:
+        evaluations[0] += 1
+        if every and cfg.tracking.video_episodes and evaluations[0] % every == 0:
+            state = torch.load(run_dir / CHECKPOINT, weights_only=False)["agent"]
+            log_video(cfg, state, tracker, run_dir / "videos" / f"evaluation_{episodes:07d}.mp4", "videos")
+        return bool(should_stop(episodes, evaluation)) if should_stop is not None else False
+
+    return after_evaluation if every or should_stop is not None else None
+
+
+def meaningful(summary: dict, logged: set[str]) -> dict:
+    """The end-of-run summary without final_eval/* values that evaluations do not log (a noiseless evaluation's
+    explore fractions are 0 by construction)."""
+    return {k: v for k, v in summary.items() if not k.startswith("final_eval/") or f"eval/{k.removeprefix('final_eval/')}" in logged}
+
+
 def _exit_on_sigterm(signum, frame):
     raise SystemExit(128 + signum)
 
@@ -75,6 +115,8 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
         print(f"run {key} already finished ({run_dir}); resume=false starts it over")
         return summary
 
+    if cfg.resume is not False:
+        check_resumable(run_dir / CHECKPOINT, key)
     extra_tags = dict(extra_tags or {})
     if cfg.extend_from and not (run_dir / CHECKPOINT).exists():
         extra_tags["extended_from"] = start_from_shorter_run(cfg, run_dir)
@@ -84,9 +126,10 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
         experiment=cfg.tracking.experiment,
         run_dir=run_dir,
         run_key=key,
-        run_name=f"{cfg.agent.name}-{cfg.target.name}-{cfg.env.name}-seed{cfg.seed}",
+        run_name=run_name(cfg, extra_tags),
         tags={"preset": str(cfg.preset), "agent": cfg.agent.name, "env": cfg.env.name, "target": cfg.target.name,
-              "budget": cfg.budget.name, "seed": str(cfg.seed), **extra_tags},
+              "budget": cfg.budget.name, "seed": str(cfg.seed), "threads": str(cfg.threads),
+              "env_threads": str(cfg.env.get("num_threads")), **extra_tags},
         params=tracking.flatten_config(resolved),
     )
     # SLURM preemption and `kill` send SIGTERM: exit through Python so MLflow marks the run KILLED; the
@@ -99,10 +142,30 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
         config_file.write_text(OmegaConf.to_yaml(resolved))
         tracker.log_artifact(config_file)
         print(f"run {key}: {run_dir}  (MLflow run {tracker.run_id}, {tracker.tracking_uri})")
-        summary = train(cfg, run_dir, tracker, resume=cfg.resume is not False, should_stop=should_stop)
+        summary = train(cfg, run_dir, tracker, resume=cfg.resume is not False,
+                        should_stop=_every_kth_evaluation_video(cfg, run_dir, tracker, should_stop))
         tracker.log_figure_learning_curve("step", [["eval/success", "eval/success_final"], "eval/return"], run_dir / "learning_curve.png",
                                           x_label="training episodes")
         tracker.log_artifact(run_dir / "final_agent.pt")
+        if cfg.tracking.video_episodes:
+            log_video(cfg, torch.load(run_dir / "final_agent.pt", weights_only=False), tracker, run_dir / "evaluation.mp4")
+        history = tracker.metrics_history()
+        summary = meaningful(summary, {k for record in history for k in record["metrics"]})
+        summary.update(tracking.running_scores(history, summary["episodes"]))
         summary["run_key"], summary["mlflow_run_id"] = key, tracker.run_id
         finished.write_text(json.dumps(summary, indent=1))
     return summary
+
+
+def closing_lines(cfg: DictConfig, summary: dict, run_dir: Path, tracking_uri: str) -> str:
+    """The three lines a run ends with: its score, where its files are, and how to open it in MLflow."""
+    nan = float("nan")
+    if cfg.env.name == "arm_buttons":
+        score = (f"score: {summary.get('score/success_mean', nan):.1f} % mean success over all evaluations (Table 6.1's "
+                 f"metric), {summary.get('score/success_final_mean', nan):.1f} % at the last step")
+    else:
+        score = f"score: final evaluation return {summary.get('final_eval/return', nan):.1f} ({cfg.env.name} has no success rate)"
+    video = ", evaluation.mp4" if (run_dir / "evaluation.mp4").exists() else ""
+    mlflow = Path(sys.executable).parent / "mlflow"
+    ui = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}" if tracking_uri.startswith("sqlite:") else tracking_uri
+    return "\n".join([score, f"files: {run_dir}/ (learning_curve.png{video})", f"MLflow: {ui}"])

@@ -90,6 +90,43 @@ def git_info(repo_dir: str | Path) -> dict[str, str]:
     }
 
 
+def environment_tags() -> dict[str, str]:
+    """What a run's floating-point results depend on besides its config: runs are identical only on the same
+    CPU model with the same library versions and thread count (README, "What deterministic means")."""
+    from importlib import metadata
+
+    def version(package: str) -> str:
+        try:
+            return metadata.version(package)
+        except metadata.PackageNotFoundError:
+            return "absent"
+
+    cpu_model = "unknown"
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu_model = line.partition(":")[2].strip()
+                break
+    return {"cpu_model": cpu_model, "cpu_count": str(os.cpu_count()), "python_version": sys.version.split()[0],
+            **{f"{package.replace('-', '_')}_version": version(package) for package in ("torch", "mujoco", "dm-control", "numpy")}}
+
+
+# MLflow 3's UI opens an experiment without this tag in its GenAI view ("Send your first trace"); this value opens
+# it on the runs table and charts ("Model training"), the view every run of the platform is made for.
+EXPERIMENT_KIND_TAG = ("mlflow.experimentKind", "custom_model_development")
+
+
+def running_scores(history: Iterable[Mapping], step: int) -> dict[str, float]:
+    """Table 6.1's number so far: the mean of all evaluation success rates up to `step`, in percent, for both
+    success definitions (score/success_mean, score/success_final_mean); a re-logged step counts once (its last value)."""
+    by_step: dict[str, dict[int, float]] = {"success": {}, "success_final": {}}
+    for record in history:
+        for name, values in by_step.items():
+            if record["step"] <= step and f"eval/{name}" in record["metrics"]:
+                values[record["step"]] = record["metrics"][f"eval/{name}"]
+    return {f"score/{name}_mean": 100.0 * sum(values.values()) / len(values) for name, values in by_step.items() if values}
+
+
 def default_tracking_uri(root: str | Path) -> str:
     """The platform's default store: one sqlite file under `root` (absolute, so cwd does not matter)."""
     return f"sqlite:///{Path(root).resolve() / 'mlflow.db'}"
@@ -204,7 +241,7 @@ class RunTracker:
         with _sqlite_creation_lock(self.tracking_uri):
             self._client = mlflow.MlflowClient(self.tracking_uri)
             experiment_id = self._retry(self._experiment_id)
-        tags = {"run_key": self.run_key, "host": socket.gethostname(), **git_info(_REPO_DIR), **self.tags}
+        tags = {"run_key": self.run_key, "host": socket.gethostname(), **git_info(_REPO_DIR), **environment_tags(), **self.tags}
         existing = self._retry(self._latest_run, experiment_id) if resume else None
         if existing is None:
             run = self._retry(self._client.create_run, experiment_id, run_name=self.run_name, tags=tags)
@@ -228,7 +265,8 @@ class RunTracker:
         if experiment is None:
             try:
                 return self._client.create_experiment(
-                    self.experiment, artifact_location=_artifact_location(self.tracking_uri, self.experiment)
+                    self.experiment, artifact_location=_artifact_location(self.tracking_uri, self.experiment),
+                    tags=dict([EXPERIMENT_KIND_TAG]),
                 )
             except MlflowException:
                 # Another process may have created it between our lookup and create.
@@ -237,6 +275,8 @@ class RunTracker:
                     raise
         if experiment.lifecycle_stage == "deleted":
             self._client.restore_experiment(experiment.experiment_id)
+        if experiment.tags.get(EXPERIMENT_KIND_TAG[0]) != EXPERIMENT_KIND_TAG[1]:
+            self._client.set_experiment_tag(experiment.experiment_id, *EXPERIMENT_KIND_TAG)
         return experiment.experiment_id
 
     def _latest_run(self, experiment_id: str):
@@ -316,6 +356,13 @@ class RunTracker:
             self._pending.add(record["step"])
             return
         self._pending.clear()
+
+    def log_running_score(self, step: int) -> None:
+        """Log score/success_mean and score/success_final_mean at `step` (see `running_scores`), from
+        metrics.jsonl, so a resumed run counts the evaluations before its interruption too."""
+        scores = running_scores(self.metrics_history(), step)
+        if scores:
+            self.log_metrics(scores, step)
 
     def _pending_records(self) -> list[dict]:
         # Re-sending an already stored value of the same step is harmless: MLflow drops exact duplicates

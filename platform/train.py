@@ -19,9 +19,8 @@ from tensordict import TensorDict
 from tqdm import tqdm
 
 from platform.build import build_agent, build_buffer, build_env
+from platform.checkpoint import CHECKPOINT, load_checkpoint, save_checkpoint
 from platform.tracking import RunTracker
-
-CHECKPOINT = "checkpoint.pt"
 
 
 @torch.no_grad()
@@ -64,22 +63,6 @@ def run_episodes(env, agent, explore: bool) -> tuple[TensorDict, dict[str, float
     return episode, stats
 
 
-def save_checkpoint(path: Path, agent, buffer, env, counters: dict) -> None:
-    """Atomic: a kill during the write leaves the previous checkpoint intact."""
-    state = {"agent": agent.state_dict(), "buffer": buffer.state_dict(), "env_rng": env.rng_state(), "counters": counters}
-    tmp = path.with_suffix(".tmp")
-    torch.save(state, tmp)
-    os.replace(tmp, path)
-
-
-def load_checkpoint(path: Path, agent, buffer, env) -> dict:
-    state = torch.load(path, weights_only=False)
-    agent.load_state_dict(state["agent"])
-    buffer.load_state_dict(state["buffer"])
-    env.set_rng_state(state["env_rng"])
-    return state["counters"]
-
-
 def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
           should_stop: Callable[[int, dict[str, float]], bool] | None = None) -> dict[str, float]:
     """`should_stop(episodes, evaluation)` is asked after every evaluation (a hyper-parameter search's pruner)."""
@@ -110,6 +93,7 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
             if counters["evaluated_round"] != round_index:
                 _, evaluation = run_episodes(env, agent, explore=False)
                 tracker.log_metrics({f"eval/{k}": evaluation[k] for k in ("success", "success_final", "return", "toggles_per_episode", "saturated_actions")}, step=counters["episodes"])
+                tracker.log_running_score(counters["episodes"])
                 counters.update(round=round_index, evaluated_round=round_index)
                 save_checkpoint(checkpoint, agent, buffer, env, counters)
                 stopped_early = should_stop is not None and round_index < rounds and bool(should_stop(counters["episodes"], evaluation))

@@ -145,8 +145,12 @@ class ArmButtonsEnv(EnvBase):
             if self._renderer is not None:
                 self._renderer.close()
             self._render_model = copy.copy(self.model)  # own copy: cap colours are set per world
+            # Software OpenGL (EGL on llvmpipe): shadows, reflections and multisampling cost 10x the frame.
+            self._render_model.vis.quality.offsamples = 0
             self._render_data = mujoco.MjData(self._render_model)
             self._renderer = mujoco.Renderer(self._render_model, height, width)
+            for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION):
+                self._renderer.scene.flags[flag] = False
         for geom, on in zip(self.layout.cap_geom, self.latches.state[index]):
             self._render_model.geom_rgba[geom] = ON_RGBA if on else OFF_RGBA
         self._render_data.qpos[:] = self.worlds.qpos[index]
