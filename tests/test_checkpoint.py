@@ -1,0 +1,89 @@
+"""A damaged checkpoint on resume=auto, through the real CLI: fall back to the previous one, or one error line."""
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+
+from platform.checkpoint import CHECKPOINT, DAMAGED_DIR, PREVIOUS
+
+ROOT = Path(__file__).resolve().parents[1]
+# 4 worlds, 6 rounds, an evaluation and checkpoint every 2 rounds; no video (not what these tests are about).
+SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false", "threads=1", "tracking.video_episodes=0"]
+
+
+def cli(root, *overrides):
+    return [sys.executable, "-m", "platform", *SMOKE, f"output_dir={root}/runs", f"tracking.uri=sqlite:///{root}/mlflow.db",
+            "tracking.experiment=test", *overrides]
+
+
+def records_without_timing(run_dir):
+    records = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    return [(r["step"], r["metrics"]) for r in records if not any(k.startswith("speed/") for k in r["metrics"])]
+
+
+def truncate(path: Path) -> None:
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    root = tmp_path_factory.mktemp("finished")
+    done = subprocess.run(cli(root), cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-3000:]
+    (run_dir,) = (root / "runs" / "test").iterdir()
+    return root, run_dir.name
+
+
+def interrupted_copy(finished, tmp_path):
+    """The finished run as if killed after its last checkpoint: the same files, without finished.json."""
+    root, key = finished
+    shutil.copytree(root, tmp_path, dirs_exist_ok=True)
+    run_dir = tmp_path / "runs" / "test" / key
+    (run_dir / "finished.json").unlink()
+    return run_dir
+
+
+def test_the_previous_checkpoint_is_kept_beside_the_latest(finished):
+    root, key = finished
+    run_dir = root / "runs" / "test" / key
+    latest = torch.load(run_dir / CHECKPOINT, weights_only=False)["counters"]
+    previous = torch.load(run_dir / PREVIOUS, weights_only=False)["counters"]
+    assert (latest["round"], previous["round"]) == (6, 4)  # the last two evaluations
+    assert not list(run_dir.glob("*.tmp"))
+
+
+def test_a_truncated_checkpoint_resumes_from_the_previous_one_to_the_same_result(finished, tmp_path):
+    root, key = finished
+    run_dir = interrupted_copy(finished, tmp_path)
+    truncate(run_dir / CHECKPOINT)
+    resumed = subprocess.run(cli(tmp_path), cwd=ROOT, capture_output=True, text=True)
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    warnings = [line for line in resumed.stderr.splitlines() if line.startswith("warning:")]
+    assert len(warnings) == 1 and str(run_dir / CHECKPOINT) in warnings[0] and str(run_dir / PREVIOUS) in warnings[0], resumed.stderr
+    assert "Traceback" not in resumed.stderr
+    # Resumed from round 4 (16 episodes): rounds 4-5 are trained again, exactly as the first time.
+    assert records_without_timing(run_dir) == records_without_timing(root / "runs" / "test" / key)
+
+
+def test_when_neither_checkpoint_loads_one_error_line_and_the_files_are_kept(finished, tmp_path):
+    root, key = finished
+    run_dir = interrupted_copy(finished, tmp_path)
+    truncate(run_dir / CHECKPOINT)
+    truncate(run_dir / PREVIOUS)
+    damaged = (run_dir / CHECKPOINT).read_bytes()
+    refused = subprocess.run(cli(tmp_path), cwd=ROOT, capture_output=True, text=True)
+    assert refused.returncode == 2, refused.stderr[-3000:]
+    (line,) = refused.stderr.strip().splitlines()
+    assert line.startswith(f"config error: resume: {run_dir / CHECKPOINT} does not load") and PREVIOUS in line
+    assert "resume=false starts the run over" in line
+    aside = tmp_path / "runs" / "test" / DAMAGED_DIR / key
+    assert str(aside) in line and (aside / CHECKPOINT).read_bytes() == damaged and (aside / PREVIOUS).exists()
+
+    again = subprocess.run(cli(tmp_path, "resume=false"), cwd=ROOT, capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert (aside / CHECKPOINT).read_bytes() == damaged  # starting over does not delete the damaged file
+    assert records_without_timing(run_dir) == records_without_timing(root / "runs" / "test" / key)
