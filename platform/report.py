@@ -1,11 +1,15 @@
 """Table 6.1 from our runs, beside the thesis's: scores, bootstrap statistics, verdicts, table, figures.
 
+The aggregate statistics are rliable's (Agarwal et al. 2021, "Deep RL at the edge of the statistical precipice"):
+mean and interquartile mean with stratified-bootstrap CIs, probability of improvement, performance profiles.
+The thesis's own mean ± std stays beside them, since that is what Table 6.1 reports.
+
 A run's score is the thesis metric (the mean of all its evaluation success rates, in percent); a cell
 (row label, value) is the list of its finished seeds' scores. Everything here is a pure function of
 scores and curves except `collect` (reads MLflow) and the writers (`learning_curve_figures`,
 `write_report`), so the statistics can be tested on hand-made numbers.
 
-Verdict rules (`evaluate_finding`), on the bootstrap CI of a difference of cell means, in points:
+Verdict rules (`evaluate_finding`), on the stratified-bootstrap CI of a difference of cell means, in points:
 - greater (a > b): holds if the CI of a - b lies above 0, contradicted if it lies below 0.
 - not_greater (a does not improve on b): contradicted if the CI lies above 0 (a improves, however little);
   otherwise holds if its upper bound is below the margin; checked in this order, so the rules never overlap.
@@ -16,6 +20,7 @@ Verdict rules (`evaluate_finding`), on the bootstrap CI of a difference of cell 
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import itertools
@@ -26,11 +31,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from rliable import library as rly
+from rliable import metrics as rly_metrics
 
 Cell = tuple[str, float]  # (row label, value); 5 and 5.0 are the same dict key
 History = list[tuple[int, float]]  # (training episodes, success rate in [0, 1])
 
-FAILED_THRESHOLD = 10.0  # percent: the thesis's "failed experiment" (Fig. 6.7)
+NOT_LEARNED_THRESHOLD = 10.0  # percent: the thesis's runs that did not learn (its "failed experiments", Fig. 6.7)
+RESAMPLES = 2000  # bootstrap resamples per CI (rliable's default for performance profiles; its bootstrap loops in Python)
+PI_RESAMPLES = 1000  # for P(improvement), whose rliable statistic (a Mann-Whitney U test) costs 1 ms per resample
 MIN_SEEDS = 2  # below this a cell has no spread, so no verdict
 HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
 CAVEAT = "At budgets below `thesis` or with few seeds, verdicts are not evidence about the thesis."
@@ -46,60 +55,91 @@ def run_score(history: Sequence[tuple[int, float]]) -> float:
     return 100.0 * float(np.mean([value for _, value in history]))
 
 
-def _bootstrap_means(values: np.ndarray, n_resamples: int, rng: np.random.Generator) -> np.ndarray:
-    indices = rng.integers(0, values.size, size=(n_resamples, values.size))
-    return values[indices].mean(axis=1)
+@contextlib.contextmanager
+def _numpy_seed(seed: int):
+    """rliable's stratified bootstrap draws from NumPy's global generator: seed it for reproducible CIs, and put
+    back the state it had."""
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        yield
+    finally:
+        np.random.set_state(state)
 
 
-def _percentile_interval(samples: np.ndarray, confidence: float) -> tuple[float, float]:
-    tail = (1.0 - confidence) / 2.0
-    low, high = np.quantile(samples, [tail, 1.0 - tail])
-    return float(low), float(high)
+def _runs(values: Iterable[float]) -> np.ndarray:
+    """rliable's score matrix: one row per run, one column per task (the one world)."""
+    return np.asarray(list(values), dtype=float).reshape(-1, 1)
 
 
-def bootstrap_ci(values: Iterable[float], confidence: float = 0.95, n_resamples: int = 10000,
+def interval_estimates(values: Iterable[float], confidence: float = 0.95, n_resamples: int = RESAMPLES,
+                       seed: int = 0) -> dict[str, tuple[float, float, float]]:
+    """Mean and interquartile mean of one cell's run scores, each with its stratified-bootstrap percentile CI
+    (rliable; Agarwal et al. 2021): {"mean": (estimate, low, high), "iqm": (...)}. No normality assumption,
+    and run scores are bimodal (runs that never learn sit near 0)."""
+    scores = _runs(values)
+    if scores.size == 0:
+        return {name: (math.nan,) * 3 for name in ("mean", "iqm")}
+    with _numpy_seed(seed):
+        points, intervals = rly.get_interval_estimates(
+            {"cell": scores}, lambda x: np.array([rly_metrics.aggregate_mean(x), rly_metrics.aggregate_iqm(x)]),
+            reps=n_resamples, confidence_interval_size=confidence)
+    (mean, iqm), ((mean_low, iqm_low), (mean_high, iqm_high)) = points["cell"], intervals["cell"]
+    return {"mean": (float(mean), float(mean_low), float(mean_high)), "iqm": (float(iqm), float(iqm_low), float(iqm_high))}
+
+
+def bootstrap_ci(values: Iterable[float], confidence: float = 0.95, n_resamples: int = RESAMPLES,
                  seed: int = 0) -> tuple[float, float]:
-    """Percentile-bootstrap CI of the mean: no normality assumption, and seed scores are bimodal
-    (failed runs near 0)."""
-    x = np.asarray(list(values), dtype=float)
-    if x.size == 0:
-        return math.nan, math.nan
-    return _percentile_interval(_bootstrap_means(x, n_resamples, np.random.default_rng(seed)), confidence)
+    """Stratified-bootstrap CI of the mean (see `interval_estimates`)."""
+    return interval_estimates(values, confidence, n_resamples, seed)["mean"][1:]
+
+
+def _pair_interval(a_values, b_values, statistic, confidence, n_resamples, seed) -> tuple[float, float, float]:
+    """statistic(a, b) and its CI, the groups resampled independently (different runs)."""
+    with _numpy_seed(seed):
+        points, intervals = rly.get_interval_estimates({"pair": [_runs(a_values), _runs(b_values)]},
+                                                       lambda x, y: np.array([statistic(x, y)]), reps=n_resamples,
+                                                       confidence_interval_size=confidence)
+    return float(points["pair"][0]), float(intervals["pair"][0, 0]), float(intervals["pair"][1, 0])
+
+
+def _mean_difference(x: np.ndarray, y: np.ndarray) -> float:
+    return rly_metrics.aggregate_mean(x) - rly_metrics.aggregate_mean(y)
 
 
 def difference_ci(a_values: Iterable[float], b_values: Iterable[float], confidence: float = 0.95,
-                  n_resamples: int = 10000, seed: int = 0) -> tuple[float, float]:
-    """Bootstrap CI of mean(a) - mean(b); the groups are resampled independently (different runs)."""
-    a, b = np.asarray(list(a_values), dtype=float), np.asarray(list(b_values), dtype=float)
-    if a.size == 0 or b.size == 0:
+                  n_resamples: int = RESAMPLES, seed: int = 0) -> tuple[float, float]:
+    """Stratified-bootstrap CI of mean(a) - mean(b)."""
+    a, b = list(a_values), list(b_values)
+    if not a or not b:
         return math.nan, math.nan
-    rng = np.random.default_rng(seed)
-    differences = _bootstrap_means(a, n_resamples, rng) - _bootstrap_means(b, n_resamples, rng)
-    return _percentile_interval(differences, confidence)
+    return _pair_interval(a, b, _mean_difference, confidence, n_resamples, seed)[1:]
 
 
 def probability_of_improvement(a_values: Iterable[float], b_values: Iterable[float]) -> float:
-    """P(a random a-run scores above a random b-run), ties counting 1/2: an effect size that, unlike a
-    difference of means, one lucky seed cannot dominate."""
-    a, b = np.asarray(list(a_values), dtype=float), np.asarray(list(b_values), dtype=float)
+    """P(a random a-run scores above a random b-run), ties counting 1/2 (rliable's, the Mann-Whitney U statistic
+    over the number of pairs): an effect size that, unlike a difference of means, one lucky seed cannot dominate."""
+    a, b = _runs(a_values), _runs(b_values)
     if a.size == 0 or b.size == 0:
         return math.nan
-    wins = (a[:, None] > b[None, :]).mean()
-    ties = (a[:, None] == b[None, :]).mean()
-    return float(wins + 0.5 * ties)
+    return float(rly_metrics.probability_of_improvement(a, b))
 
 
-def cell_statistics(scores: Sequence[float], failed_threshold: float = FAILED_THRESHOLD) -> dict:
-    """One table cell. The mean keeps failed runs, as Table 6.1 does; n_failed counts what Fig. 6.7 drops."""
+def cell_statistics(scores: Sequence[float], not_learned_threshold: float = NOT_LEARNED_THRESHOLD) -> dict:
+    """One table cell: the mean keeps the runs that did not learn, as Table 6.1 does; n_not_learned counts what
+    Fig. 6.7 drops; the IQM (mean of the middle half of the runs) is what one run's luck moves least."""
     x = np.asarray(scores, dtype=float)
-    ci_low, ci_high = bootstrap_ci(x)
+    estimates = interval_estimates(x)
     return {
-        "mean": float(x.mean()) if x.size else math.nan,
+        "mean": estimates["mean"][0],
         "std": float(x.std(ddof=1)) if x.size >= 2 else math.nan,
-        "ci_low": ci_low,
-        "ci_high": ci_high,
+        "ci_low": estimates["mean"][1],
+        "ci_high": estimates["mean"][2],
+        "iqm": estimates["iqm"][0],
+        "iqm_ci_low": estimates["iqm"][1],
+        "iqm_ci_high": estimates["iqm"][2],
         "n_finished": int(x.size),
-        "n_failed": int((x <= failed_threshold).sum()),
+        "n_not_learned": int((x <= not_learned_threshold).sum()),
     }
 
 
@@ -142,7 +182,7 @@ def _equivalent_verdict(pairs: Sequence[tuple], margin: float) -> tuple[str, str
 
 
 def evaluate_finding(finding: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], margin: float = 5.0, *,
-                     confidence: float = 0.95, n_resamples: int = 10000, seed: int = 0) -> dict:
+                     confidence: float = 0.95, n_resamples: int = RESAMPLES, seed: int = 0) -> dict:
     """Verdict on one of the sweep's `findings` (rules in the module docstring).
 
     estimate, ci_low, ci_high and p_improvement are about a - b; for `equivalent`, about the pair of cells
@@ -150,11 +190,11 @@ def evaluate_finding(finding: Mapping, scores_by_cell: Mapping[Cell, Sequence[fl
     kind = finding["kind"]
     if kind not in ("greater", "not_greater", "equivalent"):
         raise ValueError(f"finding {finding['id']}: unknown kind {kind!r}")
-    refs = finding["cells"] if kind == "equivalent" else [finding["a"], finding["b"]]
-    cells = [(ref["row"], ref["value"]) for ref in refs]
+    cells = finding_cells(finding)
     scores = {cell: list(scores_by_cell.get(cell, [])) for cell in cells}
     result = {"id": finding["id"], "claim": finding["claim"], "kind": kind,
-              "estimate": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_improvement": math.nan}
+              "estimate": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_improvement": math.nan,
+              "p_improvement_ci_low": math.nan, "p_improvement_ci_high": math.nan}
     if not any(scores.values()):
         return {**result, "verdict": NO_RUNS, "reason": "no finished run in any of its cells"}
     short = [cell for cell in cells if len(scores[cell]) < MIN_SEEDS]
@@ -162,21 +202,23 @@ def evaluate_finding(finding: Mapping, scores_by_cell: Mapping[Cell, Sequence[fl
         names = ", ".join(f"{_cell_name(cell)} has {len(scores[cell])}" for cell in short)
         return {**result, "verdict": INCONCLUSIVE, "reason": f"too few finished seeds (< {MIN_SEEDS}): {names}"}
 
-    def compare(a: Cell, b: Cell) -> tuple[float, float, float, float]:
-        low, high = difference_ci(scores[a], scores[b], confidence, n_resamples, seed)
-        return float(np.mean(scores[a]) - np.mean(scores[b])), low, high, probability_of_improvement(scores[a], scores[b])
+    def compare(a: Cell, b: Cell) -> tuple[float, float, float, float, float, float]:
+        """mean(a) - mean(b) with its CI, and P(a > b) with its CI (rliable)."""
+        difference, low, high = _pair_interval(scores[a], scores[b], _mean_difference, confidence, n_resamples, seed)
+        p = _pair_interval(scores[a], scores[b], rly_metrics.probability_of_improvement, confidence, PI_RESAMPLES, seed)
+        return difference, low, high, *p
 
     if kind == "equivalent":
         ordered = [sorted(pair, key=lambda cell: np.mean(scores[cell]), reverse=True)
                    for pair in itertools.combinations(cells, 2)]
         compared = [(higher, lower, *compare(higher, lower)) for higher, lower in ordered]
-        verdict, reason = _equivalent_verdict(compared, margin)
-        _, _, estimate, low, high, p = max(compared, key=lambda c: c[2])
+        verdict, reason = _equivalent_verdict([c[:6] for c in compared], margin)
+        _, _, estimate, low, high, p, p_low, p_high = max(compared, key=lambda c: c[2])
     else:
-        estimate, low, high, p = compare(cells[0], cells[1])
+        estimate, low, high, p, p_low, p_high = compare(cells[0], cells[1])
         verdict, reason = (_greater_verdict if kind == "greater" else _not_greater_verdict)(low, high, margin)
     return {**result, "estimate": estimate, "ci_low": low, "ci_high": high, "p_improvement": p,
-            "verdict": verdict, "reason": reason}
+            "p_improvement_ci_low": p_low, "p_improvement_ci_high": p_high, "verdict": verdict, "reason": reason}
 
 
 # -- the table -------------------------------------------------------------------------------------
@@ -209,7 +251,11 @@ def _ours_text(entry: Mapping, pm: str = "±") -> str:
         return "missing"
     spread = f" {pm} {entry['std']:.1f}" if math.isfinite(entry["std"]) else ""
     return (f"{entry['mean']:.1f}{spread} [{entry['ci_low']:.1f}, {entry['ci_high']:.1f}] "
-            f"(n={entry['n_finished']}, failed {entry['n_failed']})")
+            f"(n={entry['n_finished']}, not learned {entry['n_not_learned']})")
+
+
+def _iqm_text(entry: Mapping) -> str:
+    return "" if entry["missing"] else f"{entry['iqm']:.1f} [{entry['iqm_ci_low']:.1f}, {entry['iqm_ci_high']:.1f}]"
 
 
 def _thesis_text(entry: Mapping) -> str:
@@ -232,12 +278,18 @@ def _md_row(*texts: str) -> str:
     return "| " + " | ".join(t.replace("|", "\\|") for t in texts) + " |"
 
 
+TABLE_NOTE = (f"Ours: mean ± std of the run scores [95 % stratified-bootstrap CI of the mean] (finished runs; runs scoring "
+              f"<= {NOT_LEARNED_THRESHOLD:g} % did not learn; Fig. 6.7 leaves them out). IQM: interquartile mean, "
+              "the mean of the middle half of the runs [its CI]; CIs from rliable. Thesis: Table 6.1's mean.")
+
+
 def to_markdown(table: Sequence[Mapping]) -> str:
-    """Ours as "mean ± std [CI] (n, failed)" beside the thesis's mean."""
-    lines = [_md_row("Architecture", "Parameter", "Value", f"Ours: {_metric(table)}", "Thesis (Table 6.1)"),
-             "|---|---|---|---|---|"]
-    lines += [_md_row(_row_text(e), e["parameter"], _value_text(e["value"]), _ours_text(e), _thesis_text(e))
+    """Ours as "mean ± std [CI] (n, not learned)" and the IQM [CI], beside the thesis's mean."""
+    lines = [_md_row("Architecture", "Parameter", "Value", f"Ours: {_metric(table)}", "IQM", "Thesis (Table 6.1)"),
+             "|---|---|---|---|---|---|"]
+    lines += [_md_row(_row_text(e), e["parameter"], _value_text(e["value"]), _ours_text(e), _iqm_text(e), _thesis_text(e))
               for e in table]
+    lines += ["", TABLE_NOTE]
     if not all(e["comparable"] for e in table):
         lines += ["", FOOTNOTE]
     return "\n".join(lines) + "\n"
@@ -256,20 +308,20 @@ def to_latex(table: Sequence[Mapping]) -> str:
     def cells(*texts: str) -> str:
         return " & ".join(texts) + r" \\"
 
-    lines = [r"\begin{tabular}{lllll}", r"\hline",
-             cells("Architecture", "Parameter", "Value", _latex_escape(f"Ours: {_metric(table)}"), "Thesis"),
+    lines = [r"\begin{tabular}{llllll}", r"\hline",
+             cells("Architecture", "Parameter", "Value", _latex_escape(f"Ours: {_metric(table)}"), "IQM", "Thesis"),
              r"\hline"]
     lines += [cells(_latex_escape(_row_text(e)), _latex_escape(e["parameter"]), _value_text(e["value"]),
-                    _ours_text(e, pm=r"$\pm$"), _thesis_text(e)) for e in table]
+                    _ours_text(e, pm=r"$\pm$"), _iqm_text(e), _thesis_text(e)) for e in table]
     lines.append(r"\hline")
     if not all(e["comparable"] for e in table):
-        lines.append(r"\multicolumn{5}{l}{" + _latex_escape(FOOTNOTE) + r"} \\")
+        lines.append(r"\multicolumn{6}{l}{" + _latex_escape(FOOTNOTE) + r"} \\")
     lines.append(r"\end{tabular}")
     return "\n".join(lines) + "\n"
 
 
 CSV_FIELDS = ("row", "parameter", "value", "comparable", "mean", "std", "ci_low", "ci_high", "n_finished",
-              "n_failed", "missing", "thesis", "metric")
+              "n_not_learned", "iqm", "iqm_ci_low", "iqm_ci_high", "missing", "thesis", "metric")
 
 
 def to_csv(table: Sequence[Mapping]) -> str:
@@ -289,12 +341,12 @@ class FigureSpec:
     number: str  # "6.6": the thesis figure, and the row `figure` key that selects it
     title: str
     prefix: str  # rows without a `figure` key: comparable rows whose label starts with this
-    drop_failed: bool = False  # Fig. 6.7: runs scoring <= FAILED_THRESHOLD removed
+    drop_failed: bool = False  # Fig. 6.7: runs scoring <= NOT_LEARNED_THRESHOLD removed
 
 
 FIGURES = (
     FigureSpec("6.6", "default agent", "default ("),
-    FigureSpec("6.7", f"default agent, runs scoring <= {FAILED_THRESHOLD:g} % removed", "default (", drop_failed=True),
+    FigureSpec("6.7", f"default agent, runs scoring <= {NOT_LEARNED_THRESHOLD:g} % removed", "default (", drop_failed=True),
     FigureSpec("6.8", "AS agent", "AS"),
     FigureSpec("6.9", "BN agent", "BN"),
     FigureSpec("6.10", "H-TD3 agent", "H-TD3"),
@@ -336,7 +388,7 @@ def figure_panels(sweep: Mapping, curves_by_cell: Mapping[Cell, Sequence[History
         for value in row["values"]:
             runs = list(curves_by_cell.get((row["label"], value), []))
             if spec.drop_failed:
-                runs = [h for h in runs if run_score(h) > FAILED_THRESHOLD]
+                runs = [h for h in runs if run_score(h) > NOT_LEARNED_THRESHOLD]
             curve = mean_curve(runs)
             if curve is not None:
                 lines.append((value, len(runs), curve))
@@ -382,6 +434,53 @@ def learning_curve_figures(sweep: Mapping, curves_by_cell: Mapping[Cell, Sequenc
             path = out_dir / f"fig_{spec.number.replace('.', '_')}.png"
             _draw(spec, panels, path)
             paths.append(path)
+    return paths
+
+
+def finding_cells(finding: Mapping) -> list[Cell]:
+    refs = finding["cells"] if finding["kind"] == "equivalent" else [finding["a"], finding["b"]]
+    return [(ref["row"], ref["value"]) for ref in refs]
+
+
+PROFILE_TAUS = np.linspace(0.0, 100.0, 101)  # run scores in percent
+
+
+def performance_profile(scores: Sequence[float], n_resamples: int = 2000, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """rliable's score distribution: the fraction of runs scoring above each tau in PROFILE_TAUS, and its
+    stratified-bootstrap CI [2, len(taus)]."""
+    with _numpy_seed(seed):
+        profiles, cis = rly.create_performance_profile({"cell": _runs(scores)}, PROFILE_TAUS, reps=n_resamples)
+    return profiles["cell"], cis["cell"]
+
+
+def performance_profile_figures(sweep: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], out_dir: str | Path) -> list[Path]:
+    """profile_<ID>.png per finding with a finished run: one line (with its CI band) per cell of the finding."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for finding in sweep.get("findings", []):
+        cells = [cell for cell in finding_cells(finding) if scores_by_cell.get(cell)]
+        if not cells:
+            continue
+        figure = Figure(figsize=(6, 4), layout="constrained")
+        FigureCanvasAgg(figure)
+        axes = figure.add_subplot()
+        for cell in cells:
+            profile, ci = performance_profile(scores_by_cell[cell])
+            (line,) = axes.plot(PROFILE_TAUS, profile, label=f"{_cell_name(cell)} (n={len(scores_by_cell[cell])})")
+            axes.fill_between(PROFILE_TAUS, ci[0], ci[1], color=line.get_color(), alpha=0.2)
+        axes.set_xlabel("run score τ (mean evaluation success, %)")
+        axes.set_ylabel("fraction of runs scoring above τ")
+        axes.set_ylim(-0.02, 1.02)
+        axes.grid(alpha=0.3)
+        axes.legend(fontsize=8)
+        axes.set_title(f"{finding['id']}: {finding['claim']}", fontsize=9)
+        path = out_dir / f"profile_{finding['id']}.png"
+        figure.savefig(path, dpi=100)
+        paths.append(path)
     return paths
 
 
@@ -454,16 +553,19 @@ def _finding_details(findings: Sequence[Mapping]) -> list[str]:
     """Estimates and reasons of one preset; one line instead of a table of n/a when nothing ran under it."""
     if findings and all(f["verdict"] == NO_RUNS for f in findings):
         return ["No finished runs."]
-    lines = [_md_row("ID", "Estimate", "CI", "P(improvement)", "Verdict", "Why"), "|---|---|---|---|---|---|"]
+    lines = [_md_row("ID", "Estimate", "CI", "P(improvement) [CI]", "Verdict", "Why"), "|---|---|---|---|---|---|"]
     lines += [_md_row(f["id"], _number(f["estimate"]), f"[{_number(f['ci_low'])}, {_number(f['ci_high'])}]",
-                      _number(f["p_improvement"], 2), f["verdict"], f["reason"]) for f in findings]
+                      f"{_number(f['p_improvement'], 2)} [{_number(f['p_improvement_ci_low'], 2)}, {_number(f['p_improvement_ci_high'], 2)}]",
+                      f["verdict"], f["reason"]) for f in findings]
     return lines
 
 
 def _findings_markdown(findings_by_preset: Mapping[str, Sequence[Mapping]], figures: Sequence[Path], out_dir: Path) -> str:
     lines = ["# Findings of Table 6.1", "", CAVEAT, "", PRESET_NOTE, "", *_verdicts_by_preset(findings_by_preset), "",
-             "Differences are in percentage points of the run score (mean of all evaluations); CIs are "
-             "percentile-bootstrap intervals; P(improvement) = P(a random a-run scores above a random b-run)."]
+             "Differences are in percentage points of the run score (mean of all evaluations); CIs are 95 % "
+             "stratified-bootstrap percentile intervals (rliable); P(improvement) = P(a random a-run scores above a "
+             "random b-run). profile_<ID>.png: each cell's performance profile, the fraction of its runs scoring above "
+             "each score, with its CI band."]
     for preset, findings in findings_by_preset.items():
         lines += ["", f"## preset={preset}", "", *_finding_details(findings)]
     if figures:

@@ -173,11 +173,28 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     return codes
 
 
+SATURATED_FRACTION = 0.9  # eval/dead_tanh_fraction at or above this: the policy's outputs sit at the tanh limits
+
+
+def saturated_since(history: list[tuple[int, float]], threshold: float = SATURATED_FRACTION) -> int | None:
+    """The episode from which every evaluation so far had at least `threshold` of its greedy policy outputs at
+    exactly +-1 (a saturated policy has no actor gradient: section 6.6); None if the last one was below."""
+    since = None
+    for step, fraction in sorted(history):
+        since = (step if since is None else since) if fraction >= threshold else None
+    return since
+
+
 def status(name: str, overrides: list[str]) -> str:
-    """Per row: finished, running, failed and missing runs, plus an ETA from the finished runs' durations."""
+    """Per row: finished, running, failed and missing runs; an ETA from the finished runs' durations; and which
+    runs' policies are saturated. Only the sweep's own runs count, not its parent run."""
+    from mlflow import MlflowClient
+
     sweep = load_sweep(name)
     runs = expand(sweep, overrides)
-    by_key = mlflow_runs_by_key(tracking_uri_of(runs[0].cfg), sweep["name"])
+    uri = tracking_uri_of(runs[0].cfg)
+    planned = {planned.key for planned in runs}
+    by_key = {key: run for key, run in mlflow_runs_by_key(uri, sweep["name"]).items() if key in planned}
     durations = [(r.info.end_time - r.info.start_time) / 1000 for r in by_key.values()
                  if r.info.status == "FINISHED" and r.info.end_time]
     lines = [f"{'row':<34} {'value':>8} {'finished':>8} {'running':>8} {'failed':>7} {'missing':>8}"]
@@ -186,13 +203,20 @@ def status(name: str, overrides: list[str]) -> str:
         counts = {s: states.count(s) for s in ("FINISHED", "RUNNING", "FAILED", "KILLED", "MISSING")}
         lines.append(f"{row:<34} {value!s:>8} {counts['FINISHED']:>8} {counts['RUNNING']:>8} "
                      f"{counts['FAILED'] + counts['KILLED']:>7} {counts['MISSING']:>8}")
-    remaining = sum(1 for planned in runs if by_key.get(planned.key) is None or by_key[planned.key].info.status != "FINISHED")
+    remaining = sum(1 for key in planned if by_key.get(key) is None or by_key[key].info.status != "FINISHED")
     if durations:
         eta_hours = remaining * sum(durations) / len(durations) / 3600
         lines.append(f"{remaining} of {len(runs)} runs left; ETA {eta_hours:.1f} h one at a time "
                      f"(mean duration of {len(durations)} finished runs)")
     else:
         lines.append(f"{remaining} of {len(runs)} runs left; no finished run yet to estimate an ETA")
+    client = MlflowClient(uri)
+    for key, run in sorted(by_key.items(), key=lambda item: item[1].info.run_name or item[0]):
+        history = [(m.step, m.value) for m in client.get_metric_history(run.info.run_id, "eval/dead_tanh_fraction")]
+        since = saturated_since(history)
+        if since is not None:
+            lines.append(f"{run.info.run_name} ({key}): saturated since episode {since} "
+                         f"(eval/dead_tanh_fraction >= {SATURATED_FRACTION:g} at every evaluation since)")
     return "\n".join(lines)
 
 
@@ -227,7 +251,8 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
     findings = {preset: [reporting.evaluate_finding(finding, scores) for finding in sweep.get("findings", [])]
                 for preset, (scores, _) in collected.items()}
     other_tables = {p: tables[p] for p in presets[1:] if not all(entry["missing"] for entry in tables[p])}
-    figures = reporting.learning_curve_figures(sweep, collected[asked][1], out_dir)
+    figures = [*reporting.learning_curve_figures(sweep, collected[asked][1], out_dir),
+               *reporting.performance_profile_figures(sweep, collected[asked][0], out_dir)]
     files = reporting.write_report(out_dir, tables[asked], findings, figures, other_tables)
     parent = tracking.RunTracker(uri, sweep["name"], out_dir.parent / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
                                  {"sweep": sweep["name"], "kind": "sweep"}, {})
@@ -237,4 +262,16 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
     parent.finish()
     print(files["table.md"].read_text())
     print(files["findings.md"].read_text())
+    print(where_to_look(out_dir, files, uri, sweep["name"]))
     return files
+
+
+def where_to_look(out_dir: Path, files: dict[str, Path], tracking_uri: str, experiment: str) -> str:
+    """The lines a sweep or report ends with: the report's files, and how to open the runs in MLflow."""
+    import sys
+
+    mlflow = Path(sys.executable).parent / "mlflow"
+    command = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}"
+    return "\n".join([f"report: {out_dir}/ ({', '.join(sorted(files))})",
+                      f"MLflow: {command if tracking_uri.startswith('sqlite:') else tracking_uri}, experiment {experiment!r} "
+                      "(README, \"Comparing runs in MLflow\")"])

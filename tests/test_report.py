@@ -56,9 +56,9 @@ def test_cell_statistics_by_hand():
     assert stats["mean"] == pytest.approx(35.0)
     # deviations -30, 5, 25: (900 + 25 + 625) / 2 = 775
     assert stats["std"] == pytest.approx(math.sqrt(775.0))
-    assert stats["n_finished"] == 3 and stats["n_failed"] == 1
+    assert stats["n_finished"] == 3 and stats["n_not_learned"] == 1
     assert stats["ci_low"] < 35.0 < stats["ci_high"]
-    assert report.cell_statistics([10.0, 10.5])["n_failed"] == 1  # the thesis: failed = not exceeding 10 %
+    assert report.cell_statistics([10.0, 10.5])["n_not_learned"] == 1  # the thesis: not learned = not exceeding 10 %
     one = report.cell_statistics([70.0])
     assert one["mean"] == 70.0 and math.isnan(one["std"]) and (one["ci_low"], one["ci_high"]) == (70.0, 70.0)
     empty = report.cell_statistics([])
@@ -194,12 +194,12 @@ def test_build_table_and_renderers_against_the_thesis_csv():
         ("default (1-step TD; low LR)", "0.10"), ("default (1-step TD; low LR)", 1)]
     assert [e["thesis"] for e in table] == [48.49, 38.57, 49.99, 58.59]  # values match numerically: "1" == 1.0
     assert [e["missing"] for e in table] == [False, True, True, False]
-    assert table[0]["mean"] == pytest.approx(35.0) and table[0]["n_failed"] == 1
+    assert table[0]["mean"] == pytest.approx(35.0) and table[0]["n_not_learned"] == 1
 
     markdown = report.to_markdown(table)
     lines = markdown.splitlines()
     first = next(line for line in lines if line.startswith("| default (ada-step TD) |") and "| 0.1 |" in line)
-    assert "35.0 ± 27.8 [" in first and "(n=3, failed 1)" in first and "48.49" in first
+    assert "35.0 ± 27.8 [" in first and "(n=3, not learned 1)" in first and "48.49" in first
     missing = next(line for line in lines if "| default (ada-step TD) |" in line and "| 1 |" in line)
     assert "missing" in missing and "38.57" in missing
     assert "| default (1-step TD; low LR)* |" in markdown and "default (ada-step TD)*" not in markdown
@@ -342,3 +342,55 @@ def test_collect_reads_finished_runs_by_run_key(tmp_path):
     assert final[("A", 1)] == [100.0, 100.0]
     with pytest.raises(ValueError, match="no MLflow experiment"):
         report.collect(uri, "nope", keys)
+
+
+# -- rliable's statistics against hand computations ----------------------------------------------------
+
+
+def test_interquartile_mean_by_hand():
+    estimates = report.interval_estimates([0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0])
+    assert estimates["iqm"][0] == pytest.approx(35.0)  # the middle half: (20 + 30 + 40 + 50) / 4
+    assert estimates["mean"][0] == pytest.approx(35.0)
+    assert report.interval_estimates([0.0, 10.0, 50.0, 100.0])["iqm"][0] == pytest.approx(30.0)  # (10 + 50) / 2
+    skewed = report.cell_statistics([0.0, 0.0, 0.0, 90.0])  # one lucky seed moves the mean, not the IQM
+    assert skewed["mean"] == pytest.approx(22.5) and skewed["iqm"] == pytest.approx(0.0)
+    assert skewed["iqm_ci_low"] <= skewed["iqm"] <= skewed["iqm_ci_high"]
+    assert report.interval_estimates([7.0, 7.0, 7.0])["iqm"] == (7.0, 7.0, 7.0)
+
+
+def test_bootstrap_distribution_by_hand():
+    """Two runs scoring 0 and 100: a resample's mean is 0, 50 or 100 with probabilities 1/4, 1/2, 1/4, so the
+    95 % percentile CI is [0, 100] and the 40 % one (30 % tails) is [50, 50]."""
+    assert report.bootstrap_ci([0.0, 100.0]) == pytest.approx((0.0, 100.0))
+    assert report.bootstrap_ci([0.0, 100.0], confidence=0.4) == pytest.approx((50.0, 50.0))
+    # a - b with b constant at 50: -50, 0, 50 with the same probabilities
+    assert report.difference_ci([0.0, 100.0], [50.0, 50.0]) == pytest.approx((-50.0, 50.0))
+    assert report.difference_ci([0.0, 100.0], [50.0, 50.0], confidence=0.4) == pytest.approx((0.0, 0.0))
+
+
+def test_probability_of_improvement_ci_and_performance_profile_by_hand():
+    apart = pair("greater", [80.0, 81.0, 82.0], [10.0, 11.0, 12.0])
+    assert (apart["p_improvement"], apart["p_improvement_ci_low"], apart["p_improvement_ci_high"]) == (1.0, 1.0, 1.0)
+    mixed = pair("greater", [2.0, 3.0], [1.0, 2.0])
+    assert mixed["p_improvement"] == pytest.approx(0.875)  # (1 + 0.5 + 1 + 1) / 4 pairs
+    assert 0.0 <= mixed["p_improvement_ci_low"] <= 0.875 <= mixed["p_improvement_ci_high"] <= 1.0
+    profile, ci = report.performance_profile([5.0, 40.0, 60.0])
+    taus = list(report.PROFILE_TAUS)
+    assert [profile[taus.index(t)] for t in (0.0, 10.0, 50.0, 60.0)] == pytest.approx([1.0, 2 / 3, 1 / 3, 0.0])  # runs > tau
+    assert ci.shape == (2, len(taus)) and (ci[0] <= profile + 1e-12).all() and (profile <= ci[1] + 1e-12).all()
+
+
+def test_performance_profile_figure_per_finding(tmp_path):
+    sweep = {"findings": [{"id": "F1", "claim": "a beats b", "kind": "greater", "a": {"row": "A", "value": 1}, "b": {"row": "B", "value": 1}},
+                          {"id": "F2", "claim": "nothing ran", "kind": "greater", "a": {"row": "C", "value": 1}, "b": {"row": "D", "value": 1}}]}
+    paths = report.performance_profile_figures(sweep, {("A", 1): [50.0, 70.0], ("B", 1): [0.0, 20.0]}, tmp_path)
+    assert [p.name for p in paths] == ["profile_F1.png"]
+    assert paths[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and paths[0].stat().st_size > 5000
+
+
+def test_the_table_says_not_learned_and_shows_the_iqm():
+    sweep = {"rows": [{"label": "default (ada-step TD)", "param": "exploration.p_explore", "values": [0.1]}]}
+    table = report.build_table(sweep, {("default (ada-step TD)", 0.1): [0.0, 5.0, 40.0, 60.0]}, THESIS_CSV, "eval/success")
+    row = next(line for line in report.to_markdown(table).splitlines() if line.startswith("| default (ada-step TD) |"))
+    assert "(n=4, not learned 2)" in row and "failed" not in row
+    assert f"| {table[0]['iqm']:.1f} [" in row and table[0]["iqm"] == pytest.approx(22.5)  # (5 + 40) / 2

@@ -200,7 +200,7 @@ def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
         assert int(entry["n_finished"]) == mine.size == 2, where
         assert float(entry["mean"]) == pytest.approx(mine.mean()), where
         assert float(entry["std"]) == pytest.approx(mine.std(ddof=1)), where
-        assert int(entry["n_failed"]) == int((mine <= 10.0).sum()), where
+        assert int(entry["n_not_learned"]) == int((mine <= 10.0).sum()), where
         assert mine.min() <= float(entry["ci_low"]) <= mine.mean() <= float(entry["ci_high"]) <= mine.max(), where
     assert len({entry["mean"] for entry in table}) > 1, "every cell has the same mean: a cell mix-up would go unseen"
     assert re.search(re.escape(F1_ROW) + r" (holds|contradicted|inconclusive) \| no runs \|", findings_text)  # no standard runs
