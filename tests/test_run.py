@@ -60,6 +60,22 @@ def test_smoke_run_logs_config_curves_and_artifacts(tmp_path):
     assert [step for step, _ in mlflow_history(tmp_path, run.info.run_id, "eval/success")] == [0, 8, 16, 24]
     artifacts = {a.path for a in client.list_artifacts(run.info.run_id)}
     assert {"config.yaml", "learning_curve.png", "final_agent.pt"} <= artifacts
+    # What a user sees: the run's name, the table's number as a running value, the video, the closing lines.
+    assert run.info.run_name == "td3 ada_step arm_buttons seed0"
+    successes = [value for _, value in mlflow_history(tmp_path, run.info.run_id, "eval/success")]
+    running = [100 * sum(successes[:i + 1]) / (i + 1) for i in range(len(successes))]
+    assert mlflow_history(tmp_path, run.info.run_id, "score/success_mean") == [(s, pytest.approx(v)) for s, v in zip([0, 8, 16, 24], running)]
+    assert [s for s, _ in mlflow_history(tmp_path, run.info.run_id, "score/success_final_mean")] == [0, 8, 16, 24]
+    assert summary["score/success_mean"] == pytest.approx(running[-1])
+    assert {"cpu_model", "torch_version", "mujoco_version", "dm_control_version", "threads"} <= set(run.data.tags)
+    assert "evaluation.mp4" in artifacts and (run_dir / "evaluation.mp4").stat().st_size > 10000
+    last = out.stdout.strip().splitlines()[-3:]
+    assert last[0].startswith(f"score: {running[-1]:.1f} % mean success over all evaluations")
+    assert last[1] == f"files: {run_dir}/ (learning_curve.png, evaluation.mp4)"
+    assert last[2].startswith("MLflow: ") and f"ui --backend-store-uri sqlite:///{tmp_path}/mlflow.db" in last[2]
+    assert "final_eval/explore_fraction" not in out.stdout and "final_eval/success=" in out.stdout
+    for noise in ("OpenGL_accelerate", "attempting to import specified OpenGL backend", "MuJoCo library version"):
+        assert noise not in out.stdout + out.stderr
     # Re-running the same command finds the finished run by its key and does not train again.
     again = run_cli(tmp_path)
     assert "already finished" in again.stdout

@@ -226,3 +226,39 @@ def test_processes_creating_one_new_sqlite_store_at_once_all_succeed(tmp_path):
     client = MlflowClient(uri)
     runs = client.search_runs([client.get_experiment_by_name("race").experiment_id])
     assert sorted(r.data.tags["run_key"] for r in runs) == ["key0", "key1", "key2"]
+
+
+def test_running_scores_by_hand():
+    from platform.tracking import running_scores
+
+    history = [{"step": 0, "metrics": {"eval/success": 0.0, "eval/success_final": 0.0}},
+               {"step": 4, "metrics": {"train/critic_loss": 1.0}},
+               {"step": 8, "metrics": {"eval/success": 0.5, "eval/success_final": 0.25}},
+               {"step": 8, "metrics": {"eval/success": 0.6, "eval/success_final": 0.5}},  # re-logged after a resume: the last counts
+               {"step": 16, "metrics": {"eval/success": 0.9, "eval/success_final": 0.9}}]
+    assert running_scores(history, 8) == pytest.approx({"score/success_mean": 30.0, "score/success_final_mean": 25.0})
+    assert running_scores(history, 16) == pytest.approx({"score/success_mean": 50.0, "score/success_final_mean": 46.666666})
+    assert running_scores(history[1:2], 4) == {}
+
+
+def test_experiments_open_in_the_model_training_view_and_runs_record_what_results_depend_on(store, tmp_path):
+    """MLflow 3's UI shows an experiment in its GenAI view unless the tag mlflow.experimentKind says otherwise; an
+    experiment made before the platform set it gets it at the next run."""
+    from platform.tracking import EXPERIMENT_KIND_TAG
+
+    client = MlflowClient(store)
+    old = client.create_experiment("made-elsewhere")
+    for experiment in ("fresh", "made-elsewhere"):
+        tracker = make_tracker(store, tmp_path / experiment, key=f"kind-{experiment}", experiment=experiment)
+        with tracker:
+            tracker.log_metrics({"eval/success": 0.5, "eval/success_final": 0.0}, 0)
+            tracker.log_running_score(0)
+        assert client.get_experiment_by_name(experiment).tags[EXPERIMENT_KIND_TAG[0]] == "custom_model_development"
+    assert client.get_experiment(old).tags[EXPERIMENT_KIND_TAG[0]] == "custom_model_development"
+    run = client.get_run(tracker.run_id)
+    import torch
+
+    assert run.data.tags["torch_version"] == torch.__version__.split("+")[0] or run.data.tags["torch_version"] == torch.__version__
+    assert run.data.tags["mujoco_version"] == "4.0.1" and run.data.tags["dm_control_version"] == "1.0.52"
+    assert run.data.tags["cpu_model"] and run.data.tags["cpu_model"] != "unknown"
+    assert run.data.metrics["score/success_mean"] == 50.0 and run.data.metrics["score/success_final_mean"] == 0.0
