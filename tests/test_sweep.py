@@ -303,3 +303,27 @@ def test_metric_override_picks_the_success_definition_for_the_whole_sweep():
         {"metric": "eval/success_final", "seeds": 3}, ["budget=quick"])
     with pytest.raises(ConfigError, match=r"^metric: expected one of eval/success, eval/success_final"):
         split_overrides(["metric=eval/return"])
+
+
+def test_status_counts_the_sweeps_own_runs_and_names_saturated_policies(tmp_path):
+    """A real MLflow store: 3 of 6 runs finished in 1 h each, the parent run took 10 h (it must not count),
+    and one run's greedy outputs sat at the tanh limits from episode 4 on (eval/dead_tanh_fraction)."""
+    from platform.sweep import saturated_since, status
+
+    overrides = ["seeds=2", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    experiment_id = client.create_experiment("smoke_grid", artifact_location=(tmp_path / "artifacts").as_uri())
+    parent = client.create_run(experiment_id, run_name="smoke_grid", start_time=1, tags={"run_key": "sweep:smoke_grid", "kind": "sweep"})
+    client.set_terminated(parent.info.run_id, "FINISHED", end_time=36_000_001)
+    runs = expand(load_sweep("smoke_grid"), overrides)
+    dead_tanh = {0: [0.2, 0.95, 0.97], 1: [0.95, 0.3, 0.2], 2: [0.0, 0.0, 0.0]}
+    for index, planned in enumerate(runs[:3]):
+        run = client.create_run(experiment_id, run_name=f"run{index}", start_time=1, tags={"run_key": planned.key})
+        for step, fraction in zip((0, 4, 8), dead_tanh[index]):
+            client.log_metric(run.info.run_id, "eval/dead_tanh_fraction", fraction, step=step)
+        client.set_terminated(run.info.run_id, "FINISHED", end_time=3_600_001)
+    text = status("smoke_grid", overrides)
+    assert "3 of 6 runs left; ETA 3.0 h one at a time (mean duration of 3 finished runs)" in text
+    saturated = [line for line in text.splitlines() if "saturated since" in line]
+    assert saturated == [f"run0 ({runs[0].key}): saturated since episode 4 (eval/dead_tanh_fraction >= 0.9 at every evaluation since)"]
+    assert saturated_since([(0, 0.95), (4, 0.5), (8, 0.92), (12, 1.0)]) == 8 and saturated_since([]) is None
