@@ -152,7 +152,7 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
         history = tracker.metrics_history()
         summary = meaningful(summary, {k for record in history for k in record["metrics"]})
         summary.update(tracking.running_scores(history, summary["episodes"]))
-        summary["run_key"], summary["mlflow_run_id"] = key, tracker.run_id
+        summary["run_key"], summary["mlflow_run_id"], summary["mlflow_experiment_id"] = key, tracker.run_id, tracker.experiment_id
         finished.write_text(json.dumps(summary, indent=1))
     return summary
 
@@ -167,5 +167,9 @@ def closing_lines(cfg: DictConfig, summary: dict, run_dir: Path, tracking_uri: s
         score = f"score: final evaluation return {summary.get('final_eval/return', nan):.1f} ({cfg.env.name} has no success rate)"
     video = ", evaluation.mp4" if (run_dir / "evaluation.mp4").exists() else ""
     mlflow = Path(sys.executable).parent / "mlflow"
-    ui = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}" if tracking_uri.startswith("sqlite:") else tracking_uri
+    experiment = summary.get("mlflow_experiment_id", "0")
+    if tracking_uri.startswith("sqlite:"):
+        ui = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, then {tracking.ui_address(experiment)}"
+    else:
+        ui = tracking.ui_address(experiment, tracking_uri.rstrip("/"))
     return "\n".join([score, f"files: {run_dir}/ (learning_curve.png{video})", f"MLflow: {ui}"])

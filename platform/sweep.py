@@ -262,16 +262,18 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
     parent.finish()
     print(files["table.md"].read_text())
     print(files["findings.md"].read_text())
-    print(where_to_look(out_dir, files, uri, sweep["name"]))
+    print(where_to_look(out_dir, files, uri, parent.experiment_id))
     return files
 
 
-def where_to_look(out_dir: Path, files: dict[str, Path], tracking_uri: str, experiment: str) -> str:
+def where_to_look(out_dir: Path, files: dict[str, Path], tracking_uri: str, experiment_id: str) -> str:
     """The lines a sweep or report ends with: the report's files, and how to open the runs in MLflow."""
     import sys
 
     mlflow = Path(sys.executable).parent / "mlflow"
-    command = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}"
+    if tracking_uri.startswith("sqlite:"):
+        ui = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, then {tracking.ui_address(experiment_id)}"
+    else:
+        ui = tracking.ui_address(experiment_id, tracking_uri.rstrip("/"))
     return "\n".join([f"report: {out_dir}/ ({', '.join(sorted(files))})",
-                      f"MLflow: {command if tracking_uri.startswith('sqlite:') else tracking_uri}, experiment {experiment!r} "
-                      "(README, \"Comparing runs in MLflow\")"])
+                      f"MLflow: {ui} (README, \"Comparing runs in MLflow\")"])

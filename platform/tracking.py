@@ -111,9 +111,15 @@ def environment_tags() -> dict[str, str]:
             **{f"{package.replace('-', '_')}_version": version(package) for package in ("torch", "mujoco", "dm-control", "numpy")}}
 
 
-# MLflow 3's UI opens an experiment without this tag in its GenAI view ("Send your first trace"); this value opens
-# it on the runs table and charts ("Model training"), the view every run of the platform is made for.
+# MLflow 3's experiment kind: what the UI's experiment-kind selector shows ("custom model development"), so the
+# experiment is not taken for a GenAI one. Which view the UI opens is the address's `workflowType` (ui_address).
 EXPERIMENT_KIND_TAG = ("mlflow.experimentKind", "custom_model_development")
+
+
+def ui_address(experiment_id: str, base: str = "http://127.0.0.1:5000") -> str:
+    """The MLflow 3 UI page of an experiment's runs table in its "Model training" view. Without `workflowType`
+    the UI opens in the view last chosen in that browser, at first the GenAI one ("Send your first trace")."""
+    return f"{base}/#/experiments/{experiment_id}/runs?workflowType=machine_learning"
 
 
 def running_scores(history: Iterable[Mapping], step: int) -> dict[str, float]:
@@ -215,6 +221,7 @@ class RunTracker:
         self.retries = retries
         self.backoff_s = backoff_s
         self.run_id: str | None = None
+        self.experiment_id: str | None = None
         self.resumed = False
         self._client = None
         self._pending: set[int] = set()  # steps in metrics.jsonl that MLflow has not acknowledged
@@ -241,6 +248,7 @@ class RunTracker:
         with _sqlite_creation_lock(self.tracking_uri):
             self._client = mlflow.MlflowClient(self.tracking_uri)
             experiment_id = self._retry(self._experiment_id)
+        self.experiment_id = experiment_id
         tags = {"run_key": self.run_key, "host": socket.gethostname(), **git_info(_REPO_DIR), **environment_tags(), **self.tags}
         existing = self._retry(self._latest_run, experiment_id) if resume else None
         if existing is None:

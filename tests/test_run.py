@@ -72,7 +72,7 @@ def test_smoke_run_logs_config_curves_and_artifacts(tmp_path):
     last = out.stdout.strip().splitlines()[-3:]
     assert last[0].startswith(f"score: {running[-1]:.1f} % mean success over all evaluations")
     assert last[1] == f"files: {run_dir}/ (learning_curve.png, evaluation.mp4)"
-    assert last[2].startswith("MLflow: ") and f"ui --backend-store-uri sqlite:///{tmp_path}/mlflow.db" in last[2]
+    assert last[2].startswith("MLflow: ") and f"ui --backend-store-uri sqlite:///{tmp_path}/mlflow.db, then http://127.0.0.1:5000/#/experiments/{run.info.experiment_id}/runs?workflowType=machine_learning" in last[2]
     assert "final_eval/explore_fraction" not in out.stdout and "final_eval/success=" in out.stdout
     for noise in ("OpenGL_accelerate", "attempting to import specified OpenGL backend", "MuJoCo library version"):
         assert noise not in out.stdout + out.stderr
