@@ -191,6 +191,16 @@ def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
         for cell in cells_of(run):
             scores.setdefault(cell, []).append(score)
     assert sorted(scores[("AS (ada-step TD)", "1")]) == sorted(scores[("default (ada-step TD)", "0.1")])  # shared runs
+    # Run names say row, value and seed; a shared run is found by a filter on each of its cells (README).
+    assert sorted(r.info.run_name for r in children) == sorted(
+        f"{row} {param}={value} seed{seed}" for row, param, value in
+        (("default (1-step TD)", "p_explore", "0.1"), ("default (ada-step TD)", "p_explore", "0.1"), ("AS (ada-step TD)", "n", "3"))
+        for seed in (0, 1))
+    experiment_id = client.get_experiment_by_name("smoke_grid").experiment_id
+    for cell in ("AS (ada-step TD) agent.n=1", "default (ada-step TD) exploration.p_explore=0.1"):
+        found = client.search_runs([experiment_id], filter_string=f"tags.cells LIKE '%{cell}%'")
+        assert sorted(r.info.run_name for r in found) == ["default (ada-step TD) p_explore=0.1 seed0", "default (ada-step TD) p_explore=0.1 seed1"]
+    assert "report: " in swept.stdout and "workflowType=machine_learning" in swept.stdout
 
     table = list(csv.DictReader(table_text.splitlines()))
     assert {(r["row"], r["value"]) for r in table} == set(scores)

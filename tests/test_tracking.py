@@ -262,3 +262,29 @@ def test_experiments_open_in_the_model_training_view_and_runs_record_what_result
     assert run.data.tags["mujoco_version"] == "4.0.1" and run.data.tags["dm_control_version"] == "1.0.52"
     assert run.data.tags["cpu_model"] and run.data.tags["cpu_model"] != "unknown"
     assert run.data.metrics["score/success_mean"] == 50.0 and run.data.metrics["score/success_final_mean"] == 0.0
+
+
+CHROMIUM = next((path for path in ("/usr/bin/chromium", "/usr/bin/chromium-browser") if Path(path).exists()), None)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(CHROMIUM is None, reason="no chromium (apt-get install chromium)")
+def test_the_printed_address_opens_the_runs_table_in_a_real_browser(tmp_path):
+    """MLflow 3.18's UI in headless Chromium: the address runs and sweeps print shows the runs table; the bare
+    experiment address shows the GenAI onboarding page instead (why the address carries workflowType)."""
+    from platform.launch import local_tracking_server
+    from platform.tracking import ui_address
+
+    with local_tracking_server(default_tracking_uri(tmp_path), tmp_path / "artifacts") as uri:
+        tracker = make_tracker(uri, tmp_path / "run", key="browser", experiment="browser")
+        with tracker:
+            tracker.log_metrics({"eval/success": 0.5}, 0)
+
+        def page(address: str) -> str:
+            return subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                                   "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=20000",
+                                   "--dump-dom", address], capture_output=True, text=True, timeout=180).stdout
+
+        runs_page = page(ui_address(tracker.experiment_id, uri))
+        assert "matching run" in runs_page and "run-browser" in runs_page and "Send your first trace" not in runs_page
+        assert "Send your first trace" in page(f"{uri}/#/experiments/{tracker.experiment_id}")
