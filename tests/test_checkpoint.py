@@ -12,11 +12,12 @@ from platform.checkpoint import CHECKPOINT, DAMAGED_DIR, PREVIOUS
 
 ROOT = Path(__file__).resolve().parents[1]
 # 4 worlds, 6 rounds, an evaluation and checkpoint every 2 rounds; no video (not what these tests are about).
-SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false", "threads=1", "tracking.video_episodes=0"]
+SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false", "threads=1"]
 
 
 def cli(root, *overrides):
-    return [sys.executable, "-m", "platform", *SMOKE, f"output_dir={root}/runs", f"tracking.uri=sqlite:///{root}/mlflow.db",
+    video = [] if any(o.startswith("tracking.video_episodes=") for o in overrides) else ["tracking.video_episodes=0"]
+    return [sys.executable, "-m", "platform", *SMOKE, *video, f"output_dir={root}/runs", f"tracking.uri=sqlite:///{root}/mlflow.db",
             "tracking.experiment=test", *overrides]
 
 
@@ -31,10 +32,15 @@ def truncate(path: Path) -> None:
 
 @pytest.fixture(scope="module")
 def finished(tmp_path_factory):
+    """The reference run; it also films every 2nd evaluation (tracking.video_every), so the runs below, resumed
+    without videos, check that filming inside a run leaves its random streams alone."""
     root = tmp_path_factory.mktemp("finished")
-    done = subprocess.run(cli(root), cwd=ROOT, capture_output=True, text=True)
+    done = subprocess.run(cli(root, "tracking.video_every=2", "tracking.video_episodes=1"), cwd=ROOT, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-3000:]
     (run_dir,) = (root / "runs" / "test").iterdir()
+    # Evaluations at 0, 8 and 16 episodes are followed by the callback (the last one, at 24, ends the run): the 2nd is filmed.
+    assert sorted(p.name for p in (run_dir / "videos").iterdir()) == ["evaluation_0000008.mp4"]
+    assert (run_dir / "evaluation.mp4").exists()
     return root, run_dir.name
 
 
