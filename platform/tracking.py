@@ -119,6 +119,49 @@ def git_info(repo_dir: str | Path) -> dict[str, str]:
     }
 
 
+def environment_tags() -> dict[str, str]:
+    """What a run's floating-point results depend on besides its config: runs are identical only on the same
+    CPU model with the same library versions and thread count (README, "What deterministic means")."""
+    from importlib import metadata
+
+    def version(package: str) -> str:
+        try:
+            return metadata.version(package)
+        except metadata.PackageNotFoundError:
+            return "absent"
+
+    cpu_model = "unknown"
+    with contextlib.suppress(OSError):
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu_model = line.partition(":")[2].strip()
+                break
+    return {"cpu_model": cpu_model, "cpu_count": str(os.cpu_count()), "python_version": sys.version.split()[0],
+            **{f"{package.replace('-', '_')}_version": version(package) for package in ("torch", "mujoco", "dm-control", "numpy")}}
+
+
+# MLflow 3's experiment kind: what the UI's experiment-kind selector shows ("custom model development"), so the
+# experiment is not taken for a GenAI one. Which view the UI opens is the address's `workflowType` (ui_address).
+EXPERIMENT_KIND_TAG = ("mlflow.experimentKind", "custom_model_development")
+
+
+def ui_address(experiment_id: str, base: str = "http://127.0.0.1:5000") -> str:
+    """The MLflow 3 UI page of an experiment's runs table in its "Model training" view. Without `workflowType`
+    the UI opens in the view last chosen in that browser, at first the GenAI one ("Send your first trace")."""
+    return f"{base}/#/experiments/{experiment_id}/runs?workflowType=machine_learning"
+
+
+def running_scores(history: Iterable[Mapping], step: int) -> dict[str, float]:
+    """Table 6.1's number so far: the mean of all evaluation success rates up to `step`, in percent, for both
+    success definitions (score/success_mean, score/success_final_mean); a re-logged step counts once (its last value)."""
+    by_step: dict[str, dict[int, float]] = {"success": {}, "success_final": {}}
+    for record in history:
+        for name, values in by_step.items():
+            if record["step"] <= step and f"eval/{name}" in record["metrics"]:
+                values[record["step"]] = record["metrics"][f"eval/{name}"]
+    return {f"score/{name}_mean": 100.0 * sum(values.values()) / len(values) for name, values in by_step.items() if values}
+
+
 def default_tracking_uri(root: str | Path) -> str:
     """The platform's default store: one sqlite file under `root` (absolute, so cwd does not matter)."""
     return f"sqlite:///{Path(root).resolve() / 'mlflow.db'}"
@@ -207,6 +250,7 @@ class RunTracker:
         self.retries = retries
         self.backoff_s = backoff_s
         self.run_id: str | None = None
+        self.experiment_id: str | None = None
         self.resumed = False
         self._client = None
         self._pending: set[int] = set()  # steps in metrics.jsonl that MLflow has not acknowledged
@@ -233,7 +277,8 @@ class RunTracker:
         with _sqlite_creation_lock(self.tracking_uri):
             self._client = mlflow.MlflowClient(self.tracking_uri)
             experiment_id = self._retry(self._experiment_id)
-        tags = {"run_key": self.run_key, "host": socket.gethostname(), **git_info(_REPO_DIR), **self.tags}
+        self.experiment_id = experiment_id
+        tags = {"run_key": self.run_key, "host": socket.gethostname(), **git_info(_REPO_DIR), **environment_tags(), **self.tags}
         existing = self._retry(self._latest_run, experiment_id) if resume else None
         if existing is None:
             run = self._retry(self._client.create_run, experiment_id, run_name=self.run_name, tags=tags)
@@ -257,7 +302,8 @@ class RunTracker:
         if experiment is None:
             try:
                 return self._client.create_experiment(
-                    self.experiment, artifact_location=_artifact_location(self.tracking_uri, self.experiment)
+                    self.experiment, artifact_location=_artifact_location(self.tracking_uri, self.experiment),
+                    tags=dict([EXPERIMENT_KIND_TAG]),
                 )
             except MlflowException:
                 # Another process may have created it between our lookup and create.
@@ -266,6 +312,8 @@ class RunTracker:
                     raise
         if experiment.lifecycle_stage == "deleted":
             self._client.restore_experiment(experiment.experiment_id)
+        if experiment.tags.get(EXPERIMENT_KIND_TAG[0]) != EXPERIMENT_KIND_TAG[1]:
+            self._client.set_experiment_tag(experiment.experiment_id, *EXPERIMENT_KIND_TAG)
         return experiment.experiment_id
 
     def _latest_run(self, experiment_id: str):
@@ -345,6 +393,13 @@ class RunTracker:
             self._pending.add(record["step"])
             return
         self._pending.clear()
+
+    def log_running_score(self, step: int) -> None:
+        """Log score/success_mean and score/success_final_mean at `step` (see `running_scores`), from
+        metrics.jsonl, so a resumed run counts the evaluations before its interruption too."""
+        scores = running_scores(self.metrics_history(), step)
+        if scores:
+            self.log_metrics(scores, step)
 
     def _pending_records(self) -> list[dict]:
         # Re-sending an already stored value of the same step is harmless: MLflow drops exact duplicates

@@ -10,7 +10,6 @@ average: all of them after the round (`agent.schedule=rounds`, the thesis code),
 from __future__ import annotations
 
 import math
-import os
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -21,9 +20,9 @@ from tensordict import TensorDict
 from tqdm import tqdm
 
 from platform.build import build_agent, build_buffer, build_env
+from platform.checkpoint import CHECKPOINT, load_checkpoint, save_checkpoint
 from platform.tracking import RunTracker
 
-CHECKPOINT = "checkpoint.pt"
 EVAL_METRICS = ("success", "success_final", "return", "toggles_per_episode", "saturated_actions", "dead_tanh_fraction",
                 "median_abs_pre_tanh")
 # |a| at which an action counts as at its limit in `saturated_actions` (the tanh output, not yet exactly 1)
@@ -106,22 +105,6 @@ def run_episodes(env, agent, explore: bool, warmup_movements: int = 0,
         "noise_on_actions_fraction": on_actions.float().mean().item(),
     }
     return episode, stats
-
-
-def save_checkpoint(path: Path, agent, buffer, env, counters: dict) -> None:
-    """Atomic: a kill during the write leaves the previous checkpoint intact."""
-    state = {"agent": agent.state_dict(), "buffer": buffer.state_dict(), "env_rng": env.rng_state(), "counters": counters}
-    tmp = path.with_suffix(".tmp")
-    torch.save(state, tmp)
-    os.replace(tmp, path)
-
-
-def load_checkpoint(path: Path, agent, buffer, env) -> dict:
-    state = torch.load(path, weights_only=False)
-    agent.load_state_dict(state["agent"])
-    buffer.load_state_dict(state["buffer"])
-    env.set_rng_state(state["env_rng"])
-    return state["counters"]
 
 
 class RoundUpdates:
@@ -230,6 +213,7 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
             if counters["evaluated_round"] != round_index:
                 _, evaluation = run_episodes(env, agent, explore=False)
                 tracker.log_metrics({f"eval/{k}": evaluation[k] for k in EVAL_METRICS}, step=counters["episodes"])
+                tracker.log_running_score(counters["episodes"])
                 counters.update(round=round_index, evaluated_round=round_index)
                 save_checkpoint(checkpoint, agent, buffer, env, counters)
                 show_progress(progress, evaluation, speed)
