@@ -1,0 +1,239 @@
+"""The bridge from `preset=reference` (TD3 as Fujimoto et al. 2018 and SB3 ship it) to the thesis's TD3, one
+difference at a time: which of the thesis's choices make TD3's policy saturate, and how often.
+
+    .venv/bin/python bench/td3_bridge.py [--world cartpole|arm|both] [--rows r1,r2] [--seeds 0-7]
+        [--mode alone|cumulative|both] [--dry-run]      # run what has not finished (resumable)
+    .venv/bin/python bench/td3_bridge.py --table-only     # bench/results/td3_bridge/table.md from what finished
+
+Each difference (ROWS) is switched alone on top of `preset=reference`, and cumulatively (every row up to it),
+8 seeds each, to 400 episodes, evaluated after every round of 40 episodes. Worlds: dm_control cartpole-balance
+(action repeat 4) and the arm-and-buttons world with `agent=td3 target=one_step` (section 6.4.1, 1-step TD).
+The cumulative chain ends at the thesis preset itself (the table says whether its resolved config equals
+`preset=thesis`'s); policy LR 1e-4 (Table 6.1's remedy) is a separate row, alone and on top of the chain.
+
+Per row: the fraction of seeds whose policy is saturated (more than half the greedy actions' components
+saturated) at 40, 160 and 400 episodes, measured by eval/dead_tanh_fraction (float32 tanh exactly +-1), or by
+eval/saturated_actions (|a| >= 0.99) for runs without it (the table says which), and the final return
+(cartpole) or success (arm). "SB3 itself on that schedule" is SB3's TD3 (bench/peer_td3.py's settings) with
+train_freq = 40 episodes and the gradient steps of the platform's round (40 x T x 8 / 256), on the platform's
+world through bench/peer_td3.PlatformWorld; its per-seed curves go to bench/results/td3_bridge/sb3/<world>/.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from study import (ROOT, Row, evaluations, fraction, is_finished, planned, resolved, run_rows,  # noqa: E402
+                   saturation_metric, SATURATED, seeds_from, value_at)
+
+RESULTS = ROOT / "bench" / "results" / "td3_bridge"
+EPISODES = 400
+CHECKPOINTS = (40, 160, 400)  # episodes at which saturation is counted
+EXPERIMENT = "td3-bridge"
+
+WORLDS = {
+    "cartpole": {"overrides": ["env=dmc", "env.task=cartpole-balance", "env.action_repeat=4", "target=one_step"],
+                 "score": "return", "episode_steps": 250},
+    "arm": {"overrides": ["env=arm_buttons", "agent=td3", "target=one_step", "env.num_threads=1"],
+            "score": "success", "episode_steps": 150},
+}
+COMMON = ["preset=reference", f"budget.episodes={EPISODES}", "budget.eval_every_rounds=1", "threads=1", "progress=false",
+          f"tracking.experiment={EXPERIMENT}"]
+
+# The thesis's value of each difference (conf/preset/thesis.yaml, the facts file), in the issue's order.
+# "network=mlp" keeps the reference's init unless the glorot row is on too (compose() pins it).
+ROWS = [
+    Row("rounds", "the round schedule (40 episodes, then all updates)", ["agent.schedule=rounds"]),
+    Row("sb3_rounds", "SB3 itself on that schedule", [], note="SB3 2.9.2 TD3, train_freq 40 episodes"),
+    Row("truncated_noise", "truncated exploration noise", ["exploration.noise=truncated_normal"]),
+    Row("no_warmup", "no random warm-up", ["agent.random_warmup_steps=0"]),
+    Row("actor_round1", "actor from round 1 (not round 0)", ["agent.actor_first_round=1"]),
+    Row("glorot", "glorot-uniform init", ["network.init=glorot_uniform"]),
+    Row("thesis_networks", "bottleneck policy, 4x500 critics (network=mlp)", ["network=mlp"]),
+    Row("huber", "Huber critic loss", ["agent.critic_loss=huber"]),
+    Row("gamma_tau_smoothing", "thesis gamma 0.965, tau 0.01, smoothing truncated N(0, 0.01)",
+        ["agent.gamma=0.965", "agent.tau=0.01", "agent.target_smoothing_std=0.01", "agent.target_smoothing_noise=truncated_normal"]),
+    Row("actor_mean_critics", "actor loss on the mean of both critics", ["agent.actor_critics=mean"]),
+    Row("target_every_step", "target updates after every critic step", ["agent.target_update=every_step"]),
+    Row("policy_lr_1e-4", "policy LR 1e-4 (vs 1e-3)", ["network.policy_lr=0.0001"]),
+    Row("rest", "the rest of the thesis preset",
+        ["buffer=cycling", "target.timing=insertion", "target.flag=current", "target.alpha=soft", "exploration.p_explore=0.1",
+         "exploration.action_std=0.5", "agent.actor_schedule=every_other_round", "agent.actor_loss_reduction=sum",
+         "agent.optimizer=keras_adam", "agent.clip_smoothed_action=false"],
+        note="cycling buffer, targets at insertion, p_explore 0.1, std 0.5, actor every other round, summed actor loss, "
+             "Keras Adam, unclipped smoothed action"),
+]
+NOT_IN_CHAIN = ("sb3_rounds", "policy_lr_1e-4")  # SB3 is not a platform option; the thesis preset keeps LR 1e-3
+
+
+def compose(row_ids: list[str]) -> list[str]:
+    """The overrides of the reference with these rows switched to the thesis's values."""
+    overrides = [o for row in ROWS if row.id in row_ids for o in row.overrides]
+    if "thesis_networks" in row_ids and "glorot" not in row_ids:
+        overrides.append("network.init=torch_default")  # network=mlp's own default is glorot_uniform
+    return overrides
+
+
+def configurations(mode: str, selected: list[str] | None) -> list[Row]:
+    """Rows alone (`alone:<id>`) and the cumulative chain (`cumulative:<id>`: every chain row up to <id>)."""
+    rows = [Row("reference", "preset=reference", [])]
+    chain = [row.id for row in ROWS if row.id not in NOT_IN_CHAIN]
+    if mode in ("alone", "both"):
+        rows += [Row(f"alone:{r.id}", f"+ {r.label}", compose([r.id]), note=r.note) for r in ROWS]
+    if mode in ("cumulative", "both"):
+        rows += [Row(f"cumulative:{rid}", f"+ ... + {next(r.label for r in ROWS if r.id == rid)}", compose(chain[:i + 1]),
+                     note=next(r.note for r in ROWS if r.id == rid))
+                 for i, rid in enumerate(chain)]
+        rows.append(Row("cumulative:policy_lr_1e-4", "the whole chain + policy LR 1e-4", compose(chain + ["policy_lr_1e-4"])))
+    if selected:
+        rows = [r for r in rows if r.id in selected or r.id.split(":")[-1] in selected]
+    return rows
+
+
+def world_overrides(world: str) -> list[str]:
+    return [*COMMON, *WORLDS[world]["overrides"]]
+
+
+# ------------------------------------------------------------------------------------- SB3 on the rounds
+def sb3_rounds(world: str, seeds: list[int]) -> None:
+    """SB3's TD3 with the platform's round schedule: 40 episodes with a frozen policy, then the round's updates."""
+    from omegaconf import OmegaConf
+
+    from peer_td3 import PlatformWorld, run_sb3
+    from platform.build import build_env
+
+    cfg = OmegaConf.create(resolved([*world_overrides(world), "env.num_envs=1"]))
+    uses, batch = cfg.agent.critic_uses_per_item, cfg.agent.batch_size
+    steps = WORLDS[world]["episode_steps"]
+    gradient_steps = round(40 * steps * uses / batch)
+    import torch
+
+    torch.set_num_threads(1)
+    for seed in seeds:
+        path = RESULTS / "sb3" / world / f"seed{seed}.json"
+        if path.exists() and json.loads(path.read_text()).get("finished"):
+            print(f"sb3_rounds {world} seed {seed}: finished", flush=True)
+            continue
+        result = run_sb3(PlatformWorld(build_env(cfg, seed=seed)), PlatformWorld(build_env(cfg, seed=seed + 10_000)), seed,
+                         EPISODES, 40, path, eval_episodes=40,
+                         model_overrides={"train_freq": (40, "episode"), "gradient_steps": gradient_steps},
+                         record={"world": world, "gradient_steps_per_round": gradient_steps})
+        print(f"sb3_rounds {world} seed {seed}: {result['updates']} updates, {result['wall_s']:.0f} s", flush=True)
+
+
+# ------------------------------------------------------------------------------------------------ table
+def summarize(evals_per_seed: list[list[dict]], score: str) -> dict:
+    names = {saturation_metric(e) for e in evals_per_seed if e}
+    name = "dead_tanh_fraction" if names == {"dead_tanh_fraction"} else "saturated_actions"
+    cells = {}
+    for episodes in CHECKPOINTS:
+        values = [value_at(e, episodes, name) for e in evals_per_seed]
+        cells[episodes] = fraction([None if v is None else v > SATURATED for v in values])
+    finals = [value_at(e, EPISODES, score) for e in evals_per_seed]
+    finals = [f for f in finals if f is not None]
+    final = (f"{sum(finals) / len(finals):.1f}" if score == "return" else f"{100 * sum(finals) / len(finals):.1f}%") if finals else "-"
+    return {"metric": name if names else "-", "saturated": cells, "final": final, "seeds": len(finals)}
+
+
+def sb3_evaluations(world: str) -> list[list[dict]]:
+    folder = RESULTS / "sb3" / world
+    runs = [json.loads(p.read_text()) for p in sorted(folder.glob("seed*.json"))] if folder.exists() else []
+    return [r["curve"] for r in runs if r.get("finished")]
+
+
+def chain_equals_thesis(world: str) -> str:
+    """Whether the whole cumulative chain resolves to the thesis preset's config (keys that differ, if any)."""
+    chain = [row.id for row in ROWS if row.id not in NOT_IN_CHAIN]
+    try:
+        mine = resolved([*world_overrides(world), *compose(chain)])
+        thesis = resolved([*world_overrides(world), "preset=thesis"])
+    except Exception as error:  # the options are not all in this checkout yet
+        return f"not checked ({type(error).__name__}: {str(error).splitlines()[0]})"
+    mine.pop("preset", None), thesis.pop("preset", None)
+
+    def flat(d, prefix=""):
+        out = {}
+        for k, v in d.items():
+            out.update(flat(v, f"{prefix}{k}.") if isinstance(v, dict) else {f"{prefix}{k}": v})
+        return out
+
+    a, b = flat(mine), flat(thesis)
+    differ = {k: (a.get(k), b.get(k)) for k in set(a) | set(b) if a.get(k) != b.get(k)}
+    return "yes" if not differ else "no: " + ", ".join(f"{k} chain={v[0]!r} thesis={v[1]!r}" for k, v in sorted(differ.items()))
+
+
+def table(worlds: list[str], seeds: list[int]) -> str:
+    lines = ["# The bridge from preset=reference to the thesis's TD3", "",
+             f"Built by `.venv/bin/python bench/td3_bridge.py --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
+             "from the finished runs (MLflow experiment `td3-bridge`, run dirs `runs/td3-bridge/<run key>/`).",
+             f"Saturated: more than {SATURATED:.0%} of the greedy policy's action components saturated at that evaluation, "
+             "measured by the metric column (dead_tanh_fraction: float32 tanh exactly +-1; saturated_actions: |a| >= 0.99).",
+             f"Final: eval return (cartpole) or eval success (arm) at {EPISODES} episodes, mean over the seeds.", ""]
+    for world in worlds:
+        score = WORLDS[world]["score"]
+        lines += [f"## {world}: `{' '.join(WORLDS[world]['overrides'])}`", "",
+                  f"Chain ends at `preset=thesis`: {chain_equals_thesis(world)}", "",
+                  "| configuration | seeds | sat. @40 | sat. @160 | sat. @400 | final | metric | note |", "|---|---|---|---|---|---|---|---|"]
+        for row in configurations("both", None):
+            if row.id == "alone:sb3_rounds":
+                evals = sb3_evaluations(world)
+            else:
+                evals = []
+                for seed in seeds:
+                    try:
+                        _, run_dir = planned([*world_overrides(world), *row.overrides, f"seed={seed}"])
+                    except Exception as error:
+                        evals = None
+                        note = f"not composable here: {str(error).splitlines()[0][:80]}"
+                        break
+                    if is_finished(run_dir):
+                        evals.append(evaluations(run_dir))
+            if evals is None:
+                lines.append(f"| {row.label} | 0 | | | | | | {note} |")
+                continue
+            s = summarize(evals, score)
+            short = f"{s['seeds']} of {len(seeds)}" if s["seeds"] < len(seeds) else str(s["seeds"])
+            lines.append(f"| {row.label} | {short} | {s['saturated'][40]} | {s['saturated'][160]} | {s['saturated'][400]} | "
+                         f"{s['final']} | {s['metric']} | {row.note} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    global EPISODES, RESULTS
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--world", choices=[*WORLDS, "both"], default="both")
+    parser.add_argument("--rows", type=lambda s: s.split(","), help="row ids (e.g. rounds,glorot or alone:glorot)")
+    parser.add_argument("--seeds", default="0-7", type=seeds_from)
+    parser.add_argument("--mode", choices=["alone", "cumulative", "both"], default="both")
+    parser.add_argument("--episodes", type=int, default=EPISODES, help="training episodes (fewer: a smoke check of the script)")
+    parser.add_argument("--base-preset", default="reference", help="the preset the rows start from (another: a smoke check)")
+    parser.add_argument("--out", type=Path, default=RESULTS, help="where table.md, the SB3 curves and the logs go")
+    parser.add_argument("--dry-run", action="store_true", help="print the runs that would start")
+    parser.add_argument("--table-only", action="store_true")
+    args = parser.parse_args()
+    os.chdir(ROOT)
+    worlds = list(WORLDS) if args.world == "both" else [args.world]
+    COMMON[COMMON.index(f"budget.episodes={EPISODES}")] = f"budget.episodes={args.episodes}"
+    COMMON[COMMON.index("preset=reference")] = f"preset={args.base_preset}"
+    EPISODES, RESULTS = args.episodes, args.out
+    if not args.table_only:
+        for world in worlds:
+            rows = configurations(args.mode, args.rows)
+            run_rows([r for r in rows if r.id != "alone:sb3_rounds"], args.seeds, world_overrides(world),
+                     ROOT / "bench" / "logs" / f"td3_bridge_{world}.log", dry_run=args.dry_run)
+            if any(r.id == "alone:sb3_rounds" for r in rows) and not args.dry_run:
+                sb3_rounds(world, args.seeds)
+    text = table(worlds, args.seeds)
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    (RESULTS / "table.md").write_text(text + "\n")
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
