@@ -143,10 +143,11 @@ def saturation_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
                     cells[c].append(flag)
                 never.append(since is not None and since == first)
                 failed.append(mean_success is not None and mean_success <= FAILED)
+            state = "finished" if finished else f"{evals[-1]['episodes'] if evals else 0} episodes so far"
             marks = " | ".join("-" if f is None else ("yes" if f else "no") for f in flags)
             per_seed.append(f"| {row.id} | {seed} | {marks} | {since if since is not None else '-'} | "
                             f"{'-' if mean_success is None else f'{100 * mean_success:.1f}%'} | "
-                            f"{'finished' if finished else f'{evals[-1]['episodes'] if evals else 0} episodes so far'} |")
+                            f"{state} |")
         count = f"{len(done)} of {row.seeds}" if len(done) < row.seeds else str(len(done))
         summary.append(f"| {row.label} | {count} | " + " | ".join(fraction(cells[c]) for c in checkpoints)
                        + f" | {fraction(never)} | {fraction(failed)} | {name if done else '-'} |")

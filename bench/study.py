@@ -120,11 +120,19 @@ def fraction(flags: list[bool | None]) -> str:
 
 
 def run_rows(rows: list[Row], seeds: list[int], common: list[str], log: Path, dry_run: bool = False) -> None:
-    """Every (row, seed) run not finished yet, one after another; unfinished ones resume from their checkpoints."""
+    """Every (row, seed) run not finished yet, one after another; unfinished ones resume from their checkpoints.
+    A row that does not compose in this checkout (an option not in it) is reported and skipped; the others run,
+    then the call fails naming the skipped rows."""
+    skipped = []
     for row in rows:
         for seed in [s for s in seeds if s < row.seeds]:
             overrides = [*common, *row.overrides, f"seed={seed}"]
-            key, run_dir = planned(overrides)
+            try:
+                key, run_dir = planned(overrides)
+            except Exception as error:
+                print(f"{row.id}: not composable here, skipped: {str(error).splitlines()[0]}", flush=True)
+                skipped.append(row.id)
+                break
             if is_finished(run_dir):
                 print(f"{row.id} seed {seed}: finished ({key})", flush=True)
                 continue
@@ -133,3 +141,5 @@ def run_rows(rows: list[Row], seeds: list[int], common: list[str], log: Path, dr
                 continue
             wall = run_cli(overrides, log)
             print(f"{row.id} seed {seed}: {key} done in {wall:.0f} s", flush=True)
+    if skipped and not dry_run:
+        raise SystemExit(f"rows not composable in this checkout: {', '.join(skipped)}")

@@ -1,0 +1,88 @@
+"""The study scripts' own logic: the gymnasium view of the platform's world that SB3 trains on, the IQM, the
+saturation bookkeeping read from metrics.jsonl, and how the bridge composes its rows."""
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from tensordict import TensorDict
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+
+import study  # noqa: E402
+import td3_bridge  # noqa: E402
+import saturation_study  # noqa: E402
+
+
+def test_platform_world_is_the_platform_env():
+    """SB3's env (PlatformWorld) steps exactly like DMCBatchEnv with one world: same observations and rewards
+    for the same actions, truncated (not terminated) after episode_steps, and a valid gymnasium.Env."""
+    pytest.importorskip("gymnasium")
+    from gymnasium.utils.env_checker import check_env
+
+    from components.envs.dmc import DMCBatchEnv
+    from peer_td3 import dmc_world
+
+    world = dmc_world("cartpole-balance", seed=3, action_repeat=4)
+    check_env(world, skip_render_check=True)
+    world = dmc_world("cartpole-balance", seed=3, action_repeat=4)
+    direct = DMCBatchEnv("cartpole-balance", num_envs=1, seed=3, action_repeat=4)
+    actions = np.random.default_rng(0).uniform(-1, 1, (world.episode_steps, 1)).astype(np.float32)
+    observation, _ = world.reset()
+    td = direct.reset()
+    assert np.array_equal(observation, td["observation"][0].numpy())
+    for t, action in enumerate(actions):
+        observation, reward, terminated, truncated, _ = world.step(action)
+        td = direct.step(TensorDict(action=torch.from_numpy(action)[None], batch_size=[1]))["next"]
+        assert np.array_equal(observation, td["observation"][0].numpy())
+        assert reward == pytest.approx(float(td["reward"][0, 0]))
+        assert not terminated and truncated == (t == world.episode_steps - 1)
+    assert world.episode_steps == 250
+
+
+def test_iqm_and_ci():
+    pytest.importorskip("gymnasium")
+    from peer_td3 import final_score, iqm, iqm_ci
+
+    assert iqm([1, 2, 3, 4, 100]) == pytest.approx(3.0)  # drops 1 and 100, mean of 2, 3, 4
+    assert iqm([4, 1, 3, 2]) == pytest.approx(2.5)       # middle two
+    point, low, high, _ = iqm_ci([10, 12, 11, 13, 12])
+    assert low <= point <= high and 10 <= low and high <= 13
+    curve = [{"episodes": e, "return": r} for e, r in [(0, 0.0), (80, 5.0), (90, 7.0), (100, 9.0)]]
+    assert final_score(curve, 100) == pytest.approx(8.0)  # evaluations at >= 90 episodes
+
+
+def test_saturation_bookkeeping(tmp_path):
+    lines = [{"step": 0, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.1}},
+             {"step": 40, "metrics": {"train/critic_loss": 1.0}},
+             {"step": 40, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.9}},
+             {"step": 80, "metrics": {"eval/success": 0.2, "eval/saturated_actions": 0.3}},
+             {"step": 120, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.8}},
+             {"step": 160, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 1.0}}]
+    (tmp_path / "metrics.jsonl").write_text("\n".join(json.dumps(line) for line in lines))
+    evals = study.evaluations(tmp_path)
+    assert [e["episodes"] for e in evals] == [0, 40, 80, 120, 160]
+    assert study.saturation_metric(evals) == "saturated_actions"  # no dead_tanh_fraction in these runs
+    assert study.value_at(evals, 80, "saturated_actions") == 0.3 and study.value_at(evals, 100, "success") is None
+    assert study.saturated_since(evals, "saturated_actions") == 120  # left saturation at 80, back from 120 on
+    assert study.fraction([True, False, None, True]) == "2/3"
+    assert study.seeds_from("0-2,5") == [0, 1, 2, 5]
+
+
+def test_bridge_rows_compose_as_intended():
+    # network=mlp defaults to glorot-uniform, so alone it is pinned to the reference's init; with the glorot row it is not
+    assert td3_bridge.compose(["thesis_networks"]) == ["network=mlp", "network.init=torch_default"]
+    assert td3_bridge.compose(["glorot", "thesis_networks"]) == ["network.init=glorot_uniform", "network=mlp"]
+    rows = td3_bridge.configurations("both", None)
+    chain = [r for r in rows if r.id.startswith("cumulative:")]
+    assert len(chain) == len(td3_bridge.ROWS) - len(td3_bridge.NOT_IN_CHAIN) + 1  # + the chain with policy LR 1e-4
+    assert "network.policy_lr=0.0001" not in chain[-2].overrides and "network.policy_lr=0.0001" in chain[-1].overrides
+    assert [r.id for r in td3_bridge.configurations("alone", ["glorot"])] == ["alone:glorot"]
+
+
+def test_saturation_study_rows():
+    rows = saturation_study.saturation_rows("from_new")
+    assert [r.seeds for r in rows[:2]] == [16, 16] and rows[2].overrides == ["agent.actor_first_round=0"]
+    assert len(saturation_study.saturation_rows("both")) == 2 + 2 * len(saturation_study.DIFFERENCES) + 1
