@@ -50,11 +50,11 @@ LEARNING_STARTS = 100
 BUFFER_SIZE = 1_000_000
 ACTION_NOISE_STD = 0.1
 
-# Per task: action repeat, training episodes, evaluation period (episodes). Budgets at which SB3 learns the
-# task (chosen from one SB3 seed per task; bench/results/peer_td3/README.md).
+# Per task: action repeat, training episodes, evaluation period (episodes): budgets at which SB3 learns the task,
+# chosen from one SB3 seed per task (bench/results/peer_td3/README.md says which are confirmed).
 TASKS = {
     "cartpole-balance": {"action_repeat": 4, "episodes": 40, "eval_every": 4},
-    "point_mass-easy": {"action_repeat": 4, "episodes": 40, "eval_every": 4},
+    "point_mass-easy": {"action_repeat": 4, "episodes": 200, "eval_every": 10},
     "walker-walk": {"action_repeat": 4, "episodes": 40, "eval_every": 4},
 }
 
@@ -182,7 +182,9 @@ def run_sb3(world: PlatformWorld, eval_world: PlatformWorld, seed: int, episodes
               **(record or {}), "curve": [], "finished": False}
 
     def log_evaluation(episodes_done: int) -> None:
+        recent = [info["r"] for info in list(model.ep_info_buffer or [])[-eval_every:]] if episodes_done else []
         result["curve"].append({"episodes": episodes_done, **evaluate(model, eval_world, eval_episodes),
+                                "train_return": float(np.mean(recent)) if recent else None,  # the last eval_every episodes, with noise
                                 "updates": int(model._n_updates), "env_steps": int(model.num_timesteps),
                                 "wall_s": round(time.perf_counter() - started, 1)})
         write_json(path, result)
@@ -281,14 +283,15 @@ def settings_mismatches(overrides: list[str]) -> dict:
     return {key: lookup(config, key) for key, want in REFERENCE_EXPECTED.items() if lookup(config, key) != want}
 
 
-def platform_run(overrides: list[str], experiment_dir: str) -> tuple[str, Path, float]:
-    """One CLI run (resumes or skips by run key); returns its key, run directory and wall-clock seconds."""
+def platform_run(overrides: list[str]) -> tuple[str, Path, float, bool]:
+    """One CLI run (resumes or skips by run key); returns its key, run directory, wall-clock seconds and whether
+    it had already finished (then nothing trained)."""
     started = time.perf_counter()
     proc = subprocess.run([sys.executable, "-m", "platform", *overrides], cwd=ROOT, capture_output=True, text=True)
     if proc.returncode:
         raise RuntimeError(f"platform run failed ({' '.join(overrides)}):\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
     match = re.search(r"^run (\w+)(?::| already finished \() ?([^\s)]+)", proc.stdout, re.M)
-    return match.group(1), Path(match.group(2)), time.perf_counter() - started
+    return match.group(1), Path(match.group(2)), time.perf_counter() - started, "already finished" in match.group(0)
 
 
 def platform_curve(run_dir: Path, metric: str = "eval/return") -> list[dict]:
@@ -311,15 +314,15 @@ def platform_side(args) -> None:
             mismatches = settings_mismatches(overrides)
             if mismatches and not args.allow_mismatch:
                 raise SystemExit(f"preset=reference is not SB3's TD3 here: {mismatches} (--allow-mismatch runs anyway)")
-            key, run_dir, wall = platform_run(overrides, "peer-td3")
+            key, run_dir, wall, skipped = platform_run(overrides)
             summary = json.loads((run_dir / "finished.json").read_text())
             curve = platform_curve(run_dir)
             previous = json.loads(path.read_text()) if path.exists() else {}
             result = {"side": "platform", "task": task, "seed": seed, "episodes": episodes, "eval_every": eval_every,
                       "command": "python -m platform " + " ".join(overrides), "run_key": key, "run_dir": str(run_dir.relative_to(ROOT)),
                       "settings_mismatches": mismatches, "curve": curve, "updates": summary["updates"],
-                      # a skipped (already finished) run keeps the wall-clock of the run that trained it
-                      "wall_s": previous.get("wall_s") if "already finished" in str(wall) else round(wall, 1),
+                      # an already finished run keeps the wall-clock recorded when it trained (None if none was)
+                      "wall_s": previous.get("wall_s") if skipped else round(wall, 1),
                       "final_return": final_score(curve, episodes), "finished": True}
             write_json(path, result)
             print(f"platform {task} seed {seed}: final {result['final_return']:.1f}, {result['updates']} updates, "
