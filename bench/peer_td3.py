@@ -38,7 +38,6 @@ sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: thi
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
-from tensordict import TensorDict  # noqa: E402
 
 from components.envs.dmc import DMCBatchEnv  # noqa: E402
 
