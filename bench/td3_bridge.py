@@ -15,8 +15,10 @@ Per row: the fraction of seeds whose policy is saturated (more than half the gre
 saturated) at 40, 160 and 400 episodes, measured by eval/dead_tanh_fraction (float32 tanh exactly +-1), or by
 eval/saturated_actions (|a| >= 0.99) for runs without it (the table says which), and the final return
 (cartpole) or success (arm). "SB3 itself on that schedule" is SB3's TD3 (bench/peer_td3.py's settings) with
-train_freq = 40 episodes and the gradient steps of the platform's round (40 x T x 8 / 256), on the platform's
-world through bench/peer_td3.PlatformWorld; its per-seed curves go to bench/results/td3_bridge/sb3/<world>/.
+train_freq = 40 episodes, the gradient steps of the platform's round (40 x T x 8 / 256, rounded) and the
+reference's warm-up (agent.random_warmup_steps control steps of 40 worlds, as SB3's learning_starts), on the
+platform's world through bench/peer_td3.PlatformWorld, evaluated on 40 episodes after every round as the platform
+is; its per-seed curves go to bench/results/td3_bridge/sb3/<world>/.
 """
 from __future__ import annotations
 
@@ -34,6 +36,7 @@ from study import (ROOT, Row, evaluations, fraction, is_finished, planned, resol
 RESULTS = ROOT / "bench" / "results" / "td3_bridge"
 EPISODES = 400
 CHECKPOINTS = (40, 160, 400)  # episodes at which saturation is counted
+ROUND_EPISODES = 40  # the platform's worlds per round (env.num_envs), and SB3's rollout on the round schedule
 EXPERIMENT = "td3-bridge"
 
 WORLDS = {
@@ -109,8 +112,9 @@ def sb3_rounds(world: str, seeds: list[int]) -> None:
 
     cfg = OmegaConf.create(resolved([*world_overrides(world), "env.num_envs=1"]))
     uses, batch = cfg.agent.critic_uses_per_item, cfg.agent.batch_size
-    steps = WORLDS[world]["episode_steps"]
-    gradient_steps = round(40 * steps * uses / batch)
+    gradient_steps = round(ROUND_EPISODES * WORLDS[world]["episode_steps"] * uses / batch)
+    # the reference's warm-up counts control steps of the 40-world batch; SB3 counts env steps
+    learning_starts = cfg.agent.random_warmup_steps * ROUND_EPISODES
     import torch
 
     torch.set_num_threads(1)
@@ -120,8 +124,9 @@ def sb3_rounds(world: str, seeds: list[int]) -> None:
             print(f"sb3_rounds {world} seed {seed}: finished", flush=True)
             continue
         result = run_sb3(PlatformWorld(build_env(cfg, seed=seed)), PlatformWorld(build_env(cfg, seed=seed + 10_000)), seed,
-                         EPISODES, 40, path, eval_episodes=40,
-                         model_overrides={"train_freq": (40, "episode"), "gradient_steps": gradient_steps},
+                         EPISODES, ROUND_EPISODES, path, eval_episodes=ROUND_EPISODES,
+                         model_overrides={"train_freq": (ROUND_EPISODES, "episode"), "gradient_steps": gradient_steps,
+                                          "learning_starts": learning_starts},
                          record={"world": world, "gradient_steps_per_round": gradient_steps})
         print(f"sb3_rounds {world} seed {seed}: {result['updates']} updates, {result['wall_s']:.0f} s", flush=True)
 
