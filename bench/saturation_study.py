@@ -68,7 +68,6 @@ DIFFERENCES = [
     ("agent.optimizer", "keras_adam", "torch_adam"),
     ("agent.clip_smoothed_action", "false", "true"),
     ("exploration.noise_norm", "after_clip", "before_clip"),
-    ("network.init", "glorot_uniform", "torch_default"),
 ]
 
 # The thesis's numbers for the curve configurations: Table 6.1 (mean success over 100000 episodes, 10 runs,
