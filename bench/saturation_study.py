@@ -33,7 +33,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from study import (ROOT, Row, SATURATED, evaluations, fraction, is_finished, planned, run_rows,  # noqa: E402
+import yaml  # noqa: E402
+from study import (ROOT, Row, SATURATED, evaluations, fraction, is_finished, planned, resolved, run_rows,  # noqa: E402
                    saturated_since, saturation_metric, seeds_from, value_at)
 
 RESULTS = ROOT / "bench" / "results" / "saturation_study"
@@ -53,8 +54,9 @@ CURVES = {
     "block": 4000,
 }
 
-# (key, original code's value = the thesis preset's default, previous platform value); the facts file's
-# "Details read from the original code". The actor's first round first: the one expected to matter most.
+# (key, original code's value, previous platform value); the facts file's "Details read from the original code".
+# The actor's first round first: the one expected to matter most. A key whose value the new default does not
+# change (the world keeps gravity compensation on) gets no row (`differs`).
 DIFFERENCES = [
     ("agent.actor_first_round", "1", "0"),
     ("env.buttons", "sensor", "mechanical"),
@@ -80,14 +82,27 @@ THESIS_CURVES = {
 }
 
 
+def differs(base: list[str], key: str, value: str) -> bool:
+    """Whether setting `key=value` changes the config composed from `base` (the new default keeps some previous
+    values, e.g. gravity compensation; such a row would only repeat its base). True where it cannot be composed."""
+    try:
+        config = resolved([*SATURATION["common"], *base])
+    except Exception:
+        return True
+    for part in key.split("."):
+        config = config.get(part) if isinstance(config, dict) else None
+    return config != yaml.safe_load(value)
+
+
 def saturation_rows(direction: str) -> list[Row]:
     rows = [Row("new_default", "new default (original code's world and learner)", [], seeds=16),
             Row("previous_defaults", "previous world and agent (experiment=previous_defaults)", ["experiment=previous_defaults"], seeds=16)]
     if direction in ("from_new", "both"):
-        rows += [Row(f"without:{key}", f"new default, {key}={previous}", [f"{key}={previous}"]) for key, _, previous in DIFFERENCES]
+        rows += [Row(f"without:{key}", f"new default, {key}={previous}", [f"{key}={previous}"])
+                 for key, _, previous in DIFFERENCES if differs([], key, previous)]
     if direction in ("from_previous", "both"):
         rows += [Row(f"only:{key}", f"previous defaults, {key}={original}", ["experiment=previous_defaults", f"{key}={original}"])
-                 for key, original, _ in DIFFERENCES]
+                 for key, original, _ in DIFFERENCES if differs(["experiment=previous_defaults"], key, original)]
     rows.append(Row("p_explore_1", "new default, p_explore 1.0", ["exploration.p_explore=1.0"]))
     return rows
 

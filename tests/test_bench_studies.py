@@ -85,4 +85,9 @@ def test_bridge_rows_compose_as_intended():
 def test_saturation_study_rows():
     rows = saturation_study.saturation_rows("from_new")
     assert [r.seeds for r in rows[:2]] == [16, 16] and rows[2].overrides == ["agent.actor_first_round=0"]
-    assert len(saturation_study.saturation_rows("both")) == 2 + 2 * len(saturation_study.DIFFERENCES) + 1
+    # a row that sets a key to the value its base already has would only repeat the base
+    assert saturation_study.differs([], "agent.actor_first_round", "0")       # the thesis preset's is 1
+    assert not saturation_study.differs([], "agent.actor_first_round", "1")
+    assert not saturation_study.differs(["experiment=previous_defaults"], "agent.actor_first_round", "0")
+    both = saturation_study.saturation_rows("both")
+    assert len(both) <= 2 + 2 * len(saturation_study.DIFFERENCES) + 1 and both[-1].overrides == ["exploration.p_explore=1.0"]
