@@ -2,6 +2,9 @@
 one-node cluster on loopback that the test setup starts (tests/slurm_cluster.py)."""
 import importlib.util
 import json
+import os
+import re
+import signal
 import subprocess
 import sys
 import sysconfig
@@ -15,7 +18,7 @@ import slurm_cluster
 from mlflow import MlflowClient
 
 from platform.build import ConfigError
-from platform.launch import launch, local_tracking_server, submitit_executor, validate_launcher, wait_for_slurm
+from platform.launch import free_port, launch, local_tracking_server, submitit_executor, validate_launcher, wait_for_slurm
 from platform.run import run_identity
 from platform.sweep import compose_run, run_sweep
 
@@ -72,7 +75,15 @@ def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
            "launcher=slurm launcher.timeout_min=1.5": "launcher.timeout_min: expected a positive int",
            "launcher=slurm launcher.partition=''": "launcher.partition: expected a partition name",
            "launcher=slurm launcher.tracking_host=0.0.0.0": "launcher.tracking_host: expected an address",
-           "launcher.name=pbs": "launcher: unknown launcher 'pbs'"}
+           "launcher.name=pbs": "launcher: unknown launcher 'pbs'",
+           "launcher=slurm +launcher.acount=myproject": "launcher.acount: not a key of launcher slurm",
+           "launcher=slurm launcher.exclusive=yes": "launcher.exclusive: expected true or false",
+           "launcher=slurm launcher.gpus_per_node=-1": "launcher.gpus_per_node: expected a non-negative int",
+           "launcher=slurm launcher.qos=''": "launcher.qos: expected a qos name or null",
+           "launcher=slurm +launcher.additional_parameters.account=p": "launcher.additional_parameters.account: set it through its own launcher key",
+           "launcher=slurm launcher.tracking_port=80": "launcher.tracking_port: expected a port in 1024-65535",
+           "launcher=slurm launcher.detach=1": "launcher.detach: expected true or false",
+           "launcher=submitit_local launcher.python=''": "launcher.python: expected the command"}
     for overrides, message in bad.items():
         with pytest.raises(ConfigError, match=f"^{message}"):
             validate_launcher(compose_run(overrides.split()).launcher)
@@ -83,6 +94,40 @@ def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
                          cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 2
     assert out.stderr.strip().splitlines() == ["config error: launcher: no 'pbs' in conf/launcher/ (available: local, slurm, submitit_local)"]
+    mistyped = subprocess.run([sys.executable, "-m", "platform", "sweep=smoke_grid", "launcher=slurm", "launcher.acount=p", *where],
+                              cwd=ROOT, capture_output=True, text=True)
+    assert mistyped.returncode == 2
+    assert mistyped.stderr.strip().splitlines() == ["config error: launcher.acount: not a key of the config (+launcher.acount=... would add it)"]
+
+
+def test_sbatch_keys_reach_the_job_script(tmp_path):
+    launcher = compose_run(["launcher=slurm", "launcher.account=thesis", "launcher.qos=long", "launcher.gpus_per_node=1",
+                            "launcher.constraint=avx512", "launcher.exclusive=true", "launcher.python=/opt/wrapped/python",
+                            f"output_dir={tmp_path}"]).launcher
+    validate_launcher(launcher)
+    executor = submitit_executor(launcher, "keys")._executor
+    script = executor._make_submission_file_text("COMMAND", "0").splitlines()
+    for line in ("#SBATCH --account=thesis", "#SBATCH --qos=long", "#SBATCH --gpus-per-node=1", "#SBATCH --constraint=avx512",
+                 "#SBATCH --exclusive", f"#SBATCH --chdir={ROOT}"):
+        assert line in script
+    assert executor._submitit_command_str.startswith("/opt/wrapped/python -u -m submitit.core._submit")
+    defaults = submitit_executor(compose_run(["launcher=slurm", f"output_dir={tmp_path}"]).launcher, "keys")._executor
+    default_script = defaults._make_submission_file_text("COMMAND", "0")
+    assert not any(option in default_script for option in ("--account", "--qos", "--gpus", "--constraint", "--exclusive"))
+    assert defaults._submitit_command_str.startswith(f"{sys.executable} -u -m submitit.core._submit")
+
+
+def test_launcher_on_a_single_run_is_one_line_and_help_lists_the_commands(tmp_path):
+    for override in ("launcher=slurm", "launcher.workers=4"):
+        for mode in ([], ["-m"]):
+            out = subprocess.run([sys.executable, "-m", "platform", *mode, "budget=smoke", override, f"output_dir={tmp_path}/runs"],
+                                 cwd=ROOT, capture_output=True, text=True)
+            assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1, out.stderr
+            assert out.stderr.startswith(f"config error: launcher: '{override}' applies to sweeps only")
+    assert not (tmp_path / "runs").exists()
+    usage = subprocess.run([sys.executable, "-m", "platform", "help"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    for command in ("sweep=NAME", "status sweep=NAME", "report sweep=NAME", "list", "render run=", "help"):
+        assert f"python -m platform {command}" in usage
 
 
 @pytest.mark.slow
@@ -187,3 +232,89 @@ def test_preempted_slurm_job_is_requeued_and_resumes_from_its_checkpoint(tmp_pat
     records = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
     assert [r["step"] for r in records if "eval/success" in r["metrics"]] == [0, 4, 8, 12]  # resumed, not restarted
     assert sorted(m.step for m in client.get_metric_history(runs[0].info.run_id, "eval/success")) == [0, 4, 8, 12]
+
+
+def wait_until(condition, what: str, timeout_s: float, poll_s: float = 2):
+    deadline = time.time() + timeout_s
+    while not (value := condition()):
+        if time.time() > deadline:
+            raise AssertionError(f"{what} within {timeout_s:.0f} s")
+        time.sleep(poll_s)
+    return value
+
+
+@pytest.mark.slow
+def test_detached_slurm_sweep_outlives_its_shell_behind_credentials(tmp_path, slurm):
+    """launcher.detach=true: the sweep submits and returns; its whole session is killed right after the
+    submission, yet every run finishes, logs every metric through the credentialed tracking server and is
+    reported from another shell; a second invocation meanwhile submits nothing. The jobs' python is a
+    wrapper in launcher.python's place (as `apptainer exec ... python` would be), which records its use."""
+    used = tmp_path / "wrapper-used.log"
+    wrapper = tmp_path / "python-wrapper"
+    wrapper.write_text(f'#!/bin/sh\necho "$SLURM_JOB_ID $*" >> {used}\nexec {sys.executable} "$@"\n')
+    wrapper.chmod(0o755)
+    port = free_port()
+    command = sweep_command(tmp_path, *SLURM_RESOURCES, "launcher.detach=true", "launcher.tracking_auth=true",
+                            f"launcher.python={wrapper}", f"launcher.tracking_port={port}")
+    env = {**slurm, "PYTHONUNBUFFERED": "1"}
+    submitter = subprocess.Popen(command, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                 start_new_session=True)
+    printed = []
+    for line in submitter.stdout:
+        printed.append(line)
+        if "submitted 3 SLURM job(s)" in line:
+            break
+    os.killpg(submitter.pid, signal.SIGKILL)  # the login shell and everything in its session go away
+    submitter.wait()
+    assert "3 runs, 0 finished, 3 to run" in "".join(printed), "".join(printed)[-3000:]
+    array_id = "".join(printed).split("submitted 3 SLURM job(s) as job ")[1].split(" ")[0]
+    server_dir = tmp_path / "runs" / "smoke_grid" / "_server"
+    server = json.loads((server_dir / "server.json").read_text())
+    assert server["uri"] == f"http://127.0.0.1:{port}"
+    password = json.loads((server_dir / "credentials.json").read_text())["password"]
+    assert password not in Path(f"/proc/{server['pid']}/cmdline").read_text()
+
+    again = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True)
+    assert again.returncode == 0, again.stdout[-3000:] + again.stderr[-3000:]
+    assert re.search(r"3 runs, \d finished, 0 to run", again.stdout) and "submitted" not in again.stdout, again.stdout
+
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+
+    def children():
+        experiment = client.get_experiment_by_name("smoke_grid")
+        runs = client.search_runs([experiment.experiment_id]) if experiment else []
+        return [r for r in runs if r.data.tags.get("kind") != "sweep"]
+
+    wait_until(lambda: len(children()) == 3 and all(r.info.status == "FINISHED" for r in children()), "3 FINISHED runs", 900)
+    for child in children():  # every metric of metrics.jsonl reached MLflow through the authenticated server
+        records = (tmp_path / "runs" / "smoke_grid" / child.data.tags["run_key"] / "metrics.jsonl").read_text().splitlines()
+        for key, value in json.loads(records[-1])["metrics"].items():
+            steps = [json.loads(r)["step"] for r in records if key in json.loads(r)["metrics"]]
+            assert sorted(m.step for m in client.get_metric_history(child.info.run_id, key)) == sorted(steps), key
+        assert child.data.tags["mlflow.parentRunId"]
+
+    def array_states():
+        return subprocess.run(["squeue", "--noheader", "--array", "--states=all", "--format=%i %T", f"--jobs={array_id}"],
+                              env=slurm, capture_output=True, text=True).stdout.split()
+
+    wait_until(lambda: array_states()[1::2] == ["COMPLETED"] * 3, "the array's 3 jobs completing", 120)  # each run once
+    jobs_of_wrapper = {line.split()[0] for line in used.read_text().splitlines() if "submitit.core._submit" in line}
+    assert len(jobs_of_wrapper) == 3
+
+    shell = {k: v for k, v in os.environ.items() if not k.startswith(("SLURM", "MLFLOW"))}  # any other shell
+    run_overrides = command[command.index("sweep=smoke_grid") + 1:]
+    for subcommand in ("status", "report"):
+        out = subprocess.run([sys.executable, "-m", "platform", subcommand, "sweep=smoke_grid", *run_overrides],
+                             cwd=ROOT, env=shell, capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr[-3000:]
+    assert (tmp_path / "runs" / "smoke_grid" / "_report").is_dir()
+
+    wait_until(lambda: not (server_dir / "server.json").exists(), "the detached server stopping after the jobs", 120)
+    assert (server_dir / "credentials.json").stat().st_mode & 0o777 == 0o600
+    logs = [*(tmp_path / "runs" / "smoke_grid" / "_submitit").rglob("*"), *server_dir.glob("*.log"),
+            *(tmp_path / "runs" / "smoke_grid" / "_launch").rglob("*")]
+    assert any(path.name.endswith("_submission.sh") for path in logs)
+    for path in logs:
+        if path.is_file():
+            assert password.encode() not in path.read_bytes(), path
+    assert password not in "".join(printed) + again.stdout + again.stderr
