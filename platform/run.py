@@ -61,9 +61,12 @@ def start_from_shorter_run(cfg: DictConfig, run_dir: Path) -> str:
 
 def run_name(cfg: DictConfig, tags: dict[str, str]) -> str:
     """What the run is, as the MLflow runs table shows it: a sweep's child `AS (ada-step TD) n=3 seed0` (row,
-    varied parameter, seed), a single run `td3 ada_step arm_buttons seed0`."""
-    if "row" in tags:
+    varied parameter, seed), a single run `td3 ada_step arm_buttons seed0`; a labelled run without a varied
+    parameter `<row> seed0`."""
+    if "row" in tags and "param" in tags:
         return f"{tags['row']} {tags['param'].rsplit('.', 1)[-1]}={tags['value']} seed{cfg.seed}"
+    if "row" in tags:
+        return f"{tags['row']} seed{cfg.seed}"
     return f"{cfg.agent.name} {cfg.target.name} {cfg.env.name} seed{cfg.seed}"
 
 
