@@ -87,9 +87,19 @@ def test_the_chapter6_world_has_new_run_keys():
     assert key(*previous, "env.buttons=mechanical") == "e7e2a0d9816a983a"
 
 
-def test_demo_experiment_is_the_measured_demo_run():
-    """experiment=demo composes to the run measured in bench/results/demo_calibration (eval return 320 -> 747)."""
+def test_demo_experiment_is_reference_td3_on_cartpole():
+    """experiment=demo is the run measured over seeds in bench/results/demo_reference: preset=reference (TD3 as in
+    Fujimoto et al. 2018 and SB3) on dm_control cartpole-balance, 400 episodes."""
     cfg = composed("experiment=demo")
+    assert (cfg.preset, cfg.env.name, cfg.env.task, cfg.network.name, cfg.agent.schedule) == (
+        "reference", "dmc", "cartpole-balance", "plain", "interleaved")
+    assert (cfg.budget.episodes, cfg.tracking.experiment) == (400, "demo")
+
+
+def test_the_first_demo_is_the_measured_thesis_agent_run():
+    """experiment=demo_thesis_low_lr composes to the run measured in bench/results/demo_calibration (eval return
+    320 -> 747): the thesis's default agent, low-LR policy, with the learner of that time."""
+    cfg = composed("experiment=demo_thesis_low_lr")
     assert (cfg.env.name, cfg.env.task, cfg.network.policy_lr, cfg.tracking.experiment) == ("dmc", "cartpole-balance", 1e-4, "demo")
     assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == "a52a86b955518504"
 
