@@ -5,7 +5,8 @@
 name: smoke_optuna
 kind: optuna
 budget: smoke
-base: [agent=td3, target=ada_step, budget.episodes=16, budget.eval_every_rounds=1]
+base: [agent=td3, target=ada_step, budget.episodes=16, budget.eval_every_rounds=1,
+       agent.actor_first_round=0, agent.actor_loss_reduction=mean, agent.optimizer=torch_adam]  # the learner it was calibrated on
 metric: eval/return
 direction: maximize
 n_trials: 4
