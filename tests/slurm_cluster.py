@@ -16,6 +16,8 @@ import subprocess
 import time
 from pathlib import Path
 
+from platform.launch import stop_server
+
 DAEMONS = ("munged", "slurmctld", "slurmd")
 CLIENTS = ("sbatch", "srun", "squeue", "sinfo", "scontrol", "scancel")
 SEARCH_PATH = os.pathsep.join([os.environ.get("PATH", ""), "/usr/sbin", "/sbin"])  # daemons live in sbin
@@ -92,15 +94,6 @@ def _node_state(env: dict) -> str:
     return out.stdout.strip()
 
 
-def _stop(process: subprocess.Popen) -> None:
-    process.terminate()
-    try:
-        process.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
-
-
 @contextlib.contextmanager
 def loopback_cluster(directory: Path):
     """Start the cluster in `directory`, wait until its node is idle; yields the environment its clients need.
@@ -144,4 +137,4 @@ def loopback_cluster(directory: Path):
                 _wait_for(lambda: not subprocess.run(["squeue", "--noheader"], env=env, capture_output=True, text=True).stdout.strip(),
                           "jobs did not end after scancel", directory, timeout_s=30)
         for daemon in reversed(daemons):
-            _stop(daemon)
+            stop_server(daemon)
