@@ -110,8 +110,10 @@ def run_episodes(env, agent, explore: bool, warmup_movements: int = 0,
 class RoundUpdates:
     """The replay buffer and the learner's steps, with the counters they advance and what they logged.
 
-    The replay ratio counts the items stored after the warm-up (`learning_start_items`); no step is taken
-    before the buffer holds one batch (facts file: "training starts as soon as the buffer holds 256 items").
+    The replay ratio counts the items stored after the warm-up (`learning_start_items`), so steps start with the
+    first item past it, as in SB3; a batch drawn from fewer items repeats them. (The thesis code starts once the
+    buffer holds a batch, which its first round always does.) Waiting for a full batch instead would make the
+    interleaved schedule catch up on every step due so far in one burst on the same few items.
     """
 
     def __init__(self, agent, buffer, counters: dict, learning_start_items: int):
@@ -128,7 +130,7 @@ class RoundUpdates:
     def update(self, round_index: int) -> None:
         """The critic steps due now; the actor steps with those that `trains_actor` picks."""
         agent, counters = self.agent, self.counters
-        if len(self.buffer) < agent.batch_size:
+        if not len(self.buffer):
             return
         started = time.perf_counter()
         with torch.enable_grad():  # the interleaved schedule steps from inside the no-grad collection

@@ -25,8 +25,7 @@ OBS, GOAL, ACTION = 4, 1, 2  # tiny env dims; the networks keep the configured l
 # A smoke budget that still trains: one round of 2 episodes, evaluated before and after.
 # The actor starts in round 0 (agent.actor_first_round=0, not the thesis code's 1) so that the one round trains it.
 SMOKE = ["budget=smoke", "budget.episodes=2", "env.num_envs=2", "budget.eval_every_rounds=1", "progress=false", "threads=1",
-         "agent.actor_first_round=0",
-         "agent.batch_size=32"]  # below one round's items (2 x 30 for n = 5): no step is taken before the buffer holds a batch
+         "agent.actor_first_round=0"]
 DEFAULT_AGENT_KEYS = ("eval/success", "eval/success_final", "eval/return", "eval/saturated_actions",
                       "train/critic_loss", "train/actor_loss", "train/mean_q", "train/explore_fraction", "speed/env_steps_per_s", "speed/updates_per_s")
 HTD3_LEVEL_KEYS = tuple(f"train/{name}_{level}" for name in ("critic_loss", "actor_loss", "mean_q") for level in ("high", "low"))

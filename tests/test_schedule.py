@@ -51,10 +51,9 @@ def test_interleaved_schedule_steps_every_s_control_steps_at_the_replay_ratio(ev
     counters = {"items": 0, "updates": 0}
     steps = record_update_steps(agent, env)
     train_round(env, agent, RoundUpdates(agent, buffer, counters, learning_start_items=0), round_index=0)
-    expected = []  # by hand: after control step t (a multiple of S), the updates due for 4 t items, once 256 are stored
+    expected = []  # by hand: after control step t (a multiple of S), the updates due for the 4 t items stored
     for t in range(every, env.episode_steps + 1, every):
-        if 4 * t >= agent.batch_size:
-            expected += [t] * (math.ceil(8 * 4 * t / 256) - len(expected))
+        expected += [t] * (math.ceil(8 * 4 * t / 256) - len(expected))
     assert steps == expected
     assert counters == {"items": 4 * env.episode_steps, "updates": math.ceil(8 * 4 * env.episode_steps / 256)}
     env.close()
