@@ -157,13 +157,15 @@ def train_round(env, agent, learner: RoundUpdates, round_index: int) -> dict[str
     if agent.schedule == "interleaved":
         stored = {"movements": 0}
 
-        def after_movement(record: EpisodeRecord, m: int) -> None:
+        def store_and_step(record: EpisodeRecord, m: int) -> None:
             if stores_each_movement(agent):
                 learner.store(record.episode(stored["movements"], m + 1))
                 stored["movements"] = m + 1
             steps_before, steps_now = (first_movement + m) * agent.n_actions, (first_movement + m + 1) * agent.n_actions
             if steps_now // agent.update_every_steps > steps_before // agent.update_every_steps:
                 learner.update(round_index)
+
+        after_movement = store_and_step
 
     started = time.perf_counter()
     episode, collection = run_episodes(env, agent, explore=True, warmup_movements=warmup_movements, after_movement=after_movement)

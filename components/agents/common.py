@@ -153,6 +153,13 @@ class TD3Options:
         return self.target_update == "every_step" or train_actor
 
 
+
+def learner_settings(keys: dict) -> tuple[TD3Options, UpdateSchedule]:
+    """An agent factory's keys (conf/agent/td3.yaml, shared by td3 and htd3) as the TD3 options and the update schedule."""
+    schedule_keys = {field.name for field in dataclasses.fields(UpdateSchedule)}
+    return (TD3Options(**{k: v for k, v in keys.items() if k not in schedule_keys}),
+            UpdateSchedule(**{k: v for k, v in keys.items() if k in schedule_keys}))
+
 @torch.no_grad()
 def plan_movement(policy, exploration: BernoulliGaussianNoise, observation, goal, explore: bool) -> dict[str, torch.Tensor]:
     """One movement per env: [N, n, A] actions and z, plus the noise facts the targets need (eqs. 6.19, 6.23-6.24)."""

@@ -13,7 +13,7 @@ from tensordict import TensorDict
 from torch import nn
 
 from components.agents.common import (
-    Learner, TD3Options, UpdateSchedule, check_policy_fits, inputs, optimize, per_step_goal, sequence_bootstrap,
+    Learner, TD3Options, UpdateSchedule, check_policy_fits, learner_settings, inputs, optimize, per_step_goal, sequence_bootstrap,
     sequence_items, soft_update,
 )
 from components.exploration import BernoulliGaussianNoise
@@ -116,11 +116,5 @@ def make_td3(
     random_warmup_steps: int,
 ) -> TD3Agent:
     """The keys of conf/agent/td3.yaml (what each one is, and its thesis-code and TD3 values, are said there)."""
-    options = TD3Options(gamma=gamma, tau=tau, target_smoothing_std=target_smoothing_std, target_smoothing_noise=target_smoothing_noise,
-                         target_smoothing_clip=target_smoothing_clip, clip_smoothed_action=clip_smoothed_action, huber_delta=huber_delta,
-                         critic_loss=critic_loss, actor_critics=actor_critics, actor_loss_reduction=actor_loss_reduction,
-                         target_update=target_update, optimizer=optimizer)
-    update_schedule = UpdateSchedule(batch_size=batch_size, critic_uses_per_item=critic_uses_per_item, actor_schedule=actor_schedule,
-                                     actor_first_round=actor_first_round, schedule=schedule, update_every_steps=update_every_steps,
-                                     random_warmup_steps=random_warmup_steps)
-    return TD3Agent(networks, exploration, target, n, options, update_schedule)
+    keys = {key: value for key, value in locals().items() if key not in ("networks", "exploration", "target", "n")}
+    return TD3Agent(networks, exploration, target, n, *learner_settings(keys))
