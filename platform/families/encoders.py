@@ -442,35 +442,29 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
         values = np.array([[results[arch][(s, d)][name] for s, dd in results[arch] if dd == d] for d in d_zs])
         return np.array(d_zs), values.mean(axis=1), values.std(axis=1)
 
-    fig = Figure(figsize=(4.5 * max(len(archs), 1), 3.4), layout="constrained")
-    FigureCanvasAgg(fig)
-    for i, arch in enumerate(archs):
-        ax = fig.add_subplot(1, len(archs), i + 1)
-        for name, (colour, style) in READOUT_STYLE.items():
-            x, mean, std = series(arch, f"r_{name}")
-            ax.plot(x, mean, color=colour, linestyle=style, marker=MARKERS[name.split("_")[0]], markersize=3, label=name)
-            ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.15, linewidth=0)
-        ax.set_title(f"{arch}: readout errors (option 1)", fontsize=9)
-        ax.set_xlabel("d_z")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    files["fig_3_6.png"] = out_dir / "fig_3_6.png"
-    fig.savefig(files["fig_3_6.png"], dpi=110)
+    def per_architecture(name: str, height: float, title: str, lines: list[tuple[str, str, dict]]) -> None:
+        """One panel per architecture: each (metric, colour, plot options) as mean +- std over repetitions vs d_z."""
+        fig = Figure(figsize=(4.5 * max(len(archs), 1), height), layout="constrained")
+        FigureCanvasAgg(fig)
+        for i, arch in enumerate(archs):
+            ax = fig.add_subplot(1, len(archs), i + 1)
+            for metric, colour, options in lines:
+                x, mean, std = series(arch, metric)
+                ax.plot(x, mean, color=colour, **options)
+                ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.15, linewidth=0)
+            ax.set_title(f"{arch}: {title}", fontsize=9)
+            ax.set_xlabel("d_z")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+        files[name] = out_dir / name
+        fig.savefig(files[name], dpi=110)
 
-    fig = Figure(figsize=(4.5 * max(len(archs), 1), 3.2), layout="constrained")
-    FigureCanvasAgg(fig)
-    for i, arch in enumerate(archs):
-        ax = fig.add_subplot(1, len(archs), i + 1)
-        for name, colour in (("frame_left", "red"), ("frame_right", "blue")):
-            x, mean, std = series(arch, name)
-            ax.plot(x, mean, color=colour, label=name.replace("frame_", "") + " half")
-            ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.15, linewidth=0)
-        ax.set_title(f"{arch}: frame reconstruction MSE", fontsize=9)
-        ax.set_xlabel("d_z")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    files["fig_3_8.png"] = out_dir / "fig_3_8.png"
-    fig.savefig(files["fig_3_8.png"], dpi=110)
+    per_architecture("fig_3_6.png", 3.4, "readout errors (option 1)",
+                     [(f"r_{name}", colour, {"linestyle": style, "marker": MARKERS[name.split("_")[0]], "markersize": 3, "label": name})
+                      for name, (colour, style) in READOUT_STYLE.items()])
+    per_architecture("fig_3_8.png", 3.2, "frame reconstruction MSE",
+                     [(name, colour, {"label": name.replace("frame_", "") + " half"})
+                      for name, colour in (("frame_left", "red"), ("frame_right", "blue"))])
 
     d_zs = sorted({d for arch in archs for _, d in results[arch]})
     fig = Figure(figsize=(1.9 * max(len(d_zs), 1), 1.3 * max(len(archs), 1) + 0.4), layout="constrained")
