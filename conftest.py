@@ -4,6 +4,7 @@ pytest imports the standard-library `platform` before it reads this file, so `im
 would fail with "platform is not a package". The package re-exports the stdlib API (see
 platform/__init__.py), so modules that already hold the stdlib module keep working after the swap.
 """
+
 import os
 import sys
 from pathlib import Path

@@ -5,6 +5,7 @@ than one at a time (components/encoders/grouped.py). Both ways give the same num
 
 Times the whole job (data, predictors, autoencoder, readouts) both ways in one process, one thread, grouped
 first and then one member at a time; the ratio is what a grid gains, the per-member time is its unit cost."""
+
 from __future__ import annotations
 
 import argparse
@@ -46,12 +47,21 @@ def main() -> None:
     for member in members:
         train_and_read_out(spec, arch, [], [], schedule, members=[member])
     single, single_cpu = time.perf_counter() - started, time.process_time() - cpu
-    result = {"arch": args.arch, "n": args.n, "d_e": args.d_e, "batches": args.batches, "members": len(members),
-              "grouped_wall_s": grouped, "one_at_a_time_wall_s": single, "grouped_cpu_s": grouped_cpu,
-              "one_at_a_time_cpu_s": single_cpu, "speedup_cpu": single_cpu / grouped_cpu,
-              "one_training_cpu_s_at_2500_batches_one_at_a_time": single_cpu / len(members) * 2500 / args.batches,
-              "one_training_cpu_s_at_2500_batches_grouped": grouped_cpu / len(members) * 2500 / args.batches,
-              "note": "one training = predictors (C), autoencoder and readouts of one (seed, d_z); data generation excluded"}
+    result = {
+        "arch": args.arch,
+        "n": args.n,
+        "d_e": args.d_e,
+        "batches": args.batches,
+        "members": len(members),
+        "grouped_wall_s": grouped,
+        "one_at_a_time_wall_s": single,
+        "grouped_cpu_s": grouped_cpu,
+        "one_at_a_time_cpu_s": single_cpu,
+        "speedup_cpu": single_cpu / grouped_cpu,
+        "one_training_cpu_s_at_2500_batches_one_at_a_time": single_cpu / len(members) * 2500 / args.batches,
+        "one_training_cpu_s_at_2500_batches_grouped": grouped_cpu / len(members) * 2500 / args.batches,
+        "note": "one training = predictors (C), autoencoder and readouts of one (seed, d_z); data generation excluded",
+    }
     print(json.dumps(result, indent=1))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(result, indent=1) + "\n")

@@ -8,6 +8,7 @@ experiment "demo" in ./mlflow.db). Per seed: the first, peak and final evaluatio
 policy outputs at float32 tanh's exact +-1 at the end; over seeds: the range and the median of the final return.
 Results: bench/results/demo_reference/summary.json and README.md.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -31,26 +32,47 @@ def summarise(seeds: list[int]) -> dict:
         evals = evaluations(run_dir)
         if evals:
             returns = [e["return"] for e in evals]
-            per_seed[seed] = {"run_key": run_dir.name, "episodes": evals[-1]["episodes"], "first": returns[0],
-                              "peak": max(returns), "final": returns[-1], "dead_tanh_fraction": evals[-1].get("dead_tanh_fraction")}
+            per_seed[seed] = {
+                "run_key": run_dir.name,
+                "episodes": evals[-1]["episodes"],
+                "first": returns[0],
+                "peak": max(returns),
+                "final": returns[-1],
+                "dead_tanh_fraction": evals[-1].get("dead_tanh_fraction"),
+            }
     finals = [s["final"] for s in per_seed.values() if s["episodes"] == 400]
-    return {"when": time.strftime("%Y-%m-%dT%H:%M:%S"), "command": "python -m platform " + " ".join(COMMON) + " seed=K",
-            "seeds": per_seed, "finished_seeds": len(finals),
-            "final_return_range": [min(finals), max(finals)] if finals else None,
-            "final_return_median": statistics.median(finals) if finals else None}
+    return {
+        "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
+        "command": "python -m platform " + " ".join(COMMON) + " seed=K",
+        "seeds": per_seed,
+        "finished_seeds": len(finals),
+        "final_return_range": [min(finals), max(finals)] if finals else None,
+        "final_return_median": statistics.median(finals) if finals else None,
+    }
 
 
 def write(summary: dict) -> None:
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / "summary.json").write_text(json.dumps(summary, indent=1))
-    lines = ["# `experiment=demo` over seeds", "", f"`{summary['command']}` ({summary['when']}, this 2-core machine).", "",
-             "| seed | run key | episodes | first eval return | peak | final | dead tanh share (final) |", "|---|---|---|---|---|---|---|"]
+    lines = [
+        "# `experiment=demo` over seeds",
+        "",
+        f"`{summary['command']}` ({summary['when']}, this 2-core machine).",
+        "",
+        "| seed | run key | episodes | first eval return | peak | final | dead tanh share (final) |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for seed, s in sorted(summary["seeds"].items()):
-        lines.append(f"| {seed} | {s['run_key']} | {s['episodes']} | {s['first']:.0f} | {s['peak']:.0f} | {s['final']:.0f} | {s['dead_tanh_fraction']} |")
+        lines.append(
+            f"| {seed} | {s['run_key']} | {s['episodes']} | {s['first']:.0f} | {s['peak']:.0f} | {s['final']:.0f} | {s['dead_tanh_fraction']} |"
+        )
     if summary["final_return_range"]:
         low, high = summary["final_return_range"]
-        lines += ["", f"Final evaluation return at 400 episodes over {summary['finished_seeds']} seeds: {low:.0f} to {high:.0f}, "
-                  f"median {summary['final_return_median']:.0f}."]
+        lines += [
+            "",
+            f"Final evaluation return at 400 episodes over {summary['finished_seeds']} seeds: {low:.0f} to {high:.0f}, "
+            f"median {summary['final_return_median']:.0f}.",
+        ]
     (RESULTS / "README.md").write_text("\n".join(lines) + "\n")
 
 
@@ -62,7 +84,12 @@ def main() -> None:
     seeds = seeds_from(args.seeds)
     if not args.table_only:
         (ROOT / "bench" / "logs").mkdir(parents=True, exist_ok=True)
-        run_rows([Row("demo", "experiment=demo", [], seeds=max(seeds) + 1)], seeds, COMMON, ROOT / "bench" / "logs" / "demo_seeds.log")
+        run_rows(
+            [Row("demo", "experiment=demo", [], seeds=max(seeds) + 1)],
+            seeds,
+            COMMON,
+            ROOT / "bench" / "logs" / "demo_seeds.log",
+        )
     write(summarise(seeds))
 
 

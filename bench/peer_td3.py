@@ -21,6 +21,7 @@ side is the real CLI (`python -m platform preset=reference ...`, MLflow experime
 key is skipped and an interrupted one resumes from its checkpoint (resume=auto); its summary goes to
 `bench/results/peer_td3/platform/<task>/seed<k>.json`.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -147,8 +148,12 @@ def evaluate(model, world: PlatformWorld, episodes: int = 1) -> dict:
             done = terminated or truncated
         returns.append(total)
         successes.append(float(success))
-    return {"return": float(np.mean(returns)), "success": float(np.mean(successes)),
-            "dead_tanh_fraction": float(np.mean(dead)), "saturated_actions": float(np.mean(saturated))}
+    return {
+        "return": float(np.mean(returns)),
+        "success": float(np.mean(successes)),
+        "dead_tanh_fraction": float(np.mean(dead)),
+        "saturated_actions": float(np.mean(saturated)),
+    }
 
 
 def sb3_model(world: PlatformWorld, seed: int, **overrides):
@@ -156,14 +161,26 @@ def sb3_model(world: PlatformWorld, seed: int, **overrides):
     from stable_baselines3.common.noise import NormalActionNoise
 
     dim = world.action_space.shape[0]
-    settings = dict(learning_starts=LEARNING_STARTS, buffer_size=BUFFER_SIZE,
-                    action_noise=NormalActionNoise(np.zeros(dim), ACTION_NOISE_STD * np.ones(dim)))
+    settings = dict(
+        learning_starts=LEARNING_STARTS,
+        buffer_size=BUFFER_SIZE,
+        action_noise=NormalActionNoise(np.zeros(dim), ACTION_NOISE_STD * np.ones(dim)),
+    )
     settings.update(overrides)
     return TD3("MlpPolicy", world, seed=seed, device="cpu", verbose=0, **settings)
 
 
-def run_sb3(world: PlatformWorld, eval_world: PlatformWorld, seed: int, episodes: int, eval_every: int, path: Path,
-            eval_episodes: int = 1, model_overrides: dict | None = None, record: dict | None = None) -> dict:
+def run_sb3(
+    world: PlatformWorld,
+    eval_world: PlatformWorld,
+    seed: int,
+    episodes: int,
+    eval_every: int,
+    path: Path,
+    eval_episodes: int = 1,
+    model_overrides: dict | None = None,
+    record: dict | None = None,
+) -> dict:
     """Train SB3's TD3 for `episodes` episodes on `world`, with `eval_episodes` noiseless evaluation episodes
     (on `eval_world`, seeded apart) before training and every `eval_every` episodes; the curve is rewritten to
     `path` at every evaluation."""
@@ -171,21 +188,44 @@ def run_sb3(world: PlatformWorld, eval_world: PlatformWorld, seed: int, episodes
 
     model = sb3_model(world, seed, **(model_overrides or {}))
     started = time.perf_counter()
-    result = {"side": "sb3", "seed": seed, "episodes": episodes, "eval_every": eval_every, "episode_steps": world.episode_steps,
-              "settings": {"learning_starts": model.learning_starts, "batch_size": model.batch_size, "gamma": model.gamma,
-                           "tau": model.tau, "learning_rate": model.learning_rate, "policy_delay": model.policy_delay,
-                           "target_policy_noise": model.target_policy_noise, "target_noise_clip": model.target_noise_clip,
-                           "train_freq": str(model.train_freq), "gradient_steps": model.gradient_steps,
-                           "net_arch": model.policy_kwargs.get("net_arch", "default [400, 300]"),
-                           "action_noise_std": ACTION_NOISE_STD, "buffer_size": model.buffer_size},
-              **(record or {}), "curve": [], "finished": False}
+    result = {
+        "side": "sb3",
+        "seed": seed,
+        "episodes": episodes,
+        "eval_every": eval_every,
+        "episode_steps": world.episode_steps,
+        "settings": {
+            "learning_starts": model.learning_starts,
+            "batch_size": model.batch_size,
+            "gamma": model.gamma,
+            "tau": model.tau,
+            "learning_rate": model.learning_rate,
+            "policy_delay": model.policy_delay,
+            "target_policy_noise": model.target_policy_noise,
+            "target_noise_clip": model.target_noise_clip,
+            "train_freq": str(model.train_freq),
+            "gradient_steps": model.gradient_steps,
+            "net_arch": model.policy_kwargs.get("net_arch", "default [400, 300]"),
+            "action_noise_std": ACTION_NOISE_STD,
+            "buffer_size": model.buffer_size,
+        },
+        **(record or {}),
+        "curve": [],
+        "finished": False,
+    }
 
     def log_evaluation(episodes_done: int) -> None:
         recent = [info["r"] for info in list(model.ep_info_buffer or [])[-eval_every:]] if episodes_done else []
-        result["curve"].append({"episodes": episodes_done, **evaluate(model, eval_world, eval_episodes),
-                                "train_return": float(np.mean(recent)) if recent else None,  # the last eval_every episodes, with noise
-                                "updates": int(model._n_updates), "env_steps": int(model.num_timesteps),
-                                "wall_s": round(time.perf_counter() - started, 1)})
+        result["curve"].append(
+            {
+                "episodes": episodes_done,
+                **evaluate(model, eval_world, eval_episodes),
+                "train_return": float(np.mean(recent)) if recent else None,  # the last eval_every episodes, with noise
+                "updates": int(model._n_updates),
+                "env_steps": int(model.num_timesteps),
+                "wall_s": round(time.perf_counter() - started, 1),
+            }
+        )
         write_json(path, result)
 
     class Evaluations(BaseCallback):
@@ -212,8 +252,13 @@ def run_sb3(world: PlatformWorld, eval_world: PlatformWorld, seed: int, episodes
     model.learn(total_timesteps=episodes * world.episode_steps, callback=callback)
     if callback.due:  # the last rollout's evaluation, after its updates
         log_evaluation(callback.episodes)
-    result.update(finished=True, wall_s=round(time.perf_counter() - started, 1), updates=int(model._n_updates),
-                  env_steps=int(model.num_timesteps), final_return=final_score(result["curve"], episodes))
+    result.update(
+        finished=True,
+        wall_s=round(time.perf_counter() - started, 1),
+        updates=int(model._n_updates),
+        env_steps=int(model.num_timesteps),
+        final_return=final_score(result["curve"], episodes),
+    )
     write_json(path, result)
     world.close()
     eval_world.close()
@@ -231,10 +276,20 @@ def sb3_side(args) -> None:
                 print(f"sb3 {task} seed {seed}: finished, skipped ({path})", flush=True)
                 continue
             action_repeat = TASKS[task]["action_repeat"]
-            result = run_sb3(dmc_world(task, seed, action_repeat), dmc_world(task, seed + 10_000, action_repeat), seed,
-                             episodes, eval_every, path, record={"task": task, "action_repeat": action_repeat})
-            print(f"sb3 {task} seed {seed}: final {result['final_return']:.1f}, {result['updates']} updates, "
-                  f"{result['wall_s']:.0f} s, curve {[round(p['return']) for p in result['curve']]}", flush=True)
+            result = run_sb3(
+                dmc_world(task, seed, action_repeat),
+                dmc_world(task, seed + 10_000, action_repeat),
+                seed,
+                episodes,
+                eval_every,
+                path,
+                record={"task": task, "action_repeat": action_repeat},
+            )
+            print(
+                f"sb3 {task} seed {seed}: final {result['final_return']:.1f}, {result['updates']} updates, "
+                f"{result['wall_s']:.0f} s, curve {[round(p['return']) for p in result['curve']]}",
+                flush=True,
+            )
 
 
 # ------------------------------------------------------------------------------------------ platform's side
@@ -242,30 +297,63 @@ def platform_overrides(task: str, seed: int, episodes: int, eval_every: int) -> 
     """The CLI overrides that give SB3's run on the platform: one world, SB3's warm-up, one update per control
     step (the replay ratio batch x updates / transitions = 256 at one update per step), SB3's buffer size."""
     setting = TASKS.get(task, {"action_repeat": 4})
-    return ["preset=reference", "env=dmc", f"env.task={task}", f"env.action_repeat={setting['action_repeat']}",
-            "env.num_envs=1", "agent.schedule=interleaved", "agent.update_every_steps=1", "agent.batch_size=256",
-            "agent.critic_uses_per_item=256", f"agent.random_warmup_steps={LEARNING_STARTS}",
-            f"buffer.capacity={BUFFER_SIZE}", f"budget.episodes={episodes}", f"budget.eval_every_rounds={eval_every}",
-            f"seed={seed}", "threads=1", "progress=false", "tracking.experiment=peer-td3"]
+    return [
+        "preset=reference",
+        "env=dmc",
+        f"env.task={task}",
+        f"env.action_repeat={setting['action_repeat']}",
+        "env.num_envs=1",
+        "agent.schedule=interleaved",
+        "agent.update_every_steps=1",
+        "agent.batch_size=256",
+        "agent.critic_uses_per_item=256",
+        f"agent.random_warmup_steps={LEARNING_STARTS}",
+        f"buffer.capacity={BUFFER_SIZE}",
+        f"budget.episodes={episodes}",
+        f"budget.eval_every_rounds={eval_every}",
+        f"seed={seed}",
+        "threads=1",
+        "progress=false",
+        "tracking.experiment=peer-td3",
+    ]
 
 
 # The resolved values preset=reference must have to be SB3's TD3 (CONTRACT names); checked before a run.
 REFERENCE_EXPECTED = {
-    "agent.gamma": 0.99, "agent.tau": 0.005, "agent.target_smoothing_std": 0.2, "agent.target_smoothing_clip": 0.5,
-    "agent.target_smoothing_noise": "clipped_normal", "agent.clip_smoothed_action": True,
-    "agent.actor_critics": "q1", "agent.critic_loss": "mse", "agent.target_update": "actor_steps",
-    "agent.actor_schedule": "every_other_update", "agent.actor_first_round": 0, "agent.optimizer": "torch_adam",
-    "agent.actor_loss_reduction": "mean", "exploration.noise": "normal", "exploration.p_explore": 1.0,
-    "exploration.action_std": ACTION_NOISE_STD, "network.name": "plain", "network.init": "torch_default",
-    "network.policy_lr": 1e-3, "network.critic_lr": 1e-3, "buffer.name": "uniform",
+    "agent.gamma": 0.99,
+    "agent.tau": 0.005,
+    "agent.target_smoothing_std": 0.2,
+    "agent.target_smoothing_clip": 0.5,
+    "agent.target_smoothing_noise": "clipped_normal",
+    "agent.clip_smoothed_action": True,
+    "agent.actor_critics": "q1",
+    "agent.critic_loss": "mse",
+    "agent.target_update": "actor_steps",
+    "agent.actor_schedule": "every_other_update",
+    "agent.actor_first_round": 0,
+    "agent.optimizer": "torch_adam",
+    "agent.actor_loss_reduction": "mean",
+    "exploration.noise": "normal",
+    "exploration.p_explore": 1.0,
+    "exploration.action_std": ACTION_NOISE_STD,
+    "network.name": "plain",
+    "network.init": "torch_default",
+    "network.policy_lr": 1e-3,
+    "network.critic_lr": 1e-3,
+    "buffer.name": "uniform",
 }
 
 
 def composed(overrides: list[str]) -> dict:
     import yaml
 
-    text = subprocess.run([sys.executable, "-m", "platform", "--cfg", "job", *overrides], cwd=ROOT, capture_output=True,
-                          text=True, check=True).stdout
+    text = subprocess.run(
+        [sys.executable, "-m", "platform", "--cfg", "job", *overrides],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     return yaml.safe_load(text)
 
 
@@ -288,16 +376,28 @@ def platform_run(overrides: list[str]) -> tuple[str, Path, float, bool]:
     started = time.perf_counter()
     proc = subprocess.run([sys.executable, "-m", "platform", *overrides], cwd=ROOT, capture_output=True, text=True)
     if proc.returncode:
-        raise RuntimeError(f"platform run failed ({' '.join(overrides)}):\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
+        raise RuntimeError(
+            f"platform run failed ({' '.join(overrides)}):\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}"
+        )
     match = re.search(r"^run (\w+)(?::| already finished \() ?([^\s)]+)", proc.stdout, re.M)
     return match.group(1), Path(match.group(2)), time.perf_counter() - started, "already finished" in match.group(0)
 
 
 def platform_curve(run_dir: Path, metric: str = "eval/return") -> list[dict]:
     rows = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
-    return [{"episodes": row["step"], "return": row["metrics"][metric],
-             **{k.split("/")[1]: row["metrics"][k] for k in ("eval/dead_tanh_fraction", "eval/saturated_actions") if k in row["metrics"]}}
-            for row in rows if metric in row["metrics"]]
+    return [
+        {
+            "episodes": row["step"],
+            "return": row["metrics"][metric],
+            **{
+                k.split("/")[1]: row["metrics"][k]
+                for k in ("eval/dead_tanh_fraction", "eval/saturated_actions")
+                if k in row["metrics"]
+            },
+        }
+        for row in rows
+        if metric in row["metrics"]
+    ]
 
 
 def platform_side(args) -> None:
@@ -317,15 +417,29 @@ def platform_side(args) -> None:
             summary = json.loads((run_dir / "finished.json").read_text())
             curve = platform_curve(run_dir)
             previous = json.loads(path.read_text()) if path.exists() else {}
-            result = {"side": "platform", "task": task, "seed": seed, "episodes": episodes, "eval_every": eval_every,
-                      "command": "python -m platform " + " ".join(overrides), "run_key": key, "run_dir": str(run_dir.relative_to(ROOT)),
-                      "settings_mismatches": mismatches, "curve": curve, "updates": summary["updates"],
-                      # an already finished run keeps the wall-clock recorded when it trained (None if none was)
-                      "wall_s": previous.get("wall_s") if skipped else round(wall, 1),
-                      "final_return": final_score(curve, episodes), "finished": True}
+            result = {
+                "side": "platform",
+                "task": task,
+                "seed": seed,
+                "episodes": episodes,
+                "eval_every": eval_every,
+                "command": "python -m platform " + " ".join(overrides),
+                "run_key": key,
+                "run_dir": str(run_dir.relative_to(ROOT)),
+                "settings_mismatches": mismatches,
+                "curve": curve,
+                "updates": summary["updates"],
+                # an already finished run keeps the wall-clock recorded when it trained (None if none was)
+                "wall_s": previous.get("wall_s") if skipped else round(wall, 1),
+                "final_return": final_score(curve, episodes),
+                "finished": True,
+            }
             write_json(path, result)
-            print(f"platform {task} seed {seed}: final {result['final_return']:.1f}, {result['updates']} updates, "
-                  f"{result['wall_s']} s, curve {[round(p['return']) for p in curve]}", flush=True)
+            print(
+                f"platform {task} seed {seed}: final {result['final_return']:.1f}, {result['updates']} updates, "
+                f"{result['wall_s']} s, curve {[round(p['return']) for p in curve]}",
+                flush=True,
+            )
 
 
 # -------------------------------------------------------------------------------------------------- table
@@ -344,7 +458,9 @@ def iqm_ci(values, reps: int = 5000, seed: int = 0) -> tuple[float, float, float
         from rliable import library as rly
         from rliable import metrics as rlm
 
-        point, ci = rly.get_interval_estimates({"x": values[:, None]}, lambda s: np.array([rlm.aggregate_iqm(s)]), reps=reps)
+        point, ci = rly.get_interval_estimates(
+            {"x": values[:, None]}, lambda s: np.array([rlm.aggregate_iqm(s)]), reps=reps
+        )
         return float(point["x"][0]), float(ci["x"][0, 0]), float(ci["x"][1, 0]), "rliable stratified bootstrap"
     except ImportError:
         rng = np.random.default_rng(seed)
@@ -365,11 +481,15 @@ def table(args) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    lines = ["# preset=reference vs Stable-Baselines3 TD3 (2.9.2)", "",
-             "Built by `.venv/bin/python bench/peer_td3.py table` from the per-seed files under `sb3/` and `platform/`.",
-             f"Final score: mean noiseless evaluation return over the last {FINAL_FRACTION:.0%} of each run's episodes.", "",
-             "| task | episodes | side | seeds | final returns | IQM [95% CI] | wall-clock per run (s) | updates per run | target |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "# preset=reference vs Stable-Baselines3 TD3 (2.9.2)",
+        "",
+        "Built by `.venv/bin/python bench/peer_td3.py table` from the per-seed files under `sb3/` and `platform/`.",
+        f"Final score: mean noiseless evaluation return over the last {FINAL_FRACTION:.0%} of each run's episodes.",
+        "",
+        "| task | episodes | side | seeds | final returns | IQM [95% CI] | wall-clock per run (s) | updates per run | target |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     methods = set()
     tasks = [t for t in TASKS if load_side("sb3", t) or load_side("platform", t)]
     fig, axes = plt.subplots(1, max(len(tasks), 1), figsize=(5 * max(len(tasks), 1), 3.6), squeeze=False)
@@ -389,17 +509,29 @@ def table(args) -> None:
                 sb3_point, sb3_low, sb3_high = estimates["sb3"]
                 met = point >= 0.9 * sb3_point or sb3_low <= point <= sb3_high
                 target = f"{'met' if met else 'NOT met'} ({point / sb3_point:.2f} x SB3)" if sb3_point else ""
-            lines.append(f"| {task} | {runs[0]['episodes']} | {side} | {len(runs)} | {', '.join(f'{v:.0f}' for v in finals)} | "
-                         f"{point:.1f} [{low:.1f}, {high:.1f}] | {np.mean([r['wall_s'] for r in runs if r.get('wall_s')] or [math.nan]):.0f} | "
-                         f"{np.mean([r['updates'] for r in runs]):.0f} | {target} |")
+            lines.append(
+                f"| {task} | {runs[0]['episodes']} | {side} | {len(runs)} | {', '.join(f'{v:.0f}' for v in finals)} | "
+                f"{point:.1f} [{low:.1f}, {high:.1f}] | {np.mean([r['wall_s'] for r in runs if r.get('wall_s')] or [math.nan]):.0f} | "
+                f"{np.mean([r['updates'] for r in runs]):.0f} | {target} |"
+            )
             grid = sorted({p["episodes"] for r in runs for p in r["curve"]})
-            curves = np.array([[next((p["return"] for p in r["curve"] if p["episodes"] == e), np.nan) for e in grid] for r in runs])
-            ax.plot(grid, np.nanmean(curves, 0), color=color, label=f"{'SB3 TD3' if side == 'sb3' else 'preset=reference'} ({len(runs)} seeds)")
+            curves = np.array(
+                [[next((p["return"] for p in r["curve"] if p["episodes"] == e), np.nan) for e in grid] for r in runs]
+            )
+            ax.plot(
+                grid,
+                np.nanmean(curves, 0),
+                color=color,
+                label=f"{'SB3 TD3' if side == 'sb3' else 'preset=reference'} ({len(runs)} seeds)",
+            )
             ax.fill_between(grid, np.nanmin(curves, 0), np.nanmax(curves, 0), color=color, alpha=0.2)
         ax.set(title=task, xlabel="training episodes", ylabel="eval return")
         ax.legend(fontsize=8)
-    lines += ["", f"CIs: {', '.join(sorted(methods))}. Target: the platform's IQM >= 0.9 x SB3's, or inside SB3's CI.",
-              "Plot: `curves.png` (mean over seeds, band = min to max)."]
+    lines += [
+        "",
+        f"CIs: {', '.join(sorted(methods))}. Target: the platform's IQM >= 0.9 x SB3's, or inside SB3's CI.",
+        "Plot: `curves.png` (mean over seeds, band = min to max).",
+    ]
     fig.tight_layout()
     RESULTS.mkdir(parents=True, exist_ok=True)
     fig.savefig(RESULTS / "curves.png", dpi=110)
@@ -415,8 +547,12 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, help="training episodes (default: TASKS)")
     parser.add_argument("--eval-every", type=int, help="episodes between evaluations (default: TASKS)")
     parser.add_argument("--tag", default="", help="write results under <side>_<tag>/ (budget probes, smoke checks)")
-    parser.add_argument("--allow-mismatch", action="store_true", help="run the platform side even if preset=reference "
-                        "does not resolve to SB3's settings (the mismatches are recorded)")
+    parser.add_argument(
+        "--allow-mismatch",
+        action="store_true",
+        help="run the platform side even if preset=reference "
+        "does not resolve to SB3's settings (the mismatches are recorded)",
+    )
     parser.add_argument("overrides", nargs="*", help="extra CLI overrides for the platform side")
     args = parser.parse_args()
     {"sb3": sb3_side, "platform": platform_side, "table": table}[args.side](args)

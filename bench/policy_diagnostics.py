@@ -11,6 +11,7 @@ For each run directory (its final agent, or its last checkpoint if it has not fi
   made a right toggle (reward about +1), a wrong one (about -1) or none, and Q(greedy action) - Q(zero action) in
   the greedy episodes' states. A critic that values right presses above the rest has seen what pressing is worth.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -22,12 +23,13 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 
+from platform.build import build_agent, build_env  # noqa: E402
+from platform.train import CHECKPOINT, run_episodes  # noqa: E402
+
 import torch  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
 
 from components.agents.common import inputs  # noqa: E402
-from platform.build import build_agent, build_env  # noqa: E402
-from platform.train import CHECKPOINT, run_episodes  # noqa: E402
 
 
 def load_agent(run_dir: Path, seed: int):
@@ -83,12 +85,16 @@ def diagnose(run_dir: Path, rounds: int, seed: int) -> dict:
         "toggles_per_episode": mean_statistic(greedy, "toggles_per_episode"),
         "saturated_action_fraction": mean_statistic(greedy, "saturated_actions"),
         "mean_abs_action": action.abs().mean().item(),
-        "mean_joint_speed": observation[..., joints:2 * joints].abs().mean().item(),
+        "mean_joint_speed": observation[..., joints : 2 * joints].abs().mean().item(),
         "steps_with_a_joint_at_its_limit": (observation[..., :joints].abs() >= 0.98).any(-1).float().mean().item(),
         "output_preactivation_mean_abs": preactivation.abs().mean().item(),
         "output_tanh_gradient_mean": (1 - torch.tanh(preactivation) ** 2).mean().item(),
-        "q_greedy_minus_q_zero_action": (step_values(agent, observation, episodes["goal"], action)
-                                         - step_values(agent, observation, episodes["goal"], torch.zeros_like(action))).mean().item(),
+        "q_greedy_minus_q_zero_action": (
+            step_values(agent, observation, episodes["goal"], action)
+            - step_values(agent, observation, episodes["goal"], torch.zeros_like(action))
+        )
+        .mean()
+        .item(),
     }
 
     episodes = torch.cat([episode for episode, _ in exploring])
@@ -111,8 +117,11 @@ def main() -> None:
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "policy_diagnostics.json"))
     args = parser.parse_args()
     torch.set_num_threads(1)
-    report = {"when": time.strftime("%Y-%m-%dT%H:%M:%S"), "command": " ".join(sys.argv),
-              "runs": [diagnose(run_dir, args.rounds, args.seed) for run_dir in args.run_dirs]}
+    report = {
+        "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
+        "command": " ".join(sys.argv),
+        "runs": [diagnose(run_dir, args.rounds, args.seed) for run_dir in args.run_dirs],
+    }
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(report, indent=1))
     print(json.dumps(report, indent=1))

@@ -5,6 +5,7 @@
 Each seed is one CLI run (`budget=local budget.episodes=E budget.eval_every_rounds=4`, 1 thread) in MLflow experiment
 `saturation-by-seed`; the table holds every evaluation's (episodes, success, eval/saturated_actions, return).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -27,9 +28,14 @@ def seeds_from(text: str) -> list[int]:
 def evaluations(run_dir: Path) -> list[dict]:
     rows = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
     return [
-        {"episodes": row["step"], "success": row["metrics"]["eval/success"],
-         "saturated": row["metrics"]["eval/saturated_actions"], "return": row["metrics"]["eval/return"]}
-        for row in rows if "eval/success" in row["metrics"]
+        {
+            "episodes": row["step"],
+            "success": row["metrics"]["eval/success"],
+            "saturated": row["metrics"]["eval/saturated_actions"],
+            "return": row["metrics"]["eval/return"],
+        }
+        for row in rows
+        if "eval/success" in row["metrics"]
     ]
 
 
@@ -40,18 +46,45 @@ def main() -> None:
     parser.add_argument("--out", required=True)
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
-    common = ["budget=local", f"budget.episodes={args.episodes}", "budget.eval_every_rounds=4", "threads=1",
-              "env.num_threads=1", "progress=false", "tracking.experiment=saturation-by-seed", *args.overrides]
-    result = {"when": time.strftime("%Y-%m-%dT%H:%M:%S"), "command": " ".join(sys.argv), "run_overrides": common, "seeds": {}}
+    common = [
+        "budget=local",
+        f"budget.episodes={args.episodes}",
+        "budget.eval_every_rounds=4",
+        "threads=1",
+        "env.num_threads=1",
+        "progress=false",
+        "tracking.experiment=saturation-by-seed",
+        *args.overrides,
+    ]
+    result = {
+        "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
+        "command": " ".join(sys.argv),
+        "run_overrides": common,
+        "seeds": {},
+    }
     for seed in seeds_from(args.seeds):
         started = time.time()
-        log = subprocess.run([sys.executable, "-m", "platform", *common, f"seed={seed}"], cwd=ROOT,
-                             capture_output=True, text=True, check=True).stdout
+        log = subprocess.run(
+            [sys.executable, "-m", "platform", *common, f"seed={seed}"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
         key, run_dir = re.search(r"^run (\w+)(?::| already finished \() ?([^\s)]+)", log, re.M).groups()
         evals = evaluations(Path(run_dir))
-        result["seeds"][seed] = {"run_key": key, "wall_s": round(time.time() - started), "evaluations": evals,
-                                 "saturated_at_end": evals[-1]["saturated"] > SATURATED}
-        print(seed, key, [(e["episodes"], round(e["success"], 3), round(e["saturated"], 3), round(e["return"], 2)) for e in evals], flush=True)
+        result["seeds"][seed] = {
+            "run_key": key,
+            "wall_s": round(time.time() - started),
+            "evaluations": evals,
+            "saturated_at_end": evals[-1]["saturated"] > SATURATED,
+        }
+        print(
+            seed,
+            key,
+            [(e["episodes"], round(e["success"], 3), round(e["saturated"], 3), round(e["return"], 2)) for e in evals],
+            flush=True,
+        )
     ends = [s["saturated_at_end"] for s in result["seeds"].values()]
     result["saturated_at_end"] = f"{sum(ends)} of {len(ends)}"
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)

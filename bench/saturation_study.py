@@ -24,6 +24,7 @@ runs that fail by the thesis's definition (mean success <= 10%).
 configuration: mean evaluation success per 4000-episode block and the fraction of runs whose mean success so far
 is above 10%, beside the thesis's numbers for those agents.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,8 +35,21 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import yaml  # noqa: E402
-from study import (ROOT, Row, SATURATED, evaluations, fraction, is_finished, planned, resolved, run_rows,  # noqa: E402
-                   saturated_since, saturation_metric, seeds_from, value_at)
+from study import (
+    ROOT,
+    SATURATED,
+    Row,
+    evaluations,
+    fraction,
+    is_finished,
+    planned,
+    resolved,
+    run_rows,  # noqa: E402
+    saturated_since,
+    saturation_metric,
+    seeds_from,
+    value_at,
+)
 
 RESULTS = ROOT / "bench" / "results" / "saturation_study"
 FAILED = 0.10  # section 6.6: a run failed if its mean success did not exceed 10%
@@ -43,8 +57,16 @@ FAILED = 0.10  # section 6.6: a run failed if its mean success did not exceed 10
 SATURATION = {
     "experiment": "saturation-study",
     "episodes": 2000,
-    "common": ["agent=td3", "target=ada_step", "env=arm_buttons", "env.num_threads=1", "budget=local",
-               "budget.eval_every_rounds=2", "threads=1", "progress=false"],
+    "common": [
+        "agent=td3",
+        "target=ada_step",
+        "env=arm_buttons",
+        "env.num_threads=1",
+        "budget=local",
+        "budget.eval_every_rounds=2",
+        "threads=1",
+        "progress=false",
+    ],
     "checkpoints": (160, 400, 800, 2000),
 }
 CURVES = {
@@ -95,22 +117,41 @@ def differs(base: list[str], key: str, value: str) -> bool:
 
 
 def saturation_rows(direction: str) -> list[Row]:
-    rows = [Row("new_default", "new default (original code's world and learner)", [], seeds=16),
-            Row("previous_defaults", "previous world and agent (experiment=previous_defaults)", ["experiment=previous_defaults"], seeds=16)]
+    rows = [
+        Row("new_default", "new default (original code's world and learner)", [], seeds=16),
+        Row(
+            "previous_defaults",
+            "previous world and agent (experiment=previous_defaults)",
+            ["experiment=previous_defaults"],
+            seeds=16,
+        ),
+    ]
     if direction in ("from_new", "both"):
-        rows += [Row(f"without:{key}", f"new default, {key}={previous}", [f"{key}={previous}"])
-                 for key, _, previous in DIFFERENCES if differs([], key, previous)]
+        rows += [
+            Row(f"without:{key}", f"new default, {key}={previous}", [f"{key}={previous}"])
+            for key, _, previous in DIFFERENCES
+            if differs([], key, previous)
+        ]
     if direction in ("from_previous", "both"):
-        rows += [Row(f"only:{key}", f"previous defaults, {key}={original}", ["experiment=previous_defaults", f"{key}={original}"])
-                 for key, original, _ in DIFFERENCES if differs(["experiment=previous_defaults"], key, original)]
+        rows += [
+            Row(
+                f"only:{key}",
+                f"previous defaults, {key}={original}",
+                ["experiment=previous_defaults", f"{key}={original}"],
+            )
+            for key, original, _ in DIFFERENCES
+            if differs(["experiment=previous_defaults"], key, original)
+        ]
     rows.append(Row("p_explore_1", "new default, p_explore 1.0", ["exploration.p_explore=1.0"]))
     return rows
 
 
 def curve_rows() -> list[Row]:
-    return [Row("default_ada", "default, ada-step", ["agent=td3", "target=ada_step"], seeds=3),
-            Row("as5_ada", "AS n = 5, ada-step", ["agent=as", "target=ada_step"], seeds=3),
-            Row("default_1step", "default, 1-step", ["agent=td3", "target=one_step"], seeds=3)]
+    return [
+        Row("default_ada", "default, ada-step", ["agent=td3", "target=ada_step"], seeds=3),
+        Row("as5_ada", "AS n = 5, ada-step", ["agent=as", "target=ada_step"], seeds=3),
+        Row("default_1step", "default, 1-step", ["agent=td3", "target=one_step"], seeds=3),
+    ]
 
 
 def common_overrides(study: dict, episodes: int) -> list[str]:
@@ -133,21 +174,29 @@ def saturation_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
     common = common_overrides(SATURATION, episodes)
     checkpoints = [c for c in SATURATION["checkpoints"] if c < episodes] + [episodes]
     head = " | ".join(f"sat. @{c}" for c in checkpoints)
-    summary = [f"| configuration | seeds | {head} | never leave saturation | failed (mean success <= 10%) | metric |",
-               "|---|---|" + "---|" * len(checkpoints) + "---|---|---|"]
-    per_seed = [f"| configuration | seed | {head} | saturated since | mean success | run key state |",
-                "|---|---|" + "---|" * len(checkpoints) + "---|---|---|"]
+    summary = [
+        f"| configuration | seeds | {head} | never leave saturation | failed (mean success <= 10%) | metric |",
+        "|---|---|" + "---|" * len(checkpoints) + "---|---|---|",
+    ]
+    per_seed = [
+        f"| configuration | seed | {head} | saturated since | mean success | run key state |",
+        "|---|---|" + "---|" * len(checkpoints) + "---|---|---|",
+    ]
     for row in rows:
         runs = seed_runs(row, seeds, common)
         if runs and runs[0][1] is None:
-            summary.append(f"| {row.label} | 0 | " + " | " * len(checkpoints) + " | | not composable in this checkout |")
+            summary.append(
+                f"| {row.label} | 0 | " + " | " * len(checkpoints) + " | | not composable in this checkout |"
+            )
             continue
         done = [(seed, evals) for seed, evals, finished in runs if finished]
         names = {saturation_metric(evals) for _, evals in done}
         name = "dead_tanh_fraction" if names == {"dead_tanh_fraction"} else "saturated_actions"
         cells, never, failed = {c: [] for c in checkpoints}, [], []
         for seed, evals, finished in runs:
-            flags = [None if value_at(evals, c, name) is None else value_at(evals, c, name) > SATURATED for c in checkpoints]
+            flags = [
+                None if value_at(evals, c, name) is None else value_at(evals, c, name) > SATURATED for c in checkpoints
+            ]
             since = saturated_since(evals, name) if evals and name in evals[0] else None
             first = next((e["episodes"] for e in evals if e.get(name, 0) > SATURATED), None)
             success = [e["success"] for e in evals if "success" in e]
@@ -159,20 +208,35 @@ def saturation_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
                 failed.append(mean_success is not None and mean_success <= FAILED)
             state = "finished" if finished else f"{evals[-1]['episodes'] if evals else 0} episodes so far"
             marks = " | ".join("-" if f is None else ("yes" if f else "no") for f in flags)
-            per_seed.append(f"| {row.id} | {seed} | {marks} | {since if since is not None else '-'} | "
-                            f"{'-' if mean_success is None else f'{100 * mean_success:.1f}%'} | "
-                            f"{state} |")
+            per_seed.append(
+                f"| {row.id} | {seed} | {marks} | {since if since is not None else '-'} | "
+                f"{'-' if mean_success is None else f'{100 * mean_success:.1f}%'} | "
+                f"{state} |"
+            )
         count = f"{len(done)} of {row.seeds}" if len(done) < row.seeds else str(len(done))
-        summary.append(f"| {row.label} | {count} | " + " | ".join(fraction(cells[c]) for c in checkpoints)
-                       + f" | {fraction(never)} | {fraction(failed)} | {name if done else '-'} |")
-    return "\n".join([
-        "# Saturation and recovery over seeds (thesis preset, default, ada-step, arm_buttons)", "",
-        f"Built by `.venv/bin/python bench/saturation_study.py --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
-        f"from the finished runs (MLflow experiment `{SATURATION['experiment']}`); run overrides `{' '.join(common)}`.",
-        f"Saturated: more than {SATURATED:.0%} of the greedy action components saturated at that evaluation (metric column: "
-        "dead_tanh_fraction = float32 tanh exactly +-1, saturated_actions = |a| >= 0.99). Never leave saturation: saturated at "
-        f"every evaluation from its first saturated one to {episodes} episodes. Failed: mean evaluation success <= 10% (section 6.6).", "",
-        *summary, "", "## Per seed (finished and unfinished runs)", "", *per_seed, ""])
+        summary.append(
+            f"| {row.label} | {count} | "
+            + " | ".join(fraction(cells[c]) for c in checkpoints)
+            + f" | {fraction(never)} | {fraction(failed)} | {name if done else '-'} |"
+        )
+    return "\n".join(
+        [
+            "# Saturation and recovery over seeds (thesis preset, default, ada-step, arm_buttons)",
+            "",
+            f"Built by `.venv/bin/python bench/saturation_study.py --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
+            f"from the finished runs (MLflow experiment `{SATURATION['experiment']}`); run overrides `{' '.join(common)}`.",
+            f"Saturated: more than {SATURATED:.0%} of the greedy action components saturated at that evaluation (metric column: "
+            "dead_tanh_fraction = float32 tanh exactly +-1, saturated_actions = |a| >= 0.99). Never leave saturation: saturated at "
+            f"every evaluation from its first saturated one to {episodes} episodes. Failed: mean evaluation success <= 10% (section 6.6).",
+            "",
+            *summary,
+            "",
+            "## Per seed (finished and unfinished runs)",
+            "",
+            *per_seed,
+            "",
+        ]
+    )
 
 
 def curves_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
@@ -180,16 +244,25 @@ def curves_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
     block = CURVES["block"]
     edges = list(range(0, episodes, block))
     head = " | ".join(f"{a}-{a + block}" for a in edges)
-    lines = ["# Learning curves to 20000 episodes, the original code's world (thesis preset, arm_buttons)", "",
-             f"Built by `bench/curves_20k_original.sh --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; "
-             f"run overrides `{' '.join(common)}`, MLflow experiment `{CURVES['experiment']}`.",
-             "Block columns: mean evaluation success (%) over the evaluations in that block, mean over the seeds that reached it "
-             "(seeds in brackets). Above 10%: runs whose mean success so far exceeds 10% (section 6.6's failure threshold).", "",
-             f"| configuration | seeds (episodes reached) | {head} | above 10% | the thesis |", "|---|---|" + "---|" * len(edges) + "---|---|"]
+    lines = [
+        "# Learning curves to 20000 episodes, the original code's world (thesis preset, arm_buttons)",
+        "",
+        f"Built by `bench/curves_20k_original.sh --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; "
+        f"run overrides `{' '.join(common)}`, MLflow experiment `{CURVES['experiment']}`.",
+        "Block columns: mean evaluation success (%) over the evaluations in that block, mean over the seeds that reached it "
+        "(seeds in brackets). Above 10%: runs whose mean success so far exceeds 10% (section 6.6's failure threshold).",
+        "",
+        f"| configuration | seeds (episodes reached) | {head} | above 10% | the thesis |",
+        "|---|---|" + "---|" * len(edges) + "---|---|",
+    ]
     for row in rows:
         runs = seed_runs(row, seeds, common)
         if runs and runs[0][1] is None:
-            lines.append(f"| {row.label} | not composable in this checkout | " + " | " * len(edges) + f" | {THESIS_CURVES[row.id]} |")
+            lines.append(
+                f"| {row.label} | not composable in this checkout | "
+                + " | " * len(edges)
+                + f" | {THESIS_CURVES[row.id]} |"
+            )
             continue
         cells = []
         for a in edges:
@@ -204,16 +277,25 @@ def curves_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
             success = [e["success"] for e in evals if "success" in e and e["episodes"] > 0]
             above.append(sum(success) / len(success) > FAILED if success else None)
         reached = ", ".join(str(evals[-1]["episodes"] if evals else 0) for _, evals, _ in runs)
-        lines.append(f"| {row.label} | {len(runs)} ({reached}) | " + " | ".join(cells) + f" | {fraction(above)} | {THESIS_CURVES[row.id]} |")
-    lines += ["", "The thesis has AS n = 5 well above `default` (Table 6.1: 83.01% vs 48.49%, ada-step, p_explore 0.1); "
-              "compare the rows above, with the number of seeds in brackets."]
+        lines.append(
+            f"| {row.label} | {len(runs)} ({reached}) | "
+            + " | ".join(cells)
+            + f" | {fraction(above)} | {THESIS_CURVES[row.id]} |"
+        )
+    lines += [
+        "",
+        "The thesis has AS n = 5 well above `default` (Table 6.1: 83.01% vs 48.49%, ada-step, p_explore 0.1); "
+        "compare the rows above, with the number of seeds in brackets.",
+    ]
     return "\n".join(lines) + "\n"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--study", choices=["saturation", "curves"], default="saturation")
-    parser.add_argument("--rows", type=lambda s: s.split(","), help="row ids, e.g. new_default,without:agent.actor_first_round")
+    parser.add_argument(
+        "--rows", type=lambda s: s.split(","), help="row ids, e.g. new_default,without:agent.actor_first_round"
+    )
     parser.add_argument("--seeds", type=seeds_from, help="default: every row's seeds (16, 8 or 3)")
     parser.add_argument("--direction", choices=["from_new", "from_previous", "both"], default="from_new")
     parser.add_argument("--episodes", type=int, help="training episodes (fewer: a smoke check of the script)")
@@ -229,8 +311,13 @@ def main() -> None:
         rows = [r for r in rows if r.id in args.rows]
     seeds = args.seeds if args.seeds is not None else list(range(max(r.seeds for r in rows)))
     if not args.table_only:
-        run_rows(rows, seeds, common_overrides(study, episodes), ROOT / "bench" / "logs" / f"{study['experiment']}.log",
-                 dry_run=args.dry_run)
+        run_rows(
+            rows,
+            seeds,
+            common_overrides(study, episodes),
+            ROOT / "bench" / "logs" / f"{study['experiment']}.log",
+            dry_run=args.dry_run,
+        )
     args.out.mkdir(parents=True, exist_ok=True)
     if args.study == "saturation":
         text = saturation_table(rows, seeds, episodes)

@@ -6,6 +6,7 @@
 A thesis run is 2500 rounds of 40 x 150 env steps plus ~187 critic steps per round (`default`), so these
 two numbers give its duration: rounds * (6000 / env_steps_per_s + 187.5 / updates_per_s).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -40,9 +41,18 @@ def update_speed(n_actions: int, updates: int, train_actor: bool) -> float:
     networks = get("network", "mlp").factory(25, 4, 7, n_actions, 200, [200, 200], [200, 200], [500] * 4, 1e-3, 1e-3)
     exploration = get("exploration", "bernoulli_gaussian").factory(p_explore=0.1)
     target = get("target", "ada_step").factory()
-    agent = get("agent", "td3").factory(networks, exploration, target, n_actions, 0.965, 0.01, 0.01, 1.0, 256, 8, "every_other_round")
-    batch = TensorDict({"observation": torch.randn(256, n_actions, 25), "action": torch.rand(256, n_actions, 7) * 2 - 1,
-                        "goal": torch.randint(0, 2, (256, 4)).float(), "target": torch.randn(256, n_actions)}, [256])
+    agent = get("agent", "td3").factory(
+        networks, exploration, target, n_actions, 0.965, 0.01, 0.01, 1.0, 256, 8, "every_other_round"
+    )
+    batch = TensorDict(
+        {
+            "observation": torch.randn(256, n_actions, 25),
+            "action": torch.rand(256, n_actions, 7) * 2 - 1,
+            "goal": torch.randint(0, 2, (256, 4)).float(),
+            "target": torch.randn(256, n_actions),
+        },
+        [256],
+    )
     for _ in range(3):
         agent.update(batch, train_actor)
     started = time.perf_counter()
@@ -60,14 +70,21 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     result = {
-        "host": stdlib_platform.node(), "processor": stdlib_platform.processor(), "cores": os.cpu_count(),
-        "torch_threads": args.threads, "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
+        "host": stdlib_platform.node(),
+        "processor": stdlib_platform.processor(),
+        "cores": os.cpu_count(),
+        "torch_threads": args.threads,
+        "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
         "env_steps_per_s_40_worlds": env_speed(40, args.env_steps),
         "critic_updates_per_s_n1": update_speed(1, args.updates, train_actor=False),
         "critic_and_actor_updates_per_s_n1": update_speed(1, args.updates, train_actor=True),
         "critic_updates_per_s_n5": update_speed(5, args.updates // 5, train_actor=False),
     }
-    per_round = 6000 / result["env_steps_per_s_40_worlds"] + 93.75 / result["critic_updates_per_s_n1"] + 93.75 / result["critic_and_actor_updates_per_s_n1"]
+    per_round = (
+        6000 / result["env_steps_per_s_40_worlds"]
+        + 93.75 / result["critic_updates_per_s_n1"]
+        + 93.75 / result["critic_and_actor_updates_per_s_n1"]
+    )
     result["thesis_run_hours_default_estimate"] = 2500 * per_round / 3600
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(result, indent=1))

@@ -4,6 +4,7 @@ Used by bench/td3_bridge.py and bench/saturation_study.py. A run is `python -m p
 (resume=auto: a finished run key is skipped, an interrupted one resumes from its checkpoint); tables are built
 from the run directories' metrics.jsonl, whatever has finished, without running anything.
 """
+
 from __future__ import annotations
 
 import json
@@ -28,6 +29,7 @@ SATURATION_METRICS = ("eval/dead_tanh_fraction", "eval/saturated_actions")
 @dataclass
 class Row:
     """One configuration of a study: a label for the table, and the overrides on top of the study's base."""
+
     id: str
     label: str
     overrides: list[str]
@@ -69,7 +71,9 @@ def run_cli(overrides: list[str], log: Path) -> float:
     with log.open("a") as out:
         out.write(f"\n$ python -m platform {' '.join(overrides)}\n")
         out.flush()
-        code = subprocess.run([sys.executable, "-m", "platform", *overrides], cwd=ROOT, stdout=out, stderr=subprocess.STDOUT).returncode
+        code = subprocess.run(
+            [sys.executable, "-m", "platform", *overrides], cwd=ROOT, stdout=out, stderr=subprocess.STDOUT
+        ).returncode
     if code:
         raise RuntimeError(f"run failed (exit {code}): python -m platform {' '.join(overrides)}; see {log}")
     return time.perf_counter() - started

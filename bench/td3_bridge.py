@@ -20,6 +20,7 @@ reference's warm-up (agent.random_warmup_steps control steps of 40 worlds, as SB
 platform's world through bench/peer_td3.PlatformWorld, evaluated on 40 episodes after every round as the platform
 is; its per-seed curves go to bench/results/td3_bridge/sb3/<world>/.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,8 +31,20 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from study import (ROOT, Row, evaluations, fraction, is_finished, planned, resolved, run_rows,  # noqa: E402
-                   saturation_metric, SATURATED, seeds_from, value_at)
+from study import (
+    ROOT,
+    SATURATED,
+    Row,
+    evaluations,
+    fraction,
+    is_finished,
+    planned,
+    resolved,
+    run_rows,  # noqa: E402
+    saturation_metric,
+    seeds_from,
+    value_at,
+)
 
 RESULTS = ROOT / "bench" / "results" / "td3_bridge"
 EPISODES = 400
@@ -40,13 +53,25 @@ ROUND_EPISODES = 40  # the platform's worlds per round (env.num_envs), and SB3's
 EXPERIMENT = "td3-bridge"
 
 WORLDS = {
-    "cartpole": {"overrides": ["env=dmc", "env.task=cartpole-balance", "env.action_repeat=4", "target=one_step"],
-                 "score": "return", "episode_steps": 250},
-    "arm": {"overrides": ["env=arm_buttons", "agent=td3", "target=one_step", "env.num_threads=1"],
-            "score": "success", "episode_steps": 150},
+    "cartpole": {
+        "overrides": ["env=dmc", "env.task=cartpole-balance", "env.action_repeat=4", "target=one_step"],
+        "score": "return",
+        "episode_steps": 250,
+    },
+    "arm": {
+        "overrides": ["env=arm_buttons", "agent=td3", "target=one_step", "env.num_threads=1"],
+        "score": "success",
+        "episode_steps": 150,
+    },
 }
-COMMON = ["preset=reference", f"budget.episodes={EPISODES}", "budget.eval_every_rounds=1", "threads=1", "progress=false",
-          f"tracking.experiment={EXPERIMENT}"]
+COMMON = [
+    "preset=reference",
+    f"budget.episodes={EPISODES}",
+    "budget.eval_every_rounds=1",
+    "threads=1",
+    "progress=false",
+    f"tracking.experiment={EXPERIMENT}",
+]
 
 # The thesis's value of each difference (conf/preset/thesis.yaml, the facts file), in the issue's order.
 # "network=mlp" keeps the reference's init unless the glorot row is on too (compose() pins it).
@@ -59,17 +84,37 @@ ROWS = [
     Row("glorot", "glorot-uniform init", ["network.init=glorot_uniform"]),
     Row("thesis_networks", "bottleneck policy, 4x500 critics (network=mlp)", ["network=mlp"]),
     Row("huber", "Huber critic loss", ["agent.critic_loss=huber"]),
-    Row("gamma_tau_smoothing", "thesis gamma 0.965, tau 0.01, smoothing truncated N(0, 0.01)",
-        ["agent.gamma=0.965", "agent.tau=0.01", "agent.target_smoothing_std=0.01", "agent.target_smoothing_noise=truncated_normal"]),
+    Row(
+        "gamma_tau_smoothing",
+        "thesis gamma 0.965, tau 0.01, smoothing truncated N(0, 0.01)",
+        [
+            "agent.gamma=0.965",
+            "agent.tau=0.01",
+            "agent.target_smoothing_std=0.01",
+            "agent.target_smoothing_noise=truncated_normal",
+        ],
+    ),
     Row("actor_mean_critics", "actor loss on the mean of both critics", ["agent.actor_critics=mean"]),
     Row("target_every_step", "target updates after every critic step", ["agent.target_update=every_step"]),
     Row("policy_lr_1e-4", "policy LR 1e-4 (vs 1e-3)", ["network.policy_lr=0.0001"]),
-    Row("rest", "the rest of the thesis preset",
-        ["buffer=cycling", "target.timing=insertion", "target.flag=current", "target.alpha=soft", "exploration.p_explore=0.1",
-         "exploration.action_std=0.5", "agent.actor_schedule=every_other_round", "agent.actor_loss_reduction=sum",
-         "agent.optimizer=keras_adam", "agent.clip_smoothed_action=false"],
+    Row(
+        "rest",
+        "the rest of the thesis preset",
+        [
+            "buffer=cycling",
+            "target.timing=insertion",
+            "target.flag=current",
+            "target.alpha=soft",
+            "exploration.p_explore=0.1",
+            "exploration.action_std=0.5",
+            "agent.actor_schedule=every_other_round",
+            "agent.actor_loss_reduction=sum",
+            "agent.optimizer=keras_adam",
+            "agent.clip_smoothed_action=false",
+        ],
         note="cycling buffer, targets at insertion, p_explore 0.1, std 0.5, actor every other round, summed actor loss, "
-             "Keras Adam, unclipped smoothed action"),
+        "Keras Adam, unclipped smoothed action",
+    ),
 ]
 NOT_IN_CHAIN = ("sb3_rounds", "policy_lr_1e-4")  # SB3 is not a platform option; the thesis preset keeps LR 1e-3
 
@@ -89,10 +134,18 @@ def configurations(mode: str, selected: list[str] | None) -> list[Row]:
     if mode in ("alone", "both"):
         rows += [Row(f"alone:{r.id}", f"+ {r.label}", compose([r.id]), note=r.note) for r in ROWS]
     if mode in ("cumulative", "both"):
-        rows += [Row(f"cumulative:{rid}", f"+ ... + {next(r.label for r in ROWS if r.id == rid)}", compose(chain[:i + 1]),
-                     note=next(r.note for r in ROWS if r.id == rid))
-                 for i, rid in enumerate(chain)]
-        rows.append(Row("cumulative:policy_lr_1e-4", "the whole chain + policy LR 1e-4", compose(chain + ["policy_lr_1e-4"])))
+        rows += [
+            Row(
+                f"cumulative:{rid}",
+                f"+ ... + {next(r.label for r in ROWS if r.id == rid)}",
+                compose(chain[: i + 1]),
+                note=next(r.note for r in ROWS if r.id == rid),
+            )
+            for i, rid in enumerate(chain)
+        ]
+        rows.append(
+            Row("cumulative:policy_lr_1e-4", "the whole chain + policy LR 1e-4", compose(chain + ["policy_lr_1e-4"]))
+        )
     if selected:
         rows = [r for r in rows if r.id in selected or r.id.split(":")[-1] in selected]
     return rows
@@ -105,10 +158,10 @@ def world_overrides(world: str) -> list[str]:
 # ------------------------------------------------------------------------------------- SB3 on the rounds
 def sb3_rounds(world: str, seeds: list[int]) -> None:
     """SB3's TD3 with the platform's round schedule: 40 episodes with a frozen policy, then the round's updates."""
-    from omegaconf import OmegaConf
-
-    from peer_td3 import PlatformWorld, run_sb3
     from platform.build import build_env
+
+    from omegaconf import OmegaConf
+    from peer_td3 import PlatformWorld, run_sb3
 
     cfg = OmegaConf.create(resolved([*world_overrides(world), "env.num_envs=1"]))
     uses, batch = cfg.agent.critic_uses_per_item, cfg.agent.batch_size
@@ -123,11 +176,21 @@ def sb3_rounds(world: str, seeds: list[int]) -> None:
         if path.exists() and json.loads(path.read_text()).get("finished"):
             print(f"sb3_rounds {world} seed {seed}: finished", flush=True)
             continue
-        result = run_sb3(PlatformWorld(build_env(cfg, seed=seed)), PlatformWorld(build_env(cfg, seed=seed + 10_000)), seed,
-                         EPISODES, ROUND_EPISODES, path, eval_episodes=ROUND_EPISODES,
-                         model_overrides={"train_freq": (ROUND_EPISODES, "episode"), "gradient_steps": gradient_steps,
-                                          "learning_starts": learning_starts},
-                         record={"world": world, "gradient_steps_per_round": gradient_steps})
+        result = run_sb3(
+            PlatformWorld(build_env(cfg, seed=seed)),
+            PlatformWorld(build_env(cfg, seed=seed + 10_000)),
+            seed,
+            EPISODES,
+            ROUND_EPISODES,
+            path,
+            eval_episodes=ROUND_EPISODES,
+            model_overrides={
+                "train_freq": (ROUND_EPISODES, "episode"),
+                "gradient_steps": gradient_steps,
+                "learning_starts": learning_starts,
+            },
+            record={"world": world, "gradient_steps_per_round": gradient_steps},
+        )
         print(f"sb3_rounds {world} seed {seed}: {result['updates']} updates, {result['wall_s']:.0f} s", flush=True)
 
 
@@ -141,7 +204,11 @@ def summarize(evals_per_seed: list[list[dict]], score: str) -> dict:
         cells[episodes] = fraction([None if v is None else v > SATURATED for v in values])
     finals = [value_at(e, EPISODES, score) for e in evals_per_seed]
     finals = [f for f in finals if f is not None]
-    final = (f"{sum(finals) / len(finals):.1f}" if score == "return" else f"{100 * sum(finals) / len(finals):.1f}%") if finals else "-"
+    final = (
+        (f"{sum(finals) / len(finals):.1f}" if score == "return" else f"{100 * sum(finals) / len(finals):.1f}%")
+        if finals
+        else "-"
+    )
     return {"metric": name if names else "-", "saturated": cells, "final": final, "seeds": len(finals)}
 
 
@@ -169,21 +236,34 @@ def chain_equals_thesis(world: str) -> str:
 
     a, b = flat(mine), flat(thesis)
     differ = {k: (a.get(k), b.get(k)) for k in set(a) | set(b) if a.get(k) != b.get(k)}
-    return "yes" if not differ else "no: " + ", ".join(f"{k} chain={v[0]!r} thesis={v[1]!r}" for k, v in sorted(differ.items()))
+    return (
+        "yes"
+        if not differ
+        else "no: " + ", ".join(f"{k} chain={v[0]!r} thesis={v[1]!r}" for k, v in sorted(differ.items()))
+    )
 
 
 def table(worlds: list[str], seeds: list[int]) -> str:
-    lines = ["# The bridge from preset=reference to the thesis's TD3", "",
-             f"Built by `.venv/bin/python bench/td3_bridge.py --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
-             "from the finished runs (MLflow experiment `td3-bridge`, run dirs `runs/td3-bridge/<run key>/`).",
-             f"Saturated: more than {SATURATED:.0%} of the greedy policy's action components saturated at that evaluation, "
-             "measured by the metric column (dead_tanh_fraction: float32 tanh exactly +-1; saturated_actions: |a| >= 0.99).",
-             f"Final: eval return (cartpole) or eval success (arm) at {EPISODES} episodes, mean over the seeds.", ""]
+    lines = [
+        "# The bridge from preset=reference to the thesis's TD3",
+        "",
+        f"Built by `.venv/bin/python bench/td3_bridge.py --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
+        "from the finished runs (MLflow experiment `td3-bridge`, run dirs `runs/td3-bridge/<run key>/`).",
+        f"Saturated: more than {SATURATED:.0%} of the greedy policy's action components saturated at that evaluation, "
+        "measured by the metric column (dead_tanh_fraction: float32 tanh exactly +-1; saturated_actions: |a| >= 0.99).",
+        f"Final: eval return (cartpole) or eval success (arm) at {EPISODES} episodes, mean over the seeds.",
+        "",
+    ]
     for world in worlds:
         score = WORLDS[world]["score"]
-        lines += [f"## {world}: `{' '.join(WORLDS[world]['overrides'])}`", "",
-                  f"Chain ends at `preset=thesis`: {chain_equals_thesis(world)}", "",
-                  "| configuration | seeds | sat. @40 | sat. @160 | sat. @400 | final | metric | note |", "|---|---|---|---|---|---|---|---|"]
+        lines += [
+            f"## {world}: `{' '.join(WORLDS[world]['overrides'])}`",
+            "",
+            f"Chain ends at `preset=thesis`: {chain_equals_thesis(world)}",
+            "",
+            "| configuration | seeds | sat. @40 | sat. @160 | sat. @400 | final | metric | note |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
         for row in configurations("both", None):
             if row.id == "alone:sb3_rounds":
                 evals = sb3_evaluations(world)
@@ -203,8 +283,10 @@ def table(worlds: list[str], seeds: list[int]) -> str:
                 continue
             s = summarize(evals, score)
             short = f"{s['seeds']} of {len(seeds)}" if s["seeds"] < len(seeds) else str(s["seeds"])
-            lines.append(f"| {row.label} | {short} | {s['saturated'][40]} | {s['saturated'][160]} | {s['saturated'][400]} | "
-                         f"{s['final']} | {s['metric']} | {row.note} |")
+            lines.append(
+                f"| {row.label} | {short} | {s['saturated'][40]} | {s['saturated'][160]} | {s['saturated'][400]} | "
+                f"{s['final']} | {s['metric']} | {row.note} |"
+            )
         lines.append("")
     return "\n".join(lines)
 
@@ -216,8 +298,12 @@ def main() -> None:
     parser.add_argument("--rows", type=lambda s: s.split(","), help="row ids (e.g. rounds,glorot or alone:glorot)")
     parser.add_argument("--seeds", default="0-7", type=seeds_from)
     parser.add_argument("--mode", choices=["alone", "cumulative", "both"], default="both")
-    parser.add_argument("--episodes", type=int, default=EPISODES, help="training episodes (fewer: a smoke check of the script)")
-    parser.add_argument("--base-preset", default="reference", help="the preset the rows start from (another: a smoke check)")
+    parser.add_argument(
+        "--episodes", type=int, default=EPISODES, help="training episodes (fewer: a smoke check of the script)"
+    )
+    parser.add_argument(
+        "--base-preset", default="reference", help="the preset the rows start from (another: a smoke check)"
+    )
     parser.add_argument("--out", type=Path, default=RESULTS, help="where table.md, the SB3 curves and the logs go")
     parser.add_argument("--dry-run", action="store_true", help="print the runs that would start")
     parser.add_argument("--table-only", action="store_true")
@@ -230,8 +316,13 @@ def main() -> None:
     if not args.table_only:
         for world in worlds:
             rows = configurations(args.mode, args.rows)
-            run_rows([r for r in rows if r.id != "alone:sb3_rounds"], args.seeds, world_overrides(world),
-                     ROOT / "bench" / "logs" / f"td3_bridge_{world}.log", dry_run=args.dry_run)
+            run_rows(
+                [r for r in rows if r.id != "alone:sb3_rounds"],
+                args.seeds,
+                world_overrides(world),
+                ROOT / "bench" / "logs" / f"td3_bridge_{world}.log",
+                dry_run=args.dry_run,
+            )
             if any(r.id == "alone:sb3_rounds" for r in rows) and not args.dry_run:
                 sb3_rounds(world, args.seeds)
     text = table(worlds, args.seeds)

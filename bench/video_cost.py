@@ -7,6 +7,7 @@ writes the MP4, exactly as platform/run.py does at the end of every run, `repeat
 reference duration is the wall time of bench/results/local_budget_4buttons (first to last metrics.jsonl record).
 Writes bench/results/video_cost.json.
 """
+
 from __future__ import annotations
 
 import json
@@ -20,17 +21,19 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+from platform import render  # noqa: E402
+
 import torch  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
-
-from platform import render  # noqa: E402
 
 LOCAL_RUN = ROOT / "bench" / "results" / "local_budget_4buttons" / "metrics.jsonl"
 
 
 def main() -> None:
     run_dir = Path(sys.argv[1])
-    episodes = int(sys.argv[2]) if len(sys.argv) > 2 else OmegaConf.load(ROOT / "conf" / "config.yaml").tracking.video_episodes
+    episodes = (
+        int(sys.argv[2]) if len(sys.argv) > 2 else OmegaConf.load(ROOT / "conf" / "config.yaml").tracking.video_episodes
+    )
     repeats = int(sys.argv[3]) if len(sys.argv) > 3 else 3
     cfg = OmegaConf.load(run_dir / "config.yaml")
     state = torch.load(run_dir / render.FINAL_AGENT, weights_only=False)
@@ -44,9 +47,17 @@ def main() -> None:
         size = path.stat().st_size
     times = [json.loads(line)["time"] for line in LOCAL_RUN.read_text().splitlines()]
     local_s = times[-1] - times[0]
-    result = {"run_dir": str(run_dir), "episodes": episodes, "frames": len(filmed.frames), "frame_shape": list(filmed.frames[0].shape),
-              "video_bytes": size, "seconds": seconds, "local_budget_run_s": local_s,
-              "share_of_local_run_percent": 100 * max(seconds) / local_s, "torch_threads": torch.get_num_threads()}
+    result = {
+        "run_dir": str(run_dir),
+        "episodes": episodes,
+        "frames": len(filmed.frames),
+        "frame_shape": list(filmed.frames[0].shape),
+        "video_bytes": size,
+        "seconds": seconds,
+        "local_budget_run_s": local_s,
+        "share_of_local_run_percent": 100 * max(seconds) / local_s,
+        "torch_threads": torch.get_num_threads(),
+    }
     out = ROOT / "bench" / "results" / "video_cost.json"
     out.write_text(json.dumps(result, indent=1) + "\n")
     print(json.dumps(result, indent=1))

@@ -8,6 +8,7 @@ whether the arm reaches every (sensor) button.
 block of conf/experiment/previous_defaults.yaml (mechanical buttons; its reach is tests/test_arm_buttons.py's).
 KEY=VALUE pairs override env keys or WorldSpec fields on top, e.g. gravity_compensation=false.
 """
+
 from __future__ import annotations
 
 import argparse

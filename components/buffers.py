@@ -5,6 +5,7 @@ An item is one movement (one action for `default`, a sequence of n actions for A
 - `cycling`: the thesis code. Once full, new items overwrite random slots; batches are consecutive
   chunks read cycling through the buffer.
 """
+
 from __future__ import annotations
 
 import torch

@@ -1,4 +1,5 @@
 """Exploration of Chapter 6: Bernoulli-sparse Gaussian noise (eq. 6.19), on the actions or on z (eqs. 6.23-6.24)."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -69,20 +70,47 @@ class BernoulliGaussianNoise:
         on_actions = explored & ~on_z
 
         z_noise = draw(z.shape, self.z_std, self.generator) * on_z.unsqueeze(-1)
-        noisy_z = torch.where(on_z.unsqueeze(-1), (z + z_noise).clamp(-1.0, 1.0), z)  # a plain policy's z is not in [-1, 1]
+        noisy_z = torch.where(
+            on_z.unsqueeze(-1), (z + z_noise).clamp(-1.0, 1.0), z
+        )  # a plain policy's z is not in [-1, 1]
         decoded = policy.decode(noisy_z) if on_z.any() else greedy
         action_noise = draw(greedy.shape, self.action_std, self.generator) * on_actions.view(-1, 1, 1)
         action = (decoded + action_noise).clamp(-1.0, 1.0)
         # ||noise_i|| per executed step (soft alpha): the executed deviation from the greedy action, or the drawn noise
         # (noise on z has no drawn action noise: its deviation counts either way).
         deviation = (action - greedy).norm(dim=-1)
-        noise_norm = deviation if self.noise_norm == "after_clip" else torch.where(on_z.view(-1, 1), deviation, action_noise.norm(dim=-1))
-        return {"action": action, "z": noisy_z, "explored": explored, "on_z": on_z, "on_actions": on_actions, "noise_norm": noise_norm,
-                "pre_tanh": pre_tanh}
+        noise_norm = (
+            deviation
+            if self.noise_norm == "after_clip"
+            else torch.where(on_z.view(-1, 1), deviation, action_noise.norm(dim=-1))
+        )
+        return {
+            "action": action,
+            "z": noisy_z,
+            "explored": explored,
+            "on_z": on_z,
+            "on_actions": on_actions,
+            "noise_norm": noise_norm,
+            "pre_tanh": pre_tanh,
+        }
 
 
-@register("exploration", "bernoulli_gaussian", "Bernoulli-sparse Gaussian noise on the actions or on z (eqs. 6.19, 6.23-6.24)")
-def make_bernoulli_gaussian(p_explore: float, action_std: float = 0.5, z_std: float = 0.2, p_noise_on_z: float = 0.0,
-                            noise: str = "truncated_normal", noise_norm: str = "after_clip") -> BernoulliGaussianNoise:
-    return BernoulliGaussianNoise(p_explore=p_explore, action_std=action_std, z_std=z_std, p_noise_on_z=p_noise_on_z,
-                                  noise=noise, noise_norm=noise_norm)
+@register(
+    "exploration", "bernoulli_gaussian", "Bernoulli-sparse Gaussian noise on the actions or on z (eqs. 6.19, 6.23-6.24)"
+)
+def make_bernoulli_gaussian(
+    p_explore: float,
+    action_std: float = 0.5,
+    z_std: float = 0.2,
+    p_noise_on_z: float = 0.0,
+    noise: str = "truncated_normal",
+    noise_norm: str = "after_clip",
+) -> BernoulliGaussianNoise:
+    return BernoulliGaussianNoise(
+        p_explore=p_explore,
+        action_std=action_std,
+        z_std=z_std,
+        p_noise_on_z=p_noise_on_z,
+        noise=noise,
+        noise_norm=noise_norm,
+    )

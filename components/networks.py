@@ -6,6 +6,7 @@ tanh output layer, so agents plan, explore and read the output layer's pre-activ
 bottleneck (small d_z, eqs. 6.21-6.22); its z is a tanh layer, so H-TD3 can train the halves separately.
 `PlainPolicy` is an MLP with no such layer (TD3's actor, and Table 6.1's "shallow" of the thesis code).
 """
+
 from __future__ import annotations
 
 import math
@@ -14,7 +15,6 @@ import torch
 from torch import nn
 
 from components.registry import register
-
 
 INITIALISATIONS = ("glorot_uniform", "torch_default")
 
@@ -63,7 +63,9 @@ class TanhPolicy(nn.Module):
     policy shows: float32 tanh is exactly +-1 beyond about 9, and its gradient there is exactly zero.
     """
 
-    def __init__(self, high: nn.Sequential, low: nn.Sequential, action_dim: int, n_actions: int, bottleneck: int | None):
+    def __init__(
+        self, high: nn.Sequential, low: nn.Sequential, action_dim: int, n_actions: int, bottleneck: int | None
+    ):
         super().__init__()
         self.high, self.low = high, low
         self.action_dim, self.n_actions, self.bottleneck = action_dim, n_actions, bottleneck
@@ -90,11 +92,23 @@ class SequencePolicy(TanhPolicy):
     """
 
     def __init__(
-        self, input_dim: int, action_dim: int, n_actions: int, hidden_high: list[int], bottleneck: int, hidden_low: list[int], init: str
+        self,
+        input_dim: int,
+        action_dim: int,
+        n_actions: int,
+        hidden_high: list[int],
+        bottleneck: int,
+        hidden_low: list[int],
+        init: str,
     ):
         check_initialisation(init)
-        super().__init__(mlp([input_dim, *hidden_high, bottleneck], nn.Tanh, init),
-                         mlp([bottleneck, *hidden_low, action_dim * n_actions], nn.Tanh, init), action_dim, n_actions, bottleneck)
+        super().__init__(
+            mlp([input_dim, *hidden_high, bottleneck], nn.Tanh, init),
+            mlp([bottleneck, *hidden_low, action_dim * n_actions], nn.Tanh, init),
+            action_dim,
+            n_actions,
+            bottleneck,
+        )
 
 
 class PlainPolicy(TanhPolicy):
@@ -109,8 +123,13 @@ class PlainPolicy(TanhPolicy):
         check_initialisation(init)
         if not hidden:
             raise ValueError("network.policy_hidden: a plain policy needs at least one hidden layer")
-        super().__init__(mlp([input_dim, *hidden], nn.ReLU, init), mlp([hidden[-1], action_dim * n_actions], nn.Tanh, init),
-                         action_dim, n_actions, None)
+        super().__init__(
+            mlp([input_dim, *hidden], nn.ReLU, init),
+            mlp([hidden[-1], action_dim * n_actions], nn.Tanh, init),
+            action_dim,
+            n_actions,
+            None,
+        )
 
 
 class EnsembleLinear(nn.Module):
@@ -121,7 +140,9 @@ class EnsembleLinear(nn.Module):
         glorot = init == "glorot_uniform"  # else torch_default: nn.Linear's U(+-1/sqrt(fan_in)) for both, per member
         bound = glorot_bound(fan_in, fan_out) if glorot else 1.0 / math.sqrt(fan_in)
         self.weight = nn.Parameter(torch.empty(members, fan_in, fan_out).uniform_(-bound, bound))
-        self.bias = nn.Parameter(torch.zeros(members, 1, fan_out) if glorot else torch.empty(members, 1, fan_out).uniform_(-bound, bound))
+        self.bias = nn.Parameter(
+            torch.zeros(members, 1, fan_out) if glorot else torch.empty(members, 1, fan_out).uniform_(-bound, bound)
+        )
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return torch.baddbmm(self.bias, x, self.weight)
@@ -168,13 +189,26 @@ def make_mlp_networks(
 ) -> dict:
     """The policy with its bottleneck z, the twin critics and their learning rates (see `networks`)."""
     policy = SequencePolicy(
-        observation_dim + goal_dim, action_dim, n_actions, list(policy_hidden_high), bottleneck, list(policy_hidden_low), init
+        observation_dim + goal_dim,
+        action_dim,
+        n_actions,
+        list(policy_hidden_high),
+        bottleneck,
+        list(policy_hidden_low),
+        init,
     )
     return networks(policy, observation_dim + goal_dim, action_dim, critic_hidden, init, policy_lr, critic_lr)
 
 
-def networks(policy: TanhPolicy, observation_goal_dim: int, action_dim: int, critic_hidden: list[int], init: str,
-             policy_lr: float, critic_lr: float) -> dict:
+def networks(
+    policy: TanhPolicy,
+    observation_goal_dim: int,
+    action_dim: int,
+    critic_hidden: list[int],
+    init: str,
+    policy_lr: float,
+    critic_lr: float,
+) -> dict:
     """What agents take from a network choice: the policy, the twin critics (on state, goal, one action) and the LRs.
 
     `make_critic(d)` builds more twin critics of the same layout on (state, goal, d values), for agents whose
@@ -184,7 +218,13 @@ def networks(policy: TanhPolicy, observation_goal_dim: int, action_dim: int, cri
     def make_critic(judged_dim: int) -> TwinCritic:
         return TwinCritic(observation_goal_dim + judged_dim, list(critic_hidden), init)
 
-    return {"policy": policy, "critic": make_critic(action_dim), "make_critic": make_critic, "policy_lr": policy_lr, "critic_lr": critic_lr}
+    return {
+        "policy": policy,
+        "critic": make_critic(action_dim),
+        "make_critic": make_critic,
+        "policy_lr": policy_lr,
+        "critic_lr": critic_lr,
+    }
 
 
 # The default and AS agents' d_z (facts file: "`default` and AS use the same network with d_z = 200"): a z as wide as
@@ -192,7 +232,11 @@ def networks(policy: TanhPolicy, observation_goal_dim: int, action_dim: int, cri
 NO_BOTTLENECK = 200
 
 
-@register("network", "plain", "MLP policy without a bottleneck layer (ReLU layers, tanh output) and twin critics: TD3's, or the thesis code's shallow")
+@register(
+    "network",
+    "plain",
+    "MLP policy without a bottleneck layer (ReLU layers, tanh output) and twin critics: TD3's, or the thesis code's shallow",
+)
 def make_plain_networks(
     observation_dim: int,
     goal_dim: int,
@@ -207,7 +251,9 @@ def make_plain_networks(
 ) -> dict:
     """`bottleneck` is the agent's d_z, which this network does not have: BN (d_z = 5) and H-TD3 need `mlp`."""
     if bottleneck != NO_BOTTLENECK:
-        raise ValueError(f"agent.bottleneck: network 'plain' has no bottleneck layer for d_z = {bottleneck} "
-                         f"(BN and H-TD3 need network=mlp, low_lr or shallow_bottleneck)")
+        raise ValueError(
+            f"agent.bottleneck: network 'plain' has no bottleneck layer for d_z = {bottleneck} "
+            f"(BN and H-TD3 need network=mlp, low_lr or shallow_bottleneck)"
+        )
     policy = PlainPolicy(observation_dim + goal_dim, action_dim, n_actions, list(policy_hidden), init)
     return networks(policy, observation_dim + goal_dim, action_dim, critic_hidden, init, policy_lr, critic_lr)

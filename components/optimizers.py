@@ -1,8 +1,9 @@
 """The optimisers a learner can use: PyTorch's Adam, or Adam as TensorFlow/Keras computes it (the thesis code's)."""
+
 from __future__ import annotations
 
 from collections import defaultdict
-from typing import Iterable
+from collections.abc import Iterable
 
 import torch
 
@@ -18,9 +19,13 @@ class KerasAdam(torch.optim.Optimizer):
     facts file "Agent and schedule"). Each parameter keeps its own step count t, as in Keras.
     """
 
-    def __init__(self, params: Iterable, lr: float = 1e-3, betas: tuple[float, float] = (0.9, 0.999), eps: float = 1e-7):
+    def __init__(
+        self, params: Iterable, lr: float = 1e-3, betas: tuple[float, float] = (0.9, 0.999), eps: float = 1e-7
+    ):
         if lr <= 0 or eps < 0 or not all(0.0 <= b < 1.0 for b in betas):
-            raise ValueError(f"KerasAdam: lr must be > 0, eps >= 0 and betas in [0, 1), got lr={lr}, betas={betas}, eps={eps}")
+            raise ValueError(
+                f"KerasAdam: lr must be > 0, eps >= 0 and betas in [0, 1), got lr={lr}, betas={betas}, eps={eps}"
+            )
         super().__init__(params, {"lr": lr, "betas": tuple(betas), "eps": eps})
 
     @torch.no_grad()
@@ -49,7 +54,7 @@ class KerasAdam(torch.optim.Optimizer):
                 torch._foreach_addcmul_(exp_avg_sqs, grads, grads, value=1.0 - beta2)
                 denominators = torch._foreach_sqrt(exp_avg_sqs)
                 torch._foreach_add_(denominators, group["eps"])
-                lr_t = group["lr"] * (1.0 - beta2 ** step) ** 0.5 / (1.0 - beta1 ** step)
+                lr_t = group["lr"] * (1.0 - beta2**step) ** 0.5 / (1.0 - beta1**step)
                 torch._foreach_addcdiv_(params, exp_avgs, denominators, value=-lr_t)
         return loss
 

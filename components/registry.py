@@ -3,13 +3,24 @@
 Config groups in `conf/` select a component by `name`; `build(kind, cfg)` calls its factory with the
 remaining keys as keyword arguments.
 """
+
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
-KINDS = ("env", "agent", "network", "buffer", "exploration", "target",
-         "encoder_data", "encoder_arch", "encoder_training")  # the last three: Chapter 3's encoders
+KINDS = (
+    "env",
+    "agent",
+    "network",
+    "buffer",
+    "exploration",
+    "target",
+    "encoder_data",
+    "encoder_arch",
+    "encoder_training",
+)  # the last three: Chapter 3's encoders
 
 
 @dataclasses.dataclass(frozen=True)

@@ -16,10 +16,11 @@ time, each step stores where its recursion ends: with binary alpha the target is
     T[i] = G[i] + gamma^m[i] * Q'[k(i)+1],
 the discounted rewards G up to the first bootstrapping step k(i) >= i, and one bootstrap value.
 """
+
 from __future__ import annotations
 
 import dataclasses
-from typing import Callable
+from collections.abc import Callable
 
 import torch
 from torchrl.objectives.value.functional import td_lambda_return_estimate
@@ -100,7 +101,11 @@ class CriticTarget:
     timing: str = "insertion"
 
     def __post_init__(self):
-        for key, value, allowed in (("alpha", self.alpha, ALPHAS), ("flag", self.flag, FLAGS), ("timing", self.timing, TIMINGS)):
+        for key, value, allowed in (
+            ("alpha", self.alpha, ALPHAS),
+            ("flag", self.flag, FLAGS),
+            ("timing", self.timing, TIMINGS),
+        ):
             if value not in allowed:
                 raise ValueError(f"target.{key}: {value!r} is not one of {', '.join(allowed)}")
         if self.alpha_limit <= 0:
@@ -122,12 +127,16 @@ class CriticTarget:
         """Per-step lambda [episodes, steps]: all zeros for 1-step TD."""
         return self.lambdas_from_alphas(self.alphas(explored, noise_norm))
 
-    def targets(self, reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float) -> torch.Tensor:
+    def targets(
+        self, reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float
+    ) -> torch.Tensor:
         if self.name == "one_step":
             return one_step_targets(reward, next_value, gamma)
         return ada_step_targets(reward, next_value, lmbda, gamma)
 
-    def item_fields(self, reward, lmbda, gamma: float, bootstrap: Callable[..., torch.Tensor], goal, **after) -> dict[str, torch.Tensor]:
+    def item_fields(
+        self, reward, lmbda, gamma: float, bootstrap: Callable[..., torch.Tensor], goal, **after
+    ) -> dict[str, torch.Tensor]:
         """What replay items keep of the recursion over [episodes, steps]: "target" (`insertion`), or the
         bootstrap inputs at each step's bootstrapping point k(i) as "boot_<name>" with G and gamma^m (`sample`).
 
@@ -144,16 +153,28 @@ class CriticTarget:
         """The targets of sampled items: stored (`insertion`) or G + gamma^m * Q' with today's target networks (`sample`)."""
         if self.timing == "insertion":
             return item["target"]
-        after = {key[len("boot_"):]: item[key] for key in item.keys() if key.startswith("boot_") and key not in ("boot_return", "boot_discount")}
+        after = {
+            key[len("boot_") :]: item[key]
+            for key in item.keys()
+            if key.startswith("boot_") and key not in ("boot_return", "boot_discount")
+        }
         return item["boot_return"] + item["boot_discount"] * bootstrap(goal=goal, **after)
 
 
 @register("target", "one_step", "1-step TD target r + gamma min Q'(s', pi'(s')) (eqs. 6.12-6.13, 6.16)")
-def make_one_step(alpha: str = "binary", alpha_limit: float = 0.01, flag: str = "current", timing: str = "insertion") -> CriticTarget:
+def make_one_step(
+    alpha: str = "binary", alpha_limit: float = 0.01, flag: str = "current", timing: str = "insertion"
+) -> CriticTarget:
     """`alpha` and `flag` are accepted so presets can set them for any target; 1-step TD ignores them (alpha = 1)."""
     return CriticTarget("one_step", alpha=alpha, alpha_limit=alpha_limit, flag=flag, timing=timing)
 
 
-@register("target", "ada_step", "ada-step TD: Monte-Carlo accumulation over greedy steps, bootstrap at exploring ones (eq. 6.20)")
-def make_ada_step(alpha: str = "binary", alpha_limit: float = 0.01, flag: str = "current", timing: str = "insertion") -> CriticTarget:
+@register(
+    "target",
+    "ada_step",
+    "ada-step TD: Monte-Carlo accumulation over greedy steps, bootstrap at exploring ones (eq. 6.20)",
+)
+def make_ada_step(
+    alpha: str = "binary", alpha_limit: float = 0.01, flag: str = "current", timing: str = "insertion"
+) -> CriticTarget:
     return CriticTarget("ada_step", alpha=alpha, alpha_limit=alpha_limit, flag=flag, timing=timing)

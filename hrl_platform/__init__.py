@@ -7,6 +7,7 @@ where the repository is on sys.path). This command puts the repository first on 
 and runs the CLI; conf/ and sweeps/ are found next to the package, run directories and mlflow.db go to the
 working directory as usual.
 """
+
 import sys
 from pathlib import Path
 

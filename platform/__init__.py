@@ -6,6 +6,7 @@ mlflow all `import platform`, so this file loads the real stdlib module from its
 its whole public and private API: `platform.system()`, `platform.uname()`, ... return exactly what the
 stdlib returns, because they *are* the stdlib functions (with their own module globals and caches).
 """
+
 import importlib.util as _importlib_util
 import sys as _sys
 import sysconfig as _sysconfig
@@ -23,7 +24,11 @@ def _load_stdlib_platform():
 
 _stdlib_platform = _sys.modules.get("_stdlib_platform") or _load_stdlib_platform()
 globals().update(
-    {name: value for name, value in vars(_stdlib_platform).items() if not (name.startswith("__") and name.endswith("__"))}
+    {
+        name: value
+        for name, value in vars(_stdlib_platform).items()
+        if not (name.startswith("__") and name.endswith("__"))
+    }
 )
 
 

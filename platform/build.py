@@ -3,6 +3,7 @@
 Validation happens here, before anything runs: an unknown name, a key the factory does not take, a value
 of the wrong type or out of range all become one `ConfigError` line that names the config key.
 """
+
 from __future__ import annotations
 
 import inspect
@@ -50,11 +51,17 @@ def component_kwargs(kind: str, group: str, cfg: DictConfig | dict, **provided) 
         if key not in parameters and open_ended:
             continue  # the factory checks keys it takes through **kwargs itself
         if key not in parameters:
-            raise ConfigError(f"{group}.{key}: not a parameter of {kind} {name!r} (takes {', '.join(p for p in parameters if p not in provided)})")
+            raise ConfigError(
+                f"{group}.{key}: not a parameter of {kind} {name!r} (takes {', '.join(p for p in parameters if p not in provided)})"
+            )
         _check_type(f"{group}.{key}", value, hints.get(key, inspect.Parameter.empty))
     missing = [
-        p for p, spec in parameters.items()
-        if spec.default is inspect.Parameter.empty and spec.kind is not inspect.Parameter.VAR_KEYWORD and p not in values and p not in provided
+        p
+        for p, spec in parameters.items()
+        if spec.default is inspect.Parameter.empty
+        and spec.kind is not inspect.Parameter.VAR_KEYWORD
+        and p not in values
+        and p not in provided
     ]
     if missing:
         raise ConfigError(f"{group}.{missing[0]}: required by {kind} {name!r} but not set")
@@ -70,7 +77,9 @@ def build(kind: str, group: str, cfg, **provided):
         raise
     except ValueError as error:
         message = str(error).splitlines()[0]
-        raise ConfigError(message if message.startswith(f"{group}.") or "." in message.split(":")[0] else f"{group}: {message}") from None
+        raise ConfigError(
+            message if message.startswith(f"{group}.") or "." in message.split(":")[0] else f"{group}: {message}"
+        ) from None
 
 
 def build_env(cfg: DictConfig, seed: int):
@@ -82,9 +91,14 @@ def build_agent(cfg: DictConfig, observation_dim: int, goal_dim: int, action_dim
     agent_cfg = OmegaConf.to_container(cfg.agent, resolve=True)
     bottleneck = agent_cfg.pop("bottleneck")
     networks = build(
-        "network", "network", cfg.network,
-        observation_dim=observation_dim, goal_dim=goal_dim, action_dim=action_dim,
-        n_actions=agent_cfg["n"], bottleneck=bottleneck,
+        "network",
+        "network",
+        cfg.network,
+        observation_dim=observation_dim,
+        goal_dim=goal_dim,
+        action_dim=action_dim,
+        n_actions=agent_cfg["n"],
+        bottleneck=bottleneck,
     )
     exploration = build("exploration", "exploration", cfg.exploration)
     target = build("target", "target", cfg.target)

@@ -6,16 +6,16 @@ resuming falls back to the previous one with a one-line warning. When neither lo
 in one line before the run starts, and keeps copies of the damaged files outside the run directory, where
 `resume=false` (which removes the run directory) cannot delete them.
 """
+
 from __future__ import annotations
 
 import os
 import shutil
 import sys
 from pathlib import Path
+from platform.build import ConfigError
 
 import torch
-
-from platform.build import ConfigError
 
 CHECKPOINT = "checkpoint.pt"
 PREVIOUS = "checkpoint.previous.pt"
@@ -33,7 +33,12 @@ def previous_of(path: Path) -> Path:
 def save_checkpoint(path: Path, agent, buffer, env, counters: dict) -> None:
     """Atomic at every instant: `path` always holds a whole checkpoint, and the one it replaces becomes
     `checkpoint.previous.pt` (a hard link, so no copy of a large replay buffer)."""
-    state = {"agent": agent.state_dict(), "buffer": buffer.state_dict(), "env_rng": env.rng_state(), "counters": counters}
+    state = {
+        "agent": agent.state_dict(),
+        "buffer": buffer.state_dict(),
+        "env_rng": env.rng_state(),
+        "counters": counters,
+    }
     tmp = path.with_suffix(".tmp")
     torch.save(state, tmp)
     if path.exists():
@@ -79,7 +84,8 @@ def check_resumable(path: Path, run_key: str) -> None:
                 shutil.copyfile(damaged, aside / damaged.name)
     raise CheckpointError(
         f"resume: {path} does not load ({latest_error}), nor does {previous.name} ({previous_error}); copies are kept "
-        f"in {aside}; resume=false starts the run over")
+        f"in {aside}; resume=false starts the run over"
+    )
 
 
 def load_checkpoint(path: Path, agent, buffer, env) -> dict:
@@ -90,13 +96,18 @@ def load_checkpoint(path: Path, agent, buffer, env) -> dict:
     except Exception as error:
         previous = previous_of(path)
         reason = " ".join(str(error).split())[:200]
-        print(f"warning: {path} does not load ({type(error).__name__}: {reason}); resuming from {previous} instead",
-              file=sys.stderr, flush=True)
+        print(
+            f"warning: {path} does not load ({type(error).__name__}: {reason}); resuming from {previous} instead",
+            file=sys.stderr,
+            flush=True,
+        )
         try:
             state = torch.load(previous, weights_only=False)
         except Exception as previous_error:
-            raise CheckpointError(f"resume: neither {path} nor {previous.name} loads ({type(previous_error).__name__}); "
-                                  f"resume=false starts the run over") from None
+            raise CheckpointError(
+                f"resume: neither {path} nor {previous.name} loads ({type(previous_error).__name__}); "
+                f"resume=false starts the run over"
+            ) from None
     agent.load_state_dict(state["agent"])
     buffer.load_state_dict(state["buffer"])
     env.set_rng_state(state["env_rng"])

@@ -1,5 +1,6 @@
 """`python -m platform`: the Hydra app for one run; `list`; `render`; sweeps (`sweep=NAME`, `status`, `report`);
 and one run of another experiment family (`python -m platform encoders ...`, platform/families/)."""
+
 from __future__ import annotations
 
 import logging
@@ -15,11 +16,11 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering on the CPU
 for _noisy in ("OpenGL", "absl"):
     logging.getLogger(_noisy).setLevel(logging.WARNING)
 
+from platform.build import ConfigError, validate  # noqa: E402
+
 import hydra  # noqa: E402
 from hydra.errors import ConfigCompositionException, MissingConfigException  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
-
-from platform.build import ConfigError, validate  # noqa: E402
 
 
 def list_components() -> None:
@@ -71,7 +72,9 @@ def app(cfg: DictConfig) -> dict | None:
         print(f"config error: {error}", file=sys.stderr)
         sys.exit(2)
     print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in summary.items()))
-    print(closing_lines(cfg, summary, run_identity(cfg)[1], cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())))
+    print(
+        closing_lines(cfg, summary, run_identity(cfg)[1], cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()))
+    )
     return summary
 
 
@@ -126,7 +129,18 @@ def check_composition(args: list[str]) -> None:
 
 
 # Hydra flags that print instead of running (a launcher override does no harm there).
-HYDRA_INFO_FLAGS = ("--cfg", "-c", "--help", "-h", "--hydra-help", "--info", "-i", "--resolve", "--shell-completion", "-sc")
+HYDRA_INFO_FLAGS = (
+    "--cfg",
+    "-c",
+    "--help",
+    "-h",
+    "--hydra-help",
+    "--info",
+    "-i",
+    "--resolve",
+    "--shell-completion",
+    "-sc",
+)
 
 
 def check_single_run_launcher(args: list[str]) -> None:
@@ -136,8 +150,11 @@ def check_single_run_launcher(args: list[str]) -> None:
         return
     given = [a for a in args if a.lstrip("+~").partition("=")[0].split(".")[0] == "launcher" and a != "launcher=local"]
     if given:
-        print(f"config error: launcher: {given[0]!r} applies to sweeps only (python -m platform sweep=NAME {given[0]}); "
-              "a single run or -m runs in this process", file=sys.stderr)
+        print(
+            f"config error: launcher: {given[0]!r} applies to sweeps only (python -m platform sweep=NAME {given[0]}); "
+            "a single run or -m runs in this process",
+            file=sys.stderr,
+        )
         sys.exit(2)
 
 

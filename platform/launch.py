@@ -5,6 +5,7 @@ written to a file, so that the process trains exactly what the sweep expanded, a
 server: open on loopback, behind the sweep's credentials anywhere else. A detached SLURM sweep's server runs
 in a session of its own and stops when the sweep's jobs have ended.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -24,18 +25,31 @@ import urllib.error
 import urllib.request
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from platform.build import ConfigError
 
 from omegaconf import DictConfig, OmegaConf, open_dict
-
-from platform.build import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 LAUNCHERS = ("local", "submitit_local", "slurm")  # conf/launcher/<name>.yaml
 SUBMITIT_CLUSTERS = {"submitit_local": "local", "slurm": "slurm"}
 # squeue states of a job that may still run (a requeued job is pending again). A job in any other state, or
 # one that squeue no longer lists, has ended.
-SLURM_LIVE_STATES = {"PENDING", "CONFIGURING", "RUNNING", "COMPLETING", "REQUEUED", "REQUEUE_FED", "REQUEUE_HOLD",
-                     "RESIZING", "SIGNALING", "STAGE_OUT", "SUSPENDED", "STOPPED", "RESV_DEL_HOLD", "PREEMPTED"}
+SLURM_LIVE_STATES = {
+    "PENDING",
+    "CONFIGURING",
+    "RUNNING",
+    "COMPLETING",
+    "REQUEUED",
+    "REQUEUE_FED",
+    "REQUEUE_HOLD",
+    "RESIZING",
+    "SIGNALING",
+    "STAGE_OUT",
+    "SUSPENDED",
+    "STOPPED",
+    "RESV_DEL_HOLD",
+    "PREEMPTED",
+}
 
 
 def free_port(host: str = "127.0.0.1") -> int:
@@ -71,7 +85,11 @@ def sweep_credentials(server_dir: Path) -> dict[str, str]:
             raise ConfigError(f"launcher.tracking_auth: {path} is readable by others; chmod 600 it") from None
         return json.loads(path.read_text())
     # The secret key signs the web UI's CSRF tokens; it is the server's alone.
-    credentials = {"username": TRACKING_USER, "password": secrets.token_urlsafe(32), "server_secret": secrets.token_urlsafe(32)}
+    credentials = {
+        "username": TRACKING_USER,
+        "password": secrets.token_urlsafe(32),
+        "server_secret": secrets.token_urlsafe(32),
+    }
     with os.fdopen(fd, "w") as out:
         json.dump(credentials, out)
     return credentials
@@ -99,8 +117,14 @@ def environment(variables: dict[str, str]):
                 os.environ[name] = value
 
 
-def start_tracking_server(backend_uri: str, server_dir: Path, host: str, port: int | None = None,
-                          credentials: dict[str, str] | None = None, startup_timeout_s: float = 120) -> tuple[subprocess.Popen, str]:
+def start_tracking_server(
+    backend_uri: str,
+    server_dir: Path,
+    host: str,
+    port: int | None = None,
+    credentials: dict[str, str] | None = None,
+    startup_timeout_s: float = 120,
+) -> tuple[subprocess.Popen, str]:
     """An MLflow server on host:port (a free port if None) over `backend_uri`, artifacts in `server_dir`;
     returns the process and its URI once it answers.
 
@@ -110,19 +134,39 @@ def start_tracking_server(backend_uri: str, server_dir: Path, host: str, port: i
     artifacts_dir = server_dir / "artifacts"
     artifacts_dir.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ)
-    command = [sys.executable, "-m", "mlflow", "server", "--host", host, "--port", str(port), "--backend-store-uri", backend_uri,
-               "--default-artifact-root", artifacts_dir.as_uri(), "--workers", "1",
-               # MLflow answers only Host headers of loopback and private addresses unless told the name jobs use.
-               "--allowed-hosts", f"{host},{host}:{port},localhost:{port},127.0.0.1:{port}"]
+    command = [
+        sys.executable,
+        "-m",
+        "mlflow",
+        "server",
+        "--host",
+        host,
+        "--port",
+        str(port),
+        "--backend-store-uri",
+        backend_uri,
+        "--default-artifact-root",
+        artifacts_dir.as_uri(),
+        "--workers",
+        "1",
+        # MLflow answers only Host headers of loopback and private addresses unless told the name jobs use.
+        "--allowed-hosts",
+        f"{host},{host}:{port},localhost:{port},127.0.0.1:{port}",
+    ]
     if credentials is not None:
         auth_config = server_dir / "basic_auth.ini"
-        auth_config.write_text("[mlflow]\ndefault_permission = NO_PERMISSIONS\n"
-                               f"database_uri = sqlite:///{(server_dir / 'basic_auth.db').resolve()}\n"
-                               f"admin_username = {credentials['username']}\n"
-                               # One password check per hour instead of per request (PBKDF2 takes a CPU-second).
-                               "auth_cache_ttl_seconds = 3600\n")
-        env.update(MLFLOW_AUTH_CONFIG_PATH=str(auth_config), MLFLOW_AUTH_ADMIN_PASSWORD=credentials["password"],
-                   MLFLOW_FLASK_SERVER_SECRET_KEY=credentials["server_secret"])
+        auth_config.write_text(
+            "[mlflow]\ndefault_permission = NO_PERMISSIONS\n"
+            f"database_uri = sqlite:///{(server_dir / 'basic_auth.db').resolve()}\n"
+            f"admin_username = {credentials['username']}\n"
+            # One password check per hour instead of per request (PBKDF2 takes a CPU-second).
+            "auth_cache_ttl_seconds = 3600\n"
+        )
+        env.update(
+            MLFLOW_AUTH_CONFIG_PATH=str(auth_config),
+            MLFLOW_AUTH_ADMIN_PASSWORD=credentials["password"],
+            MLFLOW_FLASK_SERVER_SECRET_KEY=credentials["server_secret"],
+        )
         command[4:4] = ["--app-name", "basic-auth"]
     uri = f"http://{host}:{port}"
     with open(server_dir / f"mlflow-server-{port}.log", "w") as log:
@@ -158,7 +202,9 @@ def stop_server(server: subprocess.Popen) -> None:
 
 
 @contextlib.contextmanager
-def local_tracking_server(backend_uri: str, server_dir: Path, host: str = "127.0.0.1", port: int | None = None, auth: bool = False):
+def local_tracking_server(
+    backend_uri: str, server_dir: Path, host: str = "127.0.0.1", port: int | None = None, auth: bool = False
+):
     """An MLflow server on `host` over `backend_uri` for as long as the block runs; yields its URI, with the
     sweep's credentials in os.environ where it requires them (`auth`, or any host but loopback).
 
@@ -175,9 +221,9 @@ def local_tracking_server(backend_uri: str, server_dir: Path, host: str = "127.0
 
 # A detached sweep's server and jobs, in its server directory (`<output_dir>/<sweep>/_server/`).
 DETACHED_SERVER = "server.json"  # the running detached server: its URI, process id and host
-DETACHED_JOBS = "jobs.json"      # {run key: SLURM job id} of every detached submission
-DETACHED_POLL_S = 10             # how often the detached server asks squeue whether the sweep's jobs still run
-DETACHED_NO_JOBS_S = 600         # a detached server that was never given a job stops after this long
+DETACHED_JOBS = "jobs.json"  # {run key: SLURM job id} of every detached submission
+DETACHED_POLL_S = 10  # how often the detached server asks squeue whether the sweep's jobs still run
+DETACHED_NO_JOBS_S = 600  # a detached server that was never given a job stops after this long
 
 
 @contextlib.contextmanager
@@ -216,8 +262,14 @@ def record_detached_jobs(server_dir: Path, submitted: dict[str, str]) -> None:
 
 
 @contextlib.contextmanager
-def detached_tracking_server(backend_uri: str, server_dir: Path, host: str, port: int | None = None, auth: bool = False,
-                             startup_timeout_s: float = 180):
+def detached_tracking_server(
+    backend_uri: str,
+    server_dir: Path,
+    host: str,
+    port: int | None = None,
+    auth: bool = False,
+    startup_timeout_s: float = 180,
+):
     """The sweep's tracking server for detached jobs: the one already serving this sweep, or a new one in a
     session of its own (`serve`), which outlives this process and its login shell and stops once the
     sweep's jobs have all left SLURM's queue. Yields its URI, with the credentials in os.environ; holds the
@@ -229,9 +281,24 @@ def detached_tracking_server(backend_uri: str, server_dir: Path, host: str, port
         if uri is None or not server_answers(uri):
             state_file.unlink(missing_ok=True)
             with open(server_dir / "server.log", "a") as log:
-                serve = subprocess.Popen([sys.executable, "-m", "platform.launch", "serve", str(server_dir), backend_uri, host,
-                                          str(port or 0), "auth" if credentials else "open"],
-                                         cwd=ROOT, start_new_session=True, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT)
+                serve = subprocess.Popen(
+                    [
+                        sys.executable,
+                        "-m",
+                        "platform.launch",
+                        "serve",
+                        str(server_dir),
+                        backend_uri,
+                        host,
+                        str(port or 0),
+                        "auth" if credentials else "open",
+                    ],
+                    cwd=ROOT,
+                    start_new_session=True,
+                    stdin=subprocess.DEVNULL,
+                    stdout=log,
+                    stderr=subprocess.STDOUT,
+                )
             deadline = time.time() + startup_timeout_s
             while not state_file.exists():
                 if serve.poll() is not None or time.time() > deadline:
@@ -255,7 +322,11 @@ def serve(server_dir: Path, backend_uri: str, host: str, port: int, auth: bool) 
         while idle_polls < 2:
             time.sleep(DETACHED_POLL_S)
             with detached_lock(server_dir):
-                needed = bool(in_flight(server_dir)) if detached_jobs(server_dir) else time.time() - started < DETACHED_NO_JOBS_S
+                needed = (
+                    bool(in_flight(server_dir))
+                    if detached_jobs(server_dir)
+                    else time.time() - started < DETACHED_NO_JOBS_S
+                )
                 idle_polls = 0 if needed else idle_polls + 1
                 if idle_polls >= 2:
                     state_file.unlink(missing_ok=True)
@@ -273,12 +344,31 @@ def _positive(launcher: DictConfig, key: str, kind: type | tuple[type, ...] = in
 # Keys of each launcher's config (conf/launcher/<name>.yaml): anything else is a mistyped key.
 LAUNCHER_KEYS = {
     "local": {"name", "workers"},
-    "submitit_local": {"name", "workers", "timeout_min", "cpus_per_task", "mem_gb", "submitit_folder", "python",
-                       "tracking_port", "tracking_auth"},
+    "submitit_local": {
+        "name",
+        "workers",
+        "timeout_min",
+        "cpus_per_task",
+        "mem_gb",
+        "submitit_folder",
+        "python",
+        "tracking_port",
+        "tracking_auth",
+    },
 }
 LAUNCHER_KEYS["slurm"] = LAUNCHER_KEYS["submitit_local"] | {
-    "array_parallelism", "partition", "account", "qos", "gpus_per_node", "constraint", "exclusive",
-    "additional_parameters", "setup", "tracking_host", "detach"}
+    "array_parallelism",
+    "partition",
+    "account",
+    "qos",
+    "gpus_per_node",
+    "constraint",
+    "exclusive",
+    "additional_parameters",
+    "setup",
+    "tracking_host",
+    "detach",
+}
 SBATCH_KEYS = ("partition", "account", "qos", "constraint")  # first-class sbatch options that name something
 
 
@@ -289,7 +379,9 @@ def validate_launcher(launcher: DictConfig) -> None:
         raise ConfigError(f"launcher: unknown launcher {name!r} (available: {', '.join(LAUNCHERS)})")
     unknown = sorted(set(launcher) - LAUNCHER_KEYS[name])
     if unknown:
-        raise ConfigError(f"launcher.{unknown[0]}: not a key of launcher {name} (keys: {', '.join(sorted(LAUNCHER_KEYS[name]))})")
+        raise ConfigError(
+            f"launcher.{unknown[0]}: not a key of launcher {name} (keys: {', '.join(sorted(LAUNCHER_KEYS[name]))})"
+        )
     _positive(launcher, "workers")
     if name == "local":
         return
@@ -300,9 +392,13 @@ def validate_launcher(launcher: DictConfig) -> None:
         raise ConfigError(f"launcher.submitit_folder: expected a directory, got {launcher.get('submitit_folder')!r}")
     python, port = launcher.get("python"), launcher.get("tracking_port")
     if python is not None and (not isinstance(python, str) or not python.split()):
-        raise ConfigError(f"launcher.python: expected the command that starts the jobs' python, or null, got {python!r}")
+        raise ConfigError(
+            f"launcher.python: expected the command that starts the jobs' python, or null, got {python!r}"
+        )
     if port is not None and (not isinstance(port, int) or isinstance(port, bool) or not 1024 <= port <= 65535):
-        raise ConfigError(f"launcher.tracking_port: expected a port in 1024-65535, or null for a free one, got {port!r}")
+        raise ConfigError(
+            f"launcher.tracking_port: expected a port in 1024-65535, or null for a free one, got {port!r}"
+        )
     if not isinstance(launcher.get("tracking_auth"), bool):
         raise ConfigError(f"launcher.tracking_auth: expected true or false, got {launcher.get('tracking_auth')!r}")
     if name == "slurm":
@@ -329,9 +425,13 @@ def _validate_slurm(launcher: DictConfig) -> None:
         raise ConfigError(f"launcher.additional_parameters: expected a mapping of sbatch options, got {extra!r}")
     first_class = sorted(set(extra) & (LAUNCHER_KEYS["slurm"] | {"gpus", "time", "mem", "cpus_per_task", "array"}))
     if first_class:
-        raise ConfigError(f"launcher.additional_parameters.{first_class[0]}: set it through its own launcher key, not additional_parameters")
+        raise ConfigError(
+            f"launcher.additional_parameters.{first_class[0]}: set it through its own launcher key, not additional_parameters"
+        )
     if not isinstance(host, str) or not host or host == "0.0.0.0":
-        raise ConfigError(f"launcher.tracking_host: expected an address of this machine that the nodes reach, got {host!r}")
+        raise ConfigError(
+            f"launcher.tracking_host: expected an address of this machine that the nodes reach, got {host!r}"
+        )
     if shutil.which("sbatch") is None or shutil.which("srun") is None:
         raise ConfigError("launcher.name: slurm needs sbatch and srun on PATH (start the sweep on a SLURM login node)")
 
@@ -358,8 +458,12 @@ def run_in_worker(key: str, cfg, tags: dict[str, str], tracking_uri: str) -> int
     """One run in a fresh `python -m platform.worker` process; returns its exit code."""
     config_file, tags_file = write_job_files(key, cfg, tags, tracking_uri)
     with open(config_file.with_suffix(".log"), "w") as log:
-        return subprocess.run([sys.executable, "-m", "platform.worker", str(config_file), str(tags_file)],
-                              cwd=ROOT, stdout=log, stderr=subprocess.STDOUT).returncode
+        return subprocess.run(
+            [sys.executable, "-m", "platform.worker", str(config_file), str(tags_file)],
+            cwd=ROOT,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+        ).returncode
 
 
 def launch_local(jobs: list[tuple], workers: int, tracking_uri: str) -> list[int]:
@@ -389,16 +493,28 @@ def submitit_executor(launcher: DictConfig, job_name: str):
     import submitit
 
     cluster = SUBMITIT_CLUSTERS[launcher.name]
-    python = {f"{cluster}_python": launcher.python} if launcher.get("python") else {}  # e.g. `apptainer exec ... python`
+    python = (
+        {f"{cluster}_python": launcher.python} if launcher.get("python") else {}
+    )  # e.g. `apptainer exec ... python`
     executor = submitit.AutoExecutor(folder=Path(launcher.submitit_folder).resolve(), cluster=cluster, **python)
-    parameters = {"name": job_name, "timeout_min": launcher.timeout_min, "cpus_per_task": launcher.cpus_per_task,
-                  "mem_gb": launcher.mem_gb}
+    parameters = {
+        "name": job_name,
+        "timeout_min": launcher.timeout_min,
+        "cpus_per_task": launcher.cpus_per_task,
+        "mem_gb": launcher.mem_gb,
+    }
     if launcher.name == "slurm":
-        parameters.update(slurm_partition=launcher.partition, slurm_array_parallelism=launcher.array_parallelism,
-                          slurm_setup=list(launcher.setup),
-                          slurm_additional_parameters={"chdir": str(ROOT), **OmegaConf.to_container(launcher.additional_parameters)},
-                          **{f"slurm_{key}": launcher[key] for key in ("account", "qos", "constraint", "gpus_per_node")
-                             if launcher[key] is not None})
+        parameters.update(
+            slurm_partition=launcher.partition,
+            slurm_array_parallelism=launcher.array_parallelism,
+            slurm_setup=list(launcher.setup),
+            slurm_additional_parameters={"chdir": str(ROOT), **OmegaConf.to_container(launcher.additional_parameters)},
+            **{
+                f"slurm_{key}": launcher[key]
+                for key in ("account", "qos", "constraint", "gpus_per_node")
+                if launcher[key] is not None
+            },
+        )
         if launcher.exclusive:
             parameters["slurm_exclusive"] = True
     else:
@@ -420,8 +536,11 @@ def job_error(job) -> str | None:
 
 def squeue_states(array_ids: set[str]) -> dict[str, str] | None:
     """SLURM's state of each job (one line per array element) it still lists; None if squeue did not answer."""
-    out = subprocess.run(["squeue", "--noheader", "--array", "--states=all", "--format=%i %T", f"--jobs={','.join(sorted(array_ids))}"],
-                         capture_output=True, text=True)
+    out = subprocess.run(
+        ["squeue", "--noheader", "--array", "--states=all", "--format=%i %T", f"--jobs={','.join(sorted(array_ids))}"],
+        capture_output=True,
+        text=True,
+    )
     if out.returncode != 0:
         # Jobs purged from slurmctld's memory (MinJobAge after their end) are "invalid": they have ended.
         return {} if "Invalid job id" in out.stderr else None
@@ -447,7 +566,9 @@ def wait_for_slurm(jobs: list, poll_s: float = 5.0, grace_s: float = 30.0) -> li
             elif states is not None and states.get(job.job_id) not in SLURM_LIVE_STATES:
                 ended_at.setdefault(index, time.time())
                 if time.time() - ended_at[index] > grace_s:
-                    errors[index] = f"left the SLURM queue ({states.get(job.job_id, 'no longer listed')}) without a result"
+                    errors[index] = (
+                        f"left the SLURM queue ({states.get(job.job_id, 'no longer listed')}) without a result"
+                    )
             else:
                 ended_at.pop(index, None)
         if len(errors) == len(jobs):
@@ -471,9 +592,13 @@ def launch_submitit(jobs: list[tuple], launcher: DictConfig, tracking_uri: str) 
             submitted = [executor.submit(SweepJob(), str(config), str(tags)) for config, tags in files]
         job_ids = sorted({job.job_id.split("_")[0] for job in submitted})
         if launcher.detach:  # under detached_tracking_server's lock
-            record_detached_jobs(Path(jobs[0][1].output_dir).resolve() / jobs[0][1].tracking.experiment / "_server",
-                                 {key: job.job_id for (key, _, _), job in zip(jobs, submitted)})
-        print(f"submitted {len(submitted)} SLURM job(s) as job {', '.join(job_ids)} (sbatch script and logs in {executor.folder})")
+            record_detached_jobs(
+                Path(jobs[0][1].output_dir).resolve() / jobs[0][1].tracking.experiment / "_server",
+                {key: job.job_id for (key, _, _), job in zip(jobs, submitted)},
+            )
+        print(
+            f"submitted {len(submitted)} SLURM job(s) as job {', '.join(job_ids)} (sbatch script and logs in {executor.folder})"
+        )
         if launcher.detach:
             return []
         try:

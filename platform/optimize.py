@@ -6,17 +6,17 @@ pruner on the running evaluation score), n_trials and the storage: a SQLite file
 journal file for a shared cluster filesystem. Trials are ordinary runs, tracked in MLflow with the tags
 `optuna_study` and `optuna_trial`. Re-running the same study name continues the study.
 """
+
 from __future__ import annotations
 
 import json
 from pathlib import Path
-
-import optuna
-
 from platform.build import ConfigError, validate
 from platform.run import run, run_identity
-from platform.tracking import METRICS_FILE
 from platform.sweep import compose_run, split_overrides
+from platform.tracking import METRICS_FILE
+
+import optuna
 
 SAMPLERS = {"tpe": optuna.samplers.TPESampler, "random": optuna.samplers.RandomSampler}
 PRUNERS = ("median", "none")
@@ -35,9 +35,11 @@ def suggest(trial: optuna.Trial, key: str, spec: dict):
 
 
 def make_study(sweep: dict, study_dir: Path) -> optuna.Study:
-    for key, value, allowed in (("sampler", sweep.get("sampler", "tpe"), tuple(SAMPLERS)),
-                                ("pruner", sweep.get("pruner", "median"), PRUNERS),
-                                ("storage", sweep.get("storage", "sqlite"), STORAGES)):
+    for key, value, allowed in (
+        ("sampler", sweep.get("sampler", "tpe"), tuple(SAMPLERS)),
+        ("pruner", sweep.get("pruner", "median"), PRUNERS),
+        ("storage", sweep.get("storage", "sqlite"), STORAGES),
+    ):
         if value not in allowed:
             raise ConfigError(f"sweep.{key}: {value!r} is not one of {', '.join(allowed)}")
     study_dir.mkdir(parents=True, exist_ok=True)
@@ -47,14 +49,25 @@ def make_study(sweep: dict, study_dir: Path) -> optuna.Study:
         storage = optuna.storages.JournalStorage(JournalFileBackend(str(study_dir / "optuna.journal")))
     else:
         storage = f"sqlite:///{study_dir / 'optuna.db'}"
-    pruner = (optuna.pruners.MedianPruner(n_startup_trials=sweep.get("pruner_startup_trials", 2), n_warmup_steps=0)
-              if sweep.get("pruner", "median") == "median" else optuna.pruners.NopPruner())
+    pruner = (
+        optuna.pruners.MedianPruner(n_startup_trials=sweep.get("pruner_startup_trials", 2), n_warmup_steps=0)
+        if sweep.get("pruner", "median") == "median"
+        else optuna.pruners.NopPruner()
+    )
     previous = [s.study_name for s in optuna.get_all_study_summaries(storage)]
-    existing = len(optuna.load_study(study_name=sweep["name"], storage=storage).trials) if sweep["name"] in previous else 0
+    existing = (
+        len(optuna.load_study(study_name=sweep["name"], storage=storage).trials) if sweep["name"] in previous else 0
+    )
     # A continued study draws a fresh stream of proposals: the same seed would propose its first trials again.
     sampler = SAMPLERS[sweep.get("sampler", "tpe")](seed=sweep.get("seed", 0) + existing)
-    return optuna.create_study(study_name=sweep["name"], storage=storage, load_if_exists=True,
-                               direction=sweep.get("direction", "maximize"), sampler=sampler, pruner=pruner)
+    return optuna.create_study(
+        study_name=sweep["name"],
+        storage=storage,
+        load_if_exists=True,
+        direction=sweep.get("direction", "maximize"),
+        sampler=sampler,
+        pruner=pruner,
+    )
 
 
 def optimize(sweep: dict, overrides: list[str]) -> optuna.Study:
@@ -68,8 +81,16 @@ def optimize(sweep: dict, overrides: list[str]) -> optuna.Study:
     while sum(t.state in done for t in study.trials) < n_trials:
         trial = study.ask()
         params = {key: suggest(trial, key, spec) for key, spec in sweep["space"].items()}
-        cfg = compose_run([f"budget={sweep['budget']}", *sweep["base"], *[f"{k}={v}" for k, v in params.items()], *per_run,
-                           f"tracking.experiment={sweep['name']}", f"seed={sweep.get('seed', 0)}"])
+        cfg = compose_run(
+            [
+                f"budget={sweep['budget']}",
+                *sweep["base"],
+                *[f"{k}={v}" for k, v in params.items()],
+                *per_run,
+                f"tracking.experiment={sweep['name']}",
+                f"seed={sweep.get('seed', 0)}",
+            ]
+        )
         try:
             validate(cfg)
         except ConfigError:
@@ -86,14 +107,19 @@ def optimize(sweep: dict, overrides: list[str]) -> optuna.Study:
             trial.report(sum(scores) / len(scores), step=episodes)
             return trial.should_prune()
 
-        summary = run(cfg, extra_tags={"optuna_study": sweep["name"], "optuna_trial": str(trial.number)}, should_stop=should_stop)
+        summary = run(
+            cfg, extra_tags={"optuna_study": sweep["name"], "optuna_trial": str(trial.number)}, should_stop=should_stop
+        )
         if summary.get("stopped_early"):
             study.tell(trial, state=optuna.trial.TrialState.PRUNED)
             print(f"trial {trial.number}: {params} -> pruned")
             continue
         # From the run's own records, so a run that had already finished (same params) scores the same.
-        history = [r["metrics"][metric] for r in map(json.loads, (run_identity(cfg)[1] / METRICS_FILE).read_text().splitlines())
-                   if metric in r["metrics"]]
+        history = [
+            r["metrics"][metric]
+            for r in map(json.loads, (run_identity(cfg)[1] / METRICS_FILE).read_text().splitlines())
+            if metric in r["metrics"]
+        ]
         study.tell(trial, sum(history) / len(history))
         print(f"trial {trial.number}: {params} -> {metric} mean {sum(history) / len(history):.4f}")
     best = study.best_trial

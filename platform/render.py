@@ -8,6 +8,7 @@ world a cap is green when its switch is ON and red when OFF, and the goal is dra
 dm_control tasks are filmed with the suite's own camera 0. Rendering is headless (MUJOCO_GL=egl); the file is an
 MP4 written by imageio's ffmpeg (the imageio-ffmpeg wheel ships the binary), or a GIF where that is missing.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -18,12 +19,12 @@ from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first MuJoCo/dm_control import
 
+from platform.build import ConfigError, build_agent, build_env
+from platform.checkpoint import CHECKPOINT
+
 import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf, open_dict
-
-from platform.build import ConfigError, build_agent, build_env
-from platform.checkpoint import CHECKPOINT
 
 FINAL_AGENT = "final_agent.pt"
 CHECKPOINTS = {"final": FINAL_AGENT, "latest": CHECKPOINT}  # render's `checkpoint=` choices
@@ -48,7 +49,9 @@ def load_agent_state(run_dir: Path, checkpoint: str) -> dict:
         raise ConfigError(f"checkpoint: expected one of {', '.join(CHECKPOINTS)}, got {checkpoint!r}")
     path = run_dir / CHECKPOINTS[checkpoint]
     if not path.exists():
-        hint = " (the run has not finished; checkpoint=latest films its last evaluation)" if checkpoint == "final" else ""
+        hint = (
+            " (the run has not finished; checkpoint=latest films its last evaluation)" if checkpoint == "final" else ""
+        )
         raise ConfigError(f"checkpoint: no {path}{hint}")
     state = torch.load(path, weights_only=False)
     return state["agent"] if checkpoint == "latest" else state
@@ -98,7 +101,7 @@ def tile(frames: list[np.ndarray], columns: int | None = None) -> np.ndarray:
     grid = np.zeros((rows * height, columns * width, 3), dtype=np.uint8)
     for index, frame in enumerate(frames):
         row, column = divmod(index, columns)
-        grid[row * height:(row + 1) * height, column * width:(column + 1) * width] = frame
+        grid[row * height : (row + 1) * height, column * width : (column + 1) * width] = frame
     return grid
 
 
@@ -110,8 +113,14 @@ def _world_picture(env, index: int, size: tuple[int, int]) -> np.ndarray:
 
 
 @torch.no_grad()
-def film(cfg: DictConfig, agent_state: dict, episodes: int = 4, seed: int | None = None,
-         size: tuple[int, int] = TILE, max_steps: int | None = None) -> Film:
+def film(
+    cfg: DictConfig,
+    agent_state: dict,
+    episodes: int = 4,
+    seed: int | None = None,
+    size: tuple[int, int] = TILE,
+    max_steps: int | None = None,
+) -> Film:
     """One noiseless episode in each of `episodes` worlds (the first `max_steps` control steps), filmed."""
     cfg = cfg.copy()
     with open_dict(cfg):
@@ -148,8 +157,10 @@ def _episode(env, agent, size, max_steps) -> Film:
         pictures = []
         for index in range(env.num_envs):
             if arm:
-                lines = [f"step {step}/{env.episode_steps}",
-                         f"toggles {int(toggles[index])}   success {'yes' if success[index] else 'not yet'}"]
+                lines = [
+                    f"step {step}/{env.episode_steps}",
+                    f"toggles {int(toggles[index])}   success {'yes' if success[index] else 'not yet'}",
+                ]
                 goal_row = goal[index].numpy() > 0.5
             else:
                 lines, goal_row = [f"step {step}/{env.episode_steps}", f"return {returns[index]:.1f}"], None
@@ -188,15 +199,22 @@ def write_video(frames: list[np.ndarray], path: Path, fps: float) -> Path:
         path = path.with_suffix(".gif")
         imageio.mimsave(path, frames, duration=1000 / fps, loop=0)
         return path
-    with imageio.get_writer(path, fps=fps, codec="libx264", quality=6, macro_block_size=8,
-                            ffmpeg_log_level="error") as writer:
+    with imageio.get_writer(
+        path, fps=fps, codec="libx264", quality=6, macro_block_size=8, ffmpeg_log_level="error"
+    ) as writer:
         for frame in frames:
             writer.append_data(frame)
     return path
 
 
-def render_run(run_dir: Path, episodes: int = 4, checkpoint: str = "final", out: Path | None = None,
-               size: tuple[int, int] = TILE, max_steps: int | None = None) -> Path:
+def render_run(
+    run_dir: Path,
+    episodes: int = 4,
+    checkpoint: str = "final",
+    out: Path | None = None,
+    size: tuple[int, int] = TILE,
+    max_steps: int | None = None,
+) -> Path:
     run_dir = Path(run_dir)
     if not (run_dir / "config.yaml").exists():
         raise ConfigError(f"run: {run_dir} is not a run directory (no config.yaml)")
@@ -217,8 +235,15 @@ def main(args: list[str]) -> None:
     for key, default in (("episodes", "4"), ("steps", "0")):
         text = options.get(key, default)
         if not text.isdigit() or (key == "episodes" and int(text) == 0):
-            raise ConfigError(f"{key}: expected a {'positive' if key == 'episodes' else 'non-negative'} int, got {text!r}")
+            raise ConfigError(
+                f"{key}: expected a {'positive' if key == 'episodes' else 'non-negative'} int, got {text!r}"
+            )
         numbers[key] = int(text)
-    path = render_run(Path(options["run"]), numbers["episodes"], options.get("checkpoint", "final"),
-                      Path(options["out"]) if options.get("out") else None, max_steps=numbers["steps"] or None)
+    path = render_run(
+        Path(options["run"]),
+        numbers["episodes"],
+        options.get("checkpoint", "final"),
+        Path(options["out"]) if options.get("out") else None,
+        max_steps=numbers["steps"] or None,
+    )
     print(f"video: {path} ({path.stat().st_size / 1e6:.1f} MB)", file=sys.stdout)

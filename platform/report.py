@@ -18,6 +18,7 @@ Verdict rules (`evaluate_finding`), on the stratified-bootstrap CI of a differen
 - anything else, or a cell with fewer than 2 finished seeds: inconclusive.
 - no finished run in any of the finding's cells: no runs (e.g. a preset nobody ran).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -38,7 +39,9 @@ Cell = tuple[str, float]  # (row label, value); 5 and 5.0 are the same dict key
 History = list[tuple[int, float]]  # (training episodes, success rate in [0, 1])
 
 NOT_LEARNED_THRESHOLD = 10.0  # percent: the thesis's runs that did not learn (its "failed experiments", Fig. 6.7)
-RESAMPLES = 2000  # bootstrap resamples per CI (rliable's default for performance profiles; its bootstrap loops in Python)
+RESAMPLES = (
+    2000  # bootstrap resamples per CI (rliable's default for performance profiles; its bootstrap loops in Python)
+)
 PI_RESAMPLES = 1000  # for P(improvement), whose rliable statistic (a Mann-Whitney U test) costs 1 ms per resample
 MIN_SEEDS = 2  # below this a cell has no spread, so no verdict
 HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
@@ -72,8 +75,9 @@ def _runs(values: Iterable[float]) -> np.ndarray:
     return np.asarray(list(values), dtype=float).reshape(-1, 1)
 
 
-def interval_estimates(values: Iterable[float], confidence: float = 0.95, n_resamples: int = RESAMPLES,
-                       seed: int = 0) -> dict[str, tuple[float, float, float]]:
+def interval_estimates(
+    values: Iterable[float], confidence: float = 0.95, n_resamples: int = RESAMPLES, seed: int = 0
+) -> dict[str, tuple[float, float, float]]:
     """Mean and interquartile mean of one cell's run scores, each with its stratified-bootstrap percentile CI
     (rliable; Agarwal et al. 2021): {"mean": (estimate, low, high), "iqm": (...)}. No normality assumption,
     and run scores are bimodal (runs that never learn sit near 0)."""
@@ -82,14 +86,21 @@ def interval_estimates(values: Iterable[float], confidence: float = 0.95, n_resa
         return {name: (math.nan,) * 3 for name in ("mean", "iqm")}
     with _numpy_seed(seed):
         points, intervals = rly.get_interval_estimates(
-            {"cell": scores}, lambda x: np.array([rly_metrics.aggregate_mean(x), rly_metrics.aggregate_iqm(x)]),
-            reps=n_resamples, confidence_interval_size=confidence)
+            {"cell": scores},
+            lambda x: np.array([rly_metrics.aggregate_mean(x), rly_metrics.aggregate_iqm(x)]),
+            reps=n_resamples,
+            confidence_interval_size=confidence,
+        )
     (mean, iqm), ((mean_low, iqm_low), (mean_high, iqm_high)) = points["cell"], intervals["cell"]
-    return {"mean": (float(mean), float(mean_low), float(mean_high)), "iqm": (float(iqm), float(iqm_low), float(iqm_high))}
+    return {
+        "mean": (float(mean), float(mean_low), float(mean_high)),
+        "iqm": (float(iqm), float(iqm_low), float(iqm_high)),
+    }
 
 
-def bootstrap_ci(values: Iterable[float], confidence: float = 0.95, n_resamples: int = RESAMPLES,
-                 seed: int = 0) -> tuple[float, float]:
+def bootstrap_ci(
+    values: Iterable[float], confidence: float = 0.95, n_resamples: int = RESAMPLES, seed: int = 0
+) -> tuple[float, float]:
     """Stratified-bootstrap CI of the mean (see `interval_estimates`)."""
     return interval_estimates(values, confidence, n_resamples, seed)["mean"][1:]
 
@@ -97,9 +108,12 @@ def bootstrap_ci(values: Iterable[float], confidence: float = 0.95, n_resamples:
 def _pair_interval(a_values, b_values, statistic, confidence, n_resamples, seed) -> tuple[float, float, float]:
     """statistic(a, b) and its CI, the groups resampled independently (different runs)."""
     with _numpy_seed(seed):
-        points, intervals = rly.get_interval_estimates({"pair": [_runs(a_values), _runs(b_values)]},
-                                                       lambda x, y: np.array([statistic(x, y)]), reps=n_resamples,
-                                                       confidence_interval_size=confidence)
+        points, intervals = rly.get_interval_estimates(
+            {"pair": [_runs(a_values), _runs(b_values)]},
+            lambda x, y: np.array([statistic(x, y)]),
+            reps=n_resamples,
+            confidence_interval_size=confidence,
+        )
     return float(points["pair"][0]), float(intervals["pair"][0, 0]), float(intervals["pair"][1, 0])
 
 
@@ -107,8 +121,13 @@ def _mean_difference(x: np.ndarray, y: np.ndarray) -> float:
     return rly_metrics.aggregate_mean(x) - rly_metrics.aggregate_mean(y)
 
 
-def difference_ci(a_values: Iterable[float], b_values: Iterable[float], confidence: float = 0.95,
-                  n_resamples: int = RESAMPLES, seed: int = 0) -> tuple[float, float]:
+def difference_ci(
+    a_values: Iterable[float],
+    b_values: Iterable[float],
+    confidence: float = 0.95,
+    n_resamples: int = RESAMPLES,
+    seed: int = 0,
+) -> tuple[float, float]:
     """Stratified-bootstrap CI of mean(a) - mean(b)."""
     a, b = list(a_values), list(b_values)
     if not a or not b:
@@ -174,15 +193,23 @@ def _equivalent_verdict(pairs: Sequence[tuple], margin: float) -> tuple[str, str
     """`pairs`: (higher cell, lower cell, estimate, ci_low, ci_high, p_improvement) for every pair of cells."""
     for first, second, _, low, high, _ in pairs:
         if low > margin or high < -margin:
-            return CONTRADICTED, (f"the CI of {_cell_name(first)} - {_cell_name(second)} lies outside "
-                                  f"±{margin:g} points")
+            return CONTRADICTED, (
+                f"the CI of {_cell_name(first)} - {_cell_name(second)} lies outside ±{margin:g} points"
+            )
     if all(-margin < low and high < margin for _, _, _, low, high, _ in pairs):
         return HOLDS, f"every pairwise CI lies within ±{margin:g} points"
     return INCONCLUSIVE, f"some pairwise CI reaches ±{margin:g} points"
 
 
-def evaluate_finding(finding: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], margin: float = 5.0, *,
-                     confidence: float = 0.95, n_resamples: int = RESAMPLES, seed: int = 0) -> dict:
+def evaluate_finding(
+    finding: Mapping,
+    scores_by_cell: Mapping[Cell, Sequence[float]],
+    margin: float = 5.0,
+    *,
+    confidence: float = 0.95,
+    n_resamples: int = RESAMPLES,
+    seed: int = 0,
+) -> dict:
     """Verdict on one of the sweep's `findings` (rules in the module docstring).
 
     estimate, ci_low, ci_high and p_improvement are about a - b; for `equivalent`, about the pair of cells
@@ -192,9 +219,17 @@ def evaluate_finding(finding: Mapping, scores_by_cell: Mapping[Cell, Sequence[fl
         raise ValueError(f"finding {finding['id']}: unknown kind {kind!r}")
     cells = finding_cells(finding)
     scores = {cell: list(scores_by_cell.get(cell, [])) for cell in cells}
-    result = {"id": finding["id"], "claim": finding["claim"], "kind": kind,
-              "estimate": math.nan, "ci_low": math.nan, "ci_high": math.nan, "p_improvement": math.nan,
-              "p_improvement_ci_low": math.nan, "p_improvement_ci_high": math.nan}
+    result = {
+        "id": finding["id"],
+        "claim": finding["claim"],
+        "kind": kind,
+        "estimate": math.nan,
+        "ci_low": math.nan,
+        "ci_high": math.nan,
+        "p_improvement": math.nan,
+        "p_improvement_ci_low": math.nan,
+        "p_improvement_ci_high": math.nan,
+    }
     if not any(scores.values()):
         return {**result, "verdict": NO_RUNS, "reason": "no finished run in any of its cells"}
     short = [cell for cell in cells if len(scores[cell]) < MIN_SEEDS]
@@ -209,16 +244,27 @@ def evaluate_finding(finding: Mapping, scores_by_cell: Mapping[Cell, Sequence[fl
         return difference, low, high, *p
 
     if kind == "equivalent":
-        ordered = [sorted(pair, key=lambda cell: np.mean(scores[cell]), reverse=True)
-                   for pair in itertools.combinations(cells, 2)]
+        ordered = [
+            sorted(pair, key=lambda cell: np.mean(scores[cell]), reverse=True)
+            for pair in itertools.combinations(cells, 2)
+        ]
         compared = [(higher, lower, *compare(higher, lower)) for higher, lower in ordered]
         verdict, reason = _equivalent_verdict([c[:6] for c in compared], margin)
         _, _, estimate, low, high, p, p_low, p_high = max(compared, key=lambda c: c[2])
     else:
         estimate, low, high, p, p_low, p_high = compare(cells[0], cells[1])
         verdict, reason = (_greater_verdict if kind == "greater" else _not_greater_verdict)(low, high, margin)
-    return {**result, "estimate": estimate, "ci_low": low, "ci_high": high, "p_improvement": p,
-            "p_improvement_ci_low": p_low, "p_improvement_ci_high": p_high, "verdict": verdict, "reason": reason}
+    return {
+        **result,
+        "estimate": estimate,
+        "ci_low": low,
+        "ci_high": high,
+        "p_improvement": p,
+        "p_improvement_ci_low": p_low,
+        "p_improvement_ci_high": p_high,
+        "verdict": verdict,
+        "reason": reason,
+    }
 
 
 # -- the table -------------------------------------------------------------------------------------
@@ -229,8 +275,9 @@ def _thesis_values(thesis_csv_path: str | Path) -> dict[Cell, float]:
         return {(r["row"], float(r["value"])): float(r["mean_success_rate_percent"]) for r in csv.DictReader(f)}
 
 
-def build_table(sweep: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], thesis_csv_path: str | Path,
-                metric_label: str) -> list[dict]:
+def build_table(
+    sweep: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], thesis_csv_path: str | Path, metric_label: str
+) -> list[dict]:
     """One entry per (row, value) in sweep order: our cell statistics and the thesis's value (matched on
     row label and numeric value). `metric_label` heads our column (what was measured, at what budget)."""
     thesis = _thesis_values(thesis_csv_path)
@@ -238,11 +285,18 @@ def build_table(sweep: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], 
     for row in sweep["rows"]:
         for value in row["values"]:
             stats = cell_statistics(list(scores_by_cell.get((row["label"], value), [])))
-            table.append({
-                "row": row["label"], "parameter": row["param"], "value": value,
-                "comparable": bool(row.get("comparable", True)), **stats, "missing": stats["n_finished"] == 0,
-                "thesis": thesis.get((row["label"], float(value))), "metric": metric_label,
-            })
+            table.append(
+                {
+                    "row": row["label"],
+                    "parameter": row["param"],
+                    "value": value,
+                    "comparable": bool(row.get("comparable", True)),
+                    **stats,
+                    "missing": stats["n_finished"] == 0,
+                    "thesis": thesis.get((row["label"], float(value))),
+                    "metric": metric_label,
+                }
+            )
     return table
 
 
@@ -250,8 +304,10 @@ def _ours_text(entry: Mapping, pm: str = "±") -> str:
     if entry["missing"]:
         return "missing"
     spread = f" {pm} {entry['std']:.1f}" if math.isfinite(entry["std"]) else ""
-    return (f"{entry['mean']:.1f}{spread} [{entry['ci_low']:.1f}, {entry['ci_high']:.1f}] "
-            f"(n={entry['n_finished']}, not learned {entry['n_not_learned']})")
+    return (
+        f"{entry['mean']:.1f}{spread} [{entry['ci_low']:.1f}, {entry['ci_high']:.1f}] "
+        f"(n={entry['n_finished']}, not learned {entry['n_not_learned']})"
+    )
 
 
 def _iqm_text(entry: Mapping) -> str:
@@ -278,25 +334,42 @@ def _md_row(*texts: str) -> str:
     return "| " + " | ".join(t.replace("|", "\\|") for t in texts) + " |"
 
 
-TABLE_NOTE = (f"Ours: mean ± std of the run scores [95 % stratified-bootstrap CI of the mean] (finished runs; runs scoring "
-              f"<= {NOT_LEARNED_THRESHOLD:g} % did not learn; Fig. 6.7 leaves them out). IQM: interquartile mean, "
-              "the mean of the middle half of the runs [its CI]; CIs from rliable. Thesis: Table 6.1's mean.")
+TABLE_NOTE = (
+    f"Ours: mean ± std of the run scores [95 % stratified-bootstrap CI of the mean] (finished runs; runs scoring "
+    f"<= {NOT_LEARNED_THRESHOLD:g} % did not learn; Fig. 6.7 leaves them out). IQM: interquartile mean, "
+    "the mean of the middle half of the runs [its CI]; CIs from rliable. Thesis: Table 6.1's mean."
+)
 
 
 def to_markdown(table: Sequence[Mapping]) -> str:
     """Ours as "mean ± std [CI] (n, not learned)" and the IQM [CI], beside the thesis's mean."""
-    lines = [_md_row("Architecture", "Parameter", "Value", f"Ours: {_metric(table)}", "IQM", "Thesis (Table 6.1)"),
-             "|---|---|---|---|---|---|"]
-    lines += [_md_row(_row_text(e), e["parameter"], _value_text(e["value"]), _ours_text(e), _iqm_text(e), _thesis_text(e))
-              for e in table]
+    lines = [
+        _md_row("Architecture", "Parameter", "Value", f"Ours: {_metric(table)}", "IQM", "Thesis (Table 6.1)"),
+        "|---|---|---|---|---|---|",
+    ]
+    lines += [
+        _md_row(_row_text(e), e["parameter"], _value_text(e["value"]), _ours_text(e), _iqm_text(e), _thesis_text(e))
+        for e in table
+    ]
     lines += ["", TABLE_NOTE]
     if not all(e["comparable"] for e in table):
         lines += ["", FOOTNOTE]
     return "\n".join(lines) + "\n"
 
 
-_LATEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
-                  "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}", "|": r"$|$"}
+_LATEX_SPECIAL = {
+    "\\": r"\textbackslash{}",
+    "&": r"\&",
+    "%": r"\%",
+    "$": r"\$",
+    "#": r"\#",
+    "_": r"\_",
+    "{": r"\{",
+    "}": r"\}",
+    "~": r"\textasciitilde{}",
+    "^": r"\textasciicircum{}",
+    "|": r"$|$",
+}
 
 
 def _latex_escape(text: str) -> str:
@@ -305,14 +378,27 @@ def _latex_escape(text: str) -> str:
 
 def to_latex(table: Sequence[Mapping]) -> str:
     """A plain tabular (no packages needed) with the same columns as the markdown table."""
+
     def cells(*texts: str) -> str:
         return " & ".join(texts) + r" \\"
 
-    lines = [r"\begin{tabular}{llllll}", r"\hline",
-             cells("Architecture", "Parameter", "Value", _latex_escape(f"Ours: {_metric(table)}"), "IQM", "Thesis"),
-             r"\hline"]
-    lines += [cells(_latex_escape(_row_text(e)), _latex_escape(e["parameter"]), _value_text(e["value"]),
-                    _ours_text(e, pm=r"$\pm$"), _iqm_text(e), _thesis_text(e)) for e in table]
+    lines = [
+        r"\begin{tabular}{llllll}",
+        r"\hline",
+        cells("Architecture", "Parameter", "Value", _latex_escape(f"Ours: {_metric(table)}"), "IQM", "Thesis"),
+        r"\hline",
+    ]
+    lines += [
+        cells(
+            _latex_escape(_row_text(e)),
+            _latex_escape(e["parameter"]),
+            _value_text(e["value"]),
+            _ours_text(e, pm=r"$\pm$"),
+            _iqm_text(e),
+            _thesis_text(e),
+        )
+        for e in table
+    ]
     lines.append(r"\hline")
     if not all(e["comparable"] for e in table):
         lines.append(r"\multicolumn{6}{l}{" + _latex_escape(FOOTNOTE) + r"} \\")
@@ -320,8 +406,24 @@ def to_latex(table: Sequence[Mapping]) -> str:
     return "\n".join(lines) + "\n"
 
 
-CSV_FIELDS = ("row", "parameter", "value", "comparable", "mean", "std", "ci_low", "ci_high", "n_finished",
-              "n_not_learned", "iqm", "iqm_ci_low", "iqm_ci_high", "missing", "thesis", "metric")
+CSV_FIELDS = (
+    "row",
+    "parameter",
+    "value",
+    "comparable",
+    "mean",
+    "std",
+    "ci_low",
+    "ci_high",
+    "n_finished",
+    "n_not_learned",
+    "iqm",
+    "iqm_ci_low",
+    "iqm_ci_high",
+    "missing",
+    "thesis",
+    "metric",
+)
 
 
 def to_csv(table: Sequence[Mapping]) -> str:
@@ -346,7 +448,9 @@ class FigureSpec:
 
 FIGURES = (
     FigureSpec("6.6", "default agent", "default ("),
-    FigureSpec("6.7", f"default agent, runs scoring <= {NOT_LEARNED_THRESHOLD:g} % removed", "default (", drop_failed=True),
+    FigureSpec(
+        "6.7", f"default agent, runs scoring <= {NOT_LEARNED_THRESHOLD:g} % removed", "default (", drop_failed=True
+    ),
     FigureSpec("6.8", "AS agent", "AS"),
     FigureSpec("6.9", "BN agent", "BN"),
     FigureSpec("6.10", "H-TD3 agent", "H-TD3"),
@@ -421,8 +525,9 @@ def _draw(spec: FigureSpec, panels: Sequence[Panel], path: Path) -> None:
     figure.savefig(path, dpi=100)
 
 
-def learning_curve_figures(sweep: Mapping, curves_by_cell: Mapping[Cell, Sequence[History]],
-                           out_dir: str | Path) -> list[Path]:
+def learning_curve_figures(
+    sweep: Mapping, curves_by_cell: Mapping[Cell, Sequence[History]], out_dir: str | Path
+) -> list[Path]:
     """Figs. 6.6-6.10 as fig_6_6.png ...: one panel per sweep row, one line per value, mean ± std over
     seeds shaded; a figure without rows in this sweep is skipped."""
     out_dir = Path(out_dir)
@@ -445,7 +550,9 @@ def finding_cells(finding: Mapping) -> list[Cell]:
 PROFILE_TAUS = np.linspace(0.0, 100.0, 101)  # run scores in percent
 
 
-def performance_profile(scores: Sequence[float], n_resamples: int = 2000, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def performance_profile(
+    scores: Sequence[float], n_resamples: int = 2000, seed: int = 0
+) -> tuple[np.ndarray, np.ndarray]:
     """rliable's score distribution: the fraction of runs scoring above each tau in PROFILE_TAUS, and its
     stratified-bootstrap CI [2, len(taus)]."""
     with _numpy_seed(seed):
@@ -453,7 +560,9 @@ def performance_profile(scores: Sequence[float], n_resamples: int = 2000, seed: 
     return profiles["cell"], cis["cell"]
 
 
-def performance_profile_figures(sweep: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], out_dir: str | Path) -> list[Path]:
+def performance_profile_figures(
+    sweep: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], out_dir: str | Path
+) -> list[Path]:
     """profile_<ID>.png per finding with a finished run: one line (with its CI band) per cell of the finding."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -493,8 +602,13 @@ def _finished_runs(client, experiment_id: str) -> dict[str, str]:
     latest: dict[str, str] = {}
     token = None
     while True:
-        page = client.search_runs([experiment_id], filter_string="attributes.status = 'FINISHED'",
-                                  order_by=["attributes.start_time ASC"], max_results=1000, page_token=token)
+        page = client.search_runs(
+            [experiment_id],
+            filter_string="attributes.status = 'FINISHED'",
+            order_by=["attributes.start_time ASC"],
+            max_results=1000,
+            page_token=token,
+        )
         for run in page:
             if "run_key" in run.data.tags:
                 latest[run.data.tags["run_key"]] = run.info.run_id
@@ -509,8 +623,9 @@ def _history(client, run_id: str, metric: str) -> History:
     return sorted(by_step.items())
 
 
-def collect(tracking_uri: str, experiment: str, keys_by_cell: Mapping[Cell, Sequence[str]],
-            metric: str = "eval/success") -> tuple[dict[Cell, list[float]], dict[Cell, list[History]]]:
+def collect(
+    tracking_uri: str, experiment: str, keys_by_cell: Mapping[Cell, Sequence[str]], metric: str = "eval/success"
+) -> tuple[dict[Cell, list[float]], dict[Cell, list[History]]]:
     """Scores and curves of each cell's FINISHED runs, found by their `run_key` tag. A key without a finished
     run (running, failed, killed, absent) or without evaluations is not a finished seed of its cell."""
     from mlflow import MlflowClient  # seconds to import: only when reading runs
@@ -534,15 +649,20 @@ def _number(x: float, digits: int = 1) -> str:
     return f"{x:.{digits}f}" if math.isfinite(x) else "n/a"
 
 
-PRESET_NOTE = ("preset=thesis: each critic target computed once, when its item enters the buffer (the thesis's "
-               "code). preset=standard: targets recomputed from the current target networks whenever a batch is "
-               "sampled, with standard TD3's other choices (conf/preset/standard.yaml).")
+PRESET_NOTE = (
+    "preset=thesis: each critic target computed once, when its item enters the buffer (the thesis's "
+    "code). preset=standard: targets recomputed from the current target networks whenever a batch is "
+    "sampled, with standard TD3's other choices (conf/preset/standard.yaml)."
+)
 
 
 def _verdicts_by_preset(findings_by_preset: Mapping[str, Sequence[Mapping]]) -> list[str]:
     """One row per finding, one verdict column per preset: does the claim survive the other targets?"""
     presets = list(findings_by_preset)
-    lines = [_md_row("ID", "Claim", "Kind", *(f"Verdict (preset={p})" for p in presets)), "|---" * (3 + len(presets)) + "|"]
+    lines = [
+        _md_row("ID", "Claim", "Kind", *(f"Verdict (preset={p})" for p in presets)),
+        "|---" * (3 + len(presets)) + "|",
+    ]
     for same_finding in zip(*findings_by_preset.values()):
         first = same_finding[0]
         lines.append(_md_row(first["id"], first["claim"], first["kind"], *(f["verdict"] for f in same_finding)))
@@ -554,18 +674,37 @@ def _finding_details(findings: Sequence[Mapping]) -> list[str]:
     if findings and all(f["verdict"] == NO_RUNS for f in findings):
         return ["No finished runs."]
     lines = [_md_row("ID", "Estimate", "CI", "P(improvement) [CI]", "Verdict", "Why"), "|---|---|---|---|---|---|"]
-    lines += [_md_row(f["id"], _number(f["estimate"]), f"[{_number(f['ci_low'])}, {_number(f['ci_high'])}]",
-                      f"{_number(f['p_improvement'], 2)} [{_number(f['p_improvement_ci_low'], 2)}, {_number(f['p_improvement_ci_high'], 2)}]",
-                      f["verdict"], f["reason"]) for f in findings]
+    lines += [
+        _md_row(
+            f["id"],
+            _number(f["estimate"]),
+            f"[{_number(f['ci_low'])}, {_number(f['ci_high'])}]",
+            f"{_number(f['p_improvement'], 2)} [{_number(f['p_improvement_ci_low'], 2)}, {_number(f['p_improvement_ci_high'], 2)}]",
+            f["verdict"],
+            f["reason"],
+        )
+        for f in findings
+    ]
     return lines
 
 
-def _findings_markdown(findings_by_preset: Mapping[str, Sequence[Mapping]], figures: Sequence[Path], out_dir: Path) -> str:
-    lines = ["# Findings of Table 6.1", "", CAVEAT, "", PRESET_NOTE, "", *_verdicts_by_preset(findings_by_preset), "",
-             "Differences are in percentage points of the run score (mean of all evaluations); CIs are 95 % "
-             "stratified-bootstrap percentile intervals (rliable); P(improvement) = P(a random a-run scores above a "
-             "random b-run). profile_<ID>.png: each cell's performance profile, the fraction of its runs scoring above "
-             "each score, with its CI band."]
+def _findings_markdown(
+    findings_by_preset: Mapping[str, Sequence[Mapping]], figures: Sequence[Path], out_dir: Path
+) -> str:
+    lines = [
+        "# Findings of Table 6.1",
+        "",
+        CAVEAT,
+        "",
+        PRESET_NOTE,
+        "",
+        *_verdicts_by_preset(findings_by_preset),
+        "",
+        "Differences are in percentage points of the run score (mean of all evaluations); CIs are 95 % "
+        "stratified-bootstrap percentile intervals (rliable); P(improvement) = P(a random a-run scores above a "
+        "random b-run). profile_<ID>.png: each cell's performance profile, the fraction of its runs scoring above "
+        "each score, with its CI band.",
+    ]
     for preset, findings in findings_by_preset.items():
         lines += ["", f"## preset={preset}", "", *_finding_details(findings)]
     if figures:
@@ -574,14 +713,23 @@ def _findings_markdown(findings_by_preset: Mapping[str, Sequence[Mapping]], figu
     return "\n".join(lines) + "\n"
 
 
-def write_report(out_dir: str | Path, table: Sequence[Mapping], findings_by_preset: Mapping[str, Sequence[Mapping]],
-                 figures: Sequence[Path] = (), other_tables: Mapping[str, Sequence[Mapping]] | None = None) -> dict[str, Path]:
+def write_report(
+    out_dir: str | Path,
+    table: Sequence[Mapping],
+    findings_by_preset: Mapping[str, Sequence[Mapping]],
+    figures: Sequence[Path] = (),
+    other_tables: Mapping[str, Sequence[Mapping]] | None = None,
+) -> dict[str, Path]:
     """table.md/.tex/.csv (the preset asked for), findings.md (a verdict column per preset, linking the
     figures), and table_<preset>.md/.csv for each of `other_tables`; returns every file by name, figures too."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    texts = {"table.md": to_markdown(table), "table.tex": to_latex(table), "table.csv": to_csv(table),
-             "findings.md": _findings_markdown(findings_by_preset, figures, out_dir)}
+    texts = {
+        "table.md": to_markdown(table),
+        "table.tex": to_latex(table),
+        "table.csv": to_csv(table),
+        "findings.md": _findings_markdown(findings_by_preset, figures, out_dir),
+    }
     for preset, other in (other_tables or {}).items():
         texts[f"table_{preset}.md"], texts[f"table_{preset}.csv"] = to_markdown(other), to_csv(other)
     written = {}

@@ -1,4 +1,5 @@
 """The life of one run: its key and directory, MLflow, resume or skip, training, artifacts."""
+
 from __future__ import annotations
 
 import json
@@ -6,14 +7,13 @@ import shutil
 import signal
 import sys
 from pathlib import Path
-
-import torch
-from omegaconf import DictConfig, OmegaConf
-
 from platform import tracking
 from platform.build import ConfigError
 from platform.checkpoint import CHECKPOINT, check_resumable
 from platform.train import train
+
+import torch
+from omegaconf import DictConfig, OmegaConf
 
 FINISHED = "finished.json"
 
@@ -43,9 +43,13 @@ def check_extension(cfg: DictConfig) -> None:
         raise ConfigError(f"extend_from: {source} was trained with another config (only budget.episodes may differ)")
     counters = torch.load(source / CHECKPOINT, weights_only=False)["counters"]
     if counters["episodes"] >= cfg.budget.episodes:
-        raise ConfigError(f"extend_from: {source} already has {counters['episodes']} episodes, not fewer than {cfg.budget.episodes}")
+        raise ConfigError(
+            f"extend_from: {source} already has {counters['episodes']} episodes, not fewer than {cfg.budget.episodes}"
+        )
     if counters["round"] % cfg.budget.eval_every_rounds:
-        raise ConfigError(f"extend_from: {source} ended on round {counters['round']}, not an evaluation round, so it differs from a longer run")
+        raise ConfigError(
+            f"extend_from: {source} ended on round {counters['round']}, not an evaluation round, so it differs from a longer run"
+        )
 
 
 def start_from_shorter_run(cfg: DictConfig, run_dir: Path) -> str:
@@ -70,7 +74,9 @@ def run_name(cfg: DictConfig, tags: dict[str, str]) -> str:
     return f"{cfg.agent.name} {cfg.target.name} {cfg.env.name} seed{cfg.seed}"
 
 
-def log_video(cfg: DictConfig, agent_state: dict, tracker: tracking.RunTracker, path: Path, artifact_path: str | None = None) -> Path | None:
+def log_video(
+    cfg: DictConfig, agent_state: dict, tracker: tracking.RunTracker, path: Path, artifact_path: str | None = None
+) -> Path | None:
     """A short evaluation video (platform/render.py; `tracking.video_episodes` worlds) beside the curves in MLflow."""
     from platform import render
 
@@ -97,7 +103,11 @@ def _every_kth_evaluation_video(cfg: DictConfig, run_dir: Path, tracker: trackin
 def meaningful(summary: dict, logged: set[str]) -> dict:
     """The end-of-run summary without final_eval/* values that evaluations do not log (a noiseless evaluation's
     explore fractions are 0 by construction)."""
-    return {k: v for k, v in summary.items() if not k.startswith("final_eval/") or f"eval/{k.removeprefix('final_eval/')}" in logged}
+    return {
+        k: v
+        for k, v in summary.items()
+        if not k.startswith("final_eval/") or f"eval/{k.removeprefix('final_eval/')}" in logged
+    }
 
 
 def _exit_on_sigterm(signum, frame):
@@ -130,9 +140,17 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
         run_dir=run_dir,
         run_key=key,
         run_name=run_name(cfg, extra_tags),
-        tags={"preset": str(cfg.preset), "agent": cfg.agent.name, "env": cfg.env.name, "target": cfg.target.name,
-              "budget": cfg.budget.name, "seed": str(cfg.seed), "threads": str(cfg.threads),
-              "env_threads": str(cfg.env.get("num_threads")), **extra_tags},
+        tags={
+            "preset": str(cfg.preset),
+            "agent": cfg.agent.name,
+            "env": cfg.env.name,
+            "target": cfg.target.name,
+            "budget": cfg.budget.name,
+            "seed": str(cfg.seed),
+            "threads": str(cfg.threads),
+            "env_threads": str(cfg.env.get("num_threads")),
+            **extra_tags,
+        },
         params=tracking.flatten_config(resolved),
     )
     # SLURM preemption and `kill` send SIGTERM: exit through Python so MLflow marks the run KILLED; the
@@ -145,17 +163,32 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
         config_file.write_text(OmegaConf.to_yaml(resolved))
         tracker.log_artifact(config_file)
         print(f"run {key}: {run_dir}  (MLflow run {tracker.run_id}, {tracker.tracking_uri})")
-        summary = train(cfg, run_dir, tracker, resume=cfg.resume is not False,
-                        should_stop=_every_kth_evaluation_video(cfg, run_dir, tracker, should_stop))
-        tracker.log_figure_learning_curve("step", [["eval/success", "eval/success_final"], "eval/return"], run_dir / "learning_curve.png",
-                                          x_label="training episodes")
+        summary = train(
+            cfg,
+            run_dir,
+            tracker,
+            resume=cfg.resume is not False,
+            should_stop=_every_kth_evaluation_video(cfg, run_dir, tracker, should_stop),
+        )
+        tracker.log_figure_learning_curve(
+            "step",
+            [["eval/success", "eval/success_final"], "eval/return"],
+            run_dir / "learning_curve.png",
+            x_label="training episodes",
+        )
         tracker.log_artifact(run_dir / "final_agent.pt")
         if cfg.tracking.video_episodes:
-            log_video(cfg, torch.load(run_dir / "final_agent.pt", weights_only=False), tracker, run_dir / "evaluation.mp4")
+            log_video(
+                cfg, torch.load(run_dir / "final_agent.pt", weights_only=False), tracker, run_dir / "evaluation.mp4"
+            )
         history = tracker.metrics_history()
         summary = meaningful(summary, {k for record in history for k in record["metrics"]})
         summary.update(tracking.running_scores(history, summary["episodes"]))
-        summary["run_key"], summary["mlflow_run_id"], summary["mlflow_experiment_id"] = key, tracker.run_id, tracker.experiment_id
+        summary["run_key"], summary["mlflow_run_id"], summary["mlflow_experiment_id"] = (
+            key,
+            tracker.run_id,
+            tracker.experiment_id,
+        )
         finished.write_text(json.dumps(summary, indent=1))
     return summary
 
@@ -164,8 +197,10 @@ def closing_lines(cfg: DictConfig, summary: dict, run_dir: Path, tracking_uri: s
     """The three lines a run ends with: its score, where its files are, and how to open it in MLflow."""
     nan = float("nan")
     if cfg.env.name == "arm_buttons":
-        score = (f"score: {summary.get('score/success_mean', nan):.1f} % mean success over all evaluations (Table 6.1's "
-                 f"metric), {summary.get('score/success_final_mean', nan):.1f} % at the last step")
+        score = (
+            f"score: {summary.get('score/success_mean', nan):.1f} % mean success over all evaluations (Table 6.1's "
+            f"metric), {summary.get('score/success_final_mean', nan):.1f} % at the last step"
+        )
     else:
         score = f"score: final evaluation return {summary.get('final_eval/return', nan):.1f} ({cfg.env.name} has no success rate)"
     video = ", evaluation.mp4" if (run_dir / "evaluation.mp4").exists() else ""

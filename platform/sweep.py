@@ -9,23 +9,26 @@ like AS n = 1 and `default`, share their runs, so each run happens once.
     python -m platform status sweep=smoke_grid
     python -m platform report sweep=smoke_grid
 """
+
 from __future__ import annotations
 
 import contextlib
 import dataclasses
 from pathlib import Path
+from platform import families, tracking
+from platform.build import ConfigError, validate
 
 import yaml
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from platform import families, tracking
-from platform.build import ConfigError, validate
-
 SWEEPS_DIR = Path(__file__).resolve().parents[1] / "sweeps"
 CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 SWEEP_KEYS = ("seeds", "n_trials", "metric")  # command-line keys that change the sweep itself rather than every run
-METRICS = ("eval/success", "eval/success_final")  # the thesis code's success (any observation) and the text's (last step)
+METRICS = (
+    "eval/success",
+    "eval/success_final",
+)  # the thesis code's success (any observation) and the text's (last step)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,7 +54,11 @@ def load_sweep(name: str) -> dict:
     sweep = yaml.safe_load(path.read_text())
     if "family" in sweep:
         return sweep  # another experiment family (platform/families/): its module checks its own keys
-    required = ("name", "base", "space", "n_trials", "budget", "metric") if sweep.get("kind") == "optuna" else ("name", "rows", "seeds", "budget", "metric")
+    required = (
+        ("name", "base", "space", "n_trials", "budget", "metric")
+        if sweep.get("kind") == "optuna"
+        else ("name", "rows", "seeds", "budget", "metric")
+    )
     for key in required:
         if key not in sweep:
             raise ConfigError(f"sweep.{key}: missing in {path}")
@@ -90,8 +97,15 @@ def expand(sweep: dict, overrides: list[str]) -> list[PlannedRun]:
     for row in sweep["rows"]:
         for value in row["values"]:
             cell = Cell(row["label"], row["param"], value)
-            cfg = compose_run([f"budget={sweep['budget']}", *row["base"], f"{row['param']}={value}", *per_run,
-                               f"tracking.experiment={sweep['name']}"])
+            cfg = compose_run(
+                [
+                    f"budget={sweep['budget']}",
+                    *row["base"],
+                    f"{row['param']}={value}",
+                    *per_run,
+                    f"tracking.experiment={sweep['name']}",
+                ]
+            )
             try:
                 validate(cfg)
             except ConfigError as error:
@@ -153,11 +167,21 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
     finished = {key for key, r in mlflow_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"}
     # Runs of an earlier detached submission that are still queued or running are not submitted twice.
-    running = {key: job for key, job in in_flight(sweep_dir / "_server").items() if key not in finished} if launcher.name == "slurm" else {}
+    running = (
+        {key: job for key, job in in_flight(sweep_dir / "_server").items() if key not in finished}
+        if launcher.name == "slurm"
+        else {}
+    )
     todo = [planned for planned in runs if planned.key not in finished and planned.key not in running]
     workers = launcher.workers
-    print(f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo) - len(running)} finished, {len(todo)} to run, {workers} worker(s)"
-          + (f"; {len(running)} in flight in SLURM job {', '.join(sorted({j.split('_')[0] for j in running.values()}))}" if running else ""))
+    print(
+        f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo) - len(running)} finished, {len(todo)} to run, {workers} worker(s)"
+        + (
+            f"; {len(running)} in flight in SLURM job {', '.join(sorted({j.split('_')[0] for j in running.values()}))}"
+            if running
+            else ""
+        )
+    )
     detach = launcher.get("detach", False)
     if detach and running and not todo:
         print(follow_up(name, overrides))
@@ -165,8 +189,12 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
 
     # Jobs in processes of their own (workers, submitit) must not write one SQLite file at once: one server does.
     parallel_sqlite = (workers > 1 or launcher.name != "local") and uri.startswith("sqlite:///")
-    server = dict(server_dir=sweep_dir / "_server", host=launcher.get("tracking_host", "127.0.0.1"),
-                  port=launcher.get("tracking_port"), auth=launcher.get("tracking_auth", False))
+    server = dict(
+        server_dir=sweep_dir / "_server",
+        host=launcher.get("tracking_host", "127.0.0.1"),
+        port=launcher.get("tracking_port"),
+        auth=launcher.get("tracking_auth", False),
+    )
     if parallel_sqlite and detach and todo:
         shared_server = detached_tracking_server(uri, **server)
     elif parallel_sqlite:
@@ -174,16 +202,27 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     else:
         shared_server = contextlib.nullcontext(uri)
     with shared_server as shared_uri:
-        parent = tracking.RunTracker(shared_uri, sweep["name"], sweep_dir / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
-                                     {"sweep": sweep["name"], "kind": "sweep"},
-                                     {"sweep.file": str(SWEEPS_DIR / f"{name}.yaml"), "sweep.overrides": " ".join(overrides)})
+        parent = tracking.RunTracker(
+            shared_uri,
+            sweep["name"],
+            sweep_dir / "_sweep",
+            f"sweep:{sweep['name']}",
+            sweep["name"],
+            {"sweep": sweep["name"], "kind": "sweep"},
+            {"sweep.file": str(SWEEPS_DIR / f"{name}.yaml"), "sweep.overrides": " ".join(overrides)},
+        )
         with parent:
             parent_id = parent.start()
             jobs = []
             for planned in todo:
                 cell = planned.cells[0]
-                tags = {"row": cell.row, "param": cell.param, "value": str(cell.value), "mlflow.parentRunId": parent_id,
-                        "cells": "; ".join(f"{c.row} {c.param}={c.value}" for c in planned.cells)}
+                tags = {
+                    "row": cell.row,
+                    "param": cell.param,
+                    "value": str(cell.value),
+                    "mlflow.parentRunId": parent_id,
+                    "cells": "; ".join(f"{c.row} {c.param}={c.value}" for c in planned.cells),
+                }
                 jobs.append((planned.key, planned.cfg, tags))
             codes = launch(jobs, launcher, shared_uri)
     if detach and todo:
@@ -191,7 +230,9 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
         return codes
     failed = [job[0] for job, code in zip(jobs, codes) if code != 0]
     if failed:
-        print(f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); re-run the sweep to retry them")
+        print(
+            f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); re-run the sweep to retry them"
+        )
     report(name, overrides)
     return codes
 
@@ -199,12 +240,14 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
 def follow_up(name: str, overrides: list[str]) -> str:
     """How to follow a detached sweep, from any shell in the repository root."""
     same = " ".join([f"sweep={name}", *(o for o in overrides if not o.lstrip("+").startswith("launcher"))])
-    return "\n".join([
-        "detached: the jobs run on without this shell; the sweep's tracking server stops when they have all ended",
-        f"  follow:  python -m platform status {same}",
-        f"  results: python -m platform report {same}",
-        "  again:   the same sweep command submits only the runs neither finished nor in flight",
-    ])
+    return "\n".join(
+        [
+            "detached: the jobs run on without this shell; the sweep's tracking server stops when they have all ended",
+            f"  follow:  python -m platform status {same}",
+            f"  results: python -m platform report {same}",
+            "  again:   the same sweep command submits only the runs neither finished nor in flight",
+        ]
+    )
 
 
 SATURATED_FRACTION = 0.9  # eval/dead_tanh_fraction at or above this: the policy's outputs sit at the tanh limits
@@ -231,19 +274,26 @@ def status(name: str, overrides: list[str]) -> str:
     uri = tracking_uri_of(runs[0].cfg)
     planned = {planned.key for planned in runs}
     by_key = {key: run for key, run in mlflow_runs_by_key(uri, sweep["name"]).items() if key in planned}
-    durations = [(r.info.end_time - r.info.start_time) / 1000 for r in by_key.values()
-                 if r.info.status == "FINISHED" and r.info.end_time]
+    durations = [
+        (r.info.end_time - r.info.start_time) / 1000
+        for r in by_key.values()
+        if r.info.status == "FINISHED" and r.info.end_time
+    ]
     lines = [f"{'row':<34} {'value':>8} {'finished':>8} {'running':>8} {'failed':>7} {'missing':>8}"]
     for (row, value), keys in keys_by_cell(runs).items():
         states = [by_key[k].info.status if k in by_key else "MISSING" for k in keys]
         counts = {s: states.count(s) for s in ("FINISHED", "RUNNING", "FAILED", "KILLED", "MISSING")}
-        lines.append(f"{row:<34} {value!s:>8} {counts['FINISHED']:>8} {counts['RUNNING']:>8} "
-                     f"{counts['FAILED'] + counts['KILLED']:>7} {counts['MISSING']:>8}")
+        lines.append(
+            f"{row:<34} {value!s:>8} {counts['FINISHED']:>8} {counts['RUNNING']:>8} "
+            f"{counts['FAILED'] + counts['KILLED']:>7} {counts['MISSING']:>8}"
+        )
     remaining = sum(1 for key in planned if by_key.get(key) is None or by_key[key].info.status != "FINISHED")
     if durations:
         eta_hours = remaining * sum(durations) / len(durations) / 3600
-        lines.append(f"{remaining} of {len(runs)} runs left; ETA {eta_hours:.1f} h one at a time "
-                     f"(mean duration of {len(durations)} finished runs)")
+        lines.append(
+            f"{remaining} of {len(runs)} runs left; ETA {eta_hours:.1f} h one at a time "
+            f"(mean duration of {len(durations)} finished runs)"
+        )
     else:
         lines.append(f"{remaining} of {len(runs)} runs left; no finished run yet to estimate an ETA")
     client = MlflowClient(uri)
@@ -251,8 +301,10 @@ def status(name: str, overrides: list[str]) -> str:
         history = [(m.step, m.value) for m in client.get_metric_history(run.info.run_id, "eval/dead_tanh_fraction")]
         since = saturated_since(history)
         if since is not None:
-            lines.append(f"{run.info.run_name} ({key}): saturated since episode {since} "
-                         f"(eval/dead_tanh_fraction >= {SATURATED_FRACTION:g} at every evaluation since)")
+            lines.append(
+                f"{run.info.run_name} ({key}): saturated since episode {since} "
+                f"(eval/dead_tanh_fraction >= {SATURATED_FRACTION:g} at every evaluation since)"
+            )
     return "\n".join(lines)
 
 
@@ -281,19 +333,34 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
     first = runs[asked][0].cfg
     uri = tracking_uri_of(first)
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
-    collected = {preset: reporting.collect(uri, sweep["name"], keys_by_cell(runs[preset]), metric=sweep["metric"])
-                 for preset in presets}
+    collected = {
+        preset: reporting.collect(uri, sweep["name"], keys_by_cell(runs[preset]), metric=sweep["metric"])
+        for preset in presets
+    }
     thesis_csv = SWEEPS_DIR / sweep.get("thesis_table", "table_6_1.csv")
-    tables = {preset: reporting.build_table(sweep, scores, thesis_csv, f"{sweep['metric']}, preset={preset}")
-              for preset, (scores, _) in collected.items()}
-    findings = {preset: [reporting.evaluate_finding(finding, scores) for finding in sweep.get("findings", [])]
-                for preset, (scores, _) in collected.items()}
+    tables = {
+        preset: reporting.build_table(sweep, scores, thesis_csv, f"{sweep['metric']}, preset={preset}")
+        for preset, (scores, _) in collected.items()
+    }
+    findings = {
+        preset: [reporting.evaluate_finding(finding, scores) for finding in sweep.get("findings", [])]
+        for preset, (scores, _) in collected.items()
+    }
     other_tables = {p: tables[p] for p in presets[1:] if not all(entry["missing"] for entry in tables[p])}
-    figures = [*reporting.learning_curve_figures(sweep, collected[asked][1], out_dir),
-               *reporting.performance_profile_figures(sweep, collected[asked][0], out_dir)]
+    figures = [
+        *reporting.learning_curve_figures(sweep, collected[asked][1], out_dir),
+        *reporting.performance_profile_figures(sweep, collected[asked][0], out_dir),
+    ]
     files = reporting.write_report(out_dir, tables[asked], findings, figures, other_tables)
-    parent = tracking.RunTracker(uri, sweep["name"], out_dir.parent / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
-                                 {"sweep": sweep["name"], "kind": "sweep"}, {})
+    parent = tracking.RunTracker(
+        uri,
+        sweep["name"],
+        out_dir.parent / "_sweep",
+        f"sweep:{sweep['name']}",
+        sweep["name"],
+        {"sweep": sweep["name"], "kind": "sweep"},
+        {},
+    )
     parent.start()
     for path in files.values():
         parent.log_artifact(path, "report")
@@ -313,5 +380,6 @@ def where_to_look(out_dir: Path, files: dict[str, Path], tracking_uri: str, expe
         ui = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, then {tracking.ui_address(experiment_id)}"
     else:
         ui = tracking.ui_address(experiment_id, tracking_uri.rstrip("/"))
-    return "\n".join([f"report: {out_dir}/ ({', '.join(sorted(files))})",
-                      f"MLflow: {ui} (README, \"Comparing runs in MLflow\")"])
+    return "\n".join(
+        [f"report: {out_dir}/ ({', '.join(sorted(files))})", f'MLflow: {ui} (README, "Comparing runs in MLflow")']
+    )

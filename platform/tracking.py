@@ -4,6 +4,7 @@ Every metric line is written and fsynced to `run_dir/metrics.jsonl` before MLflo
 or an unreachable tracking server never loses data and training never dies because of logging.
 MLflow is imported lazily: the CLI imports this module at start-up and `import mlflow` costs seconds.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -27,7 +28,16 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 MAX_PARAM_VALUE_LENGTH = 6000  # mlflow.utils.validation.MAX_PARAM_VAL_LENGTH
 MAX_PARAMS_PER_BATCH = 100  # MAX_PARAMS_TAGS_PER_BATCH
 MAX_METRICS_PER_BATCH = 1000
-RUN_KEY_EXCLUDE = ("tracking", "resume", "extend_from", "progress", "launcher", "hydra", "output_dir", "threads")  # where and how, not what
+RUN_KEY_EXCLUDE = (
+    "tracking",
+    "resume",
+    "extend_from",
+    "progress",
+    "launcher",
+    "hydra",
+    "output_dir",
+    "threads",
+)  # where and how, not what
 # Config keys added after runs had been measured, each with the value that reproduces those runs. A config that holds
 # exactly that value hashes as if the key did not exist, so the measured runs keep their keys (and their resumes).
 KEYS_ADDED_LATER = {
@@ -136,8 +146,15 @@ def environment_tags() -> dict[str, str]:
             if line.startswith("model name"):
                 cpu_model = line.partition(":")[2].strip()
                 break
-    return {"cpu_model": cpu_model, "cpu_count": str(os.cpu_count()), "python_version": sys.version.split()[0],
-            **{f"{package.replace('-', '_')}_version": version(package) for package in ("torch", "mujoco", "dm-control", "numpy")}}
+    return {
+        "cpu_model": cpu_model,
+        "cpu_count": str(os.cpu_count()),
+        "python_version": sys.version.split()[0],
+        **{
+            f"{package.replace('-', '_')}_version": version(package)
+            for package in ("torch", "mujoco", "dm-control", "numpy")
+        },
+    }
 
 
 # MLflow 3's experiment kind: what the UI's experiment-kind selector shows ("custom model development"), so the
@@ -159,7 +176,9 @@ def running_scores(history: Iterable[Mapping], step: int) -> dict[str, float]:
         for name, values in by_step.items():
             if record["step"] <= step and f"eval/{name}" in record["metrics"]:
                 values[record["step"]] = record["metrics"][f"eval/{name}"]
-    return {f"score/{name}_mean": 100.0 * sum(values.values()) / len(values) for name, values in by_step.items() if values}
+    return {
+        f"score/{name}_mean": 100.0 * sum(values.values()) / len(values) for name, values in by_step.items() if values
+    }
 
 
 def default_tracking_uri(root: str | Path) -> str:
@@ -182,7 +201,7 @@ def _sqlite_creation_lock(tracking_uri: str):
     if not tracking_uri.startswith("sqlite:///"):
         yield
         return
-    lock_path = Path(tracking_uri[len("sqlite:///"):] + ".lock")
+    lock_path = Path(tracking_uri[len("sqlite:///") :] + ".lock")
     lock_path.parent.mkdir(parents=True, exist_ok=True)
     with open(lock_path, "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
@@ -278,7 +297,13 @@ class RunTracker:
             self._client = mlflow.MlflowClient(self.tracking_uri)
             experiment_id = self._retry(self._experiment_id)
         self.experiment_id = experiment_id
-        tags = {"run_key": self.run_key, "host": socket.gethostname(), **git_info(_REPO_DIR), **environment_tags(), **self.tags}
+        tags = {
+            "run_key": self.run_key,
+            "host": socket.gethostname(),
+            **git_info(_REPO_DIR),
+            **environment_tags(),
+            **self.tags,
+        }
         existing = self._retry(self._latest_run, experiment_id) if resume else None
         if existing is None:
             run = self._retry(self._client.create_run, experiment_id, run_name=self.run_name, tags=tags)
@@ -302,7 +327,8 @@ class RunTracker:
         if experiment is None:
             try:
                 return self._client.create_experiment(
-                    self.experiment, artifact_location=_artifact_location(self.tracking_uri, self.experiment),
+                    self.experiment,
+                    artifact_location=_artifact_location(self.tracking_uri, self.experiment),
                     tags=dict([EXPERIMENT_KIND_TAG]),
                 )
             except MlflowException:
@@ -467,8 +493,9 @@ class RunTracker:
             return False
         return True
 
-    def log_figure_learning_curve(self, x_key: str, panels: str | Sequence[str | Sequence[str]], path: str | Path,
-                                  x_label: str | None = None) -> Path:
+    def log_figure_learning_curve(
+        self, x_key: str, panels: str | Sequence[str | Sequence[str]], path: str | Path, x_label: str | None = None
+    ) -> Path:
         """PNG of metrics.jsonl's metrics against x_key ("step" or any metric), saved to path and logged.
 
         `panels`: one key, or one entry per stacked panel, each a key or the keys that share that panel's axes.
@@ -476,7 +503,10 @@ class RunTracker:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
-        panels = [[panel] if isinstance(panel, str) else list(panel) for panel in ([panels] if isinstance(panels, str) else panels)]
+        panels = [
+            [panel] if isinstance(panel, str) else list(panel)
+            for panel in ([panels] if isinstance(panels, str) else panels)
+        ]
         history = self.metrics_history()
         figure = Figure(figsize=(7, 1.5 + 2.5 * len(panels)), layout="constrained")
         FigureCanvasAgg(figure)  # Agg without pyplot: no global backend switch, no GUI

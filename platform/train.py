@@ -7,24 +7,31 @@ average: all of them after the round (`agent.schedule=rounds`, the thesis code),
 `agent.update_every_steps` control steps (`interleaved`, TD3 as in Fujimoto et al. 2018). Metrics go to
 `metrics.jsonl` in the run directory and to MLflow.
 """
+
 from __future__ import annotations
 
 import math
 import time
 from collections.abc import Callable
 from pathlib import Path
+from platform.build import build_agent, build_buffer, build_env
+from platform.checkpoint import CHECKPOINT, load_checkpoint, save_checkpoint
+from platform.tracking import RunTracker
 
 import torch
 from omegaconf import DictConfig
 from tensordict import TensorDict
 from tqdm import tqdm
 
-from platform.build import build_agent, build_buffer, build_env
-from platform.checkpoint import CHECKPOINT, load_checkpoint, save_checkpoint
-from platform.tracking import RunTracker
-
-EVAL_METRICS = ("success", "success_final", "return", "toggles_per_episode", "saturated_actions", "dead_tanh_fraction",
-                "median_abs_pre_tanh")
+EVAL_METRICS = (
+    "success",
+    "success_final",
+    "return",
+    "toggles_per_episode",
+    "saturated_actions",
+    "dead_tanh_fraction",
+    "median_abs_pre_tanh",
+)
 # |a| at which an action counts as at its limit in `saturated_actions` (the tanh output, not yet exactly 1)
 NEAR_LIMIT = 0.99
 
@@ -41,8 +48,11 @@ class EpisodeRecord:
         """Movements [first, end) as steps [N, T]: what `agent.make_items` turns into replay items."""
         n = self.n_actions
         movements = self.movements[first_movement:end_movement]
-        steps = self.steps[first_movement * n:(first_movement + len(movements)) * n]
-        episode = TensorDict({key: torch.stack([s[key] for s in steps], dim=1) for key in steps[0]}, batch_size=[self.goal.shape[0], len(steps)])
+        steps = self.steps[first_movement * n : (first_movement + len(movements)) * n]
+        episode = TensorDict(
+            {key: torch.stack([s[key] for s in steps], dim=1) for key in steps[0]},
+            batch_size=[self.goal.shape[0], len(steps)],
+        )
         episode["goal"] = self.goal[:, None].expand(-1, len(steps), -1)
         # Movement-level facts (the noise, the executed z), repeated over the movement's steps.
         episode["explored"] = torch.stack([m["explored"] for m in movements], 1).repeat_interleave(n, 1)
@@ -58,13 +68,24 @@ def uniform_random_plan(plan: dict[str, torch.Tensor], generator: torch.Generato
     greedy = plan["action"]
     action = torch.rand(greedy.shape, generator=generator) * 2.0 - 1.0
     explored = torch.ones(greedy.shape[0], dtype=torch.bool)
-    return {**plan, "action": action, "explored": explored, "on_z": ~explored, "on_actions": explored,
-            "noise_norm": (action - greedy).norm(dim=-1)}
+    return {
+        **plan,
+        "action": action,
+        "explored": explored,
+        "on_z": ~explored,
+        "on_actions": explored,
+        "noise_norm": (action - greedy).norm(dim=-1),
+    }
 
 
 @torch.no_grad()
-def run_episodes(env, agent, explore: bool, warmup_movements: int = 0,
-                 after_movement: Callable[[EpisodeRecord, int], None] | None = None) -> tuple[TensorDict, dict[str, float]]:
+def run_episodes(
+    env,
+    agent,
+    explore: bool,
+    warmup_movements: int = 0,
+    after_movement: Callable[[EpisodeRecord, int], None] | None = None,
+) -> tuple[TensorDict, dict[str, float]]:
     """One synchronous episode in each of the N envs; returns the steps [N, T] and episode statistics.
 
     The first `warmup_movements` movements act uniformly at random; `after_movement(record, m)` is called after
@@ -81,8 +102,15 @@ def run_episodes(env, agent, explore: bool, warmup_movements: int = 0,
         record.movements.append(plan)
         for k in range(agent.n_actions):
             nxt = env.step(TensorDict(action=plan["action"][:, k], batch_size=env.batch_size))["next"]
-            record.steps.append({"observation": observation, "action": plan["action"][:, k], "reward": nxt["reward"].squeeze(-1),
-                                 "next_observation": nxt["observation"], "toggles": nxt["toggles"].squeeze(-1)})
+            record.steps.append(
+                {
+                    "observation": observation,
+                    "action": plan["action"][:, k],
+                    "reward": nxt["reward"].squeeze(-1),
+                    "next_observation": nxt["observation"],
+                    "toggles": nxt["toggles"].squeeze(-1),
+                }
+            )
             success_any |= nxt["success"].squeeze(-1)
             observation = nxt["observation"]
         if after_movement is not None:
@@ -134,7 +162,9 @@ class RoundUpdates:
             return
         started = time.perf_counter()
         with torch.enable_grad():  # the interleaved schedule steps from inside the no-grad collection
-            for _ in range(agent.updates_due(max(0, counters["items"] - self.learning_start_items), counters["updates"])):
+            for _ in range(
+                agent.updates_due(max(0, counters["items"] - self.learning_start_items), counters["updates"])
+            ):
                 batch = self.buffer.sample(agent.batch_size)
                 for key, value in agent.update(batch, agent.trains_actor(round_index, counters["updates"])).items():
                     self.losses.setdefault(key, []).append(value)
@@ -168,26 +198,39 @@ def train_round(env, agent, learner: RoundUpdates, round_index: int) -> dict[str
         after_movement = store_and_step
 
     started = time.perf_counter()
-    episode, collection = run_episodes(env, agent, explore=True, warmup_movements=warmup_movements, after_movement=after_movement)
+    episode, collection = run_episodes(
+        env, agent, explore=True, warmup_movements=warmup_movements, after_movement=after_movement
+    )
     collect_seconds = time.perf_counter() - started - learner.seconds  # without the steps taken in between
     if agent.schedule == "rounds" or not stores_each_movement(agent):
         learner.store(episode)
     learner.update(round_index)
-    return {**{f"train/{k}": v for k, v in collection.items()},
-            **{f"train/{k}": sum(v) / len(v) for k, v in learner.losses.items()},
-            "speed/env_steps_per_s": env.num_envs * env.episode_steps / collect_seconds,
-            "speed/updates_per_s": len(learner.losses.get("critic_loss", [])) / learner.seconds if learner.seconds else 0.0}
+    return {
+        **{f"train/{k}": v for k, v in collection.items()},
+        **{f"train/{k}": sum(v) / len(v) for k, v in learner.losses.items()},
+        "speed/env_steps_per_s": env.num_envs * env.episode_steps / collect_seconds,
+        "speed/updates_per_s": len(learner.losses.get("critic_loss", [])) / learner.seconds if learner.seconds else 0.0,
+    }
 
 
 def show_progress(progress: tqdm, evaluation: dict[str, float], speed: dict[str, float]) -> None:
-    progress.set_postfix(success=f"{evaluation.get('success', float('nan')):.2f}", ret=f"{evaluation.get('return', float('nan')):.1f}",
-                         dead=f"{evaluation.get('dead_tanh_fraction', float('nan')):.2f}",
-                         env_sps=f"{speed.get('speed/env_steps_per_s', float('nan')):.0f}",
-                         upd_s=f"{speed.get('speed/updates_per_s', float('nan')):.1f}", refresh=True)
+    progress.set_postfix(
+        success=f"{evaluation.get('success', float('nan')):.2f}",
+        ret=f"{evaluation.get('return', float('nan')):.1f}",
+        dead=f"{evaluation.get('dead_tanh_fraction', float('nan')):.2f}",
+        env_sps=f"{speed.get('speed/env_steps_per_s', float('nan')):.0f}",
+        upd_s=f"{speed.get('speed/updates_per_s', float('nan')):.1f}",
+        refresh=True,
+    )
 
 
-def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
-          should_stop: Callable[[int, dict[str, float]], bool] | None = None) -> dict[str, float]:
+def train(
+    cfg: DictConfig,
+    run_dir: Path,
+    tracker: RunTracker,
+    resume: bool,
+    should_stop: Callable[[int, dict[str, float]], bool] | None = None,
+) -> dict[str, float]:
     """`should_stop(episodes, evaluation)` is asked after every evaluation (a hyper-parameter search's pruner)."""
     torch.set_num_threads(cfg.threads)
     torch.manual_seed(cfg.seed)  # network initialisation
@@ -210,7 +253,13 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
         tracker.truncate_history(-1)
     warmup_items = math.ceil(agent.random_warmup_steps / agent.n_actions) * env.num_envs  # the warm-up's movements
 
-    progress = tqdm(total=rounds * env.num_envs, initial=counters["episodes"], unit="ep", disable=not cfg.progress, dynamic_ncols=True)
+    progress = tqdm(
+        total=rounds * env.num_envs,
+        initial=counters["episodes"],
+        unit="ep",
+        disable=not cfg.progress,
+        dynamic_ncols=True,
+    )
     evaluation, speed, stopped_early = {}, {}, False
     for round_index in range(counters["round"], rounds + 1):
         if round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds:
@@ -221,7 +270,11 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
                 counters.update(round=round_index, evaluated_round=round_index)
                 save_checkpoint(checkpoint, agent, buffer, env, counters)
                 show_progress(progress, evaluation, speed)
-                stopped_early = should_stop is not None and round_index < rounds and bool(should_stop(counters["episodes"], evaluation))
+                stopped_early = (
+                    should_stop is not None
+                    and round_index < rounds
+                    and bool(should_stop(counters["episodes"], evaluation))
+                )
         if round_index == rounds or stopped_early:
             break
 
@@ -237,5 +290,10 @@ def train(cfg: DictConfig, run_dir: Path, tracker: RunTracker, resume: bool,
     progress.close()
     env.close()
     torch.save(agent.state_dict(), run_dir / "final_agent.pt")
-    return {"rounds": rounds, "episodes": counters["episodes"], "updates": counters["updates"], "stopped_early": stopped_early,
-            **{f"final_eval/{k}": v for k, v in evaluation.items()}}
+    return {
+        "rounds": rounds,
+        "episodes": counters["episodes"],
+        "updates": counters["updates"],
+        "stopped_early": stopped_early,
+        **{f"final_eval/{k}": v for k, v in evaluation.items()},
+    }

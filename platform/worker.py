@@ -3,14 +3,14 @@
 The launcher writes each run's resolved config, so a worker trains exactly what the sweep expanded, without
 composing it again. It runs from the repository root, where `platform` is this package.
 """
+
 import json
 import sys
 from pathlib import Path
+from platform.run import run
 
 import submitit
 from omegaconf import OmegaConf
-
-from platform.run import run
 
 
 def run_files(config_file: str, tags_file: str) -> dict:

@@ -5,6 +5,7 @@ Debian's packages slurmctld, slurmd, slurm-client and munge provide the programs
 logs in one directory; its daemons listen on 127.0.0.1 only, on free ports, and run as the current user
 (root in CI: slurmd starts jobs for their user). Clients find it through the SLURM_CONF variable.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -15,7 +16,6 @@ import socket
 import subprocess
 import time
 from pathlib import Path
-
 from platform.launch import stop_server
 
 DAEMONS = ("munged", "slurmctld", "slurmd")
@@ -43,42 +43,46 @@ def slurm_conf(directory: Path, user: str) -> str:
     NoCtldInAddrAny/NoInAddrAny bind the daemons to 127.0.0.1 instead of every address. cred_expire=10
     (default 120) is also how long a requeued job waits before it may start again."""
     ctld_port, slurmd_port = _free_ports(2)
-    return "\n".join([
-        "ClusterName=loopback",
-        "SlurmctldHost=localhost",
-        f"SlurmctldPort={ctld_port}",
-        f"SlurmdPort={slurmd_port}",
-        f"SlurmUser={user}",
-        f"SlurmdUser={user}",
-        "CommunicationParameters=NoCtldInAddrAny,NoInAddrAny",
-        "AuthType=auth/munge",
-        "CredType=cred/munge",
-        f"AuthInfo=socket={directory / 'munge.socket'},cred_expire=10",
-        f"StateSaveLocation={directory / 'state'}",
-        f"SlurmdSpoolDir={directory / 'spool'}",
-        f"SlurmctldPidFile={directory / 'slurmctld.pid'}",
-        f"SlurmdPidFile={directory / 'slurmd.pid'}",
-        f"SlurmctldLogFile={directory / 'slurmctld.log'}",
-        f"SlurmdLogFile={directory / 'slurmd.log'}",
-        "ProctrackType=proctrack/linuxproc",
-        "TaskPlugin=task/none",
-        "SelectType=select/cons_tres",
-        "SelectTypeParameters=CR_CPU",
-        "JobAcctGatherType=jobacct_gather/none",
-        "AccountingStorageType=accounting_storage/none",
-        "MpiDefault=none",
-        "MailProg=/bin/true",
-        "ReturnToService=2",
-        "SlurmdParameters=config_overrides",  # take the node's CPUs and memory from here, whatever the machine has
-        "NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 RealMemory=4000 State=UNKNOWN",
-        f"PartitionName={PARTITION} Nodes=localhost Default=YES MaxTime=INFINITE State=UP",
-        "",
-    ])
+    return "\n".join(
+        [
+            "ClusterName=loopback",
+            "SlurmctldHost=localhost",
+            f"SlurmctldPort={ctld_port}",
+            f"SlurmdPort={slurmd_port}",
+            f"SlurmUser={user}",
+            f"SlurmdUser={user}",
+            "CommunicationParameters=NoCtldInAddrAny,NoInAddrAny",
+            "AuthType=auth/munge",
+            "CredType=cred/munge",
+            f"AuthInfo=socket={directory / 'munge.socket'},cred_expire=10",
+            f"StateSaveLocation={directory / 'state'}",
+            f"SlurmdSpoolDir={directory / 'spool'}",
+            f"SlurmctldPidFile={directory / 'slurmctld.pid'}",
+            f"SlurmdPidFile={directory / 'slurmd.pid'}",
+            f"SlurmctldLogFile={directory / 'slurmctld.log'}",
+            f"SlurmdLogFile={directory / 'slurmd.log'}",
+            "ProctrackType=proctrack/linuxproc",
+            "TaskPlugin=task/none",
+            "SelectType=select/cons_tres",
+            "SelectTypeParameters=CR_CPU",
+            "JobAcctGatherType=jobacct_gather/none",
+            "AccountingStorageType=accounting_storage/none",
+            "MpiDefault=none",
+            "MailProg=/bin/true",
+            "ReturnToService=2",
+            "SlurmdParameters=config_overrides",  # take the node's CPUs and memory from here, whatever the machine has
+            "NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 RealMemory=4000 State=UNKNOWN",
+            f"PartitionName={PARTITION} Nodes=localhost Default=YES MaxTime=INFINITE State=UP",
+            "",
+        ]
+    )
 
 
 def _tails(directory: Path) -> str:
     logs = sorted(directory.glob("*.log")) + sorted(directory.glob("*.out"))
-    return "\n".join(f"--- {log.name}\n" + "\n".join(log.read_text(errors="replace").splitlines()[-15:]) for log in logs)
+    return "\n".join(
+        f"--- {log.name}\n" + "\n".join(log.read_text(errors="replace").splitlines()[-15:]) for log in logs
+    )
 
 
 def _wait_for(condition, what: str, directory: Path, timeout_s: float = 60) -> None:
@@ -90,7 +94,9 @@ def _wait_for(condition, what: str, directory: Path, timeout_s: float = 60) -> N
 
 
 def _node_state(env: dict) -> str:
-    out = subprocess.run(["sinfo", "--noheader", "--nodes=localhost", "--format=%T"], env=env, capture_output=True, text=True)
+    out = subprocess.run(
+        ["sinfo", "--noheader", "--nodes=localhost", "--format=%T"], env=env, capture_output=True, text=True
+    )
     return out.stdout.strip()
 
 
@@ -101,8 +107,10 @@ def loopback_cluster(directory: Path):
     At the end, its jobs are cancelled first (their processes would outlive slurmd), then the daemons stop."""
     missing = missing_programs()
     if missing:
-        raise RuntimeError(f"SLURM is not installed (missing {', '.join(missing)}): "
-                           "apt-get install slurmctld slurmd slurm-client munge")
+        raise RuntimeError(
+            f"SLURM is not installed (missing {', '.join(missing)}): "
+            "apt-get install slurmctld slurmd slurm-client munge"
+        )
     user = getpass.getuser()
     directory.mkdir(parents=True, exist_ok=True)
     for sub in ("state", "spool"):
@@ -115,9 +123,16 @@ def loopback_cluster(directory: Path):
     env = {**os.environ, "SLURM_CONF": str(conf)}
     which = {name: shutil.which(name, path=SEARCH_PATH) for name in DAEMONS}
     commands = {
-        "munged": [which["munged"], "--foreground", "--force", f"--socket={directory / 'munge.socket'}", f"--key-file={key}",
-                   f"--log-file={directory / 'munged.log'}", f"--pid-file={directory / 'munged.pid'}",
-                   f"--seed-file={directory / 'munged.seed'}"],
+        "munged": [
+            which["munged"],
+            "--foreground",
+            "--force",
+            f"--socket={directory / 'munge.socket'}",
+            f"--key-file={key}",
+            f"--log-file={directory / 'munged.log'}",
+            f"--pid-file={directory / 'munged.pid'}",
+            f"--seed-file={directory / 'munged.seed'}",
+        ],
         "slurmctld": [which["slurmctld"], "-D", "-f", str(conf)],
         "slurmd": [which["slurmd"], "-D", "-N", "localhost", "-f", str(conf)],
     }
@@ -134,7 +149,15 @@ def loopback_cluster(directory: Path):
         if len(daemons) == len(commands):
             subprocess.run(["scancel", f"--user={user}"], env=env, capture_output=True)
             with contextlib.suppress(RuntimeError):
-                _wait_for(lambda: not subprocess.run(["squeue", "--noheader"], env=env, capture_output=True, text=True).stdout.strip(),
-                          "jobs did not end after scancel", directory, timeout_s=30)
+                _wait_for(
+                    lambda: (
+                        not subprocess.run(
+                            ["squeue", "--noheader"], env=env, capture_output=True, text=True
+                        ).stdout.strip()
+                    ),
+                    "jobs did not end after scancel",
+                    directory,
+                    timeout_s=30,
+                )
         for daemon in reversed(daemons):
             stop_server(daemon)

@@ -3,12 +3,15 @@
 Agents are built by `build_agent` from Hydra compositions; whole runs go through the real CLI on arm_buttons.
 Hand computations replay the target-smoothing noise by restoring the agent's smoothing generator.
 """
+
 import io
 import json
 import math
 import subprocess
 import sys
 from pathlib import Path
+from platform.build import build_agent, build_buffer
+from platform.cli import CONFIG_DIR
 
 import pytest
 import torch
@@ -17,18 +20,35 @@ from tensordict import TensorDict
 
 from components.agents.htd3 import HTD3Agent
 from components.agents.td3 import TD3Agent
-from platform.build import build_agent, build_buffer
-from platform.cli import CONFIG_DIR
 
 ROOT = Path(__file__).resolve().parents[1]
 OBS, GOAL, ACTION = 4, 1, 2  # tiny env dims; the networks keep the configured layer sizes
 # A smoke budget that still trains: one round of 2 episodes, evaluated before and after.
 # The actor starts in round 0 (agent.actor_first_round=0, not the thesis code's 1) so that the one round trains it.
-SMOKE = ["budget=smoke", "budget.episodes=2", "env.num_envs=2", "budget.eval_every_rounds=1", "progress=false", "threads=1",
-         "agent.actor_first_round=0"]
-DEFAULT_AGENT_KEYS = ("eval/success", "eval/success_final", "eval/return", "eval/saturated_actions",
-                      "train/critic_loss", "train/actor_loss", "train/mean_q", "train/explore_fraction", "speed/env_steps_per_s", "speed/updates_per_s")
-HTD3_LEVEL_KEYS = tuple(f"train/{name}_{level}" for name in ("critic_loss", "actor_loss", "mean_q") for level in ("high", "low"))
+SMOKE = [
+    "budget=smoke",
+    "budget.episodes=2",
+    "env.num_envs=2",
+    "budget.eval_every_rounds=1",
+    "progress=false",
+    "threads=1",
+    "agent.actor_first_round=0",
+]
+DEFAULT_AGENT_KEYS = (
+    "eval/success",
+    "eval/success_final",
+    "eval/return",
+    "eval/saturated_actions",
+    "train/critic_loss",
+    "train/actor_loss",
+    "train/mean_q",
+    "train/explore_fraction",
+    "speed/env_steps_per_s",
+    "speed/updates_per_s",
+)
+HTD3_LEVEL_KEYS = tuple(
+    f"train/{name}_{level}" for name in ("critic_loss", "actor_loss", "mean_q") for level in ("high", "low")
+)
 
 
 @pytest.fixture(autouse=True, scope="module")
@@ -62,17 +82,20 @@ def hand_episode(n, explored, on_z, reward, d_z=5):
     def per_step(flags):
         return torch.tensor(flags).repeat_interleave(n)[None]
 
-    return TensorDict({
-        "observation": states[:, :-1],
-        "next_observation": states[:, 1:],
-        "action": torch.rand(1, steps, ACTION, generator=g) * 2 - 1,
-        "reward": torch.tensor(reward, dtype=torch.float32)[None],
-        "goal": torch.ones(1, steps, GOAL),
-        "explored": per_step(explored),
-        "on_z": per_step(on_z),
-        "noise_norm": per_step(explored).float() * 0.5,
-        "z": torch.rand(1, len(explored), d_z, generator=g).repeat_interleave(n, 1) * 2 - 1,
-    }, batch_size=[1, steps])
+    return TensorDict(
+        {
+            "observation": states[:, :-1],
+            "next_observation": states[:, 1:],
+            "action": torch.rand(1, steps, ACTION, generator=g) * 2 - 1,
+            "reward": torch.tensor(reward, dtype=torch.float32)[None],
+            "goal": torch.ones(1, steps, GOAL),
+            "explored": per_step(explored),
+            "on_z": per_step(on_z),
+            "noise_norm": per_step(explored).float() * 0.5,
+            "z": torch.rand(1, len(explored), d_z, generator=g).repeat_interleave(n, 1) * 2 - 1,
+        },
+        batch_size=[1, steps],
+    )
 
 
 # -- configs ---------------------------------------------------------------------------------------------
@@ -95,14 +118,21 @@ def test_htd3_composes_with_every_network(network, high, low):
     def linear(layers):
         return [m for m in layers if isinstance(m, torch.nn.Linear)]
 
-    assert (len(linear(agent.policy.high)), len(linear(agent.policy.low))) == (high, low)  # thesis: 3 + 3 (section 6.5.3)
+    assert (len(linear(agent.policy.high)), len(linear(agent.policy.low))) == (
+        high,
+        low,
+    )  # thesis: 3 + 3 (section 6.5.3)
     assert linear(agent.policy.high)[-1].out_features == 5
     assert agent.critic_high.layers[0].weight.shape[1] == OBS + GOAL + 5  # Q_H(s, g, z)
     assert agent.critic_low.layers[0].weight.shape[1] == OBS + GOAL + ACTION  # Q_L(s_i, g, v_i)
     for optimizer in (agent.policy_high_optimizer, agent.policy_low_optimizer):
         assert optimizer.param_groups[0]["lr"] == cfg.network.policy_lr  # 1e-4 for low_lr
-    assert {id(p) for p in agent.policy_high_optimizer.param_groups[0]["params"]} == {id(p) for p in agent.policy.high.parameters()}
-    assert {id(p) for p in agent.policy_low_optimizer.param_groups[0]["params"]} == {id(p) for p in agent.policy.low.parameters()}
+    assert {id(p) for p in agent.policy_high_optimizer.param_groups[0]["params"]} == {
+        id(p) for p in agent.policy.high.parameters()
+    }
+    assert {id(p) for p in agent.policy_low_optimizer.param_groups[0]["params"]} == {
+        id(p) for p in agent.policy.low.parameters()
+    }
 
 
 # -- BN is AS -------------------------------------------------------------------------------------------
@@ -176,14 +206,16 @@ def test_as_target_recursion_by_hand():
     assert torch.allclose(items["target"], torch.stack([t0, t1, t2, t3, t4, t5]).view(2, 3), atol=1e-6)
     assert torch.equal(items["observation"], episode["observation"].view(2, 3, OBS))
     # Planning from the intermediate state instead would give other values: the check above can fail.
-    q_own_plan = agent.bootstrap_values(s[1:][None], torch.ones(1, 6, GOAL), s[1:][None], torch.zeros(1, 6, dtype=torch.long))[0]
+    q_own_plan = agent.bootstrap_values(
+        s[1:][None], torch.ones(1, 6, GOAL), s[1:][None], torch.zeros(1, 6, dtype=torch.long)
+    )[0]
     assert not torch.allclose(q_own_plan[:2], q[:2], atol=1e-4)
 
 
 # -- H-TD3 ---------------------------------------------------------------------------------------------
 def test_htd3_high_level_discount_reward_and_alpha_by_hand():
     _, agent = built("agent=htd3", "agent.n=3", "target=ada_step", "target.alpha=binary")
-    assert agent.gamma_high == pytest.approx(0.965 ** 3)
+    assert agent.gamma_high == pytest.approx(0.965**3)
     reward = [0.5, -1.0, 2.0, 1.0, 3.0, -2.0, 4.0, 0.25, 1.0]
     # Movement 0 explores on the actions, movement 1 on z, movement 2 is greedy.
     episode = hand_episode(3, explored=[True, True, False], on_z=[False, True, False], reward=reward)
@@ -191,11 +223,13 @@ def test_htd3_high_level_discount_reward_and_alpha_by_hand():
     items = agent.make_items(episode)
     agent.smoothing_generator.set_state(noise_state)
     # make_items draws the low level's smoothing noise (one [1, 9, A] draw) before the high level's.
-    agent.bootstrap_values(episode["next_observation"], episode["goal"], episode["observation"], torch.zeros(1, 9, dtype=torch.long))
+    agent.bootstrap_values(
+        episode["next_observation"], episode["goal"], episode["observation"], torch.zeros(1, 9, dtype=torch.long)
+    )
     after_movement = episode["next_observation"][:, [2, 5, 8]]  # s_3, s_6, s_9
     q = agent.bootstrap_values_high(after_movement, torch.ones(1, 3, GOAL))[0]
 
-    gamma_h = 0.965 ** 3
+    gamma_h = 0.965**3
     r_h = [sum(reward[0:3]), sum(reward[3:6]), sum(reward[6:9])]  # undiscounted sums
     t2 = r_h[2] + gamma_h * q[2]  # episode end
     t1 = r_h[1] + gamma_h * q[1]  # noise on z: the high level explored, bootstrap
@@ -209,8 +243,12 @@ def test_htd3_low_level_is_the_as_critic():
     """Same weights and noise: H-TD3's low-level items are AS's items (eqs. 6.28-6.31 = eqs. 6.15-6.17, 6.20)."""
     _, as_ = built("agent=as", "agent.n=3", "agent.bottleneck=5")
     _, htd3 = built("agent=htd3", "agent.n=3")
-    assert all(torch.equal(a, b) for a, b in zip(as_.critic.state_dict().values(), htd3.critic_low.state_dict().values()))
-    episode = hand_episode(3, explored=[True, False, True], on_z=[True, False, False], reward=[0.1 * i for i in range(9)])
+    assert all(
+        torch.equal(a, b) for a, b in zip(as_.critic.state_dict().values(), htd3.critic_low.state_dict().values())
+    )
+    episode = hand_episode(
+        3, explored=[True, False, True], on_z=[True, False, False], reward=[0.1 * i for i in range(9)]
+    )
     a, h = as_.make_items(episode), htd3.make_items(episode)
     for key in ("observation", "action", "goal", "target"):
         assert torch.equal(a[key], h[key]), key
@@ -220,7 +258,9 @@ def test_htd3_actor_objectives_move_their_own_half_only():
     cfg, agent = built("agent=htd3", "agent.n=3")
     buffer = build_buffer(cfg)
     buffer.seed(0)
-    buffer.extend(agent.make_items(hand_episode(3, explored=[True, True, False], on_z=[False, True, False], reward=[1.0] * 9)))
+    buffer.extend(
+        agent.make_items(hand_episode(3, explored=[True, True, False], on_z=[False, True, False], reward=[1.0] * 9))
+    )
     batch = buffer.sample(3)
     agent.actor_loss_high(batch).backward()  # eq. 6.32
     assert all(p.grad is not None for p in agent.policy.high.parameters())
@@ -244,7 +284,9 @@ def test_htd3_checkpoint_round_trip_continues_identically():
     cfg, agent = built("agent=htd3", "agent.n=3", "preset=standard")  # sample-time targets: nested boot_* fields
     buffer = build_buffer(cfg)
     buffer.seed(0)
-    buffer.extend(agent.make_items(hand_episode(3, explored=[True, True, False], on_z=[False, True, False], reward=[1.0] * 9)))
+    buffer.extend(
+        agent.make_items(hand_episode(3, explored=[True, True, False], on_z=[False, True, False], reward=[1.0] * 9))
+    )
     agent.update(buffer.sample(4), train_actor=True)
     _, restored = built("agent=htd3", "agent.n=3", "preset=standard", seed=1)
     checkpoint = io.BytesIO()  # through bytes, as checkpoints are: state_dict() holds live tensors
@@ -261,8 +303,21 @@ SWEEP = ("td3", "as", "bn", "htd3")
 
 def cli(tmp_path, *overrides, multirun=False) -> subprocess.CompletedProcess:
     mode = ["--multirun", f"hydra.sweep.dir={tmp_path}/multirun"] if multirun else []
-    out = subprocess.run([sys.executable, "-m", "platform", *mode, *SMOKE, f"output_dir={tmp_path}/runs",
-                          f"tracking.uri=sqlite:///{tmp_path}/mlflow.db", *overrides], cwd=ROOT, capture_output=True, text=True)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "platform",
+            *mode,
+            *SMOKE,
+            f"output_dir={tmp_path}/runs",
+            f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+            *overrides,
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode == 0, out.stderr[-3000:]
     return out
 
@@ -288,7 +343,10 @@ def metric_records(run_dir: Path):
 
 def learning_curve(run_dir: Path):
     """metrics.jsonl without wall-clock quantities (speed/*, time)."""
-    return [(r["step"], {k: v for k, v in r["metrics"].items() if not k.startswith("speed/")}) for r in metric_records(run_dir)]
+    return [
+        (r["step"], {k: v for k, v in r["metrics"].items() if not k.startswith("speed/")})
+        for r in metric_records(run_dir)
+    ]
 
 
 def test_as_with_n_1_is_the_default_agent(sweep, tmp_path):
@@ -296,7 +354,9 @@ def test_as_with_n_1_is_the_default_agent(sweep, tmp_path):
     _, dirs = sweep
     (as_n1,) = run_dirs(cli(tmp_path, "agent=as", "agent.n=1").stdout)
     curve = learning_curve(dirs["td3"])
-    assert any("train/critic_loss" in metrics for _, metrics in curve) and any("eval/return" in metrics for _, metrics in curve[1:])
+    assert any("train/critic_loss" in metrics for _, metrics in curve) and any(
+        "eval/return" in metrics for _, metrics in curve[1:]
+    )
     assert learning_curve(as_n1) == curve
 
 
@@ -326,8 +386,9 @@ def test_smoke_run_logs_what_the_default_agent_logs(sweep, agent_name):
 
 def test_evaluation_reports_the_fraction_of_saturated_actions():
     """A policy with a huge output bias commands +1 on every joint (all saturated); a zeroed output layer commands 0."""
-    from components.envs.arm_buttons import make_arm_buttons
     from platform.train import run_episodes
+
+    from components.envs.arm_buttons import make_arm_buttons
 
     env = make_arm_buttons(num_envs=2, seed=0, num_threads=1)
     agent = build_agent(composed(), env.obs_dim, env.goal_dim, env.action_dim)
@@ -346,8 +407,11 @@ def test_evaluation_reports_the_fraction_of_saturated_actions():
 def test_demo_experiment_runs_through_the_cli(tmp_path):
     """experiment=demo (reference TD3 on dm_control cartpole-balance) is a real run: trains, evaluates, draws both panels."""
     (run_dir,) = run_dirs(cli(tmp_path, "experiment=demo", "env.num_envs=2", "env.episode_steps=20").stdout)
-    evaluations = [row["metrics"] for row in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())
-                   if "eval/return" in row["metrics"]]
+    evaluations = [
+        row["metrics"]
+        for row in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())
+        if "eval/return" in row["metrics"]
+    ]
     assert len(evaluations) == 2 and all(e["eval/return"] > 0 for e in evaluations)  # cartpole pays every upright step
     assert (run_dir / "learning_curve.png").stat().st_size > 0 and run_dir.parent.name == "demo"
 
@@ -357,7 +421,13 @@ def items_of(agent, cfg, n, batch_size=4):
     buffer = build_buffer(cfg)
     buffer.seed(0)
     movements = 3
-    buffer.extend(agent.make_items(hand_episode(n, explored=[True, True, False][:movements], on_z=[False, True, False], reward=[0.5] * (n * movements))))
+    buffer.extend(
+        agent.make_items(
+            hand_episode(
+                n, explored=[True, True, False][:movements], on_z=[False, True, False], reward=[0.5] * (n * movements)
+            )
+        )
+    )
     return buffer.sample(batch_size)
 
 
@@ -377,7 +447,12 @@ def test_the_actor_starts_in_round_actor_first_round_under_both_schedules(agent_
 
 def test_schedule_values_are_what_the_training_loop_reads():
     _, agent = built("agent.schedule=interleaved", "agent.update_every_steps=3", "agent.random_warmup_steps=250")
-    assert (agent.schedule, agent.update_every_steps, agent.random_warmup_steps, agent.batch_size) == ("interleaved", 3, 250, 256)
+    assert (agent.schedule, agent.update_every_steps, agent.random_warmup_steps, agent.batch_size) == (
+        "interleaved",
+        3,
+        250,
+        256,
+    )
     _, thesis = built()
     assert (thesis.schedule, thesis.update_every_steps, thesis.random_warmup_steps) == ("rounds", 1, 0)
 
@@ -401,7 +476,9 @@ def test_actor_objective_on_q1_or_on_the_mean_of_both_critics():
     batch = items_of(q1, cfg, 3)
     with torch.no_grad():
         plan = q1.policy(torch.cat([batch["observation"][:, 0], batch["goal"]], -1))  # [B, 3, A]
-        q = q1.critic(torch.cat([batch["observation"], batch["goal"][:, None].expand(-1, 3, -1), plan], -1))  # [2, B, 3]
+        q = q1.critic(
+            torch.cat([batch["observation"], batch["goal"][:, None].expand(-1, 3, -1), plan], -1)
+        )  # [2, B, 3]
     assert q1.actor_loss(batch).item() == pytest.approx(-q[0].sum(-1).mean().item(), rel=1e-6)
     assert both.actor_loss(batch).item() == pytest.approx(-(q[0] + q[1]).div(2).sum(-1).mean().item(), rel=1e-6)
     assert abs(q[0] - q[1]).max() > 1e-3  # the two critics differ, so the two objectives do
@@ -417,19 +494,36 @@ def test_critic_loss_mse_or_huber_by_hand():
     # errors: critic 0: [[-1, 2], [0.5, -2]], critic 1: [[2, 0.5], [0.5, 0]]
     mse = (1 + 4 + 0.25 + 4) / 2 + (4 + 0.25 + 0.25 + 0) / 2
     huber = ((0.5 + 1.5) + (0.125 + 1.5) + (1.5 + 0.125) + (0.125 + 0)) / 4  # 0.5 e^2 if |e| <= 1, else |e| - 0.5
-    options = dict(gamma=0.99, tau=0.005, target_smoothing_std=0.2, target_smoothing_noise="clipped_normal", target_smoothing_clip=0.5,
-                   clip_smoothed_action=True, huber_delta=1.0, actor_critics="q1", actor_loss_reduction="mean", target_update="actor_steps",
-                   optimizer="torch_adam")
+    options = dict(
+        gamma=0.99,
+        tau=0.005,
+        target_smoothing_std=0.2,
+        target_smoothing_noise="clipped_normal",
+        target_smoothing_clip=0.5,
+        clip_smoothed_action=True,
+        huber_delta=1.0,
+        actor_critics="q1",
+        actor_loss_reduction="mean",
+        target_update="actor_steps",
+        optimizer="torch_adam",
+    )
     assert TD3Options(critic_loss="mse", **options).critic_objective(q, y)[0].item() == pytest.approx(mse)
     assert TD3Options(critic_loss="huber", **options).critic_objective(q, y)[0].item() == pytest.approx(huber)
     _, agent = built("agent.critic_loss=mse")
     assert agent.options.critic_loss == "mse"
 
 
-@pytest.mark.parametrize("noise,clip_action", [("truncated_normal", False), ("truncated_normal", True), ("clipped_normal", True), ("clipped_normal", False)])
+@pytest.mark.parametrize(
+    "noise,clip_action",
+    [("truncated_normal", False), ("truncated_normal", True), ("clipped_normal", True), ("clipped_normal", False)],
+)
 def test_target_smoothing_noise_and_its_clip_by_hand(noise, clip_action):
-    _, agent = built(f"agent.target_smoothing_noise={noise}", f"agent.clip_smoothed_action={str(clip_action).lower()}",
-                     "agent.target_smoothing_std=0.4", "agent.target_smoothing_clip=0.3")
+    _, agent = built(
+        f"agent.target_smoothing_noise={noise}",
+        f"agent.clip_smoothed_action={str(clip_action).lower()}",
+        "agent.target_smoothing_std=0.4",
+        "agent.target_smoothing_clip=0.3",
+    )
     action = torch.full((2000, 1, ACTION), 0.9)
     state = agent.smoothing_generator.get_state()
     smoothed = agent.options.smoothed(action, agent.smoothing_generator)
@@ -448,7 +542,11 @@ def test_target_smoothing_noise_and_its_clip_by_hand(noise, clip_action):
 @pytest.mark.parametrize("agent_name", ["td3", "htd3"])
 def test_target_updates_on_actor_steps_only(agent_name):
     n = 1 if agent_name == "td3" else 3
-    targets = ("policy_target", "critic_target") if agent_name == "td3" else ("policy_target", "critic_low_target", "critic_high_target")
+    targets = (
+        ("policy_target", "critic_target")
+        if agent_name == "td3"
+        else ("policy_target", "critic_low_target", "critic_high_target")
+    )
     for target_update, moves_on_critic_steps in (("actor_steps", False), ("every_step", True)):
         cfg, agent = built(f"agent={agent_name}", f"agent.n={n}", f"agent.target_update={target_update}")
         batch = items_of(agent, cfg, n)
@@ -465,10 +563,15 @@ def test_target_updates_on_actor_steps_only(agent_name):
             assert unchanged != moves_on_critic_steps, (target_update, name)
         agent.update(batch, train_actor=True)
         for name in targets:
-            assert not all(torch.equal(a, b) for a, b in zip(after_critic_step[name], snapshot()[name])), (target_update, name)
+            assert not all(torch.equal(a, b) for a, b in zip(after_critic_step[name], snapshot()[name])), (
+                target_update,
+                name,
+            )
 
 
-@pytest.mark.parametrize("overrides", [("agent=td3",), ("agent=bn",), ("agent=htd3",), ("preset=reference",), ("network=shallow",)])
+@pytest.mark.parametrize(
+    "overrides", [("agent=td3",), ("agent=bn",), ("agent=htd3",), ("preset=reference",), ("network=shallow",)]
+)
 def test_act_returns_the_greedy_plans_pre_tanh(overrides):
     _, agent = built(*overrides)
     observation, goal = torch.randn(64, OBS) * 3, torch.ones(64, GOAL)
@@ -495,12 +598,15 @@ def test_keras_adam_agent_checkpoint_round_trip_continues_identically():
     assert all(torch.equal(a, b) for a, b in zip(agent.policy.parameters(), restored.policy.parameters()))
 
 
-@pytest.mark.parametrize("overrides, key", [
-    (("agent=bn", "network=plain"), "agent.bottleneck"),
-    (("agent=htd3", "network=plain"), "agent.bottleneck"),
-    (("agent=htd3", "network=plain", "agent.bottleneck=200"), "network.name"),
-    (("network=shallow", "exploration=bottleneck_noise"), "exploration.p_noise_on_z"),
-])
+@pytest.mark.parametrize(
+    "overrides, key",
+    [
+        (("agent=bn", "network=plain"), "agent.bottleneck"),
+        (("agent=htd3", "network=plain"), "agent.bottleneck"),
+        (("agent=htd3", "network=plain", "agent.bottleneck=200"), "network.name"),
+        (("network=shallow", "exploration=bottleneck_noise"), "exploration.p_noise_on_z"),
+    ],
+)
 def test_a_policy_without_a_bottleneck_refuses_what_needs_one(overrides, key):
     from platform.build import ConfigError
 
@@ -514,7 +620,11 @@ def test_every_reference_option_runs_on_every_agent(agent_name):
     """TD3's options with the thesis's bottleneck network (H-TD3 needs one), through one actor and one critic update."""
     n = 1 if agent_name == "td3" else 3
     cfg, agent = built("preset=reference", f"agent={agent_name}", f"agent.n={n}", "network=mlp", "agent.bottleneck=5")
-    assert (agent.options.critic_loss, agent.options.actor_critics, agent.options.target_update) == ("mse", "q1", "actor_steps")
+    assert (agent.options.critic_loss, agent.options.actor_critics, agent.options.target_update) == (
+        "mse",
+        "q1",
+        "actor_steps",
+    )
     batch = items_of(agent, cfg, n)
     for train_actor in (True, False):
         assert all(math.isfinite(v) for v in agent.update(batch, train_actor).values())

@@ -1,5 +1,6 @@
 """The arm-and-buttons world: sensor buttons and mechanical latches, presses by the arm, episode semantics,
 stability, determinism, specs. Tests of the mechanical buttons run in the previous world (PREVIOUS_WORLD)."""
+
 from pathlib import Path
 
 import mujoco
@@ -18,7 +19,8 @@ from components.envs.arm_buttons.physics import Latches
 
 # the world measured before the Chapter 6 code's details: the env block of experiment=previous_defaults
 PREVIOUS_WORLD = OmegaConf.to_container(
-    OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "experiment" / "previous_defaults.yaml").env)
+    OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "experiment" / "previous_defaults.yaml").env
+)
 
 
 def press_poses(env):
@@ -90,8 +92,9 @@ def test_button_latch_hysteresis():
 
 
 def test_lever_and_tap_latches():
-    spec = WorldSpec(actuators=({"kind": "lever", "position": (0.6, 0.2, 0)},
-                                {"kind": "tap", "position": (0.6, -0.2, 0)}))
+    spec = WorldSpec(
+        actuators=({"kind": "lever", "position": (0.6, 0.2, 0)}, {"kind": "tap", "position": (0.6, -0.2, 0)})
+    )
     _, layout = build_model(spec)
     latches = Latches(spec, layout, 1)
     th = np.radians(spec.lever_threshold)
@@ -107,8 +110,11 @@ def test_lever_and_tap_latches():
 
 
 def test_lever_and_tap_worlds_build_and_step():
-    layout = [{"kind": "button", "position": (0.65, 0, 0)}, {"kind": "lever", "position": (0, 0.65, 0), "yaw": 90},
-              {"kind": "tap", "position": (0, -0.65, 0)}]
+    layout = [
+        {"kind": "button", "position": (0.65, 0, 0)},
+        {"kind": "lever", "position": (0, 0.65, 0), "yaw": 90},
+        {"kind": "tap", "position": (0, -0.65, 0)},
+    ]
     env = make_arm_buttons(num_envs=2, seed=0, actuators=layout)
     td = env.reset()
     assert env.obs_dim == 24 and td["observation"].shape == (2, 24) and td["goal"].shape == (2, 3)
@@ -164,8 +170,9 @@ def test_zero_command_holds_still_and_toggles_nothing(reset_steps, world):
 
 def swing_press_depth(timestep, speeds):
     """Swing the hand down onto button 0 from above it at `speeds` x limit; return toggles and max depth."""
-    env = make_arm_buttons(num_envs=len(speeds), seed=0, reset_steps=0, timestep=timestep, num_threads=1,
-                           **PREVIOUS_WORLD)
+    env = make_arm_buttons(
+        num_envs=len(speeds), seed=0, reset_steps=0, timestep=timestep, num_threads=1, **PREVIOUS_WORLD
+    )
     env.reset()
     lay = env.layout
     drive(env, np.tile(press_poses(env)[0][0], (len(speeds), 1)), 15)
@@ -259,6 +266,7 @@ def test_render_shows_button_states(world):
 
 # --- sensor buttons (the Chapter 6 code's) ---
 
+
 @pytest.fixture(scope="module")
 def sensor_worlds():
     """World i reaches button i; the arm starts at the upright home (no reset randomisation)."""
@@ -283,8 +291,12 @@ def test_sensor_band_geometry_is_exact(sensor_worlds):
     spec, sensors, r = env.world_spec, env.latches.sensors, env.world_spec.tool_radius
     x0 = spec.actuators[0]["position"][0]
     seed = reach_seed(x0, 0.0)
-    cases = {(0.0, 0.021 - 0.002): True, (0.0, 0.021 + 0.002): False,
-             (0.10736 - 0.002, 0.016): True, (0.10736 + 0.002, 0.016): False}
+    cases = {
+        (0.0, 0.021 - 0.002): True,
+        (0.0, 0.021 + 0.002): False,
+        (0.10736 - 0.002, 0.016): True,
+        (0.10736 + 0.002, 0.016): False,
+    }
     poses = np.array([solve_ik(env.model, env.layout, np.array([x0 + dx, 0.0, low + r]), seed) for dx, low in cases])
     assert sensors.contact(with_arm(env, poses))[:, 0].tolist() == list(cases.values())
     assert not sensors.contact(with_arm(env, poses))[:, 1:].any(), "the other buttons are far away"

@@ -1,5 +1,6 @@
 """The study scripts' own logic: the gymnasium view of the platform's world that SB3 trains on, the IQM, the
 saturation bookkeeping read from metrics.jsonl, and how the bridge composes its rows."""
+
 import json
 import sys
 from pathlib import Path
@@ -11,9 +12,9 @@ from tensordict import TensorDict
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 
+import saturation_study  # noqa: E402
 import study  # noqa: E402
 import td3_bridge  # noqa: E402
-import saturation_study  # noqa: E402
 
 
 def test_platform_world_is_the_platform_env():
@@ -21,9 +22,9 @@ def test_platform_world_is_the_platform_env():
     for the same actions, truncated (not terminated) after episode_steps, and a valid gymnasium.Env."""
     pytest.importorskip("gymnasium")
     from gymnasium.utils.env_checker import check_env
+    from peer_td3 import dmc_world
 
     from components.envs.dmc import DMCBatchEnv
-    from peer_td3 import dmc_world
 
     world = dmc_world("cartpole-balance", seed=3, action_repeat=4)
     check_env(world, skip_render_check=True)
@@ -47,7 +48,7 @@ def test_iqm_and_ci():
     from peer_td3 import final_score, iqm, iqm_ci
 
     assert iqm([1, 2, 3, 4, 100]) == pytest.approx(3.0)  # drops 1 and 100, mean of 2, 3, 4
-    assert iqm([4, 1, 3, 2]) == pytest.approx(2.5)       # middle two
+    assert iqm([4, 1, 3, 2]) == pytest.approx(2.5)  # middle two
     point, low, high, _ = iqm_ci([10, 12, 11, 13, 12])
     assert low <= point <= high and 10 <= low and high <= 13
     curve = [{"episodes": e, "return": r} for e, r in [(0, 0.0), (80, 5.0), (90, 7.0), (100, 9.0)]]
@@ -55,12 +56,14 @@ def test_iqm_and_ci():
 
 
 def test_saturation_bookkeeping(tmp_path):
-    lines = [{"step": 0, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.1}},
-             {"step": 40, "metrics": {"train/critic_loss": 1.0}},
-             {"step": 40, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.9}},
-             {"step": 80, "metrics": {"eval/success": 0.2, "eval/saturated_actions": 0.3}},
-             {"step": 120, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.8}},
-             {"step": 160, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 1.0}}]
+    lines = [
+        {"step": 0, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.1}},
+        {"step": 40, "metrics": {"train/critic_loss": 1.0}},
+        {"step": 40, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.9}},
+        {"step": 80, "metrics": {"eval/success": 0.2, "eval/saturated_actions": 0.3}},
+        {"step": 120, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.8}},
+        {"step": 160, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 1.0}},
+    ]
     (tmp_path / "metrics.jsonl").write_text("\n".join(json.dumps(line) for line in lines))
     evals = study.evaluations(tmp_path)
     assert [e["episodes"] for e in evals] == [0, 40, 80, 120, 160]
@@ -86,8 +89,10 @@ def test_saturation_study_rows():
     rows = saturation_study.saturation_rows("from_new")
     assert [r.seeds for r in rows[:2]] == [16, 16] and rows[2].overrides == ["agent.actor_first_round=0"]
     # a row that sets a key to the value its base already has would only repeat the base
-    assert saturation_study.differs([], "agent.actor_first_round", "0")       # the thesis preset's is 1
+    assert saturation_study.differs([], "agent.actor_first_round", "0")  # the thesis preset's is 1
     assert not saturation_study.differs([], "agent.actor_first_round", "1")
     assert not saturation_study.differs(["experiment=previous_defaults"], "agent.actor_first_round", "0")
     both = saturation_study.saturation_rows("both")
-    assert len(both) <= 2 + 2 * len(saturation_study.DIFFERENCES) + 1 and both[-1].overrides == ["exploration.p_explore=1.0"]
+    assert len(both) <= 2 + 2 * len(saturation_study.DIFFERENCES) + 1 and both[-1].overrides == [
+        "exploration.p_explore=1.0"
+    ]

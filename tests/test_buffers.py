@@ -1,4 +1,5 @@
 """Replay buffers: FIFO/uniform (standard TD3) and random-overwrite/cycling chunks (thesis code)."""
+
 import torch
 from tensordict import TensorDict
 

@@ -1,14 +1,14 @@
 """A damaged checkpoint on resume=auto, through the real CLI: fall back to the previous one, or one error line."""
+
 import json
 import shutil
 import subprocess
 import sys
 from pathlib import Path
+from platform.checkpoint import CHECKPOINT, DAMAGED_DIR, PREVIOUS
 
 import pytest
 import torch
-
-from platform.checkpoint import CHECKPOINT, DAMAGED_DIR, PREVIOUS
 
 ROOT = Path(__file__).resolve().parents[1]
 # 4 worlds, 6 rounds, an evaluation and checkpoint every 2 rounds; no video (not what these tests are about).
@@ -17,8 +17,17 @@ SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false", "threads=1"]
 
 def cli(root, *overrides):
     video = [] if any(o.startswith("tracking.video_episodes=") for o in overrides) else ["tracking.video_episodes=0"]
-    return [sys.executable, "-m", "platform", *SMOKE, *video, f"output_dir={root}/runs", f"tracking.uri=sqlite:///{root}/mlflow.db",
-            "tracking.experiment=test", *overrides]
+    return [
+        sys.executable,
+        "-m",
+        "platform",
+        *SMOKE,
+        *video,
+        f"output_dir={root}/runs",
+        f"tracking.uri=sqlite:///{root}/mlflow.db",
+        "tracking.experiment=test",
+        *overrides,
+    ]
 
 
 def records_without_timing(run_dir):
@@ -35,7 +44,9 @@ def finished(tmp_path_factory):
     """The reference run; it also films every 2nd evaluation (tracking.video_every), so the runs below, resumed
     without videos, check that filming inside a run leaves its random streams alone."""
     root = tmp_path_factory.mktemp("finished")
-    done = subprocess.run(cli(root, "tracking.video_every=2", "tracking.video_episodes=1"), cwd=ROOT, capture_output=True, text=True)
+    done = subprocess.run(
+        cli(root, "tracking.video_every=2", "tracking.video_episodes=1"), cwd=ROOT, capture_output=True, text=True
+    )
     assert done.returncode == 0, done.stderr[-3000:]
     (run_dir,) = (root / "runs" / "test").iterdir()
     # Evaluations at 0, 8 and 16 episodes are followed by the callback (the last one, at 24, ends the run): the 2nd is filmed.
@@ -69,7 +80,9 @@ def test_a_truncated_checkpoint_resumes_from_the_previous_one_to_the_same_result
     resumed = subprocess.run(cli(tmp_path), cwd=ROOT, capture_output=True, text=True)
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     warnings = [line for line in resumed.stderr.splitlines() if line.startswith("warning:")]
-    assert len(warnings) == 1 and str(run_dir / CHECKPOINT) in warnings[0] and str(run_dir / PREVIOUS) in warnings[0], resumed.stderr
+    assert len(warnings) == 1 and str(run_dir / CHECKPOINT) in warnings[0] and str(run_dir / PREVIOUS) in warnings[0], (
+        resumed.stderr
+    )
     assert "Traceback" not in resumed.stderr
     # Resumed from round 4 (16 episodes): rounds 4-5 are trained again, exactly as the first time.
     assert records_without_timing(run_dir) == records_without_timing(root / "runs" / "test" / key)

@@ -1,16 +1,15 @@
 """Config composition and validation: bad input is one line naming the key, before anything runs."""
+
 import subprocess
 import sys
 from pathlib import Path
+from platform.build import ConfigError, validate
+from platform.cli import CONFIG_DIR
+from platform.tracking import run_key
 
 import pytest
 from hydra import compose, initialize_config_dir
-
 from omegaconf import OmegaConf
-
-from platform.build import ConfigError, validate
-from platform.tracking import run_key
-from platform.cli import CONFIG_DIR
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -35,9 +34,24 @@ def test_thesis_preset_has_the_original_codes_agent_and_schedule():
         cfg = composed(f"agent={agent}")
         validate(cfg)
         a, e = cfg.agent, cfg.exploration
-        assert (a.actor_first_round, a.actor_loss_reduction, a.optimizer, a.clip_smoothed_action) == (1, "sum", "keras_adam", False), agent
-        assert (a.schedule, a.random_warmup_steps, a.target_update, a.critic_loss, a.actor_critics) == ("rounds", 0, "every_step", "huber", "mean"), agent
-        assert (a.target_smoothing_noise, e.noise, e.noise_norm) == ("truncated_normal", "truncated_normal", "after_clip"), agent
+        assert (a.actor_first_round, a.actor_loss_reduction, a.optimizer, a.clip_smoothed_action) == (
+            1,
+            "sum",
+            "keras_adam",
+            False,
+        ), agent
+        assert (a.schedule, a.random_warmup_steps, a.target_update, a.critic_loss, a.actor_critics) == (
+            "rounds",
+            0,
+            "every_step",
+            "huber",
+            "mean",
+        ), agent
+        assert (a.target_smoothing_noise, e.noise, e.noise_norm) == (
+            "truncated_normal",
+            "truncated_normal",
+            "after_clip",
+        ), agent
 
 
 def test_previous_defaults_hold_every_learner_key_added_later_at_its_previous_value():
@@ -47,7 +61,9 @@ def test_previous_defaults_hold_every_learner_key_added_later_at_its_previous_va
     for (group, key), previous in KEYS_ADDED_LATER.items():
         if group in ("agent", "exploration"):
             assert cfg[group][key] == previous, (group, key)
-    assert composed("experiment=previous_defaults").network.init == "glorot_uniform"  # network.init is not a learner key here
+    assert (
+        composed("experiment=previous_defaults").network.init == "glorot_uniform"
+    )  # network.init is not a learner key here
 
 
 def test_standard_preset_selects_standard_td3_options():
@@ -57,17 +73,23 @@ def test_standard_preset_selects_standard_td3_options():
     assert (cfg.target.timing, cfg.target.flag) == ("sample", "next")
 
 
-@pytest.mark.parametrize("overrides, key", [
-    # measured before network.init existed, with PyTorch's initialisation (bench/results/local_budget_*)
-    (("network.init=torch_default",), "704b97fd66f5e7d0"),
-    (("network.init=torch_default", "agent=as"), "a407c3990c2f505a"),
-    (("network.init=torch_default", "agent=bn"), "ca720959355c85ea"),
-    (("network.init=torch_default", "agent=htd3"), "962fb3e98e98f5d2"),
-    (("network.init=torch_default", "budget.episodes=20000", "preset=standard"), "94ccf71c584a8d2d"),  # bench/results/curve20k_standard
-    # the thesis's initialisation, the default since
-    ((), "e7e2a0d9816a983a"),
-    (("agent=as",), "d26f84482b52ea69"),
-])
+@pytest.mark.parametrize(
+    "overrides, key",
+    [
+        # measured before network.init existed, with PyTorch's initialisation (bench/results/local_budget_*)
+        (("network.init=torch_default",), "704b97fd66f5e7d0"),
+        (("network.init=torch_default", "agent=as"), "a407c3990c2f505a"),
+        (("network.init=torch_default", "agent=bn"), "ca720959355c85ea"),
+        (("network.init=torch_default", "agent=htd3"), "962fb3e98e98f5d2"),
+        (
+            ("network.init=torch_default", "budget.episodes=20000", "preset=standard"),
+            "94ccf71c584a8d2d",
+        ),  # bench/results/curve20k_standard
+        # the thesis's initialisation, the default since
+        ((), "e7e2a0d9816a983a"),
+        (("agent=as",), "d26f84482b52ea69"),
+    ],
+)
 def test_run_keys_of_measured_runs_are_stable(overrides, key):
     """A config edit that changes these keys (a new key in a group's YAML, a renamed value) orphans every
     finished run: sweeps would rerun them and reports would not find them. Such an edit needs a migration.
@@ -92,7 +114,12 @@ def test_demo_experiment_is_reference_td3_on_cartpole():
     Fujimoto et al. 2018 and SB3) on dm_control cartpole-balance, 400 episodes."""
     cfg = composed("experiment=demo")
     assert (cfg.preset, cfg.env.name, cfg.env.task, cfg.network.name, cfg.agent.schedule) == (
-        "reference", "dmc", "cartpole-balance", "plain", "interleaved")
+        "reference",
+        "dmc",
+        "cartpole-balance",
+        "plain",
+        "interleaved",
+    )
     assert (cfg.budget.episodes, cfg.tracking.experiment) == (400, "demo")
 
 
@@ -100,7 +127,12 @@ def test_the_first_demo_is_the_measured_thesis_agent_run():
     """experiment=demo_thesis_low_lr composes to the run measured in bench/results/demo_calibration (eval return
     320 -> 747): the thesis's default agent, low-LR policy, with the learner of that time."""
     cfg = composed("experiment=demo_thesis_low_lr")
-    assert (cfg.env.name, cfg.env.task, cfg.network.policy_lr, cfg.tracking.experiment) == ("dmc", "cartpole-balance", 1e-4, "demo")
+    assert (cfg.env.name, cfg.env.task, cfg.network.policy_lr, cfg.tracking.experiment) == (
+        "dmc",
+        "cartpole-balance",
+        1e-4,
+        "demo",
+    )
     assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == "a52a86b955518504"
 
 
@@ -146,34 +178,72 @@ def test_bad_values_are_one_line_naming_the_key(override, key):
 
 def test_cli_reports_config_error_before_anything_runs(tmp_path):
     out = subprocess.run(
-        [sys.executable, "-m", "platform", "exploration.p_explore=1.5", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/m.db"],
-        cwd=ROOT, capture_output=True, text=True,
+        [
+            sys.executable,
+            "-m",
+            "platform",
+            "exploration.p_explore=1.5",
+            f"output_dir={tmp_path}/runs",
+            f"tracking.uri=sqlite:///{tmp_path}/m.db",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
     )
     assert out.returncode == 2
-    assert out.stderr.strip().splitlines() == ["config error: exploration.p_explore: a probability must be in [0, 1], got 1.5"]
+    assert out.stderr.strip().splitlines() == [
+        "config error: exploration.p_explore: a probability must be in [0, 1], got 1.5"
+    ]
     assert not (tmp_path / "runs").exists() and not (tmp_path / "m.db").exists()
 
 
-@pytest.mark.parametrize("override, line", [
-    ("launcher=nope", "config error: launcher: no 'nope' in conf/launcher/ (available: local, slurm, submitit_local)"),
-    ("budget.nope=3", "config error: budget.nope: not a key of the config (+budget.nope=... would add it)"),
-])
+@pytest.mark.parametrize(
+    "override, line",
+    [
+        (
+            "launcher=nope",
+            "config error: launcher: no 'nope' in conf/launcher/ (available: local, slurm, submitit_local)",
+        ),
+        ("budget.nope=3", "config error: budget.nope: not a key of the config (+budget.nope=... would add it)"),
+    ],
+)
 def test_cli_reports_a_composition_error_of_a_single_run_in_one_line(tmp_path, override, line):
-    out = subprocess.run([sys.executable, "-m", "platform", override, f"output_dir={tmp_path}/runs"],
-                         cwd=ROOT, capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "platform", override, f"output_dir={tmp_path}/runs"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode == 2
     assert out.stderr.strip().splitlines() == [line]
     assert not (tmp_path / "runs").exists()
 
 
 def test_cli_list_names_every_kind():
-    out = subprocess.run([sys.executable, "-m", "platform", "list"], cwd=ROOT, capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "platform", "list"], cwd=ROOT, capture_output=True, text=True, check=True
+    )
     kinds = {line.split()[0] for line in out.stdout.splitlines()}
-    assert kinds == {"env", "agent", "network", "buffer", "exploration", "target", "encoder_data", "encoder_arch", "encoder_training"}
+    assert kinds == {
+        "env",
+        "agent",
+        "network",
+        "buffer",
+        "exploration",
+        "target",
+        "encoder_data",
+        "encoder_arch",
+        "encoder_training",
+    }
     assert any(line.split()[:2] == ["target", "ada_step"] for line in out.stdout.splitlines())
 
 
 def test_cfg_job_prints_the_composition():
-    out = subprocess.run([sys.executable, "-m", "platform", "agent=td3", "target=one_step", "seed=3", "--cfg", "job"],
-                         cwd=ROOT, capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "platform", "agent=td3", "target=one_step", "seed=3", "--cfg", "job"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert "seed: 3" in out.stdout and "name: one_step" in out.stdout

@@ -1,4 +1,5 @@
 """DMCBatchEnv: specs, seeding, action scaling, time limits, action repeat, random-policy baselines."""
+
 import numpy as np
 import pytest
 import torch
@@ -81,8 +82,12 @@ def test_action_scaling_to_bounds():
     assert not np.allclose(spec.minimum, -1) or not np.allclose(spec.maximum, 1)
     td = env.reset()
     ctrl = env._envs[0].physics.data.ctrl
-    for a, expected in ((1.0, spec.maximum), (-1.0, spec.minimum), (0.0, (spec.minimum + spec.maximum) / 2),
-                        (5.0, spec.maximum)):  # out of range is clipped
+    for a, expected in (
+        (1.0, spec.maximum),
+        (-1.0, spec.minimum),
+        (0.0, (spec.minimum + spec.maximum) / 2),
+        (5.0, spec.maximum),
+    ):  # out of range is clipped
         td["action"] = torch.full((1, env.action_dim), a)
         env.step(td)
         np.testing.assert_allclose(ctrl, expected, atol=1e-6)
@@ -159,6 +164,5 @@ def test_random_policy_return(task):
 def test_random_policy_return_full_episode(task, action_repeat):
     steps = 1000 // action_repeat
     ret = mean_random_return(task, episode_steps=steps, action_repeat=action_repeat)
-    print(f"\nrandom policy {task} episode_steps={steps} action_repeat={action_repeat}: "
-          f"mean return {ret:.3f}")
+    print(f"\nrandom policy {task} episode_steps={steps} action_repeat={action_repeat}: mean return {ret:.3f}")
     assert 0.0 <= ret <= 1000.0

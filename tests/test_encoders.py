@@ -1,8 +1,13 @@
 """Chapter 3's encoders: the data generator's statistics, the loss reductions, the readout measure, grouped
 training equal to one-at-a-time training, learning with teeth, config errors, and the smoke sweeps."""
+
 import subprocess
 import sys
 from pathlib import Path
+from platform import families
+from platform.build import ConfigError
+from platform.families.encoders import components, compose_job, expand
+from platform.sweep import load_sweep
 
 import pytest
 import torch
@@ -11,10 +16,6 @@ from mlflow import MlflowClient
 from components.encoders.architectures import cross_modality, joint_encoding
 from components.encoders.synthetic import synthetic
 from components.encoders.training import adam, batch_loss, readout_error, train_and_read_out
-from platform import families
-from platform.build import ConfigError
-from platform.families.encoders import components, compose_job, expand
-from platform.sweep import load_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -104,7 +105,12 @@ def test_bad_encoder_config_is_one_line_naming_the_key():
 def test_fig_3_4_sweep_expands_to_one_job_per_architecture_and_panel():
     sweep = load_sweep("ch3_fig_3_4")
     jobs = expand(sweep, [])
-    assert [(j.arch, j.panel) for j in jobs][:4] == [("A", "d_e=4"), ("B", "d_e=4"), ("C", "d_e=4"), ("A", "d_e=10")] and len(jobs) == 12
+    assert [(j.arch, j.panel) for j in jobs][:4] == [
+        ("A", "d_e=4"),
+        ("B", "d_e=4"),
+        ("C", "d_e=4"),
+        ("A", "d_e=10"),
+    ] and len(jobs) == 12
     assert len({j.key for j in jobs}) == 12
     assert {j.cfg.encoders_data.d_e for j in jobs} == {4, 10, 16, 22}
     # d_z reaches past every panel's d_min = d_m + n d_e with room
@@ -115,7 +121,9 @@ def test_fig_3_4_sweep_expands_to_one_job_per_architecture_and_panel():
 @pytest.mark.parametrize("name", ["ch3_fig_3_4_smoke", "ch3_fig_3_5_smoke"])
 def test_smoke_sweep_runs_through_the_cli_and_mlflow(tmp_path, name):
     store = [f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
-    first = subprocess.run([sys.executable, "-m", "platform", f"sweep={name}", *store], cwd=ROOT, capture_output=True, text=True)
+    first = subprocess.run(
+        [sys.executable, "-m", "platform", f"sweep={name}", *store], cwd=ROOT, capture_output=True, text=True
+    )
     assert first.returncode == 0, first.stderr[-3000:]
     assert "6 runs, 0 finished, 6 to run" in first.stdout
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
@@ -124,13 +132,19 @@ def test_smoke_sweep_runs_through_the_cli_and_mlflow(tmp_path, name):
     children = [r for r in runs if r.data.tags.get("kind") != "sweep"]
     parent = [r for r in runs if r.data.tags.get("kind") == "sweep"]
     assert len(children) == 6 and len(parent) == 1
-    assert all(r.data.tags["mlflow.parentRunId"] == parent[0].info.run_id and r.info.status == "FINISHED" for r in children)
+    assert all(
+        r.data.tags["mlflow.parentRunId"] == parent[0].info.run_id and r.info.status == "FINISHED" for r in children
+    )
     history = client.get_metric_history(children[0].info.run_id, "r_m/seed1")
     assert sorted(m.step for m in history) == [1, 8]  # step = d_z
     report_dir = tmp_path / "runs" / name / "_report"
     assert (report_dir / f"{load_sweep(name)['figure']}.png").stat().st_size > 10000
     findings = (report_dir / "findings.md").read_text()
-    assert "| F" in findings and all(v in ("holds", "contradicted", "inconclusive") for v in
-                                     [line.split("|")[3].strip() for line in findings.splitlines() if line.startswith("| F")])
-    again = subprocess.run([sys.executable, "-m", "platform", "status", f"sweep={name}", *store], cwd=ROOT, capture_output=True, text=True)
+    assert "| F" in findings and all(
+        v in ("holds", "contradicted", "inconclusive")
+        for v in [line.split("|")[3].strip() for line in findings.splitlines() if line.startswith("| F")]
+    )
+    again = subprocess.run(
+        [sys.executable, "-m", "platform", "status", f"sweep={name}", *store], cwd=ROOT, capture_output=True, text=True
+    )
     assert again.returncode == 0 and "0 of 6 runs left" in again.stdout, again.stderr[-2000:]

@@ -1,4 +1,8 @@
 """The two-arm data of section 3.3.6 (real MuJoCo, EGL frames) and option 1's architectures A and C on it."""
+
+from platform.build import ConfigError
+from platform.families.encoders import components, compose_job
+
 import numpy as np
 import pytest
 import torch
@@ -7,8 +11,6 @@ from components.encoders.architectures import cross_modality, joint_encoding, so
 from components.encoders.realistic import two_arms_data
 from components.encoders.realistic_training import train_and_read_out
 from components.encoders.training import adam
-from platform.build import ConfigError
-from platform.families.encoders import components, compose_job
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +44,9 @@ def test_dataset_is_cached_under_its_parameters(spec):
 def test_option_1_runs_for_a_and_c_and_refuses_b(spec):
     for architecture in (joint_encoding(), cross_modality()):
         result = train_and_read_out(spec, architecture, [0], [3], adam(batches=2, batch_size=8))[(0, 3)]
-        assert {"r_pos_l", "r_vel_l", "r_ee_l", "r_pos_r", "r_vel_r", "r_ee_r", "frame_left", "frame_right"} <= set(result)
+        assert {"r_pos_l", "r_vel_l", "r_ee_l", "r_pos_r", "r_vel_r", "r_ee_r", "frame_left", "frame_right"} <= set(
+            result
+        )
         assert np.array(result["error_map"]).shape == (32, 64)
     with pytest.raises(ValueError, match="^encoders_arch.name: .*architecture B"):
         train_and_read_out(spec, source_decoding(), [0], [3], adam(batches=2, batch_size=8))
@@ -60,8 +64,15 @@ def test_two_arms_smoke_sweep_through_the_cli(tmp_path):
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    command = [sys.executable, "-m", "platform", "sweep=ch3_two_arms_smoke", f"output_dir={tmp_path}/runs",
-               f"tracking.uri=sqlite:///{tmp_path}/mlflow.db", f"encoders_data.cache_dir={tmp_path}/cache"]
+    command = [
+        sys.executable,
+        "-m",
+        "platform",
+        "sweep=ch3_two_arms_smoke",
+        f"output_dir={tmp_path}/runs",
+        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+        f"encoders_data.cache_dir={tmp_path}/cache",
+    ]
     done = subprocess.run(command, cwd=root, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-3000:]
     assert "2 runs, 0 finished, 2 to run" in done.stdout

@@ -1,4 +1,5 @@
 """BernoulliGaussianNoise (eq. 6.19, 6.23-6.24): how often it explores, how large and where the noise is."""
+
 import math
 
 import pytest
@@ -59,7 +60,9 @@ def test_same_seed_same_noise():
     assert torch.equal(draw(a, calls=20)["action"], draw(b, calls=20)["action"])
 
 
-@pytest.mark.parametrize("key,value", [("p_explore", 1.5), ("p_explore", -0.1), ("p_noise_on_z", 2.0), ("action_std", -1.0)])
+@pytest.mark.parametrize(
+    "key,value", [("p_explore", 1.5), ("p_explore", -0.1), ("p_noise_on_z", 2.0), ("action_std", -1.0)]
+)
 def test_out_of_range_values_name_their_key(key, value):
     with pytest.raises(ValueError, match=f"exploration.{key}"):
         BernoulliGaussianNoise(**{"p_explore": 0.1, key: value})
@@ -78,7 +81,9 @@ def test_normal_noise_is_untruncated():
     assert (outs["truncated_normal"]["action"].abs() < 1.0).all()
     # ||e|| of 4 actions beyond 2 = ||(1, 1, 1, 1) x 2 std||, the most a truncated draw can reach (P = 0.3% here).
     assert outs["normal"]["noise_norm"].max() > 2.0 >= outs["truncated_normal"]["noise_norm"].max()
-    assert math.sqrt(outs["normal"]["noise_norm"].square().mean().item() / 4) == pytest.approx(0.5, rel=0.02)  # E||e||^2 = 4 sigma^2
+    assert math.sqrt(outs["normal"]["noise_norm"].square().mean().item() / 4) == pytest.approx(
+        0.5, rel=0.02
+    )  # E||e||^2 = 4 sigma^2
 
 
 def test_noise_norm_after_clip_is_the_executed_deviation():
@@ -101,7 +106,9 @@ def test_noise_norm_after_clip_is_the_executed_deviation():
     e = truncated_normal((200, 1, 4), 0.5, generator)
     greedy = torch.full((200, 1, 4), 0.9)
     assert torch.allclose(results["before_clip"]["noise_norm"], e.norm(dim=-1), atol=1e-6)
-    assert torch.allclose(results["after_clip"]["noise_norm"], ((greedy + e).clamp(-1, 1) - greedy).norm(dim=-1), atol=1e-6)
+    assert torch.allclose(
+        results["after_clip"]["noise_norm"], ((greedy + e).clamp(-1, 1) - greedy).norm(dim=-1), atol=1e-6
+    )
     clipped = ((greedy + e).abs() > 1).any(-1)
     assert clipped.float().mean() > 0.3  # e > 0.1 on one of 4 actions, often
     assert (results["after_clip"]["noise_norm"][clipped] < results["before_clip"]["noise_norm"][clipped] - 1e-4).all()

@@ -1,4 +1,5 @@
 """Parallel runs through the local MLflow server: 4 worker processes at once, and not one metric lost."""
+
 import json
 import subprocess
 import sys
@@ -13,10 +14,23 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.slow
 def test_four_parallel_runs_lose_no_metric(tmp_path):
     out = subprocess.run(
-        [sys.executable, "-m", "platform", "sweep=smoke_grid", "seeds=2", "launcher.workers=4", "budget.episodes=8",
-         "budget.eval_every_rounds=1", "threads=1", "env.num_threads=1", f"output_dir={tmp_path}/runs",
-         f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"],
-        cwd=ROOT, capture_output=True, text=True,
+        [
+            sys.executable,
+            "-m",
+            "platform",
+            "sweep=smoke_grid",
+            "seeds=2",
+            "launcher.workers=4",
+            "budget.episodes=8",
+            "budget.eval_every_rounds=1",
+            "threads=1",
+            "env.num_threads=1",
+            f"output_dir={tmp_path}/runs",
+            f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
     )
     assert out.returncode == 0, out.stderr[-3000:]
     assert "6 runs, 0 finished, 6 to run, 4 worker(s)" in out.stdout

@@ -5,6 +5,7 @@ uses per item than the thesis's 8, so that about 9000 updates fit in a few minut
 networks than the thesis's, for the same reason. Measured here: eval return ~80-90 after 256-288 episodes,
 against ~0.7 for a uniform random policy (64 episodes).
 """
+
 import json
 import subprocess
 import sys
@@ -36,17 +37,38 @@ def random_policy_return(episodes_per_world=2) -> float:
 @pytest.mark.slow
 def test_td3_default_learns_point_mass(tmp_path):
     out = subprocess.run(
-        [sys.executable, "-m", "platform", *TASK, "agent=td3", "preset=standard", "target=one_step",
-         "exploration.p_explore=1.0", "agent.critic_uses_per_item=64", "agent.bottleneck=64",
-         "network.policy_hidden_high=[64]", "network.policy_hidden_low=[64]", "network.critic_hidden=[256,256]",
-         "budget.episodes=288", "budget.eval_every_rounds=4", "progress=false", "seed=0",
-         f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"],
-        cwd=ROOT, capture_output=True, text=True,
+        [
+            sys.executable,
+            "-m",
+            "platform",
+            *TASK,
+            "agent=td3",
+            "preset=standard",
+            "target=one_step",
+            "exploration.p_explore=1.0",
+            "agent.critic_uses_per_item=64",
+            "agent.bottleneck=64",
+            "network.policy_hidden_high=[64]",
+            "network.policy_hidden_low=[64]",
+            "network.critic_hidden=[256,256]",
+            "budget.episodes=288",
+            "budget.eval_every_rounds=4",
+            "progress=false",
+            "seed=0",
+            f"output_dir={tmp_path}/runs",
+            f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
     )
     assert out.returncode == 0, out.stderr[-3000:]
     (run_dir,) = (tmp_path / "runs" / "default").iterdir()
-    returns = [r["metrics"]["eval/return"] for r in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())
-               if "eval/return" in r["metrics"]]
+    returns = [
+        r["metrics"]["eval/return"]
+        for r in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())
+        if "eval/return" in r["metrics"]
+    ]
     baseline = random_policy_return()
     print(f"eval returns {[round(r, 1) for r in returns]}, random policy {baseline:.2f}")
     assert returns[0] < 10  # the untrained policy is no better than chance

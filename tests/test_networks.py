@@ -1,4 +1,5 @@
 """Network initialisation: Keras Dense's glorot-uniform with zero biases (the thesis's TensorFlow code), or nn.Linear's."""
+
 import math
 
 import pytest
@@ -66,14 +67,16 @@ def layout(module: nn.Sequential):
 
 
 def composed_networks(network, **dims):
-    from hydra import compose, initialize_config_dir
-
     from platform.build import build
     from platform.cli import CONFIG_DIR
 
+    from hydra import compose, initialize_config_dir
+
     with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
         cfg = compose("config", overrides=[f"network={network}"])
-    return cfg, build("network", "network", cfg.network, observation_dim=25, goal_dim=4, action_dim=7, n_actions=1, bottleneck=200)
+    return cfg, build(
+        "network", "network", cfg.network, observation_dim=25, goal_dim=4, action_dim=7, n_actions=1, bottleneck=200
+    )
 
 
 def test_plain_network_is_td3s_400_300_without_a_bottleneck():
@@ -82,7 +85,9 @@ def test_plain_network_is_td3s_400_300_without_a_bottleneck():
     assert isinstance(policy, PlainPolicy) and policy.bottleneck is None
     assert layout(policy.high) == [("Linear", 400), ("ReLU", None), ("Linear", 300), ("ReLU", None)]
     assert layout(policy.low) == [("Linear", 7), ("Tanh", None)]  # the output layer, no z layer before it
-    assert [layer.weight.shape[2] for layer in critic.layers] == [400, 300, 1] and critic.layers[0].weight.shape[1] == 29 + 7
+    assert [layer.weight.shape[2] for layer in critic.layers] == [400, 300, 1] and critic.layers[0].weight.shape[
+        1
+    ] == 29 + 7
     assert cfg.network.init == "torch_default" and policy.high[0].bias.abs().min() > 0  # nn.Linear's, biases drawn
 
 
@@ -92,14 +97,19 @@ def test_shallow_network_is_the_thesis_codes_200_relu_200_relu_tanh():
     assert layout(policy.high) == [("Linear", 200), ("ReLU", None), ("Linear", 200), ("ReLU", None)]
     assert layout(policy.low) == [("Linear", 7), ("Tanh", None)]
     assert [layer.weight.shape[2] for layer in critic.layers] == [500, 500, 500, 500, 1]
-    assert cfg.network.init == "glorot_uniform" and all(m.bias.abs().max() == 0 for m in policy.modules() if isinstance(m, nn.Linear))
+    assert cfg.network.init == "glorot_uniform" and all(
+        m.bias.abs().max() == 0 for m in policy.modules() if isinstance(m, nn.Linear)
+    )
     # The platform's earlier shallow, with a tanh z layer, is still there under its own name.
     _, earlier = composed_networks("shallow_bottleneck")
     assert layout(earlier["policy"].high) == [("Linear", 200), ("ReLU", None), ("Linear", 200), ("Tanh", None)]
     assert layout(earlier["policy"].low) == [("Linear", 7), ("Tanh", None)]
 
 
-@pytest.mark.parametrize("policy", [SequencePolicy(6, 3, 2, [16], 5, [16], "glorot_uniform"), PlainPolicy(6, 3, 2, [16, 12], "torch_default")])
+@pytest.mark.parametrize(
+    "policy",
+    [SequencePolicy(6, 3, 2, [16], 5, [16], "glorot_uniform"), PlainPolicy(6, 3, 2, [16, 12], "torch_default")],
+)
 def test_pre_tanh_is_the_output_layers_pre_activation(policy):
     torch.manual_seed(0)
     x = torch.randn(64, 6) * 3

@@ -1,4 +1,5 @@
 """KerasAdam: TensorFlow/Keras's Adam ("epsilon hat"), the thesis code's optimiser, against steps computed by hand."""
+
 import io
 import math
 
@@ -27,9 +28,11 @@ def test_first_two_steps_by_hand():
     large_1 = 1.0 - lr_1 * 0.2 / (math.sqrt(0.004) + 1e-7)
     tiny_1 = 1.0 - lr_1 * 1e-7 / (math.sqrt(1e-15) + 1e-7)
     assert values[0] == pytest.approx([large_1, tiny_1], abs=1e-12)
-    assert tiny_1 == pytest.approx(1 - 0.0240, abs=1e-4)  # eps 1e-7 against sqrt(v) = 3.2e-8: a step of 24% of lr, not 100%
+    assert tiny_1 == pytest.approx(
+        1 - 0.0240, abs=1e-4
+    )  # eps 1e-7 against sqrt(v) = 3.2e-8: a step of 24% of lr, not 100%
     # t = 2: m = 0.9 m + 0.1 g, v = 0.999 v + 0.001 g^2, lr_2 = 0.1 * sqrt(1 - 0.999^2) / (1 - 0.9^2)
-    lr_2 = 0.1 * math.sqrt(1 - 0.999 ** 2) / (1 - 0.81)
+    lr_2 = 0.1 * math.sqrt(1 - 0.999**2) / (1 - 0.81)
     large_2 = large_1 - lr_2 * (0.9 * 0.2 - 0.1) / (math.sqrt(0.999 * 0.004 + 0.001) + 1e-7)
     tiny_2 = tiny_1 - lr_2 * (0.9e-7 + 1e-7) / (math.sqrt(0.999e-15 + 1e-15) + 1e-7)
     assert values[1] == pytest.approx([large_2, tiny_2], abs=1e-12)

@@ -1,4 +1,5 @@
 """Optuna search through the platform: a 4-trial study at the smoke budget, pruned, resumed, in MLflow."""
+
 import subprocess
 import sys
 from pathlib import Path
@@ -12,15 +13,30 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.mark.slow
 def test_study_prunes_resumes_and_tracks_every_trial(tmp_path):
-    command = [sys.executable, "-m", "platform", "sweep=smoke_optuna", "progress=false", "threads=1",
-               f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+    command = [
+        sys.executable,
+        "-m",
+        "platform",
+        "sweep=smoke_optuna",
+        "progress=false",
+        "threads=1",
+        f"output_dir={tmp_path}/runs",
+        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+    ]
     first = subprocess.run([*command, "n_trials=2"], cwd=ROOT, capture_output=True, text=True)
     assert first.returncode == 0, first.stderr[-3000:]
-    second = subprocess.run([*command, "n_trials=4"], cwd=ROOT, capture_output=True, text=True)  # the same study, continued
+    second = subprocess.run(
+        [*command, "n_trials=4"], cwd=ROOT, capture_output=True, text=True
+    )  # the same study, continued
     assert second.returncode == 0, second.stderr[-3000:]
-    assert "reproduce it with:" in second.stdout and "network.policy_lr=0.0001" in second.stdout.split("reproduce it with:")[1]
+    assert (
+        "reproduce it with:" in second.stdout
+        and "network.policy_lr=0.0001" in second.stdout.split("reproduce it with:")[1]
+    )
 
-    study = optuna.load_study(study_name="smoke_optuna", storage=f"sqlite:///{tmp_path}/runs/smoke_optuna/_optuna/optuna.db")
+    study = optuna.load_study(
+        study_name="smoke_optuna", storage=f"sqlite:///{tmp_path}/runs/smoke_optuna/_optuna/optuna.db"
+    )
     states = [t.state for t in study.trials]
     assert len(states) == 4 and states.count(optuna.trial.TrialState.PRUNED) >= 1
     assert all(s in (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED) for s in states)

@@ -6,7 +6,10 @@ y = r + gamma * min_j Q'_j(s', clip(pi'(s') + clip(N(0, 0.2), -0.5, 0.5), -1, 1)
 the actor loss -Q1(s, pi(s)) averaged over the batch and the soft target updates (tau 0.005). Episodes end by time
 limit only, so every step bootstraps. The state given to the networks is (observation, goal).
 """
+
 import copy
+from platform.build import build_agent
+from platform.cli import CONFIG_DIR
 
 import pytest
 import torch
@@ -16,8 +19,6 @@ from torch import nn
 from torch.nn import functional as F
 
 from components.networks import EnsembleLinear, PlainPolicy
-from platform.build import build_agent
-from platform.cli import CONFIG_DIR
 
 OBS, GOAL, ACTION = 4, 1, 2
 STEPS, BATCH = 16, 8  # one episode of 16 steps: two batches of 8 items
@@ -30,13 +31,17 @@ def composed(*overrides):
 
 def plain_copies(agent):
     """The agent's policy and its two critics as separate nn.Sequential networks with the same weights."""
-    actor = nn.Sequential(nn.Linear(OBS + GOAL, 400), nn.ReLU(), nn.Linear(400, 300), nn.ReLU(), nn.Linear(300, ACTION), nn.Tanh())
+    actor = nn.Sequential(
+        nn.Linear(OBS + GOAL, 400), nn.ReLU(), nn.Linear(400, 300), nn.ReLU(), nn.Linear(300, ACTION), nn.Tanh()
+    )
     mine = [m for m in agent.policy.modules() if isinstance(m, nn.Linear)]
     for theirs, ours in zip([m for m in actor if isinstance(m, nn.Linear)], mine, strict=True):
         theirs.load_state_dict(ours.state_dict())
     critics = []
     for j in range(2):
-        critic = nn.Sequential(nn.Linear(OBS + GOAL + ACTION, 400), nn.ReLU(), nn.Linear(400, 300), nn.ReLU(), nn.Linear(300, 1))
+        critic = nn.Sequential(
+            nn.Linear(OBS + GOAL + ACTION, 400), nn.ReLU(), nn.Linear(400, 300), nn.ReLU(), nn.Linear(300, 1)
+        )
         with torch.no_grad():
             for theirs, ours in zip([m for m in critic if isinstance(m, nn.Linear)], agent.critic.layers, strict=True):
                 theirs.weight.copy_(ours.weight[j].T)
@@ -75,13 +80,20 @@ def td3_update(nets, optimizers, s, a, r, s2, noise, train_actor, gamma=0.99, ta
 def episode():
     g = torch.Generator().manual_seed(7)
     states = torch.randn(1, STEPS + 1, OBS, generator=g)
-    return TensorDict({
-        "observation": states[:, :-1], "next_observation": states[:, 1:],
-        "action": torch.rand(1, STEPS, ACTION, generator=g) * 2 - 1, "reward": torch.randn(1, STEPS, generator=g),
-        "goal": torch.ones(1, STEPS, GOAL), "explored": torch.ones(1, STEPS, dtype=torch.bool),
-        "on_z": torch.zeros(1, STEPS, dtype=torch.bool), "noise_norm": torch.full((1, STEPS), 0.1),
-        "z": torch.zeros(1, STEPS, 300),
-    }, batch_size=[1, STEPS])
+    return TensorDict(
+        {
+            "observation": states[:, :-1],
+            "next_observation": states[:, 1:],
+            "action": torch.rand(1, STEPS, ACTION, generator=g) * 2 - 1,
+            "reward": torch.randn(1, STEPS, generator=g),
+            "goal": torch.ones(1, STEPS, GOAL),
+            "explored": torch.ones(1, STEPS, dtype=torch.bool),
+            "on_z": torch.zeros(1, STEPS, dtype=torch.bool),
+            "noise_norm": torch.full((1, STEPS), 0.1),
+            "z": torch.zeros(1, STEPS, 300),
+        },
+        batch_size=[1, STEPS],
+    )
 
 
 def assert_same(module_params, plain_params):
@@ -95,19 +107,40 @@ def critic_params(ensemble, j):
 
 def test_the_reference_preset_composes_td3():
     cfg = composed("preset=reference")
-    assert (cfg.network.name, cfg.network.policy_hidden, cfg.network.critic_hidden, cfg.network.init) == ("plain", [400, 300], [400, 300], "torch_default")
+    assert (cfg.network.name, cfg.network.policy_hidden, cfg.network.critic_hidden, cfg.network.init) == (
+        "plain",
+        [400, 300],
+        [400, 300],
+        "torch_default",
+    )
     assert (cfg.target.name, cfg.target.timing, cfg.buffer.name) == ("one_step", "sample", "uniform")
     assert (cfg.exploration.p_explore, cfg.exploration.action_std, cfg.exploration.noise) == (1.0, 0.1, "normal")
     a = cfg.agent
-    assert (a.gamma, a.tau, a.target_smoothing_std, a.target_smoothing_noise, a.target_smoothing_clip, a.clip_smoothed_action) == \
-        (0.99, 0.005, 0.2, "clipped_normal", 0.5, True)
-    assert (a.actor_schedule, a.target_update, a.actor_critics, a.actor_loss_reduction, a.critic_loss, a.optimizer) == \
-        ("every_other_update", "actor_steps", "q1", "mean", "mse", "torch_adam")
+    assert (
+        a.gamma,
+        a.tau,
+        a.target_smoothing_std,
+        a.target_smoothing_noise,
+        a.target_smoothing_clip,
+        a.clip_smoothed_action,
+    ) == (0.99, 0.005, 0.2, "clipped_normal", 0.5, True)
+    assert (a.actor_schedule, a.target_update, a.actor_critics, a.actor_loss_reduction, a.critic_loss, a.optimizer) == (
+        "every_other_update",
+        "actor_steps",
+        "q1",
+        "mean",
+        "mse",
+        "torch_adam",
+    )
     assert (a.schedule, a.update_every_steps, a.random_warmup_steps, a.actor_first_round) == ("interleaved", 1, 250, 0)
     # At least everything preset=standard sets.
     standard = composed("preset=standard")
     for group in ("target", "agent"):
-        for key in ("alpha", "flag", "timing") if group == "target" else ("actor_schedule", "actor_first_round", "actor_loss_reduction", "optimizer", "clip_smoothed_action"):
+        for key in (
+            ("alpha", "flag", "timing")
+            if group == "target"
+            else ("actor_schedule", "actor_first_round", "actor_loss_reduction", "optimizer", "clip_smoothed_action")
+        ):
             assert cfg[group][key] == standard[group][key], (group, key)
 
 
@@ -134,7 +167,10 @@ def test_reference_updates_equal_a_hand_written_td3(float64):
     actor, critics = plain_copies(agent)
     initial = [copy.deepcopy(actor), copy.deepcopy(critics[0])]
     nets = (actor, critics, copy.deepcopy(actor), [copy.deepcopy(c) for c in critics])
-    optimizers = (torch.optim.Adam(actor.parameters(), lr=1e-3), torch.optim.Adam([p for c in critics for p in c.parameters()], lr=1e-3))
+    optimizers = (
+        torch.optim.Adam(actor.parameters(), lr=1e-3),
+        torch.optim.Adam([p for c in critics for p in c.parameters()], lr=1e-3),
+    )
 
     ep = episode()
     items = agent.make_items(ep)
@@ -148,7 +184,16 @@ def test_reference_updates_equal_a_hand_written_td3(float64):
         generator = torch.Generator()
         generator.set_state(noise_state)
         noise = torch.randn(BATCH, ACTION, generator=generator) * 0.2
-        theirs = td3_update(nets, optimizers, state[rows], ep["action"][0, rows], ep["reward"][0, rows, None], next_state[rows], noise, train_actor)
+        theirs = td3_update(
+            nets,
+            optimizers,
+            state[rows],
+            ep["action"][0, rows],
+            ep["reward"][0, rows, None],
+            next_state[rows],
+            noise,
+            train_actor,
+        )
         assert set(ours) == {*theirs, "mean_q"}
         for key in theirs:
             assert ours[key] == pytest.approx(theirs[key], abs=1e-6), key
@@ -159,5 +204,10 @@ def test_reference_updates_equal_a_hand_written_td3(float64):
             assert_same(critic_params(agent.critic, j), critics[j].parameters())
             assert_same(critic_params(agent.critic_target, j), nets[3][j].parameters())
     # The updates moved the networks and their targets, so the comparisons above could fail.
-    for moved, start in ((actor, initial[0]), (nets[2], initial[0]), (critics[0], initial[1]), (nets[3][0], initial[1])):
+    for moved, start in (
+        (actor, initial[0]),
+        (nets[2], initial[0]),
+        (critics[0], initial[1]),
+        (nets[3][0], initial[1]),
+    ):
         assert not torch.allclose(moved[0].weight, start[0].weight, atol=1e-6)

@@ -1,7 +1,10 @@
 """platform.render: real MuJoCo rendering (EGL), a real agent, real MP4/GIF files read back."""
+
 import subprocess
 import sys
 from pathlib import Path
+from platform import render
+from platform.build import build_agent, build_env
 
 import imageio.v3 as iio
 import numpy as np
@@ -9,9 +12,6 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
-
-from platform import render
-from platform.build import build_agent, build_env
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = (96, 72)  # one world's picture, px
@@ -46,7 +46,7 @@ def picture(frame, index=0, size=SMALL):
     columns = frame.shape[1] // width
     row, column = divmod(index, columns)
     top = row * (height + render.CAPTION_HEIGHT)
-    return frame[top:top + height, column * width:(column + 1) * width].astype(float)
+    return frame[top : top + height, column * width : (column + 1) * width].astype(float)
 
 
 def test_video_has_a_frame_per_step_the_tiled_size_and_shows_the_arm_move(arm_run, tmp_path):
@@ -56,7 +56,7 @@ def test_video_has_a_frame_per_step_the_tiled_size_and_shows_the_arm_move(arm_ru
     # 3 worlds tile as 2 x 2, each picture with its caption strip under it
     assert filmed.frames[0].shape == (2 * (SMALL[1] + render.CAPTION_HEIGHT), 2 * SMALL[0], 3)
     assert filmed.fps == pytest.approx(render.SPEED_UP / 0.2)
-    assert not filmed.frames[0][SMALL[1] + render.CAPTION_HEIGHT:, SMALL[0]:].any()  # the 4th place stays empty
+    assert not filmed.frames[0][SMALL[1] + render.CAPTION_HEIGHT :, SMALL[0] :].any()  # the 4th place stays empty
 
     path = render.write_video(filmed.frames, tmp_path / "v.mp4", fps=filmed.fps)
     assert path.suffix == ".mp4" and path.stat().st_size > 1000
@@ -67,8 +67,13 @@ def test_video_has_a_frame_per_step_the_tiled_size_and_shows_the_arm_move(arm_ru
     assert moved > 0.05, "the untrained policy should move the arm within 6 steps"
     changed = (np.abs(picture(decoded[6]) - picture(decoded[0])).max(axis=-1) > 40).sum()  # pixels, past H.264's noise
     assert changed > 30, f"the arm moved by {moved:.2f} rad but only {changed} pixels changed"
-    assert np.array_equal(filmed.frames[1][SMALL[1]:SMALL[1] + render.CAPTION_HEIGHT],  # step 1's caption is not step 0's
-                          filmed.frames[0][SMALL[1]:SMALL[1] + render.CAPTION_HEIGHT]) is False
+    assert (
+        np.array_equal(
+            filmed.frames[1][SMALL[1] : SMALL[1] + render.CAPTION_HEIGHT],  # step 1's caption is not step 0's
+            filmed.frames[0][SMALL[1] : SMALL[1] + render.CAPTION_HEIGHT],
+        )
+        is False
+    )
 
 
 def test_the_same_pose_gives_the_same_picture_and_another_pose_another():
@@ -112,18 +117,36 @@ def test_gif_when_ffmpeg_is_not_installed(tmp_path, monkeypatch):
 def test_render_command_writes_the_file_and_refuses_bad_input(arm_run, tmp_path):
     run_dir, _ = arm_run
     out = tmp_path / "clip.mp4"
-    done = subprocess.run([sys.executable, "-m", "platform", "render", f"run={run_dir}", "episodes=2", "steps=3", f"out={out}"],
-                          cwd=ROOT, capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-m", "platform", "render", f"run={run_dir}", "episodes=2", "steps=3", f"out={out}"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     assert f"video: {out}" in done.stdout
     assert iio.imread(out).shape == (4, 240 + render.CAPTION_HEIGHT, 640, 3)  # 2 worlds side by side at 320 x 240
-    assert "OpenGL_accelerate" not in done.stdout + done.stderr and "MuJoCo library version" not in done.stdout + done.stderr
-    for args, message in ((["checkpoint=best"], "config error: checkpoint: expected one of final, latest"),
-                          (["checkpoint=latest"], "config error: checkpoint: no "),
-                          (["episodes=0"], "config error: episodes: expected a positive int"),
-                          ([], None)):
-        command = [sys.executable, "-m", "platform", "render", *(args if message else []), *([f"run={run_dir}"] if message else [])]
+    assert (
+        "OpenGL_accelerate" not in done.stdout + done.stderr
+        and "MuJoCo library version" not in done.stdout + done.stderr
+    )
+    for args, message in (
+        (["checkpoint=best"], "config error: checkpoint: expected one of final, latest"),
+        (["checkpoint=latest"], "config error: checkpoint: no "),
+        (["episodes=0"], "config error: episodes: expected a positive int"),
+        ([], None),
+    ):
+        command = [
+            sys.executable,
+            "-m",
+            "platform",
+            "render",
+            *(args if message else []),
+            *([f"run={run_dir}"] if message else []),
+        ]
         refused = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
         expected = message or "config error: run: name a run directory"
-        assert refused.returncode == 2 and refused.stderr.strip().splitlines() == [refused.stderr.strip()], refused.stderr
+        assert refused.returncode == 2 and refused.stderr.strip().splitlines() == [refused.stderr.strip()], (
+            refused.stderr
+        )
         assert refused.stderr.startswith(expected), refused.stderr

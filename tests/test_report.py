@@ -1,17 +1,19 @@
 """platform.report on hand-computed numbers, the real thesis CSV and a real MLflow sqlite store (no mocks)."""
+
 import csv
 import io
 import math
 from pathlib import Path
+from platform import report
+from platform.tracking import default_tracking_uri
 
 import numpy as np
 import pytest
 from mlflow import MlflowClient
 
-from platform import report
-from platform.tracking import default_tracking_uri
-
-THESIS_CSV = Path(__file__).resolve().parents[1] / "sweeps" / "table_6_1.csv"  # a copy of ../shared/reference/table_6_1.csv
+THESIS_CSV = (
+    Path(__file__).resolve().parents[1] / "sweeps" / "table_6_1.csv"
+)  # a copy of ../shared/reference/table_6_1.csv
 needs_thesis_csv = pytest.mark.skipif(not THESIS_CSV.exists(), reason=f"no thesis table at {THESIS_CSV}")
 
 
@@ -101,8 +103,12 @@ def test_not_greater_verdicts():
 
 
 def equivalent(groups, **kwargs):
-    finding = {"id": "E", "claim": "same", "kind": "equivalent",
-               "cells": [{"row": "R", "value": v} for v in range(len(groups))]}
+    finding = {
+        "id": "E",
+        "claim": "same",
+        "kind": "equivalent",
+        "cells": [{"row": "R", "value": v} for v in range(len(groups))],
+    }
     return report.evaluate_finding(finding, {("R", v): g for v, g in enumerate(groups)}, **kwargs)
 
 
@@ -126,7 +132,12 @@ def test_missing_cell_is_inconclusive_with_a_reason():
     result = pair("greater", HIGH, [70.0])
     assert result["verdict"] == "inconclusive" and "B [1] has 1" in result["reason"]
     assert math.isnan(result["estimate"])
-    finding = {"id": "M", "claim": "x", "kind": "equivalent", "cells": [{"row": "R", "value": 0}, {"row": "R", "value": 9}]}
+    finding = {
+        "id": "M",
+        "claim": "x",
+        "kind": "equivalent",
+        "cells": [{"row": "R", "value": 0}, {"row": "R", "value": 9}],
+    }
     result = report.evaluate_finding(finding, {("R", 0): HIGH})
     assert result["verdict"] == "inconclusive" and "R [9] has 0" in result["reason"]
     with pytest.raises(ValueError):
@@ -150,8 +161,14 @@ def test_the_thesis_numbers_satisfy_the_htd3_grid_findings_and_flipped_numbers_c
 
     sweep = yaml.safe_load(HTD3_GRID.read_text())
     findings = {f["id"]: f for f in sweep["findings"]}
-    assert {f: findings[f]["kind"] for f in findings} == {"F1": "greater", "F2": "greater", "F3": "not_greater",
-                                                         "F4": "equivalent", "F5": "greater", "F6": "greater"}
+    assert {f: findings[f]["kind"] for f in findings} == {
+        "F1": "greater",
+        "F2": "greater",
+        "F3": "not_greater",
+        "F4": "equivalent",
+        "F5": "greater",
+        "F6": "greater",
+    }
     sweep_cells = {(row["label"], value) for row in sweep["rows"] for value in row["values"]}
     for finding in findings.values():
         refs = finding.get("cells") or [finding["a"], finding["b"]]
@@ -162,13 +179,15 @@ def test_the_thesis_numbers_satisfy_the_htd3_grid_findings_and_flipped_numbers_c
     thesis = {i: report.evaluate_finding(f, thesis_like_scores(means))["verdict"] for i, f in findings.items()}
     assert thesis == {"F1": "holds", "F2": "holds", "F3": "holds", "F4": "holds", "F5": "holds", "F6": "holds"}
 
-    flipped = {**means,
-               ("default (ada-step TD)", 0.1): 30.0,   # F1: ada-step now below 1-step's 38.92
-               ("AS (ada-step TD)", 5.0): 40.0,        # F2: n = 5 below n = 1's 48.49
-               ("AS (1-step TD)", 5.0): 50.0,          # F3: n = 5 improves on n = 1's 38.92
-               ("BN (bottleneck size)", 200.0): 60.0,  # F4: |z| = 200 far from 80.92 and 83.75
-               ("BN (exploration)", 0.0): 90.0,        # F5: no noise beats p = 0.5's 84.66
-               ("H-TD3", 0.5): 95.0}                   # F6: H-TD3 above BN's 84.66
+    flipped = {
+        **means,
+        ("default (ada-step TD)", 0.1): 30.0,  # F1: ada-step now below 1-step's 38.92
+        ("AS (ada-step TD)", 5.0): 40.0,  # F2: n = 5 below n = 1's 48.49
+        ("AS (1-step TD)", 5.0): 50.0,  # F3: n = 5 improves on n = 1's 38.92
+        ("BN (bottleneck size)", 200.0): 60.0,  # F4: |z| = 200 far from 80.92 and 83.75
+        ("BN (exploration)", 0.0): 90.0,  # F5: no noise beats p = 0.5's 84.66
+        ("H-TD3", 0.5): 95.0,
+    }  # F6: H-TD3 above BN's 84.66
     verdicts = {i: report.evaluate_finding(f, thesis_like_scores(flipped))["verdict"] for i, f in findings.items()}
     assert verdicts == {i: "contradicted" for i in findings}
     assert {report.evaluate_finding(f, {})["verdict"] for f in findings.values()} == {"no runs"}
@@ -180,7 +199,12 @@ SWEEP = {
     "name": "two_rows",
     "rows": [
         {"label": "default (ada-step TD)", "param": "exploration.p_explore", "values": [0.1, 1.0]},
-        {"label": "default (1-step TD; low LR)", "param": "exploration.p_explore", "values": ["0.10", 1], "comparable": False},
+        {
+            "label": "default (1-step TD; low LR)",
+            "param": "exploration.p_explore",
+            "values": ["0.10", 1],
+            "comparable": False,
+        },
     ],
 }
 
@@ -190,8 +214,11 @@ def test_build_table_and_renderers_against_the_thesis_csv():
     scores = {("default (ada-step TD)", 0.1): [5.0, 40.0, 60.0], ("default (1-step TD; low LR)", 1): [50.0, 52.0]}
     table = report.build_table(SWEEP, scores, THESIS_CSV, "eval/success, smoke")
     assert [(e["row"], e["value"]) for e in table] == [
-        ("default (ada-step TD)", 0.1), ("default (ada-step TD)", 1.0),
-        ("default (1-step TD; low LR)", "0.10"), ("default (1-step TD; low LR)", 1)]
+        ("default (ada-step TD)", 0.1),
+        ("default (ada-step TD)", 1.0),
+        ("default (1-step TD; low LR)", "0.10"),
+        ("default (1-step TD; low LR)", 1),
+    ]
     assert [e["thesis"] for e in table] == [48.49, 38.57, 49.99, 58.59]  # values match numerically: "1" == 1.0
     assert [e["missing"] for e in table] == [False, True, True, False]
     assert table[0]["mean"] == pytest.approx(35.0) and table[0]["n_not_learned"] == 1
@@ -218,45 +245,67 @@ def test_build_table_and_renderers_against_the_thesis_csv():
 def test_write_report(tmp_path):
     table = report.build_table(SWEEP, {("default (ada-step TD)", 0.1): [30.0, 40.0]}, THESIS_CSV, "eval/success")
     standard = report.build_table(SWEEP, {("default (ada-step TD)", 1.0): [70.0, 80.0]}, THESIS_CSV, "eval/success")
-    findings = {"thesis": [pair("greater", HIGH, LOW), {**pair("greater", HIGH, [1.0]), "claim": "|z| does not matter"}],
-                "standard": [pair("greater", LOW, HIGH), pair("greater", [], [])]}
+    findings = {
+        "thesis": [pair("greater", HIGH, LOW), {**pair("greater", HIGH, [1.0]), "claim": "|z| does not matter"}],
+        "standard": [pair("greater", LOW, HIGH), pair("greater", [], [])],
+    }
     figure = tmp_path / "figs" / "fig_6_6.png"
     figure.parent.mkdir()
     figure.write_bytes(b"png")
     written = report.write_report(tmp_path / "out", table, findings, [figure], {"standard": standard})
-    assert {"table.md", "table.tex", "table.csv", "findings.md", "fig_6_6.png", "table_standard.md",
-            "table_standard.csv"} <= set(written)
+    assert {
+        "table.md",
+        "table.tex",
+        "table.csv",
+        "findings.md",
+        "fig_6_6.png",
+        "table_standard.md",
+        "table_standard.csv",
+    } <= set(written)
     assert written["table.md"].read_text() == report.to_markdown(table)
     assert written["table_standard.csv"].read_text() == report.to_csv(standard)
     text = written["findings.md"].read_text()
     assert report.CAVEAT in text and report.PRESET_NOTE in text and "too few finished seeds" in text
     assert "| ID | Claim | Kind | Verdict (preset=thesis) | Verdict (preset=standard) |" in text
     assert "| T | a vs b | greater | holds | contradicted |" in text
-    assert "| T | \\|z\\| does not matter | greater | inconclusive | no runs |" in text  # a "|" inside a cell does not split the row
+    assert (
+        "| T | \\|z\\| does not matter | greater | inconclusive | no runs |" in text
+    )  # a "|" inside a cell does not split the row
     thesis_part, standard_part = text.split("## preset=thesis")[1].split("## preset=standard")
     assert "| T | " in thesis_part and "| holds | the CI of a - b lies above 0 |" in thesis_part
     assert "| contradicted | the CI of a - b lies below 0 |" in standard_part and "no finished run" in standard_part
     assert "../figs/fig_6_6.png" in text
-    nothing = report.write_report(tmp_path / "none", table, {"thesis": findings["thesis"], "standard": [pair("greater", [], [])]})
+    nothing = report.write_report(
+        tmp_path / "none", table, {"thesis": findings["thesis"], "standard": [pair("greater", [], [])]}
+    )
     assert nothing["findings.md"].read_text().split("## preset=standard")[1].strip() == "No finished runs."
 
 
 # -- figures ---------------------------------------------------------------------------------------
 
-FULL_SWEEP = {"rows": [
-    {"label": "default (1-step TD)", "param": "exploration.p_explore", "values": [0.1, 1.0]},
-    {"label": "default (ada-step TD)", "param": "exploration.p_explore", "values": [0.1, 1.0]},
-    {"label": "default (1-step TD; low LR)", "param": "exploration.p_explore", "values": [0.1], "comparable": False},
-    {"label": "AS (1-step TD)", "param": "agent.n", "values": [1, 5]},
-    {"label": "BN (bottleneck size)", "param": "agent.bottleneck", "values": [5, 200]},
-    {"label": "BN (exploration)", "param": "exploration.p_noise_on_z", "values": [0.0, 0.5]},
-    {"label": "H-TD3", "param": "exploration.p_noise_on_z", "values": [0.5]},
-    {"label": "custom", "param": "x", "values": [1], "figure": ["6.10"]},
-]}
+FULL_SWEEP = {
+    "rows": [
+        {"label": "default (1-step TD)", "param": "exploration.p_explore", "values": [0.1, 1.0]},
+        {"label": "default (ada-step TD)", "param": "exploration.p_explore", "values": [0.1, 1.0]},
+        {
+            "label": "default (1-step TD; low LR)",
+            "param": "exploration.p_explore",
+            "values": [0.1],
+            "comparable": False,
+        },
+        {"label": "AS (1-step TD)", "param": "agent.n", "values": [1, 5]},
+        {"label": "BN (bottleneck size)", "param": "agent.bottleneck", "values": [5, 200]},
+        {"label": "BN (exploration)", "param": "exploration.p_noise_on_z", "values": [0.0, 0.5]},
+        {"label": "H-TD3", "param": "exploration.p_noise_on_z", "values": [0.5]},
+        {"label": "custom", "param": "x", "values": [1], "figure": ["6.10"]},
+    ]
+}
 
 
 def test_figure_rows_come_from_the_figure_key_or_the_label_prefix():
-    chosen = {spec.number: [r["label"] for r in FULL_SWEEP["rows"] if report._in_figure(r, spec)] for spec in report.FIGURES}
+    chosen = {
+        spec.number: [r["label"] for r in FULL_SWEEP["rows"] if report._in_figure(r, spec)] for spec in report.FIGURES
+    }
     assert chosen == {
         "6.6": ["default (1-step TD)", "default (ada-step TD)"],
         "6.7": ["default (1-step TD)", "default (ada-step TD)"],
@@ -269,7 +318,9 @@ def test_figure_rows_come_from_the_figure_key_or_the_label_prefix():
 def test_mean_curve_aligns_on_the_steps_every_run_has():
     steps, mean, std = report.mean_curve([[(0, 0.0), (10, 0.5), (20, 1.0)], [(0, 0.2), (15, 0.9), (20, 0.6)]])
     assert list(steps) == [0, 20]
-    assert mean == pytest.approx([10.0, 80.0]) and std == pytest.approx([np.std([0, 20], ddof=1), np.std([100, 60], ddof=1)])
+    assert mean == pytest.approx([10.0, 80.0]) and std == pytest.approx(
+        [np.std([0, 20], ddof=1), np.std([100, 60], ddof=1)]
+    )
     assert list(report.mean_curve([[(5, 0.4)]])[2]) == [0.0]
     assert report.mean_curve([[(0, 0.1)], [(1, 0.1)]]) is None and report.mean_curve([]) is None
 
@@ -285,7 +336,9 @@ def test_figure_panels_drop_failed_runs_only_in_fig_6_7():
     assert [(v, n) for v, n, _ in lines] == [(0.1, 1)] and lines[0][2][1] == pytest.approx([20.0, 60.0])
     assert ada_lines == []  # every run failed: an empty panel
     assert [r["label"] for r, _ in report.figure_panels(FULL_SWEEP, curves, specs["6.9"])] == [
-        "BN (bottleneck size)", "BN (exploration)"]
+        "BN (bottleneck size)",
+        "BN (exploration)",
+    ]
 
 
 def test_learning_curve_figures_write_every_thesis_figure(tmp_path):
@@ -294,8 +347,11 @@ def test_learning_curve_figures_write_every_thesis_figure(tmp_path):
     def run(level, steps=range(0, 1000, 100)):
         return [(s, float(np.clip(level * s / 1000 + rng.normal(0, 0.05), 0, 1))) for s in steps]
 
-    curves = {(row["label"], v): [run(0.8), run(0.5, range(0, 1000, 50)), run(0.0)]
-              for row in FULL_SWEEP["rows"] for v in row["values"]}
+    curves = {
+        (row["label"], v): [run(0.8), run(0.5, range(0, 1000, 50)), run(0.0)]
+        for row in FULL_SWEEP["rows"]
+        for v in row["values"]
+    }
     curves[("BN (exploration)", 0.5)] = []  # a cell without runs still gets its panel
     paths = report.learning_curve_figures(FULL_SWEEP, curves, tmp_path)
     assert [p.name for p in paths] == ["fig_6_6.png", "fig_6_7.png", "fig_6_8.png", "fig_6_9.png", "fig_6_10.png"]
@@ -322,14 +378,14 @@ def test_collect_reads_finished_runs_by_run_key(tmp_path):
         client.set_terminated(run.info.run_id, status)
         return run.info.run_id
 
-    log("a0", [(0, 0.0), (100, 0.4), (200, 0.8)], "FINISHED")        # 40 %
-    log("a1", [(0, 0.1), (100, 0.3)], "FINISHED")                    # 20 %
-    log("a2", [(0, 0.9), (100, 0.9)], "FAILED")                      # not a finished seed
-    log("b0", [(0, 0.5), (100, 0.5)], "FINISHED", start_time=1000)   # superseded by the later finished run
+    log("a0", [(0, 0.0), (100, 0.4), (200, 0.8)], "FINISHED")  # 40 %
+    log("a1", [(0, 0.1), (100, 0.3)], "FINISHED")  # 20 %
+    log("a2", [(0, 0.9), (100, 0.9)], "FAILED")  # not a finished seed
+    log("b0", [(0, 0.5), (100, 0.5)], "FINISHED", start_time=1000)  # superseded by the later finished run
     rerun = log("b0", [(0, 0.6), (100, 0.6)], "FINISHED", start_time=5000)
     client.log_metric(rerun, "eval/success", 0.9, step=100, timestamp=9999)  # a resumed re-evaluation: last wins
     log("b1", [(0, 0.2)], "KILLED", start_time=6000)
-    log("b1", [(0, 0.3), (50, 0.5)], "FINISHED", start_time=2000)    # an older finished run still counts
+    log("b1", [(0, 0.3), (50, 0.5)], "FINISHED", start_time=2000)  # an older finished run still counts
 
     keys = {("A", 1): ["a0", "a1", "a2"], ("B", 1): ["b0", "b1", "never-ran"], ("AS n=1", 1): ["a0"]}
     scores, curves = report.collect(uri, "htd3_grid", keys)
@@ -376,13 +432,31 @@ def test_probability_of_improvement_ci_and_performance_profile_by_hand():
     assert 0.0 <= mixed["p_improvement_ci_low"] <= 0.875 <= mixed["p_improvement_ci_high"] <= 1.0
     profile, ci = report.performance_profile([5.0, 40.0, 60.0])
     taus = list(report.PROFILE_TAUS)
-    assert [profile[taus.index(t)] for t in (0.0, 10.0, 50.0, 60.0)] == pytest.approx([1.0, 2 / 3, 1 / 3, 0.0])  # runs > tau
+    assert [profile[taus.index(t)] for t in (0.0, 10.0, 50.0, 60.0)] == pytest.approx(
+        [1.0, 2 / 3, 1 / 3, 0.0]
+    )  # runs > tau
     assert ci.shape == (2, len(taus)) and (ci[0] <= profile + 1e-12).all() and (profile <= ci[1] + 1e-12).all()
 
 
 def test_performance_profile_figure_per_finding(tmp_path):
-    sweep = {"findings": [{"id": "F1", "claim": "a beats b", "kind": "greater", "a": {"row": "A", "value": 1}, "b": {"row": "B", "value": 1}},
-                          {"id": "F2", "claim": "nothing ran", "kind": "greater", "a": {"row": "C", "value": 1}, "b": {"row": "D", "value": 1}}]}
+    sweep = {
+        "findings": [
+            {
+                "id": "F1",
+                "claim": "a beats b",
+                "kind": "greater",
+                "a": {"row": "A", "value": 1},
+                "b": {"row": "B", "value": 1},
+            },
+            {
+                "id": "F2",
+                "claim": "nothing ran",
+                "kind": "greater",
+                "a": {"row": "C", "value": 1},
+                "b": {"row": "D", "value": 1},
+            },
+        ]
+    }
     paths = report.performance_profile_figures(sweep, {("A", 1): [50.0, 70.0], ("B", 1): [0.0, 20.0]}, tmp_path)
     assert [p.name for p in paths] == ["profile_F1.png"]
     assert paths[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and paths[0].stat().st_size > 5000
@@ -390,7 +464,9 @@ def test_performance_profile_figure_per_finding(tmp_path):
 
 def test_the_table_says_not_learned_and_shows_the_iqm():
     sweep = {"rows": [{"label": "default (ada-step TD)", "param": "exploration.p_explore", "values": [0.1]}]}
-    table = report.build_table(sweep, {("default (ada-step TD)", 0.1): [0.0, 5.0, 40.0, 60.0]}, THESIS_CSV, "eval/success")
+    table = report.build_table(
+        sweep, {("default (ada-step TD)", 0.1): [0.0, 5.0, 40.0, 60.0]}, THESIS_CSV, "eval/success"
+    )
     row = next(line for line in report.to_markdown(table).splitlines() if line.startswith("| default (ada-step TD) |"))
     assert "(n=4, not learned 2)" in row and "failed" not in row
     assert f"| {table[0]['iqm']:.1f} [" in row and table[0]["iqm"] == pytest.approx(22.5)  # (5 + 40) / 2

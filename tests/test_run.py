@@ -1,4 +1,5 @@
 """Whole runs through the real CLI: real MuJoCo, a real MLflow SQLite store, real subprocesses and kills."""
+
 import json
 import os
 import signal
@@ -16,8 +17,16 @@ SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false"]
 
 
 def cli(tmp_path, *overrides, experiment="test"):
-    return [sys.executable, "-m", "platform", *SMOKE, f"output_dir={tmp_path}/runs",
-            f"tracking.uri=sqlite:///{tmp_path}/mlflow.db", f"tracking.experiment={experiment}", *overrides]
+    return [
+        sys.executable,
+        "-m",
+        "platform",
+        *SMOKE,
+        f"output_dir={tmp_path}/runs",
+        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+        f"tracking.experiment={experiment}",
+        *overrides,
+    ]
 
 
 def run_cli(tmp_path, *overrides, **kw):
@@ -54,8 +63,17 @@ def test_smoke_run_logs_config_curves_and_artifacts(tmp_path):
     assert run.data.params["agent.gamma"] == "0.965" and run.data.params["exploration.p_explore"] == "0.1"
     assert {"run_key", "git_commit", "git_dirty", "host", "preset"} <= set(run.data.tags)
     assert run.data.tags["run_key"] == run_dir.name and run.data.tags["preset"] == "thesis"
-    for key in ("eval/success", "eval/success_final", "eval/return", "train/critic_loss", "train/actor_loss", "train/mean_q",
-                "train/explore_fraction", "speed/env_steps_per_s", "speed/updates_per_s"):
+    for key in (
+        "eval/success",
+        "eval/success_final",
+        "eval/return",
+        "train/critic_loss",
+        "train/actor_loss",
+        "train/mean_q",
+        "train/explore_fraction",
+        "speed/env_steps_per_s",
+        "speed/updates_per_s",
+    ):
         assert key in run.data.metrics, key
     assert [step for step, _ in mlflow_history(tmp_path, run.info.run_id, "eval/success")] == [0, 8, 16, 24]
     artifacts = {a.path for a in client.list_artifacts(run.info.run_id)}
@@ -63,8 +81,10 @@ def test_smoke_run_logs_config_curves_and_artifacts(tmp_path):
     # What a user sees: the run's name, the table's number as a running value, the video, the closing lines.
     assert run.info.run_name == "td3 ada_step arm_buttons seed0"
     successes = [value for _, value in mlflow_history(tmp_path, run.info.run_id, "eval/success")]
-    running = [100 * sum(successes[:i + 1]) / (i + 1) for i in range(len(successes))]
-    assert mlflow_history(tmp_path, run.info.run_id, "score/success_mean") == [(s, pytest.approx(v)) for s, v in zip([0, 8, 16, 24], running)]
+    running = [100 * sum(successes[: i + 1]) / (i + 1) for i in range(len(successes))]
+    assert mlflow_history(tmp_path, run.info.run_id, "score/success_mean") == [
+        (s, pytest.approx(v)) for s, v in zip([0, 8, 16, 24], running)
+    ]
     assert [s for s, _ in mlflow_history(tmp_path, run.info.run_id, "score/success_final_mean")] == [0, 8, 16, 24]
     assert summary["score/success_mean"] == pytest.approx(running[-1])
     assert {"cpu_model", "torch_version", "mujoco_version", "dm_control_version", "threads"} <= set(run.data.tags)
@@ -72,7 +92,11 @@ def test_smoke_run_logs_config_curves_and_artifacts(tmp_path):
     last = out.stdout.strip().splitlines()[-3:]
     assert last[0].startswith(f"score: {running[-1]:.1f} % mean success over all evaluations")
     assert last[1] == f"files: {run_dir}/ (learning_curve.png, evaluation.mp4)"
-    assert last[2].startswith("MLflow: ") and f"ui --backend-store-uri sqlite:///{tmp_path}/mlflow.db, then http://127.0.0.1:5000/#/experiments/{run.info.experiment_id}/runs?workflowType=machine_learning" in last[2]
+    assert (
+        last[2].startswith("MLflow: ")
+        and f"ui --backend-store-uri sqlite:///{tmp_path}/mlflow.db, then http://127.0.0.1:5000/#/experiments/{run.info.experiment_id}/runs?workflowType=machine_learning"
+        in last[2]
+    )
     assert "final_eval/explore_fraction" not in out.stdout and "final_eval/success=" in out.stdout
     for noise in ("OpenGL_accelerate", "attempting to import specified OpenGL backend", "MuJoCo library version"):
         assert noise not in out.stdout + out.stderr
@@ -98,7 +122,9 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
 
     # Start the same run, SIGKILL it once its round-2 checkpoint exists, then run the same command again.
     broken = tmp_path / "broken"
-    process = subprocess.Popen(cli(broken), cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    process = subprocess.Popen(
+        cli(broken), cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True
+    )
     checkpoint = broken / "runs" / "test" / whole.name / "checkpoint.pt"
     deadline = time.time() + 240
     while time.time() < deadline and process.poll() is None:
@@ -117,7 +143,9 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
     summary_whole = json.loads((whole / "finished.json").read_text())
     summary_resumed = json.loads((resumed / "finished.json").read_text())
     for key in ("eval/success", "eval/return", "train/critic_loss"):
-        assert mlflow_history(broken, summary_resumed["mlflow_run_id"], key) == mlflow_history(tmp_path / "whole", summary_whole["mlflow_run_id"], key), key
+        assert mlflow_history(broken, summary_resumed["mlflow_run_id"], key) == mlflow_history(
+            tmp_path / "whole", summary_whole["mlflow_run_id"], key
+        ), key
 
 
 def test_extending_a_shorter_run_gives_the_longer_run(tmp_path):
@@ -136,15 +164,24 @@ def test_extending_a_shorter_run_gives_the_longer_run(tmp_path):
         assert mlflow_history(tmp_path, ids[extended_dir], key) == mlflow_history(tmp_path, ids[fresh_dir], key)
     from mlflow import MlflowClient
 
-    assert MlflowClient(f"sqlite:///{tmp_path}/mlflow.db").get_run(ids[extended_dir]).data.tags["extended_from"] == short_dir.name
+    assert (
+        MlflowClient(f"sqlite:///{tmp_path}/mlflow.db").get_run(ids[extended_dir]).data.tags["extended_from"]
+        == short_dir.name
+    )
     assert "run " in out.stdout
 
 
 def test_extend_from_refuses_another_config_or_a_run_between_evaluations(tmp_path):
     run_cli(tmp_path, "budget.episodes=12", experiment="short")  # 3 rounds: round 3 is not an evaluation round
     (short_dir,) = run_dirs(tmp_path, "short")
-    for overrides, message in ((["budget.episodes=24"], "not an evaluation round"),
-                               (["budget.episodes=24", "seed=1"], "another config")):
-        out = subprocess.run(cli(tmp_path, *overrides, f"extend_from={short_dir}", experiment="long"), cwd=ROOT,
-                             capture_output=True, text=True)
+    for overrides, message in (
+        (["budget.episodes=24"], "not an evaluation round"),
+        (["budget.episodes=24", "seed=1"], "another config"),
+    ):
+        out = subprocess.run(
+            cli(tmp_path, *overrides, f"extend_from={short_dir}", experiment="long"),
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+        )
         assert out.returncode != 0 and message in out.stderr, out.stderr[-2000:]

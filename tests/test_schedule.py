@@ -3,15 +3,15 @@
 Hand counts: a smoke world batch is 4 envs; a `default` item is one control step, so after t control steps of
 a round the buffer holds 4 t new items, and the replay ratio asks for ceil(8 * items / 256) critic steps.
 """
+
 import math
+from platform.build import build_agent, build_buffer, build_env
+from platform.cli import CONFIG_DIR
+from platform.train import RoundUpdates, run_episodes, train_round
 
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
-
-from platform.build import build_agent, build_buffer, build_env
-from platform.cli import CONFIG_DIR
-from platform.train import RoundUpdates, run_episodes, train_round
 
 SMOKE = ["budget=smoke", "progress=false", "threads=1"]
 
@@ -46,7 +46,9 @@ def record_update_steps(agent, env) -> list[int]:
 
 @pytest.mark.parametrize("every", [1, 4])
 def test_interleaved_schedule_steps_every_s_control_steps_at_the_replay_ratio(every):
-    env, agent, buffer = parts("preset=reference", "target=one_step", "agent.random_warmup_steps=0", f"agent.update_every_steps={every}")
+    env, agent, buffer = parts(
+        "preset=reference", "target=one_step", "agent.random_warmup_steps=0", f"agent.update_every_steps={every}"
+    )
     assert agent.schedule == "interleaved" and agent.update_every_steps == every
     counters = {"items": 0, "updates": 0}
     steps = record_update_steps(agent, env)
@@ -73,7 +75,9 @@ def test_warmup_acts_uniformly_at_random_then_with_the_policy():
     warmup_movements = 10
     episode, _ = run_episodes(env, agent, explore=True, warmup_movements=warmup_movements)
     early, late = episode["action"][:, :warmup_movements], episode["action"][:, warmup_movements:]
-    assert bool(episode["explored"][:, :warmup_movements].all()) and not bool(episode["explored"][:, warmup_movements:].any())
+    assert bool(episode["explored"][:, :warmup_movements].all()) and not bool(
+        episode["explored"][:, warmup_movements:].any()
+    )
     # uniform on [-1, 1]: mean |a| near 1/2 over 10 x 4 x 7 draws; the greedy policy's actions are small at initialisation
     assert abs(early.abs().mean().item() - 0.5) < 0.1 and late.abs().mean().item() < 0.3
     env.close()

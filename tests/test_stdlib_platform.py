@@ -1,4 +1,5 @@
 """The `platform` package must keep the standard library's `platform` API intact (see platform/__init__.py)."""
+
 import json
 import subprocess
 import sys

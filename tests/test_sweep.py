@@ -1,4 +1,5 @@
 """Sweeps as data: expansion of Table 6.1's grid, duplicates run once, re-running skips finished runs."""
+
 import csv
 import json
 import os
@@ -8,14 +9,13 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from platform.build import ConfigError
+from platform.sweep import expand, keys_by_cell, load_sweep, report
 
 import numpy as np
 import pytest
 import torch
 from mlflow import MlflowClient
-
-from platform.build import ConfigError
-from platform.sweep import expand, keys_by_cell, load_sweep, report
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -54,8 +54,17 @@ def test_bad_sweep_input_is_one_line_naming_the_key():
 
 @pytest.mark.slow
 def test_smoke_grid_runs_once_and_rerun_skips_finished(tmp_path):
-    command = [sys.executable, "-m", "platform", "sweep=smoke_grid", "seeds=1", "budget.episodes=4", "progress=false",
-               f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+    command = [
+        sys.executable,
+        "-m",
+        "platform",
+        "sweep=smoke_grid",
+        "seeds=1",
+        "budget.episodes=4",
+        "progress=false",
+        f"output_dir={tmp_path}/runs",
+        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+    ]
     first = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     assert first.returncode == 0, first.stderr[-3000:]
     assert "3 runs, 0 finished, 3 to run" in first.stdout
@@ -75,9 +84,22 @@ def test_smoke_grid_runs_once_and_rerun_skips_finished(tmp_path):
         assert child.data.tags["mlflow.parentRunId"] == parent[0].info.run_id
         assert {"row", "param", "value", "seed", "run_key"} <= set(child.data.tags)
 
-    status = subprocess.run([sys.executable, "-m", "platform", "status", "sweep=smoke_grid", "seeds=1", "budget.episodes=4",
-                             f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"],
-                            cwd=ROOT, capture_output=True, text=True)
+    status = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "platform",
+            "status",
+            "sweep=smoke_grid",
+            "seeds=1",
+            "budget.episodes=4",
+            f"output_dir={tmp_path}/runs",
+            f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert status.returncode == 0, status.stderr[-3000:]
     assert "0 of 3 runs left" in status.stdout
 
@@ -100,7 +122,10 @@ def log_finished_runs(client: MlflowClient, experiment_id: str, runs, levels: di
 
 
 def table_means(path: Path) -> dict[tuple[str, str], float | None]:
-    return {(r["row"], r["value"]): None if r["missing"] == "True" else float(r["mean"]) for r in csv.DictReader(path.open())}
+    return {
+        (r["row"], r["value"]): None if r["missing"] == "True" else float(r["mean"])
+        for r in csv.DictReader(path.open())
+    }
 
 
 def test_report_gives_each_finding_a_verdict_per_preset(tmp_path):
@@ -115,18 +140,32 @@ def test_report_gives_each_finding_a_verdict_per_preset(tmp_path):
     assert not {r.key for r in thesis_runs} & {r.key for r in standard_runs}
     assert {r.key for r in thesis_runs} == {r.key for r in expand(sweep, overrides)}  # thesis is the default
 
-    log_finished_runs(client, experiment_id, thesis_runs,
-                      {"default (1-step TD)": [0.2, 0.3], "default (ada-step TD)": [0.6, 0.7], "AS (ada-step TD)": [0.5, 0.5]})
+    log_finished_runs(
+        client,
+        experiment_id,
+        thesis_runs,
+        {"default (1-step TD)": [0.2, 0.3], "default (ada-step TD)": [0.6, 0.7], "AS (ada-step TD)": [0.5, 0.5]},
+    )
     files = report("smoke_grid", overrides)
     assert f"{F1_ROW} holds | no runs |" in files["findings.md"].read_text()
     assert "table_standard.csv" not in files
-    thesis_means = {("default (1-step TD)", "0.1"): pytest.approx(25.0), ("default (ada-step TD)", "0.1"): pytest.approx(65.0),
-                    ("AS (ada-step TD)", "1"): pytest.approx(65.0), ("AS (ada-step TD)", "3"): pytest.approx(50.0)}
+    thesis_means = {
+        ("default (1-step TD)", "0.1"): pytest.approx(25.0),
+        ("default (ada-step TD)", "0.1"): pytest.approx(65.0),
+        ("AS (ada-step TD)", "1"): pytest.approx(65.0),
+        ("AS (ada-step TD)", "3"): pytest.approx(50.0),
+    }
     assert table_means(files["table.csv"]) == thesis_means
 
-    log_finished_runs(client, experiment_id, standard_runs, {"default (1-step TD)": [0.6, 0.7], "default (ada-step TD)": [0.2, 0.3]})
-    standard_means = {("default (1-step TD)", "0.1"): pytest.approx(65.0), ("default (ada-step TD)", "0.1"): pytest.approx(25.0),
-                      ("AS (ada-step TD)", "1"): pytest.approx(25.0), ("AS (ada-step TD)", "3"): None}
+    log_finished_runs(
+        client, experiment_id, standard_runs, {"default (1-step TD)": [0.6, 0.7], "default (ada-step TD)": [0.2, 0.3]}
+    )
+    standard_means = {
+        ("default (1-step TD)", "0.1"): pytest.approx(65.0),
+        ("default (ada-step TD)", "0.1"): pytest.approx(25.0),
+        ("AS (ada-step TD)", "1"): pytest.approx(25.0),
+        ("AS (ada-step TD)", "3"): None,
+    }
     files = report("smoke_grid", overrides)
     findings = files["findings.md"].read_text()
     assert "| ID | Claim | Kind | Verdict (preset=thesis) | Verdict (preset=standard) |" in findings
@@ -152,7 +191,9 @@ ONE_BUTTON = "++env.actuators=[{kind:button,position:[0.65,0.0,0.0]}]"
 
 def child_runs(client: MlflowClient, experiment: str) -> list:
     found = client.get_experiment_by_name(experiment)
-    return [r for r in client.search_runs([found.experiment_id], max_results=1000) if r.data.tags.get("kind") != "sweep"]
+    return [
+        r for r in client.search_runs([found.experiment_id], max_results=1000) if r.data.tags.get("kind") != "sweep"
+    ]
 
 
 def cells_of(run) -> list[tuple[str, str]]:
@@ -170,10 +211,21 @@ def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
     table.csv recomputed by hand from MLflow's eval/success histories; a second report gives the same bytes."""
     # PyTorch's initialisation, with which the cells' means differ at this budget; with glorot-uniform all six runs
     # scored 66.7% in CI (at dc1e408), which would hide a cell mix-up.
-    args = ["sweep=smoke_grid", "seeds=2", "budget.episodes=8", "budget.eval_every_rounds=1", "threads=1",
-            "env.num_threads=1", ONE_BUTTON, "network.init=torch_default",
-            f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
-    swept = subprocess.run([sys.executable, "-m", "platform", *args, "progress=false"], cwd=ROOT, capture_output=True, text=True)
+    args = [
+        "sweep=smoke_grid",
+        "seeds=2",
+        "budget.episodes=8",
+        "budget.eval_every_rounds=1",
+        "threads=1",
+        "env.num_threads=1",
+        ONE_BUTTON,
+        "network.init=torch_default",
+        f"output_dir={tmp_path}/runs",
+        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+    ]
+    swept = subprocess.run(
+        [sys.executable, "-m", "platform", *args, "progress=false"], cwd=ROOT, capture_output=True, text=True
+    )
     assert swept.returncode == 0, swept.stderr[-3000:]
     assert "6 runs, 0 finished, 6 to run" in swept.stdout and "run(s) failed" not in swept.stdout
     report_dir = tmp_path / "runs" / "smoke_grid" / "_report"
@@ -193,13 +245,21 @@ def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
     assert sorted(scores[("AS (ada-step TD)", "1")]) == sorted(scores[("default (ada-step TD)", "0.1")])  # shared runs
     # Run names say row, value and seed; a shared run is found by a filter on each of its cells (README).
     assert sorted(r.info.run_name for r in children) == sorted(
-        f"{row} {param}={value} seed{seed}" for row, param, value in
-        (("default (1-step TD)", "p_explore", "0.1"), ("default (ada-step TD)", "p_explore", "0.1"), ("AS (ada-step TD)", "n", "3"))
-        for seed in (0, 1))
+        f"{row} {param}={value} seed{seed}"
+        for row, param, value in (
+            ("default (1-step TD)", "p_explore", "0.1"),
+            ("default (ada-step TD)", "p_explore", "0.1"),
+            ("AS (ada-step TD)", "n", "3"),
+        )
+        for seed in (0, 1)
+    )
     experiment_id = client.get_experiment_by_name("smoke_grid").experiment_id
     for cell in ("AS (ada-step TD) agent.n=1", "default (ada-step TD) exploration.p_explore=0.1"):
         found = client.search_runs([experiment_id], filter_string=f"tags.cells LIKE '%{cell}%'")
-        assert sorted(r.info.run_name for r in found) == ["default (ada-step TD) p_explore=0.1 seed0", "default (ada-step TD) p_explore=0.1 seed1"]
+        assert sorted(r.info.run_name for r in found) == [
+            "default (ada-step TD) p_explore=0.1 seed0",
+            "default (ada-step TD) p_explore=0.1 seed1",
+        ]
     assert "report: " in swept.stdout and "workflowType=machine_learning" in swept.stdout
 
     table = list(csv.DictReader(table_text.splitlines()))
@@ -213,9 +273,13 @@ def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
         assert int(entry["n_not_learned"]) == int((mine <= 10.0).sum()), where
         assert mine.min() <= float(entry["ci_low"]) <= mine.mean() <= float(entry["ci_high"]) <= mine.max(), where
     assert len({entry["mean"] for entry in table}) > 1, "every cell has the same mean: a cell mix-up would go unseen"
-    assert re.search(re.escape(F1_ROW) + r" (holds|contradicted|inconclusive) \| no runs \|", findings_text)  # no standard runs
+    assert re.search(
+        re.escape(F1_ROW) + r" (holds|contradicted|inconclusive) \| no runs \|", findings_text
+    )  # no standard runs
 
-    again = subprocess.run([sys.executable, "-m", "platform", "report", *args], cwd=ROOT, capture_output=True, text=True)
+    again = subprocess.run(
+        [sys.executable, "-m", "platform", "report", *args], cwd=ROOT, capture_output=True, text=True
+    )
     assert again.returncode == 0, again.stderr[-3000:]
     assert (report_dir / "table.csv").read_text() == table_text  # bootstrap CIs from a fixed seed
     assert (report_dir / "findings.md").read_text() == findings_text
@@ -230,7 +294,9 @@ def our_workers(tmp_path: Path) -> dict[int, str]:
     found = {}
     for proc in Path("/proc").iterdir():
         try:
-            args = [a.decode() for a in (proc / "cmdline").read_bytes().split(b"\0") if a] if proc.name.isdigit() else []
+            args = (
+                [a.decode() for a in (proc / "cmdline").read_bytes().split(b"\0") if a] if proc.name.isdigit() else []
+            )
         except OSError:  # it ended while we looked
             continue
         configs = [a for a in args if a.endswith(".yaml") and a.startswith(str(tmp_path))]
@@ -239,7 +305,9 @@ def our_workers(tmp_path: Path) -> dict[int, str]:
     return found
 
 
-def kill_a_worker_after_its_first_trained_checkpoint(tmp_path: Path, run_root: Path, timeout_s: float) -> tuple[str, int]:
+def kill_a_worker_after_its_first_trained_checkpoint(
+    tmp_path: Path, run_root: Path, timeout_s: float
+) -> tuple[str, int]:
     """SIGKILL one worker whose checkpoint is past round 0 and before the last round (so resuming and
     restarting differ, and the run is not done); returns its run key and the checkpoint's episodes."""
     deadline, seen = time.time() + timeout_s, {}
@@ -258,7 +326,11 @@ def kill_a_worker_after_its_first_trained_checkpoint(tmp_path: Path, run_root: P
 
 
 def eval_steps_in_metrics_file(run_dir: Path) -> list[int]:
-    return [r["step"] for r in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines()) if "eval/success" in r["metrics"]]
+    return [
+        r["step"]
+        for r in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())
+        if "eval/success" in r["metrics"]
+    ]
 
 
 @pytest.mark.slow
@@ -266,8 +338,17 @@ def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path):
     """Two workers behind the sweep's MLflow server; one is SIGKILLed after a checkpoint (its MLflow run stays
     RUNNING, the sweep reports it failed). Re-running the command resumes that run from its checkpoint, in the
     same MLflow run: every run key once, all FINISHED, each evaluation step logged once."""
-    overrides = ["seeds=1", "launcher.workers=2", "budget.episodes=16", "budget.eval_every_rounds=1", "threads=1",
-                 "env.num_threads=1", "progress=false", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+    overrides = [
+        "seeds=1",
+        "launcher.workers=2",
+        "budget.episodes=16",
+        "budget.eval_every_rounds=1",
+        "threads=1",
+        "env.num_threads=1",
+        "progress=false",
+        f"output_dir={tmp_path}/runs",
+        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
+    ]
     command = [sys.executable, "-m", "platform", "sweep=smoke_grid", *overrides]
     run_root = tmp_path / "runs" / "smoke_grid"
     with open(tmp_path / "first.log", "w") as log:
@@ -288,7 +369,9 @@ def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path):
 
     second = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert second.returncode == 0, second.stderr[-3000:]
-    assert "3 runs, 2 finished, 1 to run" in second.stdout and "run(s) failed" not in second.stdout, second.stdout[-3000:]
+    assert "3 runs, 2 finished, 1 to run" in second.stdout and "run(s) failed" not in second.stdout, second.stdout[
+        -3000:
+    ]
 
     children = child_runs(client, "smoke_grid")
     keys = sorted(r.data.tags["run_key"] for r in children)
@@ -298,19 +381,32 @@ def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path):
     resumed = next(r for r in children if r.data.tags["run_key"] == killed)
     assert resumed.info.run_id == broken.info.run_id  # the same MLflow run, not a second one
     assert resumed.data.tags.get("resumed_from_episodes") == str(killed_at)
-    assert [r.data.tags.get("resumed_from_episodes") for r in children if r.data.tags["run_key"] != killed] == [None, None]
-    assert re.search(rf"resumed from \S+checkpoint\.pt at {killed_at} episodes", (run_root / "_launch" / f"{killed}.log").read_text())
+    assert [r.data.tags.get("resumed_from_episodes") for r in children if r.data.tags["run_key"] != killed] == [
+        None,
+        None,
+    ]
+    assert re.search(
+        rf"resumed from \S+checkpoint\.pt at {killed_at} episodes", (run_root / "_launch" / f"{killed}.log").read_text()
+    )
     for child in children:
         key = child.data.tags["run_key"]
         assert eval_steps_in_metrics_file(run_root / key) == [0, 4, 8, 12, 16], key
-        assert sorted(m.step for m in client.get_metric_history(child.info.run_id, "eval/success")) == [0, 4, 8, 12, 16], key
+        assert sorted(m.step for m in client.get_metric_history(child.info.run_id, "eval/success")) == [
+            0,
+            4,
+            8,
+            12,
+            16,
+        ], key
 
 
 def test_metric_override_picks_the_success_definition_for_the_whole_sweep():
     from platform.sweep import split_overrides
 
     assert split_overrides(["metric=eval/success_final", "seeds=3", "budget=quick"]) == (
-        {"metric": "eval/success_final", "seeds": 3}, ["budget=quick"])
+        {"metric": "eval/success_final", "seeds": 3},
+        ["budget=quick"],
+    )
     with pytest.raises(ConfigError, match=r"^metric: expected one of eval/success, eval/success_final"):
         split_overrides(["metric=eval/return"])
 
@@ -323,7 +419,9 @@ def test_status_counts_the_sweeps_own_runs_and_names_saturated_policies(tmp_path
     overrides = ["seeds=2", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
     experiment_id = client.create_experiment("smoke_grid", artifact_location=(tmp_path / "artifacts").as_uri())
-    parent = client.create_run(experiment_id, run_name="smoke_grid", start_time=1, tags={"run_key": "sweep:smoke_grid", "kind": "sweep"})
+    parent = client.create_run(
+        experiment_id, run_name="smoke_grid", start_time=1, tags={"run_key": "sweep:smoke_grid", "kind": "sweep"}
+    )
     client.set_terminated(parent.info.run_id, "FINISHED", end_time=36_000_001)
     runs = expand(load_sweep("smoke_grid"), overrides)
     dead_tanh = {0: [0.2, 0.95, 0.97], 1: [0.95, 0.3, 0.2], 2: [0.0, 0.0, 0.0]}
@@ -335,5 +433,7 @@ def test_status_counts_the_sweeps_own_runs_and_names_saturated_policies(tmp_path
     text = status("smoke_grid", overrides)
     assert "3 of 6 runs left; ETA 3.0 h one at a time (mean duration of 3 finished runs)" in text
     saturated = [line for line in text.splitlines() if "saturated since" in line]
-    assert saturated == [f"run0 ({runs[0].key}): saturated since episode 4 (eval/dead_tanh_fraction >= 0.9 at every evaluation since)"]
+    assert saturated == [
+        f"run0 ({runs[0].key}): saturated since episode 4 (eval/dead_tanh_fraction >= 0.9 at every evaluation since)"
+    ]
     assert saturated_since([(0, 0.95), (4, 0.5), (8, 0.92), (12, 1.0)]) == 8 and saturated_since([]) is None

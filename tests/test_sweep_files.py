@@ -1,8 +1,9 @@
 """The per-figure sweeps are slices of htd3_grid: the same rows, so their cells are Table 6.1's cells."""
-import pytest
-import yaml
 
 from platform.sweep import SWEEPS_DIR, expand, keys_by_cell, load_sweep
+
+import pytest
+import yaml
 
 FIGURE_SWEEPS = {  # sweep: (Table 6.1 rows, unique runs at 10 seeds)
     "default_grid": (["default (1-step TD)", "default (ada-step TD)"], 40),

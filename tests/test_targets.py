@@ -3,12 +3,13 @@
 The episode: 4 steps, gamma = 0.5, rewards r = [1, 2, 3, 4], bootstrap values Q'[i+1] = [10, 20, 30, 40],
 explore mask [1, 0, 0, 1].
 """
+
 import math
 
 import pytest
 import torch
 
-from components.targets import CriticTarget, ada_step_targets, bootstrap_points, continuation, one_step_targets
+from components.targets import CriticTarget, bootstrap_points, continuation, one_step_targets
 
 GAMMA = 0.5
 REWARD = torch.tensor([[1.0, 2.0, 3.0, 4.0]])

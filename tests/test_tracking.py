@@ -1,15 +1,10 @@
 """platform.tracking against real MLflow on a real sqlite file (no mocks)."""
+
 import json
 import socket
 import subprocess
 import sys
 from pathlib import Path
-
-import pytest
-from mlflow import MlflowClient
-from mlflow.exceptions import MlflowException
-from omegaconf import OmegaConf
-
 from platform.tracking import (
     RunTracker,
     default_tracking_uri,
@@ -17,6 +12,11 @@ from platform.tracking import (
     git_info,
     run_key,
 )
+
+import pytest
+from mlflow import MlflowClient
+from mlflow.exceptions import MlflowException
+from omegaconf import OmegaConf
 
 CFG = {"agent": {"name": "td3", "lr": 0.001, "hidden": [256, 256]}, "env": {"id": "arm"}, "seed": 3}
 
@@ -194,9 +194,13 @@ def test_learning_curve_stacks_one_panel_per_entry(store, tmp_path):
     tracker = make_tracker(store, tmp_path / "run", key="panels")
     with tracker:
         for step in range(5):
-            tracker.log_metrics({"eval/success": 0.1 * step, "eval/success_final": 0.05 * step, "eval/return": 100.0 * step}, step)
+            tracker.log_metrics(
+                {"eval/success": 0.1 * step, "eval/success_final": 0.05 * step, "eval/return": 100.0 * step}, step
+            )
         one = tracker.log_figure_learning_curve("step", [["eval/success", "eval/success_final"]], tmp_path / "one.png")
-        two = tracker.log_figure_learning_curve("step", [["eval/success", "eval/success_final"], "eval/return"], tmp_path / "two.png")
+        two = tracker.log_figure_learning_curve(
+            "step", [["eval/success", "eval/success_final"], "eval/return"], tmp_path / "two.png"
+        )
     height = lambda png: int.from_bytes(png.read_bytes()[20:24], "big")  # PNG IHDR: width, then height
     assert (height(one), height(two)) == (400, 650)  # 100 dpi x (1.5 + 2.5 per panel) inches
 
@@ -218,7 +222,11 @@ def test_processes_creating_one_new_sqlite_store_at_once_all_succeed(tmp_path):
     uri = f"sqlite:///{tmp_path}/fresh.db"
     root = str(Path(__file__).resolve().parents[1])
     processes = [
-        subprocess.Popen([sys.executable, "-c", STARTER, root, uri, str(tmp_path / f"run{i}"), f"key{i}"], stderr=subprocess.PIPE, text=True)
+        subprocess.Popen(
+            [sys.executable, "-c", STARTER, root, uri, str(tmp_path / f"run{i}"), f"key{i}"],
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         for i in range(3)
     ]
     errors = [p.communicate()[1] for p in processes]
@@ -231,13 +239,20 @@ def test_processes_creating_one_new_sqlite_store_at_once_all_succeed(tmp_path):
 def test_running_scores_by_hand():
     from platform.tracking import running_scores
 
-    history = [{"step": 0, "metrics": {"eval/success": 0.0, "eval/success_final": 0.0}},
-               {"step": 4, "metrics": {"train/critic_loss": 1.0}},
-               {"step": 8, "metrics": {"eval/success": 0.5, "eval/success_final": 0.25}},
-               {"step": 8, "metrics": {"eval/success": 0.6, "eval/success_final": 0.5}},  # re-logged after a resume: the last counts
-               {"step": 16, "metrics": {"eval/success": 0.9, "eval/success_final": 0.9}}]
+    history = [
+        {"step": 0, "metrics": {"eval/success": 0.0, "eval/success_final": 0.0}},
+        {"step": 4, "metrics": {"train/critic_loss": 1.0}},
+        {"step": 8, "metrics": {"eval/success": 0.5, "eval/success_final": 0.25}},
+        {
+            "step": 8,
+            "metrics": {"eval/success": 0.6, "eval/success_final": 0.5},
+        },  # re-logged after a resume: the last counts
+        {"step": 16, "metrics": {"eval/success": 0.9, "eval/success_final": 0.9}},
+    ]
     assert running_scores(history, 8) == pytest.approx({"score/success_mean": 30.0, "score/success_final_mean": 25.0})
-    assert running_scores(history, 16) == pytest.approx({"score/success_mean": 50.0, "score/success_final_mean": 46.666666})
+    assert running_scores(history, 16) == pytest.approx(
+        {"score/success_mean": 50.0, "score/success_final_mean": 46.666666}
+    )
     assert running_scores(history[1:2], 4) == {}
 
 
@@ -258,7 +273,10 @@ def test_experiments_open_in_the_model_training_view_and_runs_record_what_result
     run = client.get_run(tracker.run_id)
     import torch
 
-    assert run.data.tags["torch_version"] == torch.__version__.split("+")[0] or run.data.tags["torch_version"] == torch.__version__
+    assert (
+        run.data.tags["torch_version"] == torch.__version__.split("+")[0]
+        or run.data.tags["torch_version"] == torch.__version__
+    )
     assert run.data.tags["mujoco_version"] == "4.0.1" and run.data.tags["dm_control_version"] == "1.0.52"
     assert run.data.tags["cpu_model"] and run.data.tags["cpu_model"] != "unknown"
     assert run.data.metrics["score/success_mean"] == 50.0 and run.data.metrics["score/success_final_mean"] == 0.0
@@ -281,9 +299,23 @@ def test_the_printed_address_opens_the_runs_table_in_a_real_browser(tmp_path):
             tracker.log_metrics({"eval/success": 0.5}, 0)
 
         def page(address: str) -> str:
-            return subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                                   "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=20000",
-                                   "--dump-dom", address], capture_output=True, text=True, timeout=180).stdout
+            return subprocess.run(
+                [
+                    CHROMIUM,
+                    "--headless",
+                    "--no-sandbox",
+                    "--disable-gpu",
+                    "--disable-background-networking",
+                    "--no-first-run",
+                    f"--user-data-dir={tmp_path / 'profile'}",
+                    "--virtual-time-budget=20000",
+                    "--dump-dom",
+                    address,
+                ],
+                capture_output=True,
+                text=True,
+                timeout=180,
+            ).stdout
 
         runs_page = page(ui_address(tracker.experiment_id, uri))
         assert "matching run" in runs_page and "run-browser" in runs_page and "Send your first trace" not in runs_page

@@ -1,15 +1,15 @@
 """The sweep's tracking server: open on loopback by default; anywhere else (and on loopback with
 launcher.tracking_auth=true, as here) MLflow's basic-auth app with credentials generated per sweep."""
+
 import base64
 import json
 import os
 import urllib.error
 import urllib.request
+from platform.launch import CREDENTIALS_FILE, is_loopback, local_tracking_server
 
 import pytest
 from mlflow import MlflowClient
-
-from platform.launch import CREDENTIALS_FILE, is_loopback, local_tracking_server
 
 
 def test_only_loopback_addresses_count_as_loopback():
@@ -18,8 +18,12 @@ def test_only_loopback_addresses_count_as_loopback():
 
 
 def post(uri: str, path: str, body: dict, credentials: dict | None = None) -> int:
-    request = urllib.request.Request(f"{uri}/api/2.0/mlflow/{path}", data=json.dumps(body).encode(), method="POST",
-                                     headers={"Content-Type": "application/json"})
+    request = urllib.request.Request(
+        f"{uri}/api/2.0/mlflow/{path}",
+        data=json.dumps(body).encode(),
+        method="POST",
+        headers={"Content-Type": "application/json"},
+    )
     if credentials:
         token = base64.b64encode(f"{credentials['username']}:{credentials['password']}".encode()).decode()
         request.add_header("Authorization", f"Basic {token}")
@@ -47,11 +51,37 @@ def test_authenticated_server_refuses_anonymous_writes_and_keeps_its_password_pr
         client.log_metric(run_id, "eval/success", 0.5, step=0)
 
         assert post(uri, "runs/create", {"experiment_id": experiment_id}) == 401
-        assert post(uri, "runs/log-metric", {"run_id": run_id, "key": "eval/success", "value": 1.0, "timestamp": 0, "step": 1}) == 401
+        assert (
+            post(
+                uri,
+                "runs/log-metric",
+                {"run_id": run_id, "key": "eval/success", "value": 1.0, "timestamp": 0, "step": 1},
+            )
+            == 401
+        )
         wrong = {**credentials, "password": "not-the-password"}
-        assert post(uri, "runs/log-metric", {"run_id": run_id, "key": "eval/success", "value": 1.0, "timestamp": 0, "step": 1}, wrong) == 401
-        assert post(uri, "runs/log-metric", {"run_id": run_id, "key": "eval/success", "value": 1.0, "timestamp": 0, "step": 1}, credentials) == 200
-        assert sorted((m.step, m.value) for m in client.get_metric_history(run_id, "eval/success")) == [(0, 0.5), (1, 1.0)]
+        assert (
+            post(
+                uri,
+                "runs/log-metric",
+                {"run_id": run_id, "key": "eval/success", "value": 1.0, "timestamp": 0, "step": 1},
+                wrong,
+            )
+            == 401
+        )
+        assert (
+            post(
+                uri,
+                "runs/log-metric",
+                {"run_id": run_id, "key": "eval/success", "value": 1.0, "timestamp": 0, "step": 1},
+                credentials,
+            )
+            == 200
+        )
+        assert sorted((m.step, m.value) for m in client.get_metric_history(run_id, "eval/success")) == [
+            (0, 0.5),
+            (1, 1.0),
+        ]
     assert "MLFLOW_TRACKING_PASSWORD" not in os.environ  # restored after the server
     assert (server_dir / "basic_auth.db").stat().st_mode & 0o777 == 0o600  # the password's hash
     for path in server_dir.rglob("*"):

@@ -10,6 +10,7 @@ tests/test_arm_buttons.py (the arm presses each cap). The bands are wide enough 
 between machines, narrow enough that a change of button geometry, home pose, reset randomisation or actuator
 strength leaves them.
 """
+
 from pathlib import Path
 
 import pytest
@@ -20,7 +21,8 @@ from components.envs.arm_buttons.difficulty import buttons_reached, episode_stat
 
 # the world measured before the Chapter 6 code's details: the env block of experiment=previous_defaults
 PREVIOUS_WORLD = OmegaConf.to_container(
-    OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "experiment" / "previous_defaults.yaml").env)
+    OmegaConf.load(Path(__file__).resolve().parents[1] / "conf" / "experiment" / "previous_defaults.yaml").env
+)
 # per world: (do-nothing success band, random toggles per episode band, random episodes-with-a-toggle band)
 PINS = {
     "chapter6": ({}, (0.02, 0.15), (0.70, 1.20), (0.40, 0.70)),  # 0.0625, 0.925, 0.54 measured

@@ -3,11 +3,12 @@
 A movement is one policy call: n actions planned from its first state.  Episodes arrive as [N, T] steps
 and leave as [N * T/n] replay items of n steps each.
 """
+
 from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Iterable
+from collections.abc import Iterable
 
 import torch
 from tensordict import TensorDict
@@ -123,7 +124,9 @@ class TD3Options:
         if self.target_smoothing_noise == "truncated_normal":
             noise = truncated_normal(action.shape, self.target_smoothing_std, generator)
         else:
-            noise = normal(action.shape, self.target_smoothing_std, generator).clamp(-self.target_smoothing_clip, self.target_smoothing_clip)
+            noise = normal(action.shape, self.target_smoothing_std, generator).clamp(
+                -self.target_smoothing_clip, self.target_smoothing_clip
+            )
         action = action + noise
         return action.clamp(-1.0, 1.0) if self.clip_smoothed_action else action
 
@@ -134,7 +137,11 @@ class TD3Options:
         `mse` (Fujimoto et al. 2018, SB3): squared error averaged over the batch, summed over the two critics.
         Also returns mean Q for the logs."""
         if self.critic_loss == "huber":
-            loss = nn.functional.huber_loss(q, target.expand_as(q), reduction="none", delta=self.huber_delta).sum(-1).mean()
+            loss = (
+                nn.functional.huber_loss(q, target.expand_as(q), reduction="none", delta=self.huber_delta)
+                .sum(-1)
+                .mean()
+            )
         else:
             loss = (q - target).square().sum(-1).mean(-1).sum(0)
         return loss, q.detach().mean()
@@ -153,15 +160,19 @@ class TD3Options:
         return self.target_update == "every_step" or train_actor
 
 
-
 def learner_settings(keys: dict) -> tuple[TD3Options, UpdateSchedule]:
     """An agent factory's keys (conf/agent/td3.yaml, shared by td3 and htd3) as the TD3 options and the update schedule."""
     schedule_keys = {field.name for field in dataclasses.fields(UpdateSchedule)}
-    return (TD3Options(**{k: v for k, v in keys.items() if k not in schedule_keys}),
-            UpdateSchedule(**{k: v for k, v in keys.items() if k in schedule_keys}))
+    return (
+        TD3Options(**{k: v for k, v in keys.items() if k not in schedule_keys}),
+        UpdateSchedule(**{k: v for k, v in keys.items() if k in schedule_keys}),
+    )
+
 
 @torch.no_grad()
-def plan_movement(policy, exploration: BernoulliGaussianNoise, observation, goal, explore: bool) -> dict[str, torch.Tensor]:
+def plan_movement(
+    policy, exploration: BernoulliGaussianNoise, observation, goal, explore: bool
+) -> dict[str, torch.Tensor]:
     """One movement per env: [N, n, A] actions and z, plus the noise facts the targets need (eqs. 6.19, 6.23-6.24)."""
     x = inputs(observation, goal)
     if explore:
@@ -169,8 +180,15 @@ def plan_movement(policy, exploration: BernoulliGaussianNoise, observation, goal
     z = policy.high(x)
     pre_tanh = policy.pre_tanh(z)
     none = torch.zeros(x.shape[0], dtype=torch.bool)
-    return {"action": torch.tanh(pre_tanh), "z": z, "explored": none, "on_z": none, "on_actions": none,
-            "noise_norm": torch.zeros(x.shape[0], policy.n_actions), "pre_tanh": pre_tanh}
+    return {
+        "action": torch.tanh(pre_tanh),
+        "z": z,
+        "explored": none,
+        "on_z": none,
+        "on_actions": none,
+        "noise_norm": torch.zeros(x.shape[0], policy.n_actions),
+        "pre_tanh": pre_tanh,
+    }
 
 
 def plan_element(plan: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
@@ -188,8 +206,16 @@ def twin_min(critic: nn.Module, x: torch.Tensor) -> torch.Tensor:
 
 
 @torch.no_grad()
-def sequence_bootstrap(policy_target, critic_target, options: TD3Options, generator: torch.Generator,
-                       observation, goal, plan_observation, position) -> torch.Tensor:
+def sequence_bootstrap(
+    policy_target,
+    critic_target,
+    options: TD3Options,
+    generator: torch.Generator,
+    observation,
+    goal,
+    plan_observation,
+    position,
+) -> torch.Tensor:
     """min_j Q'_j(s, g, v') with v' = element `position` of pi'(plan_observation, g), smoothed (eqs. 6.16-6.17, 6.29-6.31)."""
     action = options.smoothed(plan_element(policy_target(inputs(plan_observation, goal)), position), generator)
     return twin_min(critic_target, inputs(observation, goal, action))
@@ -219,11 +245,19 @@ def sequence_items(episode: TensorDict, n: int, target_rule: CriticTarget, gamma
     plan_observation, position = next_plan_points(episode, n)
     lmbda = target_rule.lambdas(episode["explored"], episode["noise_norm"])
     fields = target_rule.item_fields(
-        episode["reward"], lmbda, gamma, bootstrap, episode["goal"],
-        observation=episode["next_observation"], plan_observation=plan_observation, position=position.expand(num_envs, -1),
+        episode["reward"],
+        lmbda,
+        gamma,
+        bootstrap,
+        episode["goal"],
+        observation=episode["next_observation"],
+        plan_observation=plan_observation,
+        position=position.expand(num_envs, -1),
     )
-    per_step = TensorDict({"observation": episode["observation"], "action": episode["action"], "goal": episode["goal"], **fields},
-                          batch_size=episode.batch_size)
+    per_step = TensorDict(
+        {"observation": episode["observation"], "action": episode["action"], "goal": episode["goal"], **fields},
+        batch_size=episode.batch_size,
+    )
     movements = per_step.reshape(-1, n)
     items = movements.exclude("goal")
     items.batch_size = movements.batch_size[:1]
@@ -260,8 +294,10 @@ class Checkpointed:
         return {"exploration_generator": self.exploration.generator, "smoothing_generator": self.smoothing_generator}
 
     def state_dict(self) -> dict:
-        return {**{name: getattr(self, name).state_dict() for name in self.MODULES},
-                **{name: g.get_state() for name, g in self._generators().items()}}
+        return {
+            **{name: getattr(self, name).state_dict() for name in self.MODULES},
+            **{name: g.get_state() for name, g in self._generators().items()},
+        }
 
     def load_state_dict(self, state: dict) -> None:
         for name in self.MODULES:
@@ -275,13 +311,22 @@ class Learner(Checkpointed):
     (platform/train.py reads `batch_size`, `schedule`, `update_every_steps`, `random_warmup_steps`, and calls
     `updates_due`, `trains_actor`, `act`, `make_items`, `update`)."""
 
-    def __init__(self, exploration: BernoulliGaussianNoise, target_rule: CriticTarget, n_actions: int,
-                 options: TD3Options, update_schedule: UpdateSchedule):
+    def __init__(
+        self,
+        exploration: BernoulliGaussianNoise,
+        target_rule: CriticTarget,
+        n_actions: int,
+        options: TD3Options,
+        update_schedule: UpdateSchedule,
+    ):
         self.exploration, self.target_rule, self.n_actions = exploration, target_rule, n_actions
         self.options, self.update_schedule = options, update_schedule
         self.gamma, self.tau = options.gamma, options.tau
         self.batch_size, self.schedule = update_schedule.batch_size, update_schedule.schedule
-        self.update_every_steps, self.random_warmup_steps = update_schedule.update_every_steps, update_schedule.random_warmup_steps
+        self.update_every_steps, self.random_warmup_steps = (
+            update_schedule.update_every_steps,
+            update_schedule.random_warmup_steps,
+        )
         self.updates_due, self.trains_actor = update_schedule.updates_due, update_schedule.trains_actor
         self.smoothing_generator = torch.Generator()
 
@@ -298,5 +343,7 @@ class Learner(Checkpointed):
 def check_policy_fits(policy, exploration: BernoulliGaussianNoise) -> None:
     """Noise on z (BN, H-TD3) needs a bottleneck z; a plain policy has none."""
     if policy.bottleneck is None and exploration.p_noise_on_z > 0:
-        raise ValueError(f"exploration.p_noise_on_z: {exploration.p_noise_on_z} puts noise on a bottleneck z, "
-                         "which a policy without one (network=plain, shallow) does not have")
+        raise ValueError(
+            f"exploration.p_noise_on_z: {exploration.p_noise_on_z} puts noise on a bottleneck z, "
+            "which a policy without one (network=plain, shallow) does not have"
+        )

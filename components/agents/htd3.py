@@ -10,6 +10,7 @@ Exploration is BN's: noise on z (std 0.2) or on the actions (std 0.5), one level
 Both levels learn from the same replay items (one per movement) in the same update steps, with the same TD3
 options (losses, smoothing, optimiser, target updates; `components.agents.common.TD3Options`).
 """
+
 from __future__ import annotations
 
 import copy
@@ -19,8 +20,18 @@ from tensordict import TensorDict
 from torch import nn
 
 from components.agents.common import (
-    Learner, TD3Options, UpdateSchedule, check_policy_fits, learner_settings, inputs, optimize, per_step_goal, sequence_bootstrap,
-    sequence_items, soft_update, twin_min,
+    Learner,
+    TD3Options,
+    UpdateSchedule,
+    check_policy_fits,
+    inputs,
+    learner_settings,
+    optimize,
+    per_step_goal,
+    sequence_bootstrap,
+    sequence_items,
+    soft_update,
+    twin_min,
 )
 from components.exploration import BernoulliGaussianNoise
 from components.registry import register
@@ -31,16 +42,33 @@ class HTD3Agent(Learner):
     """Two TD3s chained at z: own critics, target networks and optimisers per level; one policy network."""
 
     MODULES = (
-        "policy", "critic_low", "critic_high", "policy_target", "critic_low_target", "critic_high_target",
-        "policy_high_optimizer", "policy_low_optimizer", "critic_low_optimizer", "critic_high_optimizer",
+        "policy",
+        "critic_low",
+        "critic_high",
+        "policy_target",
+        "critic_low_target",
+        "critic_high_target",
+        "policy_high_optimizer",
+        "policy_low_optimizer",
+        "critic_low_optimizer",
+        "critic_high_optimizer",
     )
 
-    def __init__(self, networks: dict, exploration: BernoulliGaussianNoise, target_rule: CriticTarget, n_actions: int,
-                 options: TD3Options, update_schedule: UpdateSchedule):
+    def __init__(
+        self,
+        networks: dict,
+        exploration: BernoulliGaussianNoise,
+        target_rule: CriticTarget,
+        n_actions: int,
+        options: TD3Options,
+        update_schedule: UpdateSchedule,
+    ):
         super().__init__(exploration, target_rule, n_actions, options, update_schedule)
         self.policy: nn.Module = networks["policy"]  # .high is pi_theta_H, .low (via .decode) is pi_theta_L
         if self.policy.bottleneck is None:
-            raise ValueError("network.name: H-TD3 slices the policy at its bottleneck z, which this network does not have (use mlp)")
+            raise ValueError(
+                "network.name: H-TD3 slices the policy at its bottleneck z, which this network does not have (use mlp)"
+            )
         check_policy_fits(self.policy, exploration)
         self.critic_low: nn.Module = networks["critic"]
         self.critic_high: nn.Module = networks["make_critic"](self.policy.bottleneck)
@@ -52,7 +80,7 @@ class HTD3Agent(Learner):
         self.policy_low_optimizer = options.make_optimizer(self.policy.low.parameters(), networks["policy_lr"])
         self.critic_low_optimizer = options.make_optimizer(self.critic_low.parameters(), networks["critic_lr"])
         self.critic_high_optimizer = options.make_optimizer(self.critic_high.parameters(), networks["critic_lr"])
-        self.gamma_high = self.gamma ** n_actions  # gamma_H = gamma^n: one high-level step lasts n low-level steps
+        self.gamma_high = self.gamma**n_actions  # gamma_H = gamma^n: one high-level step lasts n low-level steps
 
     # -- critic targets -------------------------------------------------------------------------------
     def bootstrap_values(self, observation, goal, plan_observation, position) -> torch.Tensor:
@@ -61,8 +89,16 @@ class HTD3Agent(Learner):
         As in AS, the target action at an intermediate state is the element of the sequence planned from
         the movement's first state; at a movement boundary it is element 0 of a new plan.
         """
-        return sequence_bootstrap(self.policy_target, self.critic_low_target, self.options, self.smoothing_generator,
-                                  observation, goal, plan_observation, position)
+        return sequence_bootstrap(
+            self.policy_target,
+            self.critic_low_target,
+            self.options,
+            self.smoothing_generator,
+            observation,
+            goal,
+            plan_observation,
+            position,
+        )
 
     @torch.no_grad()
     def bootstrap_values_high(self, observation, goal) -> torch.Tensor:
@@ -92,11 +128,17 @@ class HTD3Agent(Learner):
         items = sequence_items(episode, n, self.target_rule, self.gamma, self.bootstrap_values)
         reward, alpha = self.high_level_steps(episode)
         high = self.target_rule.item_fields(
-            reward, self.target_rule.lambdas_from_alphas(alpha), self.gamma_high, self.bootstrap_values_high,
-            episode["goal"][:, ::n], observation=episode["next_observation"][:, n - 1::n],  # the state after each movement
+            reward,
+            self.target_rule.lambdas_from_alphas(alpha),
+            self.gamma_high,
+            self.bootstrap_values_high,
+            episode["goal"][:, ::n],
+            observation=episode["next_observation"][:, n - 1 :: n],  # the state after each movement
         )
         items["z"] = episode["z"][:, ::n].flatten(0, 1)
-        items["high"] = TensorDict({key: value.flatten(0, 1) for key, value in high.items()}, batch_size=items.batch_size)
+        items["high"] = TensorDict(
+            {key: value.flatten(0, 1) for key, value in high.items()}, batch_size=items.batch_size
+        )
         return items
 
     def critic_targets(self, batch: TensorDict) -> torch.Tensor:
@@ -110,7 +152,9 @@ class HTD3Agent(Learner):
     # -- updates ----------------------------------------------------------------------------------------
     def critic_loss(self, batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
         """Low level, eq. 6.28 (Huber or MSE): Q_L(s_i, g, v_i) over the n executed steps."""
-        q = self.critic_low(inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"]))  # [2, B, n]
+        q = self.critic_low(
+            inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"])
+        )  # [2, B, n]
         return self.options.critic_objective(q, self.critic_targets(batch))
 
     def critic_loss_high(self, batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
@@ -128,7 +172,9 @@ class HTD3Agent(Learner):
         """Minus eq. 6.34 with v = pi_L(z) (eq. 6.35) for the stored z, at the real intermediate states s_i
         (as eq. 6.18 for AS); z is data here, so the gradient reaches theta_L only."""
         plan = self.policy.decode(batch["z"])  # [B, n, A]
-        return self.options.actor_objective(self.critic_low(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan)))
+        return self.options.actor_objective(
+            self.critic_low(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
+        )
 
     def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
         """One TD3 step of each level, then the soft target updates of both if `agent.target_update` says so.
@@ -138,8 +184,12 @@ class HTD3Agent(Learner):
         optimize(self.critic_low_optimizer, critic_loss_low)
         critic_loss_high, mean_q_high = self.critic_loss_high(batch)
         optimize(self.critic_high_optimizer, critic_loss_high)
-        metrics = {"critic_loss_low": critic_loss_low.item(), "critic_loss_high": critic_loss_high.item(),
-                   "mean_q_low": mean_q_low.item(), "mean_q_high": mean_q_high.item()}
+        metrics = {
+            "critic_loss_low": critic_loss_low.item(),
+            "critic_loss_high": critic_loss_high.item(),
+            "mean_q_low": mean_q_low.item(),
+            "mean_q_high": mean_q_high.item(),
+        }
         if train_actor:
             actor_loss_high = self.actor_loss_high(batch)
             optimize(self.policy_high_optimizer, actor_loss_high)
@@ -148,16 +198,30 @@ class HTD3Agent(Learner):
             metrics.update(actor_loss_high=actor_loss_high.item(), actor_loss_low=actor_loss_low.item())
         if self.options.updates_targets(train_actor):
             self.soft_update_targets()
-        metrics.update({name: metrics[f"{name}_low"] for name in ("critic_loss", "mean_q", "actor_loss") if f"{name}_low" in metrics})
+        metrics.update(
+            {
+                name: metrics[f"{name}_low"]
+                for name in ("critic_loss", "mean_q", "actor_loss")
+                if f"{name}_low" in metrics
+            }
+        )
         return metrics
 
     def soft_update_targets(self) -> None:
         """Eqs. 6.8-6.10 for both levels."""
-        pairs = ((self.critic_low_target, self.critic_low), (self.critic_high_target, self.critic_high), (self.policy_target, self.policy))
+        pairs = (
+            (self.critic_low_target, self.critic_low),
+            (self.critic_high_target, self.critic_high),
+            (self.policy_target, self.policy),
+        )
         soft_update(pairs, self.tau)
 
 
-@register("agent", "htd3", "H-TD3: the BN policy sliced at z into two chained TD3s, critics Q_H(s, g, z) and Q_L(s_i, g, v_i) (6.4.5)")
+@register(
+    "agent",
+    "htd3",
+    "H-TD3: the BN policy sliced at z into two chained TD3s, critics Q_H(s, g, z) and Q_L(s_i, g, v_i) (6.4.5)",
+)
 def make_htd3(
     networks: dict,
     exploration: BernoulliGaussianNoise,

@@ -4,6 +4,7 @@ The pieces it is composed of live elsewhere: the networks (`components.networks`
 noise (`components.exploration`), the critic-target rule (`components.targets`), and the TD3 options, losses,
 soft updates and episode-to-items bookkeeping that H-TD3 shares (`components.agents.common`).
 """
+
 from __future__ import annotations
 
 import copy
@@ -13,8 +14,17 @@ from tensordict import TensorDict
 from torch import nn
 
 from components.agents.common import (
-    Learner, TD3Options, UpdateSchedule, check_policy_fits, learner_settings, inputs, optimize, per_step_goal, sequence_bootstrap,
-    sequence_items, soft_update,
+    Learner,
+    TD3Options,
+    UpdateSchedule,
+    check_policy_fits,
+    inputs,
+    learner_settings,
+    optimize,
+    per_step_goal,
+    sequence_bootstrap,
+    sequence_items,
+    soft_update,
 )
 from components.exploration import BernoulliGaussianNoise
 from components.registry import register
@@ -26,8 +36,15 @@ class TD3Agent(Learner):
 
     MODULES = ("policy", "critic", "policy_target", "critic_target", "policy_optimizer", "critic_optimizer")
 
-    def __init__(self, networks: dict, exploration: BernoulliGaussianNoise, target_rule: CriticTarget, n_actions: int,
-                 options: TD3Options, update_schedule: UpdateSchedule):
+    def __init__(
+        self,
+        networks: dict,
+        exploration: BernoulliGaussianNoise,
+        target_rule: CriticTarget,
+        n_actions: int,
+        options: TD3Options,
+        update_schedule: UpdateSchedule,
+    ):
         super().__init__(exploration, target_rule, n_actions, options, update_schedule)
         self.policy: nn.Module = networks["policy"]
         check_policy_fits(self.policy, exploration)
@@ -44,8 +61,16 @@ class TD3Agent(Learner):
         For AS, the target action at an intermediate state is the element of the sequence that the target
         policy plans from the movement's first state (eqs. 6.16-6.17); for n = 1 this is pi'(s, g).
         """
-        return sequence_bootstrap(self.policy_target, self.critic_target, self.options, self.smoothing_generator,
-                                  observation, goal, plan_observation, position)
+        return sequence_bootstrap(
+            self.policy_target,
+            self.critic_target,
+            self.options,
+            self.smoothing_generator,
+            observation,
+            goal,
+            plan_observation,
+            position,
+        )
 
     def make_items(self, episode: TensorDict) -> TensorDict:
         """Turn collected episodes [N, T] into replay items, one per movement ([N * T/n] items of n steps).
@@ -63,13 +88,17 @@ class TD3Agent(Learner):
     # -- updates ----------------------------------------------------------------------------------------
     def critic_loss(self, batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
         """Eq. 6.15 (Huber or MSE, `agent.critic_loss`): summed over the n steps of a movement."""
-        q = self.critic(inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"]))  # [2, B, n]
+        q = self.critic(
+            inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"])
+        )  # [2, B, n]
         return self.options.critic_objective(q, self.critic_targets(batch))
 
     def actor_loss(self, batch: TensorDict) -> torch.Tensor:
         """Minus eq. 6.18: the critics' value (both or Q1) of the n planned steps at the real states."""
         plan = self.policy(inputs(batch["observation"][:, 0], batch["goal"]))  # [B, n, A]
-        return self.options.actor_objective(self.critic(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan)))
+        return self.options.actor_objective(
+            self.critic(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
+        )
 
     def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
         """One critic step, an actor step if `train_actor`, then the soft target update if `agent.target_update` says so."""
@@ -89,7 +118,9 @@ class TD3Agent(Learner):
         soft_update(((self.critic_target, self.critic), (self.policy_target, self.policy)), self.tau)
 
 
-@register("agent", "td3", "TD3 family of Chapter 6: default (n=1), AS (n>1), BN (small bottleneck, noise on z or actions)")
+@register(
+    "agent", "td3", "TD3 family of Chapter 6: default (n=1), AS (n>1), BN (small bottleneck, noise on z or actions)"
+)
 def make_td3(
     networks: dict,
     exploration: BernoulliGaussianNoise,

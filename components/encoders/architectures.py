@@ -4,6 +4,7 @@
 - B (control): the same encoder, D reconstructs x = x_0 ⊕ ... ⊕ x_{n-1}; loss eq. 3.9.
 - C (section 3.3.4): predictors M_i: y_i -> ỹ_{\\i} trained first (eq. 3.19), then E, D autoencode ⊕_i ỹ_{\\i}.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -14,8 +15,8 @@ from components.registry import register
 @dataclasses.dataclass(frozen=True)
 class Architecture:
     name: str
-    reconstructs: str         # "input": the autoencoder's own input (A, C); "sources": x (B)
-    cross_modal: bool         # the input is the cross-modality predictions ⊕_i ỹ_{\i} (C)
+    reconstructs: str  # "input": the autoencoder's own input (A, C); "sources": x (B)
+    cross_modal: bool  # the input is the cross-modality predictions ⊕_i ỹ_{\i} (C)
 
 
 @register("encoder_arch", "A", "Fig. 3.1A: jointly autoencode the views y (eq. 3.7)")

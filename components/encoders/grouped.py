@@ -6,6 +6,7 @@ each one's loss depends on its own parameters only and Adam is element-wise, so 
 is G independent trainings. A member with a smaller input or output than the group's padded width has zero
 weights there, zero inputs and no loss on those outputs, so it computes exactly the network of its own size.
 """
+
 from __future__ import annotations
 
 import math
@@ -37,8 +38,15 @@ class GroupedMLP(torch.nn.Module):
     its own generator and zero-padded to the group's widths: its padded inputs must be zero and its padded
     outputs carry no loss (see `size_mask`), so the padding never gets a gradient and stays zero."""
 
-    def __init__(self, in_dim: int, out_dim: int, generators: Sequence[torch.Generator],
-                 in_sizes: Sequence[int] | None = None, out_sizes: Sequence[int] | None = None, hidden: int = HIDDEN):
+    def __init__(
+        self,
+        in_dim: int,
+        out_dim: int,
+        generators: Sequence[torch.Generator],
+        in_sizes: Sequence[int] | None = None,
+        out_sizes: Sequence[int] | None = None,
+        hidden: int = HIDDEN,
+    ):
         super().__init__()
         in_sizes = list(in_sizes or [in_dim] * len(generators))
         out_sizes = list(out_sizes or [out_dim] * len(generators))

@@ -9,6 +9,7 @@ through the right arm's joints.
 The arm is the arm-and-buttons world's (components/envs/arm_buttons/model.py), built twice with explicit
 parameters (the iiwa 14 values) and attached under the prefixes `left/` and `right/`.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -28,11 +29,19 @@ from components.envs.arm_buttons.model import WorldSpec, _add_arm  # noqa: E402
 from components.registry import register  # noqa: E402
 
 # The iiwa 14 arm, stated here rather than taken from WorldSpec's defaults (which belong to Chapter 6's world).
-ARM = dict(link_lengths=(0.36, 0.42, 0.40, 0.126), tool_length=0.10, tool_radius=0.04,
-           link_radii=(0.07, 0.07, 0.065, 0.065, 0.06, 0.055, 0.045), link_masses=(5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2),
-           joint_range=(170, 120, 170, 120, 170, 120, 175), velocity_limit=(85, 85, 100, 75, 130, 135, 135),
-           torque_limit=(320, 320, 176, 176, 110, 40, 40), kv=(86, 86, 40, 54, 19, 6.8, 6.8),
-           armature=(0.8, 0.8, 0.4, 0.4, 0.2, 0.1, 0.1), gravity_compensation=True)
+ARM = dict(
+    link_lengths=(0.36, 0.42, 0.40, 0.126),
+    tool_length=0.10,
+    tool_radius=0.04,
+    link_radii=(0.07, 0.07, 0.065, 0.065, 0.06, 0.055, 0.045),
+    link_masses=(5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2),
+    joint_range=(170, 120, 170, 120, 170, 120, 175),
+    velocity_limit=(85, 85, 100, 75, 130, 135, 135),
+    torque_limit=(320, 320, 176, 176, 110, 40, 40),
+    kv=(86, 86, 40, 54, 19, 6.8, 6.8),
+    armature=(0.8, 0.8, 0.4, 0.4, 0.2, 0.1, 0.1),
+    gravity_compensation=True,
+)
 SIDES = ("left", "right")
 HEIGHT, WIDTH = 32, 64  # section 3.3.6
 
@@ -43,7 +52,9 @@ def two_arms(separation: float) -> mujoco.MjModel:
     scene.compiler.angle = "radian"
     scene.worldbody.add("light", pos=(0, 0, 3), dir=(0, 0, -1), diffuse=(0.9, 0.9, 0.9))
     scene.worldbody.add("geom", name="floor", type="plane", size=(3, 3, 0.1), rgba=(0.3, 0.35, 0.4, 1))
-    scene.worldbody.add("camera", name="front", pos=(3.4, 0, 0.8), xyaxes=(0, 1, 0, -0.12, 0, 1), fovy=40)  # image right = +y
+    scene.worldbody.add(
+        "camera", name="front", pos=(3.4, 0, 0.8), xyaxes=(0, 1, 0, -0.12, 0, 1), fovy=40
+    )  # image right = +y
     spec = WorldSpec(**ARM)
     for side, y in zip(SIDES, (-separation / 2, separation / 2)):
         arm = mjcf.RootElement(model=side)
@@ -55,17 +66,20 @@ def two_arms(separation: float) -> mujoco.MjModel:
 @dataclasses.dataclass(frozen=True)
 class RealisticSpec:
     """The dataset's generation parameters; its cache file is named after them."""
+
     size: int
     test_size: int
     seed: int
     separation: float
-    pose_fraction: float      # joint positions uniform in this fraction of each joint's range
+    pose_fraction: float  # joint positions uniform in this fraction of each joint's range
     cache_dir: str
 
     @property
     def name(self) -> str:
-        return (f"two_arms_n{self.size}_test{self.test_size}_seed{self.seed}_sep{self.separation:g}"
-                f"_pose{self.pose_fraction:g}_{HEIGHT}x{WIDTH}")
+        return (
+            f"two_arms_n{self.size}_test{self.test_size}_seed{self.seed}_sep{self.separation:g}"
+            f"_pose{self.pose_fraction:g}_{HEIGHT}x{WIDTH}"
+        )
 
     def load(self) -> RealisticData:
         return RealisticData.load_or_generate(self)
@@ -76,14 +90,20 @@ TARGETS = ("pos_l", "vel_l", "ee_l", "pos_r", "vel_r", "ee_r")  # section 3.3.8'
 
 @dataclasses.dataclass
 class RealisticData:
-    frames: torch.Tensor        # (N, 3, 32, 64) in [-1, 1]
-    proprio: torch.Tensor       # (N, 14): right arm's positions and velocities, z-scored
-    targets: torch.Tensor       # (N, 34): TARGETS concatenated, z-scored
+    frames: torch.Tensor  # (N, 3, 32, 64) in [-1, 1]
+    proprio: torch.Tensor  # (N, 14): right arm's positions and velocities, z-scored
+    targets: torch.Tensor  # (N, 34): TARGETS concatenated, z-scored
     test_size: int
     seconds_per_frame: float
 
-    SLICES = {"pos_l": slice(0, 7), "vel_l": slice(7, 14), "ee_l": slice(14, 17),
-              "pos_r": slice(17, 24), "vel_r": slice(24, 31), "ee_r": slice(31, 34)}
+    SLICES = {
+        "pos_l": slice(0, 7),
+        "vel_l": slice(7, 14),
+        "ee_l": slice(14, 17),
+        "pos_r": slice(17, 24),
+        "vel_r": slice(24, 31),
+        "ee_r": slice(31, 34),
+    }
 
     def split(self, part: str) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         cut = slice(0, -self.test_size) if part == "train" else slice(-self.test_size, None)
@@ -97,11 +117,18 @@ class RealisticData:
         with np.load(path) as f:
             meta = json.loads(str(f["meta"]))
             frames = torch.from_numpy(f["frames"]).permute(0, 3, 1, 2).float() / 127.5 - 1.0
-            state = {key: torch.from_numpy(f[key]).float() for key in ("pos_l", "vel_l", "ee_l", "pos_r", "vel_r", "ee_r")}
+            state = {
+                key: torch.from_numpy(f[key]).float() for key in ("pos_l", "vel_l", "ee_l", "pos_r", "vel_r", "ee_r")
+            }
         train = slice(0, -spec.test_size)
         z = {k: (v - v[train].mean(0)) / v[train].std(0).clamp_min(1e-6) for k, v in state.items()}
-        return cls(frames, torch.cat([z["pos_r"], z["vel_r"]], dim=1), torch.cat([z[k] for k in TARGETS], dim=1),
-                   spec.test_size, meta["seconds_per_frame"])
+        return cls(
+            frames,
+            torch.cat([z["pos_r"], z["vel_r"]], dim=1),
+            torch.cat([z[k] for k in TARGETS], dim=1),
+            spec.test_size,
+            meta["seconds_per_frame"],
+        )
 
 
 def generate(spec: RealisticSpec, path: Path) -> None:
@@ -111,13 +138,18 @@ def generate(spec: RealisticSpec, path: Path) -> None:
     data = mujoco.MjData(model)
     rng = np.random.default_rng(spec.seed)
     renderer = mujoco.Renderer(model, HEIGHT, WIDTH)
-    joints = {side: [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{side}/j{j + 1}") for j in range(7)] for side in SIDES}
+    joints = {
+        side: [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{side}/j{j + 1}") for j in range(7)]
+        for side in SIDES
+    }
     tips = {side: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{side}/tool_tip") for side in SIDES}
     limits = np.radians(np.asarray(ARM["joint_range"], float)) * spec.pose_fraction
     vmax = np.radians(np.asarray(ARM["velocity_limit"], float))
     total = spec.size + spec.test_size
     frames = np.zeros((total, HEIGHT, WIDTH, 3), np.uint8)
-    record = {f"{k}_{s[0]}": np.zeros((total, 3 if k == "ee" else 7), np.float32) for k in ("pos", "vel", "ee") for s in SIDES}
+    record = {
+        f"{k}_{s[0]}": np.zeros((total, 3 if k == "ee" else 7), np.float32) for k in ("pos", "vel", "ee") for s in SIDES
+    }
     render_seconds = 0.0
     for i in range(total):
         for side in SIDES:
@@ -141,8 +173,14 @@ def generate(spec: RealisticSpec, path: Path) -> None:
 
 
 @register("encoder_data", "two_arms", "sections 3.3.6-3.3.8: frames of two arms and the right arm's proprioception")
-def two_arms_data(size: int = 20000, test_size: int = 2000, seed: int = 0, separation: float = 1.2,
-                  pose_fraction: float = 0.5, cache_dir: str = "data/encoders") -> RealisticSpec:
+def two_arms_data(
+    size: int = 20000,
+    test_size: int = 2000,
+    seed: int = 0,
+    separation: float = 1.2,
+    pose_fraction: float = 0.5,
+    cache_dir: str = "data/encoders",
+) -> RealisticSpec:
     if size < 1 or test_size < 2:
         raise ValueError(f"encoders_data.size: expected size >= 1 and test_size >= 2, got {size}, {test_size}")
     if not 0 < pose_fraction <= 1:

@@ -5,6 +5,7 @@ modality i sees x_i = x_{e,i} ⊕ x_m. Views (eq. 3.3): y_i = (C(x_i; θ_{C,i}) 
 3-layer MLP (200, 200 ReLU, linear d_y), d_y = k (d_m + d_e) (eq. 3.4), and μ_i, σ_i per-component constants
 estimated on a large sample so that every component of y_i has mean 0 and variance 1.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -21,6 +22,7 @@ DATA_STREAM, TRAIN_STREAM, TEST_STREAM, STATS_STREAM = 0, 1, 2, 3  # independent
 @dataclasses.dataclass(frozen=True)
 class SyntheticSpec:
     """The data of one experiment, before a seed picks its random networks C and its samples."""
+
     n: int
     d_m: int
     d_e: int
@@ -49,6 +51,7 @@ class SyntheticSpec:
 @dataclasses.dataclass
 class Split:
     """One sample set: the sources and their views. x_e is (N, n, d_e); y is y_0 ⊕ ... ⊕ y_{n-1}, (N, n d_y)."""
+
     x_m: torch.Tensor
     x_e: torch.Tensor
     y: torch.Tensor
@@ -65,7 +68,9 @@ class SyntheticData:
 
     def __init__(self, spec: SyntheticSpec, seed: int):
         self.spec, self.seed = spec, seed
-        self.construction = GroupedMLP(spec.d_x, spec.d_y, [member_generator(seed, DATA_STREAM, i) for i in range(spec.n)])
+        self.construction = GroupedMLP(
+            spec.d_x, spec.d_y, [member_generator(seed, DATA_STREAM, i) for i in range(spec.n)]
+        )
         self.construction.requires_grad_(False)
         stats = self._sources(spec.stats_size, STATS_STREAM)
         raw = self._construct(*stats)
@@ -83,7 +88,9 @@ class SyntheticData:
         """C(x_i; θ_{C,i}) for every modality: (n, N, d_y)."""
         x_i = torch.cat([x_e.transpose(0, 1), x_m.expand(self.spec.n, *x_m.shape)], dim=2)
         with torch.no_grad():
-            return torch.cat([self.construction(x_i[:, start:start + 8192]) for start in range(0, x_m.shape[0], 8192)], dim=1)
+            return torch.cat(
+                [self.construction(x_i[:, start : start + 8192]) for start in range(0, x_m.shape[0], 8192)], dim=1
+            )
 
     def views(self, x_m: torch.Tensor, x_e: torch.Tensor) -> torch.Tensor:
         """Eq. 3.3 for every modality: (n, N, d_y)."""
@@ -102,10 +109,24 @@ def _sample(spec: SyntheticSpec, seed: int) -> SyntheticData:
 
 
 @register("encoder_data", "synthetic", "section 3.3.1: shared and exclusive Gaussian sources seen through random MLPs")
-def synthetic(n: int = 2, d_m: int = 4, d_e: int = 4, k: int = 10, train_size: int = 20000, test_size: int = 5000,
-              stats_size: int = 100000) -> SyntheticSpec:
-    for key, value, low in (("n", n, 2), ("d_m", d_m, 1), ("d_e", d_e, 1), ("k", k, 1), ("train_size", train_size, 1),
-                            ("test_size", test_size, 2), ("stats_size", stats_size, 2)):
+def synthetic(
+    n: int = 2,
+    d_m: int = 4,
+    d_e: int = 4,
+    k: int = 10,
+    train_size: int = 20000,
+    test_size: int = 5000,
+    stats_size: int = 100000,
+) -> SyntheticSpec:
+    for key, value, low in (
+        ("n", n, 2),
+        ("d_m", d_m, 1),
+        ("d_e", d_e, 1),
+        ("k", k, 1),
+        ("train_size", train_size, 1),
+        ("test_size", test_size, 2),
+        ("stats_size", stats_size, 2),
+    ):
         if value < low:
             raise ValueError(f"encoders_data.{key}: expected an int >= {low}, got {value}")
     return SyntheticSpec(n, d_m, d_e, k, train_size, test_size, stats_size)

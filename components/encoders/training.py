@@ -8,6 +8,7 @@ train at once (components/encoders/grouped.py): the measured speed-up is in benc
 
 M_i does not depend on d_z, so the members of one seed share its predictors (trained once per seed).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -26,6 +27,7 @@ PREDICTOR, ENCODER, READOUT = 1, 2, 3  # network ids in a member's random stream
 @dataclasses.dataclass(frozen=True)
 class Schedule:
     """Section 3.3.5: Adam at `lr`, `batches` batches of `batch_size` for each network."""
+
     batches: int
     batch_size: int
     lr: float
@@ -64,17 +66,29 @@ def _gather(data: torch.Tensor, owners: torch.Tensor, rows: torch.Tensor) -> tor
     return data[owners[:, None], rows]
 
 
-def fit(model_params, forward, inputs: torch.Tensor, targets: torch.Tensor, owners: torch.Tensor,
-        generators: Sequence[torch.Generator], schedule: Schedule, sizes: Sequence[int] | None = None,
-        target_owners: torch.Tensor | None = None) -> None:
+def fit(
+    model_params,
+    forward,
+    inputs: torch.Tensor,
+    targets: torch.Tensor,
+    owners: torch.Tensor,
+    generators: Sequence[torch.Generator],
+    schedule: Schedule,
+    sizes: Sequence[int] | None = None,
+    target_owners: torch.Tensor | None = None,
+) -> None:
     """Train one group of networks: member g sees rows of inputs[owners[g]] and of targets[target_owners[g]]
     (default: owners), drawn from its own generator, so its batches do not depend on the group it is in."""
     target_owners = owners if target_owners is None else target_owners
     size = inputs.shape[1]
-    rows = torch.stack([torch.randint(size, (schedule.batches, schedule.batch_size), generator=g) for g in generators], dim=1)
+    rows = torch.stack(
+        [torch.randint(size, (schedule.batches, schedule.batch_size), generator=g) for g in generators], dim=1
+    )
     optimiser = torch.optim.Adam(model_params, lr=schedule.lr)
     for step in range(schedule.batches):
-        loss = batch_loss(forward(_gather(inputs, owners, rows[step])), _gather(targets, target_owners, rows[step]), sizes)
+        loss = batch_loss(
+            forward(_gather(inputs, owners, rows[step])), _gather(targets, target_owners, rows[step]), sizes
+        )
         optimiser.zero_grad(set_to_none=True)
         loss.backward()
         optimiser.step()
@@ -82,10 +96,12 @@ def fit(model_params, forward, inputs: torch.Tensor, targets: torch.Tensor, owne
 
 def _apply(network, x: torch.Tensor, chunk: int = 4096) -> torch.Tensor:
     with torch.no_grad():
-        return torch.cat([network(x[:, i:i + chunk]) for i in range(0, x.shape[1], chunk)], dim=1)
+        return torch.cat([network(x[:, i : i + chunk]) for i in range(0, x.shape[1], chunk)], dim=1)
 
 
-def cross_modality_predictions(datasets: Sequence[SyntheticData], spec: SyntheticSpec, schedule: Schedule) -> tuple[torch.Tensor, torch.Tensor]:
+def cross_modality_predictions(
+    datasets: Sequence[SyntheticData], spec: SyntheticSpec, schedule: Schedule
+) -> tuple[torch.Tensor, torch.Tensor]:
     """Architecture C's input ⊕_i ỹ_{\\i} for each seed's train and test sets, (S, N, n (n-1) d_y), after training
     M_i: y_i -> y_{\\i} (eq. 3.19) for every seed and modality i in one group."""
     n, d_y = spec.n, spec.d_y
@@ -100,8 +116,15 @@ def cross_modality_predictions(datasets: Sequence[SyntheticData], spec: Syntheti
 
     train_in, train_out = per_modality("train")
     predictors = GroupedMLP(d_y, (n - 1) * d_y, [member_generator(datasets[s].seed, PREDICTOR, i) for s, i in members])
-    fit(predictors.parameters(), predictors, train_in, train_out, owners,
-        [member_generator(datasets[s].seed, PREDICTOR, i, 1) for s, i in members], schedule)
+    fit(
+        predictors.parameters(),
+        predictors,
+        train_in,
+        train_out,
+        owners,
+        [member_generator(datasets[s].seed, PREDICTOR, i, 1) for s, i in members],
+        schedule,
+    )
     test_in, _ = per_modality("test")
 
     def predicted(inputs: torch.Tensor) -> torch.Tensor:
@@ -111,8 +134,14 @@ def cross_modality_predictions(datasets: Sequence[SyntheticData], spec: Syntheti
     return predicted(train_in), predicted(test_in)
 
 
-def train_and_read_out(spec: SyntheticSpec, architecture: Architecture, seeds: Sequence[int], d_zs: Sequence[int],
-                       schedule: Schedule, members: Sequence[tuple[int, int]] | None = None) -> dict[tuple[int, int], dict[str, float]]:
+def train_and_read_out(
+    spec: SyntheticSpec,
+    architecture: Architecture,
+    seeds: Sequence[int],
+    d_zs: Sequence[int],
+    schedule: Schedule,
+    members: Sequence[tuple[int, int]] | None = None,
+) -> dict[tuple[int, int], dict[str, float]]:
     """r_m, r_e (and each r_{e,i}, and the autoencoder's test reconstruction loss) for every (seed, d_z) member.
 
     `members` restricts the group to some (seed, d_z) pairs (the speed benchmark trains them one at a time)."""
@@ -130,20 +159,31 @@ def train_and_read_out(spec: SyntheticSpec, architecture: Architecture, seeds: S
     target_train = ae_train if architecture.reconstructs == "input" else torch.stack([d.train.x for d in datasets])
     target_test = ae_test if architecture.reconstructs == "input" else torch.stack([d.test.x for d in datasets])
 
-    encoder = GroupedMLP(ae_train.shape[-1], width, [member_generator(s, d_z, ENCODER, 0) for s, d_z in members], out_sizes=sizes)
-    decoder = GroupedMLP(width, target_train.shape[-1], [member_generator(s, d_z, ENCODER, 1) for s, d_z in members], in_sizes=sizes)
+    encoder = GroupedMLP(
+        ae_train.shape[-1], width, [member_generator(s, d_z, ENCODER, 0) for s, d_z in members], out_sizes=sizes
+    )
+    decoder = GroupedMLP(
+        width, target_train.shape[-1], [member_generator(s, d_z, ENCODER, 1) for s, d_z in members], in_sizes=sizes
+    )
     mask = size_mask(sizes, width)
 
     def autoencode(u: torch.Tensor) -> torch.Tensor:
         return decoder(encoder(u) * mask)
 
-    fit([*encoder.parameters(), *decoder.parameters()], autoencode, ae_train, target_train, owners,
-        [member_generator(s, d_z, ENCODER, 2) for s, d_z in members], schedule)
+    fit(
+        [*encoder.parameters(), *decoder.parameters()],
+        autoencode,
+        ae_train,
+        target_train,
+        owners,
+        [member_generator(s, d_z, ENCODER, 2) for s, d_z in members],
+        schedule,
+    )
     test_inputs, test_targets = ae_test[owners], target_test[owners]
     reconstruction = readout_error(_apply(autoencode, test_inputs), test_targets)
 
     # Readouts (eqs. 3.10-3.13) on the frozen codes: R_m, then R_{e,i} for each i, each a member of its own.
-    codes_train = _apply(lambda u: encoder(u) * mask, ae_train[owners])     # (G, N, width)
+    codes_train = _apply(lambda u: encoder(u) * mask, ae_train[owners])  # (G, N, width)
     codes_test = _apply(lambda u: encoder(u) * mask, test_inputs)
     n, g = spec.n, len(members)
     out_width = max(spec.d_m, spec.d_e)
@@ -151,26 +191,48 @@ def train_and_read_out(spec: SyntheticSpec, architecture: Architecture, seeds: S
     def sources(split: str) -> torch.Tensor:
         """(1 + n, G, N, out_width): x_m, then each x_{e,i}, zero-padded, for every member."""
         pad = lambda t: torch.nn.functional.pad(t, (0, out_width - t.shape[-1]))  # noqa: E731
-        per_seed = torch.stack([torch.stack([pad(getattr(d, split).x_m), *(pad(getattr(d, split).x_e[:, i]) for i in range(n))])
-                                for d in datasets], dim=1)  # (1 + n, S, N, out_width)
+        per_seed = torch.stack(
+            [
+                torch.stack([pad(getattr(d, split).x_m), *(pad(getattr(d, split).x_e[:, i]) for i in range(n))])
+                for d in datasets
+            ],
+            dim=1,
+        )  # (1 + n, S, N, out_width)
         return per_seed[:, owners]
 
     readout_members = [(r, j) for r in range(1 + n) for j in range(g)]
     readout_sizes = [spec.d_m if r == 0 else spec.d_e for r, _ in readout_members]
-    readouts = GroupedMLP(width, out_width, [member_generator(*members[j], READOUT, r, 0) for r, j in readout_members],
-                          in_sizes=[sizes[j] for _, j in readout_members], out_sizes=readout_sizes)
+    readouts = GroupedMLP(
+        width,
+        out_width,
+        [member_generator(*members[j], READOUT, r, 0) for r, j in readout_members],
+        in_sizes=[sizes[j] for _, j in readout_members],
+        out_sizes=readout_sizes,
+    )
     train_targets = sources("train").reshape((1 + n) * g, -1, out_width)
-    fit(readouts.parameters(), readouts, codes_train, train_targets, torch.tensor([j for _, j in readout_members]),
-        [member_generator(*members[j], READOUT, r, 1) for r, j in readout_members], schedule, readout_sizes,
-        target_owners=torch.arange((1 + n) * g))
+    fit(
+        readouts.parameters(),
+        readouts,
+        codes_train,
+        train_targets,
+        torch.tensor([j for _, j in readout_members]),
+        [member_generator(*members[j], READOUT, r, 1) for r, j in readout_members],
+        schedule,
+        readout_sizes,
+        target_owners=torch.arange((1 + n) * g),
+    )
 
     test_codes = codes_test.repeat(1 + n, 1, 1)
     predictions = _apply(readouts, test_codes).reshape(1 + n, g, -1, out_width)
     truth = sources("test")
-    r_m = readout_error(predictions[0, ..., :spec.d_m], truth[0, ..., :spec.d_m])
-    r_e_i = readout_error(predictions[1:, ..., :spec.d_e], truth[1:, ..., :spec.d_e])  # (n, G)
+    r_m = readout_error(predictions[0, ..., : spec.d_m], truth[0, ..., : spec.d_m])
+    r_e_i = readout_error(predictions[1:, ..., : spec.d_e], truth[1:, ..., : spec.d_e])  # (n, G)
     results = {}
     for j, member in enumerate(members):
-        results[member] = {"r_m": float(r_m[j]), "r_e": float(r_e_i[:, j].mean()), "reconstruction": float(reconstruction[j]),
-                           **{f"r_e_{i}": float(r_e_i[i, j]) for i in range(n)}}
+        results[member] = {
+            "r_m": float(r_m[j]),
+            "r_e": float(r_e_i[:, j].mean()),
+            "reconstruction": float(reconstruction[j]),
+            **{f"r_e_{i}": float(r_e_i[i, j]) for i in range(n)},
+        }
     return results

@@ -1,2 +1,3 @@
 """Environments: the thesis's arm-and-buttons world and the dm_control suite."""
+
 from components.envs import arm_buttons, dmc  # noqa: F401  (registration happens at import)

@@ -14,6 +14,7 @@ overhead. Measured on 2 shared CPU cores, N=8, batched steps/s sequential vs 2 t
 point_mass-easy 840 vs 420, cheetah-run 1120 vs 830. `num_threads > 0` enables a pool anyway, for
 heavier models or more cores.
 """
+
 from __future__ import annotations
 
 import os
@@ -74,8 +75,10 @@ class DMCBatchEnv(EnvBase):
         task_limit = int(env0._step_limit) // action_repeat
         self.episode_steps = task_limit if episode_steps is None else int(episode_steps)
         if not 1 <= self.episode_steps <= task_limit:
-            raise ValueError(f"episode_steps must be in [1, {task_limit}] for {task} "
-                             f"with action_repeat={action_repeat}, got {episode_steps}")
+            raise ValueError(
+                f"episode_steps must be in [1, {task_limit}] for {task} "
+                f"with action_repeat={action_repeat}, got {episode_steps}"
+            )
         self.control_period = env0.control_timestep() * action_repeat
 
         self._obs_keys = list(env0.observation_spec())  # fixed (dm_control's OrderedDict) order
@@ -149,8 +152,10 @@ class DMCBatchEnv(EnvBase):
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDict:
         if tensordict is not None and "_reset" in tensordict.keys():
             if not tensordict["_reset"].all():
-                raise RuntimeError("DMCBatchEnv supports full resets only (all worlds share one episode "
-                                   "clock); got a partial '_reset' mask")
+                raise RuntimeError(
+                    "DMCBatchEnv supports full resets only (all worlds share one episode "
+                    "clock); got a partial '_reset' mask"
+                )
         self._t = 0
         self._map(self._reset_world, range(self.num_envs))
         return self._output(reward=False)
@@ -196,7 +201,11 @@ class DMCBatchEnv(EnvBase):
 
 
 @register("env", "dmc", "dm_control suite task (env.task=domain-task, e.g. cheetah-run), N worlds batched")
-def make_dmc(task: str = "cheetah-run", num_envs: int = 40, seed: int = 0, action_repeat: int = 1,
-             episode_steps: int | None = None) -> DMCBatchEnv:
-    return DMCBatchEnv(task, num_envs=num_envs, seed=seed, action_repeat=action_repeat,
-                       episode_steps=episode_steps)
+def make_dmc(
+    task: str = "cheetah-run",
+    num_envs: int = 40,
+    seed: int = 0,
+    action_repeat: int = 1,
+    episode_steps: int | None = None,
+) -> DMCBatchEnv:
+    return DMCBatchEnv(task, num_envs=num_envs, seed=seed, action_repeat=action_repeat, episode_steps=episode_steps)

@@ -9,6 +9,7 @@ and sweep files (`family: <name>` in the file). A family is a module with
 
 Adding a family is one module and one line here.
 """
+
 from __future__ import annotations
 
 import importlib

@@ -13,6 +13,7 @@ A sweep file (`family: encoders`) lists `architectures`, `panels` (a label and t
 configuration), `d_z`, `repetitions`, `budget` (an encoders_training choice), optional `overrides` for every
 job, and `findings` (below).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -20,15 +21,14 @@ import json
 import sys
 import time
 from pathlib import Path
+from platform import tracking
+from platform.build import ConfigError, build
 
 import numpy as np
 import torch
 from hydra import compose, initialize_config_dir
 from hydra.errors import ConfigCompositionException
 from omegaconf import DictConfig, OmegaConf
-
-from platform import tracking
-from platform.build import ConfigError, build
 
 CONFIG_NAME = "encoders"
 CONFIG_DIR = str(Path(__file__).resolve().parents[2] / "conf")
@@ -86,10 +86,19 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     data = cfg.encoders_data
     label = f"n{data.n}-dm{data.d_m}-de{data.d_e}" if data.name == "synthetic" else data.name
     tracker = tracking.RunTracker(
-        tracking_uri=cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()), experiment=cfg.tracking.experiment,
-        run_dir=run_dir, run_key=key, run_name=f"{architecture.name}-{label}",
-        tags={"family": "encoders", "arch": architecture.name, "budget": str(cfg.encoders_training.batches), **(extra_tags or {})},
-        params=tracking.flatten_config(resolved))
+        tracking_uri=cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()),
+        experiment=cfg.tracking.experiment,
+        run_dir=run_dir,
+        run_key=key,
+        run_name=f"{architecture.name}-{label}",
+        tags={
+            "family": "encoders",
+            "arch": architecture.name,
+            "budget": str(cfg.encoders_training.batches),
+            **(extra_tags or {}),
+        },
+        params=tracking.flatten_config(resolved),
+    )
     with tracker:  # starts the MLflow run, or resumes the one a killed job left
         (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
         started = time.perf_counter()
@@ -101,13 +110,17 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
             metrics = {f"{name}/seed{s}": r[name] for s, r in per_seed.items() for name in names}
             metrics |= {name: float(np.mean([r[name] for r in per_seed.values()])) for name in names}
             tracker.log_metrics(metrics, step=d_z)
-        summary = {"run_key": key, "mlflow_run_id": tracker.run_id, "wall_s": wall, "d_min": getattr(spec, "d_min", None),
-                   "results": {f"{s},{d_z}": r for (s, d_z), r in results.items()}}
+        summary = {
+            "run_key": key,
+            "mlflow_run_id": tracker.run_id,
+            "wall_s": wall,
+            "d_min": getattr(spec, "d_min", None),
+            "results": {f"{s},{d_z}": r for (s, d_z), r in results.items()},
+        }
         tracker.set_tags({"wall_s": f"{wall:.1f}"})
         (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
         tracker.log_artifact(run_dir / FINISHED)
-    print(f"run {key}: {architecture.name} {label}, {len(d_zs)} d_z x {cfg.repetitions} "
-          f"repetitions in {wall:.0f} s")
+    print(f"run {key}: {architecture.name} {label}, {len(d_zs)} d_z x {cfg.repetitions} repetitions in {wall:.0f} s")
     return summary
 
 
@@ -148,9 +161,18 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     d_z = "[" + ",".join(str(int(d)) for d in sweep["d_z"]) + "]"
     for panel in sweep["panels"]:
         for arch in sweep["architectures"]:
-            cfg = compose_job([f"encoders_training={sweep['budget']}", f"encoders_arch={arch}", *panel["overrides"],
-                               f"d_z={d_z}", f"repetitions={sweep['repetitions']}", *sweep.get("overrides", []), *overrides,
-                               f"tracking.experiment={sweep['name']}"])
+            cfg = compose_job(
+                [
+                    f"encoders_training={sweep['budget']}",
+                    f"encoders_arch={arch}",
+                    *panel["overrides"],
+                    f"d_z={d_z}",
+                    f"repetitions={sweep['repetitions']}",
+                    *sweep.get("overrides", []),
+                    *overrides,
+                    f"tracking.experiment={sweep['name']}",
+                ]
+            )
             try:
                 components(cfg)
             except ConfigError as error:
@@ -176,9 +198,15 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
     first = jobs[0].cfg
     uri = first.tracking.uri or tracking.default_tracking_uri(Path.cwd())
     sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
-    parent = tracking.RunTracker(uri, sweep["name"], sweep_dir / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
-                                 {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"},
-                                 {"sweep.overrides": " ".join(overrides)})
+    parent = tracking.RunTracker(
+        uri,
+        sweep["name"],
+        sweep_dir / "_sweep",
+        f"sweep:{sweep['name']}",
+        sweep["name"],
+        {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"},
+        {"sweep.overrides": " ".join(overrides)},
+    )
     codes, started = [], time.perf_counter()
     with parent:
         parent_id = parent.start()
@@ -187,7 +215,9 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
                 run_job(job.cfg, {"row": job.arch, "panel": job.panel, "mlflow.parentRunId": parent_id})
                 codes.append(0)
             except Exception as error:  # noqa: BLE001 -- one failed job must not lose the others; it is listed and retried
-                print(f"run {job.key} ({job.arch}, {job.panel}) failed: {type(error).__name__}: {error}", file=sys.stderr)
+                print(
+                    f"run {job.key} ({job.arch}, {job.panel}) failed: {type(error).__name__}: {error}", file=sys.stderr
+                )
                 codes.append(1)
         parent.set_tags({"wall_s": f"{time.perf_counter() - started:.1f}"})
     print(f"sweep {sweep['name']}: {len(todo)} runs in {time.perf_counter() - started:.0f} s")
@@ -199,7 +229,10 @@ def status(sweep: dict, overrides: list[str]) -> str:
     jobs = expand(sweep, overrides)
     finished = _finished_runs(jobs)
     lines = [f"{'architecture':<14} {'panel':<12} {'state':<10} key"]
-    lines += [f"{job.arch:<14} {job.panel:<12} {'finished' if job.key in finished else 'missing':<10} {job.key}" for job in jobs]
+    lines += [
+        f"{job.arch:<14} {job.panel:<12} {'finished' if job.key in finished else 'missing':<10} {job.key}"
+        for job in jobs
+    ]
     lines.append(f"{sum(job.key not in finished for job in jobs)} of {len(jobs)} runs left")
     return "\n".join(lines)
 
@@ -293,9 +326,15 @@ def shared_below_exclusive(finding: dict, curves: dict) -> tuple[str, str]:
                 verdict = CONTRADICTED
             elif not_below and verdict == HOLDS:
                 verdict = INCONCLUSIVE
-            reasons.append(f"{arch} {panel}: r_m < r_e at {int((mean_gap > 0).sum())}/{len(mean_gap)} d_z, widest gap "
-                           f"{mean_gap.max():.2f} at d_z={widest} (d_min={curve['d_min']})"
-                           + (f", below d_min mean gap {mean_gap[below].mean():.2f} vs {mean_gap[~below].mean():.2f} above" if below.any() and (~below).any() else ""))
+            reasons.append(
+                f"{arch} {panel}: r_m < r_e at {int((mean_gap > 0).sum())}/{len(mean_gap)} d_z, widest gap "
+                f"{mean_gap.max():.2f} at d_z={widest} (d_min={curve['d_min']})"
+                + (
+                    f", below d_min mean gap {mean_gap[below].mean():.2f} vs {mean_gap[~below].mean():.2f} above"
+                    if below.any() and (~below).any()
+                    else ""
+                )
+            )
     return verdict, "; ".join(reasons)
 
 
@@ -307,8 +346,10 @@ def exclusive_stays_high(finding: dict, curves: dict) -> tuple[str, str]:
     r_e = _mean(curve, "r_e")
     lowest = float(r_e.min())
     verdict = HOLDS if lowest >= finding["low"] else CONTRADICTED if lowest < finding["low"] - 0.2 else INCONCLUSIVE
-    return verdict, (f"{finding['architecture']} {finding['panel']}: min r_e over d_z {lowest:.2f} (threshold {finding['low']}), "
-                     f"r_e at d_z={int(curve['d_z'][-1])} {r_e[-1]:.2f} (thesis: about {finding['about']})")
+    return verdict, (
+        f"{finding['architecture']} {finding['panel']}: min r_e over d_z {lowest:.2f} (threshold {finding['low']}), "
+        f"r_e at d_z={int(curve['d_z'][-1])} {r_e[-1]:.2f} (thesis: about {finding['about']})"
+    )
 
 
 def faster_decay_with_n(finding: dict, curves: dict) -> tuple[str, str]:
@@ -320,7 +361,10 @@ def faster_decay_with_n(finding: dict, curves: dict) -> tuple[str, str]:
         panels = [p for (a, p) in curves if a == arch]
         if len(panels) < 2:
             return NO_RUNS if not panels else INCONCLUSIVE, f"{arch}: fewer than 2 panels run"
-        decay = [float(_mean(curves[(arch, p)], "r_m")[curves[(arch, p)]["d_z"] < finding["d_z_below"]].mean()) for p in panels]
+        decay = [
+            float(_mean(curves[(arch, p)], "r_m")[curves[(arch, p)]["d_z"] < finding["d_z_below"]].mean())
+            for p in panels
+        ]
         text = ", ".join(f"{p}: {d:.2f}" for p, d in zip(panels, decay))
         reasons.append(f"{arch} mean r_m for d_z < {finding['d_z_below']}: {text}")
         if arch in finding["faster"]:
@@ -343,19 +387,32 @@ def exclusive_level(finding: dict, curves: dict) -> tuple[str, str]:
         return NO_RUNS, "panel not run"
     r_e, spread = _mean(curve, "r_e")[-1], curve["r_e"][:, -1].std()
     off = abs(r_e - finding["about"])
-    verdict = HOLDS if off <= finding["tolerance"] else CONTRADICTED if off > finding["tolerance"] + 2 * spread else INCONCLUSIVE
-    return verdict, (f"{finding['architecture']} {finding['panel']}: r_e at d_z={int(curve['d_z'][-1])} {r_e:.2f} ± {spread:.2f} "
-                     f"(thesis: about {finding['about']}, tolerance {finding['tolerance']})")
+    verdict = (
+        HOLDS
+        if off <= finding["tolerance"]
+        else CONTRADICTED
+        if off > finding["tolerance"] + 2 * spread
+        else INCONCLUSIVE
+    )
+    return verdict, (
+        f"{finding['architecture']} {finding['panel']}: r_e at d_z={int(curve['d_z'][-1])} {r_e:.2f} ± {spread:.2f} "
+        f"(thesis: about {finding['about']}, tolerance {finding['tolerance']})"
+    )
 
 
-FINDING_KINDS = {"shared_below_exclusive": shared_below_exclusive, "exclusive_stays_high": exclusive_stays_high,
-                 "exclusive_level": exclusive_level,
-                 "faster_decay_with_n": faster_decay_with_n}
+FINDING_KINDS = {
+    "shared_below_exclusive": shared_below_exclusive,
+    "exclusive_stays_high": exclusive_stays_high,
+    "exclusive_level": exclusive_level,
+    "faster_decay_with_n": faster_decay_with_n,
+}
 
 
 def evaluate(finding: dict, curves: dict) -> dict:
     if finding["kind"] not in FINDING_KINDS:
-        raise ConfigError(f"findings.{finding['id']}.kind: unknown {finding['kind']!r} (kinds: {', '.join(FINDING_KINDS)})")
+        raise ConfigError(
+            f"findings.{finding['id']}.kind: unknown {finding['kind']!r} (kinds: {', '.join(FINDING_KINDS)})"
+        )
     if not curves:
         return {**finding, "verdict": NO_RUNS, "reason": "no finished run"}
     for curve in curves.values():
@@ -377,17 +434,24 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     curves = collect(jobs)
     files = {"figure": figure(sweep, curves, out_dir / f"{sweep.get('figure', sweep['name'])}.png")}
     schedule = first.encoders_training
-    lines = [f"# {sweep.get('title', sweep['name'])}", "",
-             f"Budget: {schedule.batches} batches of {schedule.batch_size} per network (thesis: 2500 of 128), "
-             f"{first.repetitions} repetitions; d_z in {list(sweep['d_z'])}.", "",
-             "| finding | thesis (Chapter 3) | verdict | evidence |", "|---|---|---|---|"]
+    lines = [
+        f"# {sweep.get('title', sweep['name'])}",
+        "",
+        f"Budget: {schedule.batches} batches of {schedule.batch_size} per network (thesis: 2500 of 128), "
+        f"{first.repetitions} repetitions; d_z in {list(sweep['d_z'])}.",
+        "",
+        "| finding | thesis (Chapter 3) | verdict | evidence |",
+        "|---|---|---|---|",
+    ]
     findings = [evaluate(finding, curves) for finding in sweep.get("findings", [])]
     lines += [f"| {f['id']} | {f['claim']} | {f['verdict']} | {f['reason']} |" for f in findings]
     lines += ["", "| architecture | panel | d_z | r_m | r_e |", "|---|---|---|---|---|"]
     for (arch, panel), curve in curves.items():
         for i, d_z in enumerate(curve["d_z"]):
-            lines.append(f"| {arch} | {panel} | {int(d_z)} | {curve['r_m'][:, i].mean():.3f} ± {curve['r_m'][:, i].std():.3f} "
-                         f"| {curve['r_e'][:, i].mean():.3f} ± {curve['r_e'][:, i].std():.3f} |")
+            lines.append(
+                f"| {arch} | {panel} | {int(d_z)} | {curve['r_m'][:, i].mean():.3f} ± {curve['r_m'][:, i].std():.3f} "
+                f"| {curve['r_e'][:, i].mean():.3f} ± {curve['r_e'][:, i].std():.3f} |"
+            )
     files["findings.md"] = out_dir / "findings.md"
     files["findings.md"].write_text("\n".join(lines) + "\n")
     (out_dir / "findings.json").write_text(json.dumps(findings, indent=1, default=str))
@@ -398,8 +462,15 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
 
 def _log_report(sweep: dict, first: DictConfig, files: dict[str, Path], out_dir: Path) -> None:
     uri = first.tracking.uri or tracking.default_tracking_uri(Path.cwd())
-    parent = tracking.RunTracker(uri, sweep["name"], out_dir.parent / "_sweep", f"sweep:{sweep['name']}", sweep["name"],
-                                 {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"}, {})
+    parent = tracking.RunTracker(
+        uri,
+        sweep["name"],
+        out_dir.parent / "_sweep",
+        f"sweep:{sweep['name']}",
+        sweep["name"],
+        {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"},
+        {},
+    )
     parent.start()
     for path in files.values():
         parent.log_artifact(path, "report")
@@ -410,8 +481,14 @@ def _log_report(sweep: dict, first: DictConfig, files: dict[str, Path], out_dir:
 # -- the two-arm data (sections 3.3.6-3.3.10, Figs. 3.6-3.11) ----------------------------------------
 
 # Fig. 3.6's legend: blue right arm, red left; solid in both modalities, dashed in one, dotted in none (Fig. 3.3).
-READOUT_STYLE = {"pos_r": ("blue", "-"), "ee_r": ("blue", "-"), "vel_r": ("blue", "--"),
-                 "pos_l": ("red", "--"), "ee_l": ("red", "--"), "vel_l": ("red", ":")}
+READOUT_STYLE = {
+    "pos_r": ("blue", "-"),
+    "ee_r": ("blue", "-"),
+    "vel_r": ("blue", "--"),
+    "pos_l": ("red", "--"),
+    "ee_l": ("red", "--"),
+    "vel_l": ("red", ":"),
+}
 MARKERS = {"pos": "o", "vel": "s", "ee": "^"}
 
 
@@ -459,12 +536,28 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
         files[name] = out_dir / name
         fig.savefig(files[name], dpi=110)
 
-    per_architecture("fig_3_6.png", 3.4, "readout errors (option 1)",
-                     [(f"r_{name}", colour, {"linestyle": style, "marker": MARKERS[name.split("_")[0]], "markersize": 3, "label": name})
-                      for name, (colour, style) in READOUT_STYLE.items()])
-    per_architecture("fig_3_8.png", 3.2, "frame reconstruction MSE",
-                     [(name, colour, {"label": name.replace("frame_", "") + " half"})
-                      for name, colour in (("frame_left", "red"), ("frame_right", "blue"))])
+    per_architecture(
+        "fig_3_6.png",
+        3.4,
+        "readout errors (option 1)",
+        [
+            (
+                f"r_{name}",
+                colour,
+                {"linestyle": style, "marker": MARKERS[name.split("_")[0]], "markersize": 3, "label": name},
+            )
+            for name, (colour, style) in READOUT_STYLE.items()
+        ],
+    )
+    per_architecture(
+        "fig_3_8.png",
+        3.2,
+        "frame reconstruction MSE",
+        [
+            (name, colour, {"label": name.replace("frame_", "") + " half"})
+            for name, colour in (("frame_left", "red"), ("frame_right", "blue"))
+        ],
+    )
 
     d_zs = sorted({d for arch in archs for _, d in results[arch]})
     fig = Figure(figsize=(1.9 * max(len(d_zs), 1), 1.3 * max(len(archs), 1) + 0.4), layout="constrained")
@@ -482,21 +575,33 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
     fig.savefig(files["fig_3_10.png"], dpi=110)
 
     schedule = jobs[0].cfg.encoders_training
-    lines = [f"# {sweep.get('title', sweep['name'])}", "",
-             f"Budget: {schedule.batches} batches of {schedule.batch_size} per network (thesis: 2500 of 128), "
-             f"{jobs[0].cfg.repetitions} repetition(s); data {OmegaConf.to_container(jobs[0].cfg.encoders_data)}.", "",
-             "| finding | thesis (Chapter 3) | verdict | evidence |", "|---|---|---|---|"]
+    lines = [
+        f"# {sweep.get('title', sweep['name'])}",
+        "",
+        f"Budget: {schedule.batches} batches of {schedule.batch_size} per network (thesis: 2500 of 128), "
+        f"{jobs[0].cfg.repetitions} repetition(s); data {OmegaConf.to_container(jobs[0].cfg.encoders_data)}.",
+        "",
+        "| finding | thesis (Chapter 3) | verdict | evidence |",
+        "|---|---|---|---|",
+    ]
     control = [series(arch, "r_vel_l") for arch in archs]
     if not control:
         verdict, reason = NO_RUNS, "no finished run"
     else:
         lowest = min(float(mean.min()) for _, mean, _ in control)
         verdict = HOLDS if lowest >= 0.9 else CONTRADICTED
-        reason = "; ".join(f"{arch}: r_vel_l from {mean.min():.2f} to {mean.max():.2f}" for arch, (_, mean, _) in zip(archs, control))
+        reason = "; ".join(
+            f"{arch}: r_vel_l from {mean.min():.2f} to {mean.max():.2f}" for arch, (_, mean, _) in zip(archs, control)
+        )
         reason += f" (chance is 1.0; holds if never below 0.9, lowest {lowest:.2f})"
-    lines.append(f"| control | the left arm's velocity, in neither modality, stays at chance (1.0) for every d_z | {verdict} | {reason} |")
-    lines += ["", "| architecture | d_z | " + " | ".join(f"r_{n}" for n in READOUT_STYLE) + " | frame left | frame right |",
-              "|---" * (4 + len(READOUT_STYLE)) + "|"]
+    lines.append(
+        f"| control | the left arm's velocity, in neither modality, stays at chance (1.0) for every d_z | {verdict} | {reason} |"
+    )
+    lines += [
+        "",
+        "| architecture | d_z | " + " | ".join(f"r_{n}" for n in READOUT_STYLE) + " | frame left | frame right |",
+        "|---" * (4 + len(READOUT_STYLE)) + "|",
+    ]
     for arch in archs:
         for d_z in d_zs:
             rows = [r for (s, d), r in results[arch].items() if d == d_z]

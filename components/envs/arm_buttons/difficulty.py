@@ -1,5 +1,6 @@
 """What sets the world's difficulty: how often a policy that does nothing, or a uniformly random one, toggles
 buttons and succeeds; and whether the arm can reach every button (scripted by inverse kinematics)."""
+
 from __future__ import annotations
 
 import mujoco
@@ -8,7 +9,9 @@ import torch
 from tensordict import TensorDict
 
 GAIN = 4.0  # 1/s, joint-space P gain of the scripted motions (x 0.2 s control period < 1: no overshoot)
-REACH_SEED = np.radians([0, -20, 0, 110, 0, 90, 0])  # elbow bent, hand down: IK starts away from the upright singularity
+REACH_SEED = np.radians(
+    [0, -20, 0, 110, 0, 90, 0]
+)  # elbow bent, hand down: IK starts away from the upright singularity
 
 
 def episode_statistics(env, policy: str, rounds: int, seed: int = 0) -> dict[str, float]:
@@ -36,8 +39,13 @@ def episode_statistics(env, policy: str, rounds: int, seed: int = 0) -> dict[str
         success_any.append(reached)
         success_final.append(nxt["success"].squeeze(-1))
     mean = lambda parts: torch.cat(parts).float().mean().item()  # noqa: E731
-    return {"toggles_per_episode": mean(toggles), "episodes_with_a_toggle": mean(any_toggle),
-            "success": mean(success_any), "success_final": mean(success_final), "episodes": rounds * env.num_envs}
+    return {
+        "toggles_per_episode": mean(toggles),
+        "episodes_with_a_toggle": mean(any_toggle),
+        "success": mean(success_any),
+        "success_final": mean(success_final),
+        "episodes": rounds * env.num_envs,
+    }
 
 
 def solve_ik(model, layout, target, seed, iters=200):
@@ -89,8 +97,9 @@ def band_poses(env):
     over, touch = [], []
     for item in spec.actuators:
         x, y, _ = item["position"]
-        over.append(solve_ik(env.model, lay, np.array([x, y, spec.sensor_z[1] + 0.15 + spec.tool_radius]),
-                             reach_seed(x, y)))
+        over.append(
+            solve_ik(env.model, lay, np.array([x, y, spec.sensor_z[1] + 0.15 + spec.tool_radius]), reach_seed(x, y))
+        )
         touch.append(solve_ik(env.model, lay, np.array([x, y, lowest + spec.tool_radius]), over[-1]))
     return np.array(over), np.array(touch)
 

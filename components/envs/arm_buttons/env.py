@@ -6,6 +6,7 @@ key "goal". Reward: decrease of the Hamming distance to the goal minus 0.005 * |
 action: the agent passes its noisy, clipped action (eq. 6.24), and the env clips again, so the cost is on what
 the arm was commanded, as in the Chapter 6 code. Episodes end by time limit only.
 """
+
 from __future__ import annotations
 
 import copy
@@ -28,8 +29,9 @@ METABOLIC_COST = 0.005  # per unit squared normalised action
 class ArmButtonsEnv(EnvBase):
     """N worlds stepped together; only full resets (all worlds at once) are supported."""
 
-    def __init__(self, num_envs: int = 40, seed: int = 0, world: WorldSpec | None = None,
-                 num_threads: int | None = None):
+    def __init__(
+        self, num_envs: int = 40, seed: int = 0, world: WorldSpec | None = None, num_threads: int | None = None
+    ):
         super().__init__(batch_size=torch.Size([num_envs]), device="cpu")
         self.world_spec = world or WorldSpec()
         self.model, self.layout = build_model(self.world_spec)
@@ -86,7 +88,8 @@ class ArmButtonsEnv(EnvBase):
         if tensordict is not None and "_reset" in tensordict.keys():
             if not bool(tensordict["_reset"].all()):
                 raise NotImplementedError(
-                    "ArmButtonsEnv resets all worlds together; partial '_reset' masks are not supported")
+                    "ArmButtonsEnv resets all worlds together; partial '_reset' masks are not supported"
+                )
         qpos = np.tile(self.model.qpos0, (self.num_envs, 1))
         qpos[:, self.layout.arm_qpos] = self.layout.home
         self.worlds.set(qpos, np.zeros((self.num_envs, self.model.nv)))
@@ -101,8 +104,9 @@ class ArmButtonsEnv(EnvBase):
             self._draw_buttons_and_goal()
         self._t = 0
         false = torch.zeros((self.num_envs, 1), dtype=torch.bool)
-        return self._output(toggles=np.zeros(self.num_envs), done=false, terminated=false.clone(),
-                            truncated=false.clone())
+        return self._output(
+            toggles=np.zeros(self.num_envs), done=false, terminated=false.clone(), truncated=false.clone()
+        )
 
     def _random_steps(self) -> None:
         for _ in range(self.world_spec.reset_steps):
@@ -123,8 +127,9 @@ class ArmButtonsEnv(EnvBase):
         reward = before - self.distance() - METABOLIC_COST * np.square(action).sum(axis=1)
         self._t += 1
         truncated = torch.full((self.num_envs, 1), self._t >= self.episode_steps, dtype=torch.bool)
-        out = self._output(toggles=toggles, done=truncated.clone(), terminated=torch.zeros_like(truncated),
-                           truncated=truncated)
+        out = self._output(
+            toggles=toggles, done=truncated.clone(), terminated=torch.zeros_like(truncated), truncated=truncated
+        )
         out["reward"] = torch.as_tensor(reward, dtype=torch.float32).unsqueeze(-1)
         return out
 
@@ -134,10 +139,12 @@ class ArmButtonsEnv(EnvBase):
 
     def observation(self) -> np.ndarray:
         lay, scale = self.layout, self.layout.obs_scale
-        parts = (self.worlds.qpos[:, lay.arm_qpos] / scale["position"],
-                 self.worlds.qvel[:, lay.arm_dof] / scale["velocity"],
-                 self.worlds.sensordata[:, lay.force_sensor] / scale["force"],
-                 (self.latches.state - 0.5) / 0.5)
+        parts = (
+            self.worlds.qpos[:, lay.arm_qpos] / scale["position"],
+            self.worlds.qvel[:, lay.arm_dof] / scale["velocity"],
+            self.worlds.sensordata[:, lay.force_sensor] / scale["force"],
+            (self.latches.state - 0.5) / 0.5,
+        )
         return np.concatenate(parts, axis=1).astype(np.float32)
 
     def _output(self, toggles, **flags) -> TensorDictBase:

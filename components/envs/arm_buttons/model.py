@@ -2,6 +2,7 @@
 
 Every choice that Chapter 6 leaves open lives in `WorldSpec`, with the reason for its default.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -117,8 +118,16 @@ class WorldSpec:
     tap_damping: float = 0.2  # N m s/rad: stops the spin soon after the hand lets go
 
     def __post_init__(self):
-        per_joint = ("link_radii", "link_masses", "joint_range", "velocity_limit", "torque_limit", "armature", "kv",
-                     "home")
+        per_joint = (
+            "link_radii",
+            "link_masses",
+            "joint_range",
+            "velocity_limit",
+            "torque_limit",
+            "armature",
+            "kv",
+            "home",
+        )
         for name in per_joint:
             if len(getattr(self, name)) != 7:
                 raise ValueError(f"env.{name}: needs 7 values, got {getattr(self, name)!r}")
@@ -135,14 +144,13 @@ class WorldSpec:
             raise ValueError("env.rearm_threshold: need 0 < rearm_threshold < toggle_threshold < 1")
 
     @classmethod
-    def with_overrides(cls, **overrides) -> "WorldSpec":
+    def with_overrides(cls, **overrides) -> WorldSpec:
         """Build from keyword overrides (e.g. from a config); unknown keys raise ValueError naming the key."""
         names = {f.name for f in dataclasses.fields(cls)}
         for key in overrides:
             if key not in names:
                 raise ValueError(f"env.{key}: not a world parameter; they are {', '.join(sorted(names))}")
-        fixed = {k: tuple(v) if isinstance(v, Sequence) and not isinstance(v, str) else v
-                 for k, v in overrides.items()}
+        fixed = {k: tuple(v) if isinstance(v, Sequence) and not isinstance(v, str) else v for k, v in overrides.items()}
         if "actuators" in fixed:
             fixed["actuators"] = tuple({**a, "position": tuple(a["position"])} for a in fixed["actuators"])
         return cls(**fixed)
@@ -182,8 +190,16 @@ def build_mjcf(spec: WorldSpec) -> mjcf.RootElement:
     root.option.integrator = "implicitfast"
     offscreen = getattr(root.visual, "global")  # `global` is a Python keyword
     offscreen.offwidth, offscreen.offheight = 1280, 960
-    root.asset.add("texture", name="grid", type="2d", builtin="checker", rgb1=(0.3, 0.35, 0.4),
-                   rgb2=(0.25, 0.3, 0.35), width=512, height=512)
+    root.asset.add(
+        "texture",
+        name="grid",
+        type="2d",
+        builtin="checker",
+        rgb1=(0.3, 0.35, 0.4),
+        rgb2=(0.25, 0.3, 0.35),
+        width=512,
+        height=512,
+    )
     root.asset.add("material", name="grid", texture="grid", texrepeat=(8, 8), reflectance=0.1)
     world = root.worldbody
     world.add("light", pos=(0, 0, 3), dir=(0, 0, -1), diffuse=(0.8, 0.8, 0.8))
@@ -202,35 +218,70 @@ def _add_arm(world, actuator, sensor, spec: WorldSpec) -> None:
     # joint offsets along the arm (iiwa 14: J1 at 0.1575, J3 0.2045 past J2, J5 0.1845 past J4, J7 0.081 past J6)
     offsets = (0.1575, base - 0.1575, 0.2045, upper - 0.2045, 0.1845, fore - 0.1845, 0.081)
     segment = offsets[1:] + (flange - 0.081,)
-    world.add("geom", name="pedestal", type="cylinder", size=(0.09, offsets[0] / 2),
-              pos=(0, 0, spec.base_z + offsets[0] / 2), rgba=(0.3, 0.3, 0.3, 1), **NO_CONTACT)
+    world.add(
+        "geom",
+        name="pedestal",
+        type="cylinder",
+        size=(0.09, offsets[0] / 2),
+        pos=(0, 0, spec.base_z + offsets[0] / 2),
+        rgba=(0.3, 0.3, 0.3, 1),
+        **NO_CONTACT,
+    )
     parent = world
     for j in range(7):
         axis = (0, 0, 1) if j % 2 == 0 else (0, 1, 0)
-        body = parent.add("body", name=f"link{j + 1}", pos=(0, 0, offsets[j] + (spec.base_z if j == 0 else 0.0)),
-                          gravcomp=1.0 if spec.gravity_compensation else 0.0)
+        body = parent.add(
+            "body",
+            name=f"link{j + 1}",
+            pos=(0, 0, offsets[j] + (spec.base_z if j == 0 else 0.0)),
+            gravcomp=1.0 if spec.gravity_compensation else 0.0,
+        )
         rng = np.radians(spec.joint_range[j])
-        joint = body.add("joint", name=f"j{j + 1}", type="hinge", axis=axis, range=(-rng, rng), limited=True,
-                         armature=spec.armature[j], actuatorfrcrange=(-spec.torque_limit[j], spec.torque_limit[j]),
-                         actuatorfrclimited=True, actuatorgravcomp=spec.gravity_compensation)
-        body.add("geom", name=f"link{j + 1}", type="capsule", fromto=(0, 0, 0, 0, 0, segment[j]),
-                 size=(spec.link_radii[j],), mass=spec.link_masses[j], rgba=(0.9, 0.5, 0.1, 1) if j % 2 else
-                 (0.85, 0.85, 0.85, 1), **ARM_CONTACT)
+        joint = body.add(
+            "joint",
+            name=f"j{j + 1}",
+            type="hinge",
+            axis=axis,
+            range=(-rng, rng),
+            limited=True,
+            armature=spec.armature[j],
+            actuatorfrcrange=(-spec.torque_limit[j], spec.torque_limit[j]),
+            actuatorfrclimited=True,
+            actuatorgravcomp=spec.gravity_compensation,
+        )
+        body.add(
+            "geom",
+            name=f"link{j + 1}",
+            type="capsule",
+            fromto=(0, 0, 0, 0, 0, segment[j]),
+            size=(spec.link_radii[j],),
+            mass=spec.link_masses[j],
+            rgba=(0.9, 0.5, 0.1, 1) if j % 2 else (0.85, 0.85, 0.85, 1),
+            **ARM_CONTACT,
+        )
         vmax = np.radians(spec.velocity_limit[j])
-        actuator.add("velocity", name=f"j{j + 1}", joint=joint, kv=spec.kv[j], ctrlrange=(-vmax, vmax),
-                     ctrllimited=True)
+        actuator.add(
+            "velocity", name=f"j{j + 1}", joint=joint, kv=spec.kv[j], ctrlrange=(-vmax, vmax), ctrllimited=True
+        )
         sensor.add("jointactuatorfrc", name=f"j{j + 1}_force", joint=joint)
         parent = body
     tip = segment[6] + spec.tool_length
-    parent.add("geom", name="tool", type="capsule", fromto=(0, 0, segment[6], 0, 0, tip),
-               size=(spec.tool_radius,), mass=0.3, rgba=(0.2, 0.2, 0.2, 1), **ARM_CONTACT)
+    parent.add(
+        "geom",
+        name="tool",
+        type="capsule",
+        fromto=(0, 0, segment[6], 0, 0, tip),
+        size=(spec.tool_radius,),
+        mass=0.3,
+        rgba=(0.2, 0.2, 0.2, 1),
+        **ARM_CONTACT,
+    )
     parent.add("site", name="tool_tip", pos=(0, 0, tip), size=(0.01,))
 
 
 def _switch_frame(world, index: int, item: dict, name: str):
     yaw = np.radians(item.get("yaw", 0.0))
-    return world.add("body", name=f"{name}{index}", pos=tuple(item["position"]),
-                     euler=(0, 0, yaw))
+    return world.add("body", name=f"{name}{index}", pos=tuple(item["position"]), euler=(0, 0, yaw))
 
 
 def _add_button(world, index: int, item: dict, spec: WorldSpec) -> None:
@@ -238,13 +289,36 @@ def _add_button(world, index: int, item: dict, spec: WorldSpec) -> None:
     frame = _switch_frame(world, index, item, "button")
     half = spec.button_thickness / 2
     plinth = spec.button_height - spec.button_travel - spec.button_thickness - 0.005  # just below a fully pressed cap
-    frame.add("geom", name=f"housing{index}", type="cylinder", size=(spec.button_radius + 0.02, plinth / 2),
-              pos=(0, 0, plinth / 2), rgba=(0.2, 0.2, 0.25, 1), **SCENE_CONTACT)
+    frame.add(
+        "geom",
+        name=f"housing{index}",
+        type="cylinder",
+        size=(spec.button_radius + 0.02, plinth / 2),
+        pos=(0, 0, plinth / 2),
+        rgba=(0.2, 0.2, 0.25, 1),
+        **SCENE_CONTACT,
+    )
     cap = frame.add("body", name=f"cap{index}", pos=(0, 0, spec.button_height - half))
-    cap.add("joint", name=f"switch{index}", type="slide", axis=(0, 0, 1), range=(-spec.button_travel, 0.0),
-            limited=True, stiffness=spec.button_stiffness, springref=spec.button_preload, damping=spec.button_damping)
-    cap.add("geom", name=f"cap{index}", type="cylinder", size=(spec.button_radius, half), mass=spec.button_mass,
-            rgba=OFF_RGBA, **SCENE_CONTACT)
+    cap.add(
+        "joint",
+        name=f"switch{index}",
+        type="slide",
+        axis=(0, 0, 1),
+        range=(-spec.button_travel, 0.0),
+        limited=True,
+        stiffness=spec.button_stiffness,
+        springref=spec.button_preload,
+        damping=spec.button_damping,
+    )
+    cap.add(
+        "geom",
+        name=f"cap{index}",
+        type="cylinder",
+        size=(spec.button_radius, half),
+        mass=spec.button_mass,
+        rgba=OFF_RGBA,
+        **SCENE_CONTACT,
+    )
 
 
 def _add_sensor_button(world, index: int, item: dict, spec: WorldSpec) -> None:
@@ -253,11 +327,26 @@ def _add_sensor_button(world, index: int, item: dict, spec: WorldSpec) -> None:
     frame = _switch_frame(world, index, item, "button")
     bottom, top = spec.disc_z
     frame.add("geom", name=f"cup{index}", type="mesh", mesh=f"cup{index}", rgba=(0.2, 0.2, 0.25, 1), **NO_CONTACT)
-    frame.add("geom", name=f"cap{index}", type="cylinder", size=(spec.disc_radius, (top - bottom) / 2),
-              pos=(0, 0, (top + bottom) / 2), rgba=OFF_RGBA, **SCENE_CONTACT)
+    frame.add(
+        "geom",
+        name=f"cap{index}",
+        type="cylinder",
+        size=(spec.disc_radius, (top - bottom) / 2),
+        pos=(0, 0, (top + bottom) / 2),
+        rgba=OFF_RGBA,
+        **SCENE_CONTACT,
+    )
     low, high = spec.sensor_z
-    frame.add("geom", name=f"band{index}", type="cylinder", size=(spec.sensor_radius, (high - low) / 2),
-              pos=(0, 0, (low + high) / 2), group=SENSOR_GROUP, rgba=(0.2, 0.6, 1.0, 0.3), **NO_CONTACT)
+    frame.add(
+        "geom",
+        name=f"band{index}",
+        type="cylinder",
+        size=(spec.sensor_radius, (high - low) / 2),
+        pos=(0, 0, (low + high) / 2),
+        group=SENSOR_GROUP,
+        rgba=(0.2, 0.6, 1.0, 0.3),
+        **NO_CONTACT,
+    )
     vertex, face = _cup_mesh(spec)
     world.root.asset.add("mesh", name=f"cup{index}", vertex=vertex.ravel(), face=face.ravel(), inertia="shell")
 
@@ -266,8 +355,12 @@ def _cup_mesh(spec: WorldSpec, sides: int = 48) -> tuple[np.ndarray, np.ndarray]
     """The cup's wall as a surface of revolution: from cup_radius at the floor up to a 1 cm wide rim at
     cup_height, then down inside, just outside the disc, to the floor. Visual only, so it may be non-convex."""
     rim = spec.disc_radius + 0.006
-    profile = ((spec.cup_radius, 0.0), (rim + 0.005, spec.cup_height), (rim, spec.cup_height),
-               (spec.disc_radius + 0.001, 0.0))
+    profile = (
+        (spec.cup_radius, 0.0),
+        (rim + 0.005, spec.cup_height),
+        (rim, spec.cup_height),
+        (spec.disc_radius + 0.001, 0.0),
+    )
     angles = np.linspace(0.0, 2 * np.pi, sides, endpoint=False)
     vertex = np.array([(r * np.cos(a), r * np.sin(a), z) for a in angles for r, z in profile])
     rings, face = len(profile), []
@@ -282,30 +375,82 @@ def _add_lever(world, index: int, item: dict, spec: WorldSpec) -> None:
     """A spring-centred stick on a horizontal hinge (swings along the frame's y axis)."""
     frame = _switch_frame(world, index, item, "lever")
     h = spec.lever_pivot_height
-    frame.add("geom", name=f"housing{index}", type="box", size=(0.06, 0.12, h / 2), pos=(0, 0, h / 2),
-              rgba=(0.2, 0.2, 0.25, 1), **SCENE_CONTACT)
+    frame.add(
+        "geom",
+        name=f"housing{index}",
+        type="box",
+        size=(0.06, 0.12, h / 2),
+        pos=(0, 0, h / 2),
+        rgba=(0.2, 0.2, 0.25, 1),
+        **SCENE_CONTACT,
+    )
     stick = frame.add("body", name=f"stick{index}", pos=(0, 0, h))
     rng = np.radians(spec.lever_range)
-    stick.add("joint", name=f"switch{index}", type="hinge", axis=(1, 0, 0), range=(-rng, rng), limited=True,
-              stiffness=spec.lever_stiffness, damping=spec.lever_damping)
-    stick.add("geom", name=f"stick{index}", type="capsule", fromto=(0, 0, 0, 0, 0, spec.lever_length),
-              size=(0.02,), mass=0.2, rgba=(0.5, 0.5, 0.5, 1), **SCENE_CONTACT)
-    stick.add("geom", name=f"cap{index}", type="sphere", pos=(0, 0, spec.lever_length), size=(0.05,),
-              mass=0.1, rgba=OFF_RGBA, **SCENE_CONTACT)
+    stick.add(
+        "joint",
+        name=f"switch{index}",
+        type="hinge",
+        axis=(1, 0, 0),
+        range=(-rng, rng),
+        limited=True,
+        stiffness=spec.lever_stiffness,
+        damping=spec.lever_damping,
+    )
+    stick.add(
+        "geom",
+        name=f"stick{index}",
+        type="capsule",
+        fromto=(0, 0, 0, 0, 0, spec.lever_length),
+        size=(0.02,),
+        mass=0.2,
+        rgba=(0.5, 0.5, 0.5, 1),
+        **SCENE_CONTACT,
+    )
+    stick.add(
+        "geom",
+        name=f"cap{index}",
+        type="sphere",
+        pos=(0, 0, spec.lever_length),
+        size=(0.05,),
+        mass=0.1,
+        rgba=OFF_RGBA,
+        **SCENE_CONTACT,
+    )
 
 
 def _add_tap(world, index: int, item: dict, spec: WorldSpec) -> None:
     """A handle bar on a vertical spindle; friction keeps it where the arm turned it."""
     frame = _switch_frame(world, index, item, "tap")
     h = spec.tap_height
-    frame.add("geom", name=f"housing{index}", type="cylinder", size=(0.03, h / 2), pos=(0, 0, h / 2),
-              rgba=(0.2, 0.2, 0.25, 1), **SCENE_CONTACT)
+    frame.add(
+        "geom",
+        name=f"housing{index}",
+        type="cylinder",
+        size=(0.03, h / 2),
+        pos=(0, 0, h / 2),
+        rgba=(0.2, 0.2, 0.25, 1),
+        **SCENE_CONTACT,
+    )
     handle = frame.add("body", name=f"handle{index}", pos=(0, 0, h))
-    handle.add("joint", name=f"switch{index}", type="hinge", axis=(0, 0, 1), frictionloss=spec.tap_friction,
-               damping=spec.tap_damping)
+    handle.add(
+        "joint",
+        name=f"switch{index}",
+        type="hinge",
+        axis=(0, 0, 1),
+        frictionloss=spec.tap_friction,
+        damping=spec.tap_damping,
+    )
     half = spec.tap_handle_length / 2
-    handle.add("geom", name=f"cap{index}", type="capsule", fromto=(-half, 0, 0, half, 0, 0), size=(0.03,),
-               mass=0.3, rgba=OFF_RGBA, **SCENE_CONTACT)
+    handle.add(
+        "geom",
+        name=f"cap{index}",
+        type="capsule",
+        fromto=(-half, 0, 0, half, 0, 0),
+        size=(0.03,),
+        mass=0.3,
+        rgba=OFF_RGBA,
+        **SCENE_CONTACT,
+    )
 
 
 def build_model(spec: WorldSpec) -> tuple[mujoco.MjModel, WorldLayout]:
@@ -325,8 +470,11 @@ def build_model(spec: WorldSpec) -> tuple[mujoco.MjModel, WorldLayout]:
     velocity_limit = np.radians(np.asarray(spec.velocity_limit, float))
     torque_limit = np.asarray(spec.torque_limit, float)
     joint_range = np.radians(np.asarray(spec.joint_range, float))
-    obs_scale = ({k: np.asarray(v, float) for k, v in ORIGINAL_STATE_SCALES.items()} if spec.state_scales == "original"
-                 else {"position": joint_range, "velocity": velocity_limit, "force": torque_limit})
+    obs_scale = (
+        {k: np.asarray(v, float) for k, v in ORIGINAL_STATE_SCALES.items()}
+        if spec.state_scales == "original"
+        else {"position": joint_range, "velocity": velocity_limit, "force": torque_limit}
+    )
     layout = WorldLayout(
         arm_qpos=model.jnt_qposadr[arm].copy(),
         arm_dof=model.jnt_dofadr[arm].copy(),
@@ -335,8 +483,12 @@ def build_model(spec: WorldSpec) -> tuple[mujoco.MjModel, WorldLayout]:
         switch_kind=kinds,
         sensor_geom=np.array([geom(f"band{i}") if kind == "sensor" else -1 for i, kind in enumerate(kinds)], dtype=int),
         cap_geom=np.array([geom(f"cap{i}") for i in range(len(kinds))], dtype=int),
-        force_sensor=np.array([model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, f"j{j + 1}_force")]
-                               for j in range(7)]),
+        force_sensor=np.array(
+            [
+                model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, f"j{j + 1}_force")]
+                for j in range(7)
+            ]
+        ),
         joint_range=joint_range,
         velocity_limit=velocity_limit,
         torque_limit=torque_limit,

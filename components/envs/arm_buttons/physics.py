@@ -4,6 +4,7 @@ One control step is one rollout of `substeps` physics steps per world. The rollo
 state, so the mechanical latches see each substep's switch positions: a press and release inside one control
 step counts. Sensor buttons (the Chapter 6 code's) are read once per control step, at its last substep.
 """
+
 from __future__ import annotations
 
 import os
@@ -63,9 +64,17 @@ class BatchedWorlds:
     def step(self, ctrl: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Hold ctrl [N, nu] for one control step; return per-substep qpos [N, S, nq] and sensordata [N, S, ns]."""
         self._control[:] = ctrl[:, None, :]
-        self._rollout.rollout(self._models, self._datas, self.state, self._control,
-                              control_spec=mujoco.mjtState.mjSTATE_CTRL.value, skip_checks=True,
-                              nstep=self.substeps, state=self._states, sensordata=self._sensors)
+        self._rollout.rollout(
+            self._models,
+            self._datas,
+            self.state,
+            self._control,
+            control_spec=mujoco.mjtState.mjSTATE_CTRL.value,
+            skip_checks=True,
+            nstep=self.substeps,
+            state=self._states,
+            sensordata=self._sensors,
+        )
         self.state[:] = self._states[:, -1]
         self.sensordata[:] = self._sensors[:, -1]
         return self._states[:, :, self._qpos], self._sensors
@@ -127,15 +136,16 @@ class ProximityButtons:
         start = centre[..., :2] - self._half[:, None] * axis[..., :2]
         span = 2 * self._half[:, None] * axis[..., :2]
         offset = self._band_xyz[None, None, :, :2] - start[:, :, None, :]  # [N, G, B, 2]
-        length2 = np.maximum((span ** 2).sum(-1), 1e-12)[..., None]
+        length2 = np.maximum((span**2).sum(-1), 1e-12)[..., None]
         t = np.clip((offset * span[:, :, None, :]).sum(-1) / length2, 0.0, 1.0)
         gap = np.linalg.norm(offset - t[..., None] * span[:, :, None, :], axis=-1)
         near_xy = gap <= self._band_radius + self._radius[:, None]
         touching = np.zeros((len(self._datas), len(self.index)), dtype=bool)
         for w, g, b in zip(*np.nonzero(near_z & near_xy)):
             if not touching[w, b]:
-                touching[w, b] = mujoco.mj_geomDistance(self.model, self._datas[w], self._arm[g], self._bands[b],
-                                                        1.0, None) < 0.0
+                touching[w, b] = (
+                    mujoco.mj_geomDistance(self.model, self._datas[w], self._arm[g], self._bands[b], 1.0, None) < 0.0
+                )
         return touching
 
     def update(self, qpos: np.ndarray) -> np.ndarray:
@@ -158,8 +168,9 @@ class Latches:
 
     def __init__(self, spec: WorldSpec, layout: WorldLayout, num_worlds: int, model: mujoco.MjModel | None = None):
         kinds = np.array(layout.switch_kind)
-        self.sensors = (ProximityButtons(model, layout, num_worlds, spec.debounce_steps)
-                        if np.any(kinds == "sensor") else None)
+        self.sensors = (
+            ProximityButtons(model, layout, num_worlds, spec.debounce_steps) if np.any(kinds == "sensor") else None
+        )
         self._qpos = layout.switch_qpos
         self._button = np.flatnonzero(kinds == "button")
         self._lever = np.flatnonzero(kinds == "lever")
@@ -205,7 +216,8 @@ class Latches:
             if len(self._lever):
                 on = self.state[:, self._lever]
                 flip[:, self._lever] = (~on & (lever[:, s] >= self._lever_threshold)) | (
-                    on & (lever[:, s] <= -self._lever_threshold))
+                    on & (lever[:, s] <= -self._lever_threshold)
+                )
             if len(self._tap):
                 up = tap[:, s] >= (self._quarter + 1) * QUARTER_TURN
                 down = tap[:, s] <= (self._quarter - 1) * QUARTER_TURN
