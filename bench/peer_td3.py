@@ -329,7 +329,7 @@ REFERENCE_EXPECTED = {
     "agent.actor_critics": "q1",
     "agent.critic_loss": "mse",
     "agent.target_update": "actor_steps",
-    "agent.actor_schedule": "every_other_update",
+    "agent.actor_schedule": "td3_policy_delay",
     "agent.actor_first_round": 0,
     "agent.optimizer": "torch_adam",
     "agent.actor_loss_reduction": "mean",

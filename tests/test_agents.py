@@ -439,6 +439,8 @@ def test_the_actor_starts_in_round_actor_first_round_under_both_schedules(agent_
     _, delayed = built(f"agent={agent_name}", "agent.actor_schedule=every_other_update")
     assert not any(delayed.trains_actor(0, u) for u in range(8))
     assert [delayed.trains_actor(1, u) for u in range(8, 12)] == [True, False, True, False]
+    _, td3 = built(f"agent={agent_name}", "agent.actor_schedule=td3_policy_delay")
+    assert [td3.trains_actor(1, u) for u in range(8, 12)] == [False, True, False, True]
     _, previous = built(f"agent={agent_name}", "agent.actor_first_round=0")
     assert [previous.trains_actor(r, 0) for r in range(4)] == [True, False, True, False]
     _, later = built(f"agent={agent_name}", "agent.actor_first_round=3")

@@ -125,7 +125,7 @@ def test_the_reference_preset_composes_td3():
         a.clip_smoothed_action,
     ) == (0.99, 0.005, 0.2, "clipped_normal", 0.5, True)
     assert (a.actor_schedule, a.target_update, a.actor_critics, a.actor_loss_reduction, a.critic_loss, a.optimizer) == (
-        "every_other_update",
+        "td3_policy_delay",
         "actor_steps",
         "q1",
         "mean",
@@ -139,7 +139,7 @@ def test_the_reference_preset_composes_td3():
         for key in (
             ("alpha", "flag", "timing")
             if group == "target"
-            else ("actor_schedule", "actor_first_round", "actor_loss_reduction", "optimizer", "clip_smoothed_action")
+            else ("actor_first_round", "actor_loss_reduction", "optimizer", "clip_smoothed_action")
         ):
             assert cfg[group][key] == standard[group][key], (group, key)
 
@@ -160,7 +160,8 @@ def test_reference_updates_equal_a_hand_written_td3(float64):
     agent = build_agent(cfg, OBS, GOAL, ACTION)
     agent.seed(0)
     assert isinstance(agent.policy, PlainPolicy) and isinstance(agent.critic.layers[0], EnsembleLinear)
-    assert [agent.trains_actor(0, i) for i in range(4)] == [True, False, True, False]  # policy delay 2
+    # policy delay 2, counted as TD3's code does: iteration 1 (0-based 0) trains the critic only
+    assert [agent.trains_actor(0, i) for i in range(4)] == [False, True, False, True]
     with torch.no_grad():  # actions near +-0.9, so that the smoothed target actions get clipped at +-1 too
         for policy in (agent.policy, agent.policy_target):
             policy.low[0].bias.copy_(torch.tensor([1.5, -1.5]))
@@ -177,7 +178,8 @@ def test_reference_updates_equal_a_hand_written_td3(float64):
     state = torch.cat([ep["observation"][0], ep["goal"][0]], -1)
     next_state = torch.cat([ep["next_observation"][0], ep["goal"][0]], -1)
     # Fujimoto's order: a critic-only iteration, then the delay step (critic, actor, targets).
-    for step, train_actor in enumerate((False, True)):
+    for step in range(2):
+        train_actor = agent.trains_actor(0, step)
         rows = slice(step * BATCH, (step + 1) * BATCH)
         noise_state = agent.smoothing_generator.get_state()
         ours = agent.update(items[rows], train_actor=train_actor)

@@ -18,7 +18,7 @@ from components.exploration import BernoulliGaussianNoise, normal, truncated_nor
 from components.optimizers import check_optimizer, make_optimizer
 from components.targets import CriticTarget
 
-ACTOR_SCHEDULES = ("every_other_round", "every_other_update")
+ACTOR_SCHEDULES = ("every_other_round", "every_other_update", "td3_policy_delay")
 SCHEDULES = ("rounds", "interleaved")
 SMOOTHING_NOISES = ("truncated_normal", "clipped_normal")
 CRITIC_LOSSES = ("huber", "mse")
@@ -48,8 +48,8 @@ class UpdateSchedule:
     `schedule`: `rounds` (the thesis: collect one round of num_envs episodes, then all its updates) or
     `interleaved` (TD3: updates after every `update_every_steps` control steps of the world batch). Both keep the
     replay ratio `critic_uses_per_item`. The actor takes no step in rounds before `actor_first_round` (a round is
-    num_envs episodes); from there it trains in every other round (the thesis) or every other update (TD3's policy
-    delay). The first `random_warmup_steps` control steps act uniformly at random. The training loop reads these.
+    num_envs episodes); from there it trains in every other round (the thesis), or every other update from the
+    first (`every_other_update`: updates 0, 2, 4, ...) or from the second (`td3_policy_delay`: 1, 3, 5, ..., TD3). The first `random_warmup_steps` control steps act uniformly at random. The training loop reads these.
     """
 
     batch_size: int
@@ -82,7 +82,9 @@ class UpdateSchedule:
             return False
         if self.actor_schedule == "every_other_round":
             return (round_index - self.actor_first_round) % 2 == 0
-        return update_index % 2 == 0
+        # TD3's code (Fujimoto et al. 2018) and SB3 count updates from 1 and train the actor when the count is even:
+        # 0-based updates 1, 3, 5, ..., so the first actor step sees a critic that has taken one step already.
+        return update_index % 2 == (1 if self.actor_schedule == "td3_policy_delay" else 0)
 
 
 @dataclasses.dataclass(frozen=True)

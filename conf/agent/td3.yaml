@@ -17,7 +17,7 @@ target_update: every_step # soft target updates after every update (thesis code)
 optimizer: keras_adam     # keras_adam: TensorFlow's Adam, eps 1e-7 added to sqrt of the uncorrected v (thesis code); torch_adam (eps 1e-8)
 batch_size: 256
 critic_uses_per_item: 8   # critic steps until n_updates * batch / items collected >= 8
-actor_schedule: every_other_round   # or every_other_update (TD3's policy delay 2)
+actor_schedule: every_other_round   # every_other_update: updates 0, 2, 4, ...; td3_policy_delay: 1, 3, 5, ... (TD3's code and SB3: policy delay 2)
 actor_first_round: 1      # no actor step in rounds before this one (a round is num_envs episodes): the thesis code's actor starts in round 1; TD3: 0
 schedule: rounds          # rounds: collect num_envs episodes, then all updates (thesis); interleaved: updates every update_every_steps control steps (TD3)
 update_every_steps: 1     # interleaved only: control steps of the world batch between update bursts (same replay ratio)
