@@ -475,6 +475,18 @@ def load_side(side: str, task: str, finished_only: bool = True) -> list[dict]:
     return [r for r in runs if r.get("finished") or not finished_only]
 
 
+DEAD = 0.5  # an evaluation's policy is dead when at least half its outputs have float32 tanh exactly +-1
+
+
+def dead_actor_counts(runs: list[dict]) -> str:
+    """Seeds whose evaluated policy was dead at some evaluation, and at the last one, of the seeds that logged
+    eval/dead_tanh_fraction (the first SB3 runs did not)."""
+    logged = [r["curve"] for r in runs if all("dead_tanh_fraction" in p for p in r["curve"])]
+    ever = sum(any(p["dead_tanh_fraction"] >= DEAD for p in curve) for curve in logged)
+    end = sum(curve[-1]["dead_tanh_fraction"] >= DEAD for curve in logged)
+    return f"{ever} / {end} of {len(logged)}"
+
+
 def table(args) -> None:
     import matplotlib
 
@@ -487,8 +499,9 @@ def table(args) -> None:
         "Built by `.venv/bin/python bench/peer_td3.py table` from the per-seed files under `sb3/` and `platform/`.",
         f"Final score: mean noiseless evaluation return over the last {FINAL_FRACTION:.0%} of each run's episodes.",
         "",
-        "| task | episodes | side | seeds | final returns | IQM [95% CI] | wall-clock per run (s) | updates per run | target |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| task | episodes | side | seeds | final returns | IQM [95% CI] | dead actor: ever / at the end "
+        "| wall-clock per run (s) | updates per run | target |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     methods = set()
     tasks = [t for t in TASKS if load_side("sb3", t) or load_side("platform", t)]
@@ -498,7 +511,7 @@ def table(args) -> None:
         for side, color in (("sb3", "tab:blue"), ("platform", "tab:red")):
             runs = load_side(side, task)
             if not runs:
-                lines.append(f"| {task} | | {side} | 0 | | | | | |")
+                lines.append(f"| {task} | | {side} | 0 | | | | | | |")
                 continue
             finals = [r["final_return"] for r in runs]
             point, low, high, method = iqm_ci(finals)
@@ -509,9 +522,10 @@ def table(args) -> None:
                 sb3_point, sb3_low, sb3_high = estimates["sb3"]
                 met = point >= 0.9 * sb3_point or sb3_low <= point <= sb3_high
                 target = f"{'met' if met else 'NOT met'} ({point / sb3_point:.2f} x SB3)" if sb3_point else ""
+            wall = np.mean([r["wall_s"] for r in runs if r.get("wall_s")] or [math.nan])
             lines.append(
                 f"| {task} | {runs[0]['episodes']} | {side} | {len(runs)} | {', '.join(f'{v:.0f}' for v in finals)} | "
-                f"{point:.1f} [{low:.1f}, {high:.1f}] | {np.mean([r['wall_s'] for r in runs if r.get('wall_s')] or [math.nan]):.0f} | "
+                f"{point:.1f} [{low:.1f}, {high:.1f}] | {dead_actor_counts(runs)} | {wall:.0f} | "
                 f"{np.mean([r['updates'] for r in runs]):.0f} | {target} |"
             )
             grid = sorted({p["episodes"] for r in runs for p in r["curve"]})
@@ -530,6 +544,8 @@ def table(args) -> None:
     lines += [
         "",
         f"CIs: {', '.join(sorted(methods))}. Target: the platform's IQM >= 0.9 x SB3's, or inside SB3's CI.",
+        f"Dead actor: at least {DEAD:.0%} of the evaluated policy's outputs have float32 tanh exactly +-1, where the "
+        "actor's gradient is exactly zero; ever = at some evaluation, at the end = at the last one.",
         "Plot: `curves.png` (mean over seeds, band = min to max).",
     ]
     fig.tight_layout()
