@@ -1,14 +1,19 @@
 """Name -> factory registry, one table per component kind.
 
 Config groups in `conf/` select a component by `name`; `build(kind, cfg)` calls its factory with the
-remaining keys as keyword arguments.
+remaining keys as keyword arguments. A factory's return annotation says what it builds; `Entry.torchrl_base`
+names the TorchRL (or tensordict) class that object is, so `python -m platform list` shows which components
+drop into a TorchRL script (a `ReplayBuffer`, an `EnvBase`, a `TensorDictModule`, ...).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import typing
 from collections.abc import Callable
 from typing import Any
+
+TORCHRL_PACKAGES = ("torchrl", "tensordict")
 
 KINDS = (
     "env",
@@ -29,6 +34,23 @@ class Entry:
     name: str
     description: str
     factory: Callable[..., Any]
+
+    @property
+    def builds(self) -> type | None:
+        """The class the factory's return annotation names (None where it names none)."""
+        try:
+            built = typing.get_type_hints(self.factory).get("return")
+        except NameError:  # an annotation that does not resolve names no class
+            return None
+        return built if isinstance(built, type) else None
+
+    @property
+    def torchrl_base(self) -> type | None:
+        """The nearest TorchRL or tensordict class among those the built class derives from, if any."""
+        for base in self.builds.__mro__ if self.builds else ():
+            if base.__module__.split(".")[0] in TORCHRL_PACKAGES:
+                return base
+        return None
 
 
 _REGISTRY: dict[str, dict[str, Entry]] = {kind: {} for kind in KINDS}

@@ -28,7 +28,8 @@ def list_components() -> None:
 
     for kind in KINDS:
         for name, entry in sorted(entries(kind).items()):
-            print(f"{kind:<12} {name:<20} {entry.description}")
+            torchrl = f" [{entry.builds.__name__}: torchrl {entry.torchrl_base.__name__}]" if entry.torchrl_base else ""
+            print(f"{kind:<12} {name:<20} {entry.description}{torchrl}")
 
 
 CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")

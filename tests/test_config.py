@@ -236,6 +236,22 @@ def test_cli_list_names_every_kind():
         "encoder_training",
     }
     assert any(line.split()[:2] == ["target", "ada_step"] for line in out.stdout.splitlines())
+    buffers = [line for line in out.stdout.splitlines() if line.split()[0] == "buffer"]
+    assert len(buffers) == 2 and all(line.endswith("[SeededReplayBuffer: torchrl ReplayBuffer]") for line in buffers)
+
+
+def test_registry_names_the_torchrl_class_of_what_a_factory_builds():
+    from torchrl.data import ReplayBuffer
+    from torchrl.envs import EnvBase
+
+    from components import registry
+
+    for kind, base in (("buffer", ReplayBuffer), ("env", EnvBase)):
+        for name, entry in registry.entries(kind).items():
+            assert issubclass(entry.builds, base) and entry.torchrl_base is base, (kind, name)
+    with pytest.raises(KeyError) as error:
+        registry.get("buffer", "fifo")
+    assert error.value.args[0] == "unknown buffer 'fifo'; registered: cycling, uniform"
 
 
 def test_cfg_job_prints_the_composition():
