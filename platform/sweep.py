@@ -17,6 +17,7 @@ import dataclasses
 from pathlib import Path
 from platform import families, tracking
 from platform.build import ConfigError, validate
+from platform.sweep_schema import check_sweep
 
 import yaml
 from hydra import compose, initialize_config_dir
@@ -51,17 +52,11 @@ def load_sweep(name: str) -> dict:
     if not path.exists():
         available = ", ".join(sorted(p.stem for p in SWEEPS_DIR.glob("*.yaml")))
         raise ConfigError(f"sweep: no sweep named {name!r} in {SWEEPS_DIR} (available: {available})")
-    sweep = yaml.safe_load(path.read_text())
-    if "family" in sweep:
-        return sweep  # another experiment family (platform/families/): its module checks its own keys
-    required = (
-        ("name", "base", "space", "n_trials", "budget", "metric")
-        if sweep.get("kind") == "optuna"
-        else ("name", "rows", "seeds", "budget", "metric")
-    )
-    for key in required:
-        if key not in sweep:
-            raise ConfigError(f"sweep.{key}: missing in {path}")
+    try:
+        sweep = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as error:
+        raise ConfigError(f"{path}: not YAML: {' '.join(str(error).split())}") from None
+    check_sweep(sweep, path)
     return sweep
 
 

@@ -1,0 +1,205 @@
+"""The schema of sweep files (`sweeps/<name>.yaml`): every key each kind of sweep may hold, with its type.
+
+Three kinds: a grid (`kind: grid`, Table 6.1's rows of cells), an Optuna search (`kind: optuna`) and a sweep of
+another experiment family (`family: encoders`, Chapter 3's figures). An unknown key, a missing required key or
+a value of the wrong type is one `ConfigError` line, `<file>: <key>: ...`, before any job is composed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from platform.build import ConfigError
+from typing import Any
+
+SCALAR = (str, int, float, bool)
+NUMBER = (int, float)
+
+
+@dataclasses.dataclass(frozen=True)
+class Field:
+    """A key's type: a Python type (or tuple of them), `list`/`dict` of another Field, or a `Record`."""
+
+    kind: Any
+    required: bool = False
+    items: Field | Record | None = None  # for lists and for the values of dicts
+    choices: tuple = ()
+
+
+@dataclasses.dataclass(frozen=True)
+class Record:
+    """A mapping with a fixed set of keys."""
+
+    fields: dict[str, Field]
+    required: bool = False
+
+
+def required(kind, **options) -> Field:
+    return Field(kind, required=True, **options)
+
+
+def list_of(items, *, required: bool = False) -> Field:
+    return Field(list, required=required, items=items)
+
+
+STRINGS = Field(str)
+CELL = Record({"row": required(str), "value": required(SCALAR)})  # one cell of a grid: its row's label and value
+
+GRID = Record(
+    {
+        "name": required(str),
+        "kind": Field(str, choices=("grid",)),  # the default
+        "budget": required(str),
+        "seeds": required(int),
+        "metric": required(str, choices=("eval/success", "eval/success_final")),
+        "thesis_table": Field(str),
+        "rows": list_of(
+            Record(
+                {
+                    "label": required(str),
+                    "base": list_of(STRINGS, required=True),
+                    "param": required(str),
+                    "values": list_of(Field(SCALAR), required=True),
+                    "comparable": Field(bool),  # false: shown in the table with a * and left out of the figures
+                    "figure": Field(str),
+                }
+            ),
+            required=True,
+        ),
+        "findings": list_of(
+            Record(
+                {
+                    "id": required(str),
+                    "claim": required(str),
+                    "kind": required(str, choices=("greater", "not_greater", "equivalent")),
+                    "a": CELL,
+                    "b": CELL,
+                    "cells": list_of(CELL),
+                }
+            )
+        ),
+    }
+)
+
+OPTUNA = Record(
+    {
+        "name": required(str),
+        "kind": required(str, choices=("optuna",)),
+        "budget": required(str),
+        "base": list_of(STRINGS, required=True),
+        "metric": required(str),  # any logged metric
+        "direction": Field(str, choices=("maximize", "minimize")),
+        "n_trials": required(int),
+        "sampler": Field(str),
+        "pruner": Field(str),
+        "pruner_startup_trials": Field(int),
+        "storage": Field(str),
+        "seed": Field(int),
+        "space": Field(
+            dict,
+            required=True,
+            items=Record(
+                {
+                    "type": required(str, choices=("float", "int", "categorical")),
+                    "low": Field(NUMBER),
+                    "high": Field(NUMBER),
+                    "log": Field(bool),
+                    "choices": list_of(Field(SCALAR)),
+                }
+            ),
+        ),
+    }
+)
+
+ENCODERS = Record(
+    {
+        "name": required(str),
+        "family": required(str, choices=("encoders",)),
+        "title": Field(str),
+        "figure": Field(str),
+        "budget": required(str),
+        "repetitions": required(int),
+        "overrides": list_of(STRINGS),
+        "d_z": list_of(Field(int), required=True),
+        "architectures": list_of(STRINGS, required=True),
+        "panels": list_of(
+            Record({"label": required(str), "overrides": list_of(STRINGS, required=True)}), required=True
+        ),
+        "findings": list_of(
+            Record(  # the keys of the finding kinds of platform/families/encoders.py
+                {
+                    "id": required(str),
+                    "claim": required(str),
+                    "kind": required(str),
+                    "architecture": Field(str),
+                    "architectures": list_of(STRINGS),
+                    "panel": Field(str),
+                    "low": Field(NUMBER),
+                    "about": Field(NUMBER),
+                    "tolerance": Field(NUMBER),
+                    "margin": Field(NUMBER),
+                    "d_z_below": Field(int),
+                    "faster": list_of(STRINGS),
+                    "unchanged": list_of(STRINGS),
+                }
+            )
+        ),
+    }
+)
+
+
+def schema_of(sweep: dict) -> Record:
+    if "family" in sweep:
+        return ENCODERS
+    return OPTUNA if sweep.get("kind") == "optuna" else GRID
+
+
+def _type_name(kind) -> str:
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    return " or ".join(k.__name__ for k in kinds)
+
+
+def _is(value, kind) -> bool:
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    if isinstance(value, bool) and bool not in kinds:
+        return False  # YAML's true/false is no number
+    return isinstance(value, kinds)
+
+
+def _check(value, spec: Field | Record, key: str) -> None:
+    if isinstance(spec, Record):
+        if not isinstance(value, dict):
+            raise ConfigError(f"{key}: expected a mapping with keys {', '.join(spec.fields)}, got {value!r}")
+        check_record(value, spec, key)
+        return
+    if not _is(value, spec.kind):
+        raise ConfigError(f"{key}: expected {_type_name(spec.kind)}, got {type(value).__name__} {value!r}")
+    if spec.choices and value not in spec.choices:
+        raise ConfigError(f"{key}: expected one of {', '.join(map(str, spec.choices))}, got {value!r}")
+    if spec.items is not None and isinstance(value, list):
+        for index, item in enumerate(value):
+            _check(item, spec.items, f"{key}[{index}]")
+    elif spec.items is not None:
+        for name, item in value.items():
+            _check(item, spec.items, f"{key}.{name}")
+
+
+def check_record(values: dict, record: Record, prefix: str = "") -> None:
+    dotted = f"{prefix}." if prefix else ""
+    for key, value in values.items():
+        if key not in record.fields:
+            raise ConfigError(f"{dotted}{key}: unknown key (known: {', '.join(record.fields)})")
+        _check(value, record.fields[key], f"{dotted}{key}")
+    for key, spec in record.fields.items():
+        if spec.required and key not in values:
+            raise ConfigError(f"{dotted}{key}: missing")
+
+
+def check_sweep(sweep, path: Path) -> None:
+    """Raise one ConfigError line `<file>: <key>: ...` if `sweep` (a parsed sweep file) breaks its schema."""
+    if not isinstance(sweep, dict):
+        raise ConfigError(f"{path}: expected a mapping of sweep keys, got {type(sweep).__name__}")
+    try:
+        check_record(sweep, schema_of(sweep))
+    except ConfigError as error:
+        raise ConfigError(f"{path}: {error}") from None
