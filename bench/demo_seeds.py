@@ -64,7 +64,8 @@ def write(summary: dict) -> None:
     ]
     for seed, s in sorted(summary["seeds"].items()):
         lines.append(
-            f"| {seed} | {s['run_key']} | {s['episodes']} | {s['first']:.0f} | {s['peak']:.0f} | {s['final']:.0f} | {s['dead_tanh_fraction']} |"
+            f"| {seed} | {s['run_key']} | {s['episodes']} | {s['first']:.0f} | {s['peak']:.0f} | {s['final']:.0f} | "
+            f"{s['dead_tanh_fraction']} |"
         )
     if summary["final_return_range"]:
         low, high = summary["final_return_range"]

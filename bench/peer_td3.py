@@ -487,7 +487,8 @@ def table(args) -> None:
         "Built by `.venv/bin/python bench/peer_td3.py table` from the per-seed files under `sb3/` and `platform/`.",
         f"Final score: mean noiseless evaluation return over the last {FINAL_FRACTION:.0%} of each run's episodes.",
         "",
-        "| task | episodes | side | seeds | final returns | IQM [95% CI] | wall-clock per run (s) | updates per run | target |",
+        "| task | episodes | side | seeds | final returns | IQM [95% CI] | wall-clock per run (s) | updates per run "
+        "| target |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     methods = set()
@@ -509,9 +510,10 @@ def table(args) -> None:
                 sb3_point, sb3_low, sb3_high = estimates["sb3"]
                 met = point >= 0.9 * sb3_point or sb3_low <= point <= sb3_high
                 target = f"{'met' if met else 'NOT met'} ({point / sb3_point:.2f} x SB3)" if sb3_point else ""
+            wall_s = np.mean([r["wall_s"] for r in runs if r.get("wall_s")] or [math.nan])
             lines.append(
                 f"| {task} | {runs[0]['episodes']} | {side} | {len(runs)} | {', '.join(f'{v:.0f}' for v in finals)} | "
-                f"{point:.1f} [{low:.1f}, {high:.1f}] | {np.mean([r['wall_s'] for r in runs if r.get('wall_s')] or [math.nan]):.0f} | "
+                f"{point:.1f} [{low:.1f}, {high:.1f}] | {wall_s:.0f} | "
                 f"{np.mean([r['updates'] for r in runs]):.0f} | {target} |"
             )
             grid = sorted({p["episodes"] for r in runs for p in r["curve"]})

@@ -6,7 +6,8 @@
 For each run directory (its final agent, or its last checkpoint if it has not finished):
 - greedy episodes: success, toggles, the fraction of action components at the tanh limits (|a| >= 0.99),
   the policy's output pre-activations and the mean tanh derivative there, the mean joint speed (fraction of
-  each joint's limit) and the fraction of steps with a joint at the end of its range. A saturated policy drives the arm into its joint limits and then holds it there, as still as a zero policy.
+  each joint's limit) and the fraction of steps with a joint at the end of its range. A saturated policy drives the
+  arm into its joint limits and then holds it there, as still as a zero policy.
 - exploring episodes (the training behaviour): the step critic's mean value (over the twins) of the steps that
   made a right toggle (reward about +1), a wrong one (about -1) or none, and Q(greedy action) - Q(zero action) in
   the greedy episodes' states. A critic that values right presses above the rest has seen what pressing is worth.

@@ -223,11 +223,15 @@ def saturation_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
         [
             "# Saturation and recovery over seeds (thesis preset, default, ada-step, arm_buttons)",
             "",
-            f"Built by `.venv/bin/python bench/saturation_study.py --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
-            f"from the finished runs (MLflow experiment `{SATURATION['experiment']}`); run overrides `{' '.join(common)}`.",
-            f"Saturated: more than {SATURATED:.0%} of the greedy action components saturated at that evaluation (metric column: "
-            "dead_tanh_fraction = float32 tanh exactly +-1, saturated_actions = |a| >= 0.99). Never leave saturation: saturated at "
-            f"every evaluation from its first saturated one to {episodes} episodes. Failed: mean evaluation success <= 10% (section 6.6).",
+            "Built by `.venv/bin/python bench/saturation_study.py --table-only` on "
+            f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
+            f"from the finished runs (MLflow experiment `{SATURATION['experiment']}`); "
+            f"run overrides `{' '.join(common)}`.",
+            f"Saturated: more than {SATURATED:.0%} of the greedy action components saturated at that evaluation "
+            "(metric column: dead_tanh_fraction = float32 tanh exactly +-1, saturated_actions = |a| >= 0.99). "
+            "Never leave saturation: saturated at "
+            f"every evaluation from its first saturated one to {episodes} episodes. "
+            "Failed: mean evaluation success <= 10% (section 6.6).",
             "",
             *summary,
             "",
@@ -247,10 +251,12 @@ def curves_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
     lines = [
         "# Learning curves to 20000 episodes, the original code's world (thesis preset, arm_buttons)",
         "",
-        f"Built by `bench/curves_20k_original.sh --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; "
+        "Built by `bench/curves_20k_original.sh --table-only` on "
+        f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; "
         f"run overrides `{' '.join(common)}`, MLflow experiment `{CURVES['experiment']}`.",
-        "Block columns: mean evaluation success (%) over the evaluations in that block, mean over the seeds that reached it "
-        "(seeds in brackets). Above 10%: runs whose mean success so far exceeds 10% (section 6.6's failure threshold).",
+        "Block columns: mean evaluation success (%) over the evaluations in that block, mean over the seeds that "
+        "reached it (seeds in brackets). Above 10%: runs whose mean success so far exceeds 10% "
+        "(section 6.6's failure threshold).",
         "",
         f"| configuration | seeds (episodes reached) | {head} | above 10% | the thesis |",
         "|---|---|" + "---|" * len(edges) + "---|---|",

@@ -1,10 +1,12 @@
 """Throughput of the two halves of a run: env steps/s of the batched arm-and-buttons world and critic
-(+ actor) updates/s of the thesis networks.  Run on demand, not in CI:
+(+ actor) updates/s of the thesis networks, and what the replay buffers between them cost (items stored/s,
+batches sampled/s).  Run on demand, not in CI:
 
     .venv/bin/python bench/speed.py [--threads 2] [--out bench/results/speed.json]
 
 A thesis run is 2500 rounds of 40 x 150 env steps plus ~187 critic steps per round (`default`), so these
-two numbers give its duration: rounds * (6000 / env_steps_per_s + 187.5 / updates_per_s).
+two numbers give its duration: rounds * (6000 / env_steps_per_s + 187.5 / updates_per_s), plus storing its
+6000 items and sampling its 187.5 batches.
 """
 
 from __future__ import annotations
@@ -12,16 +14,19 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform as stdlib_platform
 import sys
 import time
 from pathlib import Path
 
-import torch
-from tensordict import TensorDict
-
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
+
+import platform  # noqa: E402
+from platform.build import build_agent  # noqa: E402
+
+import torch  # noqa: E402
+from hydra import compose, initialize_config_dir  # noqa: E402
+from tensordict import TensorDict  # noqa: E402
 
 from components.registry import get  # noqa: E402
 
@@ -37,13 +42,15 @@ def env_speed(num_envs: int, steps: int) -> float:
     return num_envs * steps / elapsed
 
 
+def thesis_agent(n_actions: int):
+    """The default agent of conf/ (the thesis code's) with n actions per movement, built as a run builds it."""
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("config", overrides=[f"agent.n={n_actions}"])
+    return build_agent(cfg, observation_dim=25, goal_dim=4, action_dim=7)
+
+
 def update_speed(n_actions: int, updates: int, train_actor: bool) -> float:
-    networks = get("network", "mlp").factory(25, 4, 7, n_actions, 200, [200, 200], [200, 200], [500] * 4, 1e-3, 1e-3)
-    exploration = get("exploration", "bernoulli_gaussian").factory(p_explore=0.1)
-    target = get("target", "ada_step").factory()
-    agent = get("agent", "td3").factory(
-        networks, exploration, target, n_actions, 0.965, 0.01, 0.01, 1.0, 256, 8, "every_other_round"
-    )
+    agent = thesis_agent(n_actions)
     batch = TensorDict(
         {
             "observation": torch.randn(256, n_actions, 25),
@@ -61,17 +68,49 @@ def update_speed(n_actions: int, updates: int, train_actor: bool) -> float:
     return updates / (time.perf_counter() - started)
 
 
+def thesis_items(count: int, n_actions: int) -> TensorDict:
+    """Replay items of the thesis world's shapes (25 observation values, 7 joints, 4 buttons)."""
+    return TensorDict(
+        {
+            "observation": torch.randn(count, n_actions, 25),
+            "action": torch.rand(count, n_actions, 7) * 2 - 1,
+            "goal": torch.randint(0, 2, (count, 4)).float(),
+            "target": torch.randn(count, n_actions),
+        },
+        [count],
+    )
+
+
+def buffer_speed(name: str, rounds: int) -> tuple[float, float]:
+    """Items stored/s and batches of 256 sampled/s of a registered buffer over thesis rounds of `default`
+    (6000 items and 188 batches each), from empty until well past its 100000 items."""
+    buffer = get("buffer", name).factory()
+    buffer.seed(0)
+    items = thesis_items(6000, 1)
+    stored = sampled = 0.0
+    for _ in range(rounds):
+        started = time.perf_counter()
+        buffer.extend(items)
+        stored += time.perf_counter() - started
+        started = time.perf_counter()
+        for _ in range(188):
+            buffer.sample(256)
+        sampled += time.perf_counter() - started
+    return rounds * 6000 / stored, rounds * 188 / sampled
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--env-steps", type=int, default=150)
     parser.add_argument("--updates", type=int, default=100)
+    parser.add_argument("--buffer-rounds", type=int, default=25)
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "speed.json"))
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     result = {
-        "host": stdlib_platform.node(),
-        "processor": stdlib_platform.processor(),
+        "host": platform.node(),
+        "processor": platform.processor(),
         "cores": os.cpu_count(),
         "torch_threads": args.threads,
         "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
@@ -80,10 +119,15 @@ def main() -> None:
         "critic_and_actor_updates_per_s_n1": update_speed(1, args.updates, train_actor=True),
         "critic_updates_per_s_n5": update_speed(5, args.updates // 5, train_actor=False),
     }
+    for name in ("cycling", "uniform"):
+        stored, sampled = buffer_speed(name, args.buffer_rounds)
+        result[f"buffer_{name}_items_stored_per_s"], result[f"buffer_{name}_batches_sampled_per_s"] = stored, sampled
     per_round = (
         6000 / result["env_steps_per_s_40_worlds"]
         + 93.75 / result["critic_updates_per_s_n1"]
         + 93.75 / result["critic_and_actor_updates_per_s_n1"]
+        + 6000 / result["buffer_cycling_items_stored_per_s"]
+        + 187.5 / result["buffer_cycling_batches_sampled_per_s"]
     )
     result["thesis_run_hours_default_estimate"] = 2500 * per_round / 3600
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)

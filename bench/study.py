@@ -108,7 +108,8 @@ def value_at(evals: list[dict], episodes: int, name: str):
 
 
 def saturated_since(evals: list[dict], name: str) -> int | None:
-    """The first evaluation's episode from which every later evaluation is saturated (None: not saturated at the end)."""
+    """The first evaluation's episode from which every later evaluation is saturated (None: not saturated at the
+    end)."""
     since = None
     for e in evals:
         if e[name] > SATURATED:

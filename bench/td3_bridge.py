@@ -112,8 +112,8 @@ ROWS = [
             "agent.optimizer=keras_adam",
             "agent.clip_smoothed_action=false",
         ],
-        note="cycling buffer, targets at insertion, p_explore 0.1, std 0.5, actor every other round, summed actor loss, "
-        "Keras Adam, unclipped smoothed action",
+        note="cycling buffer, targets at insertion, p_explore 0.1, std 0.5, actor every other round, "
+        "summed actor loss, Keras Adam, unclipped smoothed action",
     ),
 ]
 NOT_IN_CHAIN = ("sb3_rounds", "policy_lr_1e-4")  # SB3 is not a platform option; the thesis preset keeps LR 1e-3
@@ -247,7 +247,8 @@ def table(worlds: list[str], seeds: list[int]) -> str:
     lines = [
         "# The bridge from preset=reference to the thesis's TD3",
         "",
-        f"Built by `.venv/bin/python bench/td3_bridge.py --table-only` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
+        "Built by `.venv/bin/python bench/td3_bridge.py --table-only` on "
+        f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
         "from the finished runs (MLflow experiment `td3-bridge`, run dirs `runs/td3-bridge/<run key>/`).",
         f"Saturated: more than {SATURATED:.0%} of the greedy policy's action components saturated at that evaluation, "
         "measured by the metric column (dead_tanh_fraction: float32 tanh exactly +-1; saturated_actions: |a| >= 0.99).",

@@ -426,7 +426,8 @@ def _validate_slurm(launcher: DictConfig) -> None:
     first_class = sorted(set(extra) & (LAUNCHER_KEYS["slurm"] | {"gpus", "time", "mem", "cpus_per_task", "array"}))
     if first_class:
         raise ConfigError(
-            f"launcher.additional_parameters.{first_class[0]}: set it through its own launcher key, not additional_parameters"
+            f"launcher.additional_parameters.{first_class[0]}: set it through its own launcher key, "
+            "not additional_parameters"
         )
     if not isinstance(host, str) or not host or host == "0.0.0.0":
         raise ConfigError(
@@ -597,7 +598,8 @@ def launch_submitit(jobs: list[tuple], launcher: DictConfig, tracking_uri: str) 
                 {key: job.job_id for (key, _, _), job in zip(jobs, submitted)},
             )
         print(
-            f"submitted {len(submitted)} SLURM job(s) as job {', '.join(job_ids)} (sbatch script and logs in {executor.folder})"
+            f"submitted {len(submitted)} SLURM job(s) as job {', '.join(job_ids)} "
+            f"(sbatch script and logs in {executor.folder})"
         )
         if launcher.detach:
             return []

@@ -679,7 +679,8 @@ def _finding_details(findings: Sequence[Mapping]) -> list[str]:
             f["id"],
             _number(f["estimate"]),
             f"[{_number(f['ci_low'])}, {_number(f['ci_high'])}]",
-            f"{_number(f['p_improvement'], 2)} [{_number(f['p_improvement_ci_low'], 2)}, {_number(f['p_improvement_ci_high'], 2)}]",
+            f"{_number(f['p_improvement'], 2)} "
+            f"[{_number(f['p_improvement_ci_low'], 2)}, {_number(f['p_improvement_ci_high'], 2)}]",
             f["verdict"],
             f["reason"],
         )

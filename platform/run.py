@@ -48,7 +48,8 @@ def check_extension(cfg: DictConfig) -> None:
         )
     if counters["round"] % cfg.budget.eval_every_rounds:
         raise ConfigError(
-            f"extend_from: {source} ended on round {counters['round']}, not an evaluation round, so it differs from a longer run"
+            f"extend_from: {source} ended on round {counters['round']}, not an evaluation round, "
+            "so it differs from a longer run"
         )
 
 
@@ -202,12 +203,16 @@ def closing_lines(cfg: DictConfig, summary: dict, run_dir: Path, tracking_uri: s
             f"metric), {summary.get('score/success_final_mean', nan):.1f} % at the last step"
         )
     else:
-        score = f"score: final evaluation return {summary.get('final_eval/return', nan):.1f} ({cfg.env.name} has no success rate)"
+        final_return = summary.get("final_eval/return", nan)
+        score = f"score: final evaluation return {final_return:.1f} ({cfg.env.name} has no success rate)"
     video = ", evaluation.mp4" if (run_dir / "evaluation.mp4").exists() else ""
     mlflow = Path(sys.executable).parent / "mlflow"
     experiment = summary.get("mlflow_experiment_id", "0")
     if tracking_uri.startswith("sqlite:"):
-        ui = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, then {tracking.ui_address(experiment)}"
+        ui = (
+            f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, "
+            f"then {tracking.ui_address(experiment)}"
+        )
     else:
         ui = tracking.ui_address(experiment, tracking_uri.rstrip("/"))
     return "\n".join([score, f"files: {run_dir}/ (learning_curve.png{video})", f"MLflow: {ui}"])

@@ -170,7 +170,8 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     todo = [planned for planned in runs if planned.key not in finished and planned.key not in running]
     workers = launcher.workers
     print(
-        f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo) - len(running)} finished, {len(todo)} to run, {workers} worker(s)"
+        f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo) - len(running)} finished, "
+        f"{len(todo)} to run, {workers} worker(s)"
         + (
             f"; {len(running)} in flight in SLURM job {', '.join(sorted({j.split('_')[0] for j in running.values()}))}"
             if running
@@ -226,7 +227,8 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     failed = [job[0] for job, code in zip(jobs, codes) if code != 0]
     if failed:
         print(
-            f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); re-run the sweep to retry them"
+            f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); "
+            "re-run the sweep to retry them"
         )
     report(name, overrides)
     return codes
@@ -372,7 +374,10 @@ def where_to_look(out_dir: Path, files: dict[str, Path], tracking_uri: str, expe
 
     mlflow = Path(sys.executable).parent / "mlflow"
     if tracking_uri.startswith("sqlite:"):
-        ui = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, then {tracking.ui_address(experiment_id)}"
+        ui = (
+            f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, "
+            f"then {tracking.ui_address(experiment_id)}"
+        )
     else:
         ui = tracking.ui_address(experiment_id, tracking_uri.rstrip("/"))
     return "\n".join(

@@ -170,7 +170,8 @@ def ui_address(experiment_id: str, base: str = "http://127.0.0.1:5000") -> str:
 
 def running_scores(history: Iterable[Mapping], step: int) -> dict[str, float]:
     """Table 6.1's number so far: the mean of all evaluation success rates up to `step`, in percent, for both
-    success definitions (score/success_mean, score/success_final_mean); a re-logged step counts once (its last value)."""
+    success definitions (score/success_mean, score/success_final_mean); a re-logged step counts once (its last
+    value)."""
     by_step: dict[str, dict[int, float]] = {"success": {}, "success_final": {}}
     for record in history:
         for name, values in by_step.items():

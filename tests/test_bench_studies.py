@@ -75,7 +75,8 @@ def test_saturation_bookkeeping(tmp_path):
 
 
 def test_bridge_rows_compose_as_intended():
-    # network=mlp defaults to glorot-uniform, so alone it is pinned to the reference's init; with the glorot row it is not
+    # network=mlp defaults to glorot-uniform, so alone it is pinned to the reference's init; with the glorot row it
+    # is not
     assert td3_bridge.compose(["thesis_networks"]) == ["network=mlp", "network.init=torch_default"]
     assert td3_bridge.compose(["glorot", "thesis_networks"]) == ["network.init=glorot_uniform", "network=mlp"]
     rows = td3_bridge.configurations("both", None)

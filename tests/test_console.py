@@ -1,4 +1,5 @@
-"""The installed `hrl-platform` command from a directory outside the repository: the platform, not Python's `platform`."""
+"""The installed `hrl-platform` command from a directory outside the repository: the platform, not Python's
+`platform`."""
 
 import subprocess
 import sys

@@ -107,7 +107,9 @@ def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
         "launcher=slurm launcher.exclusive=yes": "launcher.exclusive: expected true or false",
         "launcher=slurm launcher.gpus_per_node=-1": "launcher.gpus_per_node: expected a non-negative int",
         "launcher=slurm launcher.qos=''": "launcher.qos: expected a qos name or null",
-        "launcher=slurm +launcher.additional_parameters.account=p": "launcher.additional_parameters.account: set it through its own launcher key",
+        "launcher=slurm +launcher.additional_parameters.account=p": (
+            "launcher.additional_parameters.account: set it through its own launcher key"
+        ),
         "launcher=slurm launcher.tracking_port=80": "launcher.tracking_port: expected a port in 1024-65535",
         "launcher=slurm launcher.detach=1": "launcher.detach: expected true or false",
         "launcher=submitit_local launcher.python=''": "launcher.python: expected the command",
@@ -396,7 +398,7 @@ def test_detached_slurm_sweep_outlives_its_shell_behind_credentials(tmp_path, sl
         records = (
             (tmp_path / "runs" / "smoke_grid" / child.data.tags["run_key"] / "metrics.jsonl").read_text().splitlines()
         )
-        for key, value in json.loads(records[-1])["metrics"].items():
+        for key in json.loads(records[-1])["metrics"]:
             steps = [json.loads(r)["step"] for r in records if key in json.loads(r)["metrics"]]
             assert sorted(m.step for m in client.get_metric_history(child.info.run_id, key)) == sorted(steps), key
         assert child.data.tags["mlflow.parentRunId"]

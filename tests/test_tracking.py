@@ -201,7 +201,10 @@ def test_learning_curve_stacks_one_panel_per_entry(store, tmp_path):
         two = tracker.log_figure_learning_curve(
             "step", [["eval/success", "eval/success_final"], "eval/return"], tmp_path / "two.png"
         )
-    height = lambda png: int.from_bytes(png.read_bytes()[20:24], "big")  # PNG IHDR: width, then height
+
+    def height(png):
+        return int.from_bytes(png.read_bytes()[20:24], "big")  # PNG IHDR: width, then height
+
     assert (height(one), height(two)) == (400, 650)  # 100 dpi x (1.5 + 2.5 per panel) inches
 
 

@@ -595,7 +595,8 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
         )
         reason += f" (chance is 1.0; holds if never below 0.9, lowest {lowest:.2f})"
     lines.append(
-        f"| control | the left arm's velocity, in neither modality, stays at chance (1.0) for every d_z | {verdict} | {reason} |"
+        "| control | the left arm's velocity, in neither modality, stays at chance (1.0) for every d_z "
+        f"| {verdict} | {reason} |"
     )
     lines += [
         "",

@@ -161,8 +161,8 @@ class Latches:
     """ON/OFF state of every switch in N worlds, driven by the switch joints' positions substep by substep
     (sensor buttons: by ProximityButtons, once per control step).
 
-    button (mechanical): toggles once when pressed past `toggle_threshold` of its travel; re-arms only after it came back
-    above `rearm_threshold` (hysteresis). lever: ON once pushed past +threshold, OFF once past -threshold.
+    button (mechanical): toggles once when pressed past `toggle_threshold` of its travel; re-arms only after it came
+    back above `rearm_threshold` (hysteresis). lever: ON once pushed past +threshold, OFF once past -threshold.
     tap: toggles every time it has turned a further quarter turn from the angle of its last toggle.
     """
 
