@@ -1,25 +1,16 @@
 """Config composition and validation: bad input is one line naming the key, before anything runs."""
 
 import subprocess
-import sys
-from pathlib import Path
 from platform.build import ConfigError, validate
-from platform.cli import CONFIG_DIR
 from platform.tracking import run_key
 
 import pytest
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT, platform_command
 
 
-def composed(*overrides):
-    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
-        return compose("config", overrides=list(overrides))
-
-
-def test_default_composition_is_the_thesis_preset():
+def test_default_composition_is_the_thesis_preset(composed):
     cfg = composed()
     validate(cfg)
     assert cfg.preset == "thesis" and cfg.buffer.name == "cycling"
@@ -27,7 +18,7 @@ def test_default_composition_is_the_thesis_preset():
     assert cfg.agent.actor_schedule == "every_other_round"
 
 
-def test_thesis_preset_has_the_original_codes_agent_and_schedule():
+def test_thesis_preset_has_the_original_codes_agent_and_schedule(composed):
     """Facts file, "Agent and schedule": the actor from round 1, the summed actor loss, Keras's Adam, an unclipped
     smoothed target action, ada-step's noise norm after clipping, no warm-up; for every agent."""
     for agent in ("td3", "as", "bn", "htd3"):
@@ -54,7 +45,7 @@ def test_thesis_preset_has_the_original_codes_agent_and_schedule():
         ), agent
 
 
-def test_previous_defaults_hold_every_learner_key_added_later_at_its_previous_value():
+def test_previous_defaults_hold_every_learner_key_added_later_at_its_previous_value(composed):
     from platform.tracking import KEYS_ADDED_LATER
 
     cfg = composed("experiment=previous_defaults", "preset=reference")  # even over the preset that changes them most
@@ -66,7 +57,7 @@ def test_previous_defaults_hold_every_learner_key_added_later_at_its_previous_va
     )  # network.init is not a learner key here
 
 
-def test_standard_preset_selects_standard_td3_options():
+def test_standard_preset_selects_standard_td3_options(composed):
     cfg = composed("preset=standard", "target=one_step")
     validate(cfg)
     assert cfg.buffer.name == "uniform"
@@ -90,7 +81,7 @@ def test_standard_preset_selects_standard_td3_options():
         (("agent=as",), "d26f84482b52ea69"),
     ],
 )
-def test_run_keys_of_measured_runs_are_stable(overrides, key):
+def test_run_keys_of_measured_runs_are_stable(overrides, key, composed):
     """A config edit that changes these keys (a new key in a group's YAML, a renamed value) orphans every
     finished run: sweeps would rerun them and reports would not find them. Such an edit needs a migration.
     They were measured before the Chapter 6 code's world and learner details existed: experiment=previous_defaults."""
@@ -98,7 +89,7 @@ def test_run_keys_of_measured_runs_are_stable(overrides, key):
     assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == key
 
 
-def test_the_chapter6_world_has_new_run_keys():
+def test_the_chapter6_world_has_new_run_keys(composed):
     """Without experiment=previous_defaults the world is the Chapter 6 code's: its runs must not share keys with
     the runs of the previous world; each world key alone changes the key."""
     previous = ("budget=local", "env.num_threads=1", "experiment=previous_defaults")
@@ -109,7 +100,7 @@ def test_the_chapter6_world_has_new_run_keys():
     assert key(*previous, "env.buttons=mechanical") == "e7e2a0d9816a983a"
 
 
-def test_demo_experiment_is_reference_td3_on_cartpole():
+def test_demo_experiment_is_reference_td3_on_cartpole(composed):
     """experiment=demo is the run measured over seeds in bench/results/demo_reference: preset=reference (TD3 as in
     Fujimoto et al. 2018 and SB3) on dm_control cartpole-balance, 400 episodes."""
     cfg = composed("experiment=demo")
@@ -123,7 +114,7 @@ def test_demo_experiment_is_reference_td3_on_cartpole():
     assert (cfg.budget.episodes, cfg.tracking.experiment) == (400, "demo")
 
 
-def test_the_first_demo_is_the_measured_thesis_agent_run():
+def test_the_first_demo_is_the_measured_thesis_agent_run(composed):
     """experiment=demo_thesis_low_lr composes to the run measured in bench/results/demo_calibration (eval return
     320 -> 747): the thesis's default agent, low-LR policy, with the learner of that time."""
     cfg = composed("experiment=demo_thesis_low_lr")
@@ -136,7 +127,7 @@ def test_the_first_demo_is_the_measured_thesis_agent_run():
     assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == "a52a86b955518504"
 
 
-def test_command_line_beats_preset():
+def test_command_line_beats_preset(composed):
     cfg = composed("preset=standard", "buffer=cycling", "target.timing=insertion")
     assert cfg.buffer.name == "cycling" and cfg.target.timing == "insertion"
 
@@ -169,34 +160,24 @@ def test_command_line_beats_preset():
         ("+env.rearm_threshold=0.9", "env.rearm_threshold"),
     ],
 )
-def test_bad_values_are_one_line_naming_the_key(override, key):
+def test_bad_values_are_one_line_naming_the_key(override, key, composed):
     with pytest.raises(ConfigError) as error:
         validate(composed(*override.split()))
     message = str(error.value)
     assert message.startswith(key) and "\n" not in message
 
 
-def test_cli_reports_config_error_before_anything_runs(tmp_path):
-    out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "platform",
-            "exploration.p_explore=1.5",
-            f"output_dir={tmp_path}/runs",
-            f"tracking.uri=sqlite:///{tmp_path}/m.db",
-        ],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-    )
+@pytest.mark.e2e
+def test_cli_reports_config_error_before_anything_runs(tmp_path, cli):
+    out = subprocess.run(cli("exploration.p_explore=1.5"), cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 2
     assert out.stderr.strip().splitlines() == [
         "config error: exploration.p_explore: a probability must be in [0, 1], got 1.5"
     ]
-    assert not (tmp_path / "runs").exists() and not (tmp_path / "m.db").exists()
+    assert not (tmp_path / "runs").exists() and not (tmp_path / "mlflow.db").exists()
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize(
     "override, line",
     [
@@ -207,22 +188,16 @@ def test_cli_reports_config_error_before_anything_runs(tmp_path):
         ("budget.nope=3", "config error: budget.nope: not a key of the config (+budget.nope=... would add it)"),
     ],
 )
-def test_cli_reports_a_composition_error_of_a_single_run_in_one_line(tmp_path, override, line):
-    out = subprocess.run(
-        [sys.executable, "-m", "platform", override, f"output_dir={tmp_path}/runs"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-    )
+def test_cli_reports_a_composition_error_of_a_single_run_in_one_line(tmp_path, override, line, cli):
+    out = subprocess.run(cli(override), cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 2
     assert out.stderr.strip().splitlines() == [line]
     assert not (tmp_path / "runs").exists()
 
 
+@pytest.mark.e2e
 def test_cli_list_names_every_kind():
-    out = subprocess.run(
-        [sys.executable, "-m", "platform", "list"], cwd=ROOT, capture_output=True, text=True, check=True
-    )
+    out = subprocess.run(platform_command("list"), cwd=ROOT, capture_output=True, text=True, check=True)
     kinds = {line.split()[0] for line in out.stdout.splitlines()}
     assert kinds == {
         "env",
@@ -254,9 +229,10 @@ def test_registry_names_the_torchrl_class_of_what_a_factory_builds():
     assert error.value.args[0] == "unknown buffer 'fifo'; registered: cycling, uniform"
 
 
+@pytest.mark.e2e
 def test_cfg_job_prints_the_composition():
     out = subprocess.run(
-        [sys.executable, "-m", "platform", "agent=td3", "target=one_step", "seed=3", "--cfg", "job"],
+        platform_command("agent=td3", "target=one_step", "seed=3", "--cfg", "job"),
         cwd=ROOT,
         capture_output=True,
         text=True,

@@ -4,39 +4,20 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
 import torch
 
-ROOT = Path(__file__).resolve().parents[1]
-# 4 worlds, 6 rounds, evaluation (and checkpoint) every 2 rounds.
-SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false"]
+from conftest import ROOT, SMOKE
+
+pytestmark = pytest.mark.e2e  # every test here runs the real CLI in subprocesses
 
 
-def cli(tmp_path, *overrides, experiment="test"):
-    return [
-        sys.executable,
-        "-m",
-        "platform",
-        *SMOKE,
-        f"output_dir={tmp_path}/runs",
-        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
-        f"tracking.experiment={experiment}",
-        *overrides,
-    ]
-
-
-def run_cli(tmp_path, *overrides, **kw):
-    out = subprocess.run(cli(tmp_path, *overrides, **kw), cwd=ROOT, capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr[-3000:]
-    return out
-
-
-def run_dirs(tmp_path, experiment="test"):
-    return sorted((tmp_path / "runs" / experiment).iterdir())
+def smoke(*overrides, experiment="test"):
+    """The arguments of a smoke run in `experiment`."""
+    return [*SMOKE, f"tracking.experiment={experiment}", *overrides]
 
 
 def deterministic_records(run_dir: Path):
@@ -51,9 +32,9 @@ def mlflow_history(tmp_path, run_id, key):
     return [(m.step, m.value) for m in MlflowClient(f"sqlite:///{tmp_path}/mlflow.db").get_metric_history(run_id, key)]
 
 
-def test_smoke_run_logs_config_curves_and_artifacts(tmp_path):
-    out = run_cli(tmp_path)
-    (run_dir,) = run_dirs(tmp_path)
+def test_smoke_run_logs_config_curves_and_artifacts(tmp_path, run_cli, run_dirs):
+    out = run_cli(*smoke())
+    (run_dir,) = run_dirs("test")
     summary = json.loads((run_dir / "finished.json").read_text())
     from mlflow import MlflowClient
 
@@ -101,29 +82,29 @@ def test_smoke_run_logs_config_curves_and_artifacts(tmp_path):
     for noise in ("OpenGL_accelerate", "attempting to import specified OpenGL backend", "MuJoCo library version"):
         assert noise not in out.stdout + out.stderr
     # Re-running the same command finds the finished run by its key and does not train again.
-    again = run_cli(tmp_path)
+    again = run_cli(*smoke())
     assert "already finished" in again.stdout
     assert len(client.search_runs([run.info.experiment_id])) == 1
 
 
-def test_same_seed_same_run_bit_for_bit(tmp_path):
-    run_cli(tmp_path / "a")
-    run_cli(tmp_path / "b")
-    (a,), (b,) = run_dirs(tmp_path / "a"), run_dirs(tmp_path / "b")
+def test_same_seed_same_run_bit_for_bit(tmp_path, run_cli, run_dirs):
+    run_cli(*smoke(), store=tmp_path / "a")
+    run_cli(*smoke(), store=tmp_path / "b")
+    (a,), (b,) = run_dirs("test", store=tmp_path / "a"), run_dirs("test", store=tmp_path / "b")
     assert a.name == b.name  # same config and seed -> same run key
     assert deterministic_records(a) == deterministic_records(b)
     wa, wb = torch.load(a / "final_agent.pt"), torch.load(b / "final_agent.pt")
     assert all(torch.equal(wa["critic"][k], wb["critic"][k]) for k in wa["critic"])
 
 
-def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
-    run_cli(tmp_path / "whole")
-    (whole,) = run_dirs(tmp_path / "whole")
+def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path, cli, run_cli, run_dirs):
+    run_cli(*smoke(), store=tmp_path / "whole")
+    (whole,) = run_dirs("test", store=tmp_path / "whole")
 
     # Start the same run, SIGKILL it once its round-2 checkpoint exists, then run the same command again.
     broken = tmp_path / "broken"
     process = subprocess.Popen(
-        cli(broken), cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True
+        cli(*smoke(), store=broken), cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True
     )
     checkpoint = broken / "runs" / "test" / whole.name / "checkpoint.pt"
     deadline = time.time() + 240
@@ -137,8 +118,8 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
     killed_at = torch.load(checkpoint, weights_only=False)["counters"]["round"]
     assert 2 <= killed_at < 6
 
-    run_cli(broken)
-    (resumed,) = run_dirs(broken)
+    run_cli(*smoke(), store=broken)
+    (resumed,) = run_dirs("test", store=broken)
     assert deterministic_records(resumed) == deterministic_records(whole)
     summary_whole = json.loads((whole / "finished.json").read_text())
     summary_resumed = json.loads((resumed / "finished.json").read_text())
@@ -148,15 +129,15 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
         ), key
 
 
-def test_extending_a_shorter_run_gives_the_longer_run(tmp_path):
+def test_extending_a_shorter_run_gives_the_longer_run(tmp_path, run_cli, run_dirs):
     """extend_from: 16 episodes (4 rounds) started from a finished 8-episode run's checkpoint equal a fresh
     16-episode run, in metrics.jsonl and in MLflow, which gets the copied history too."""
-    run_cli(tmp_path, "budget.episodes=8", experiment="short")
-    (short_dir,) = run_dirs(tmp_path, "short")
-    run_cli(tmp_path, "budget.episodes=16", experiment="fresh")
-    (fresh_dir,) = run_dirs(tmp_path, "fresh")
-    out = run_cli(tmp_path, "budget.episodes=16", f"extend_from={short_dir}", experiment="extended")
-    (extended_dir,) = run_dirs(tmp_path, "extended")
+    run_cli(*smoke("budget.episodes=8", experiment="short"))
+    (short_dir,) = run_dirs("short")
+    run_cli(*smoke("budget.episodes=16", experiment="fresh"))
+    (fresh_dir,) = run_dirs("fresh")
+    out = run_cli(*smoke("budget.episodes=16", f"extend_from={short_dir}", experiment="extended"))
+    (extended_dir,) = run_dirs("extended")
     assert extended_dir.name == fresh_dir.name  # the same run, so the same run key
     assert deterministic_records(extended_dir) == deterministic_records(fresh_dir)
     ids = {d: json.loads((d / "finished.json").read_text())["mlflow_run_id"] for d in (fresh_dir, extended_dir)}
@@ -171,15 +152,15 @@ def test_extending_a_shorter_run_gives_the_longer_run(tmp_path):
     assert "run " in out.stdout
 
 
-def test_extend_from_refuses_another_config_or_a_run_between_evaluations(tmp_path):
-    run_cli(tmp_path, "budget.episodes=12", experiment="short")  # 3 rounds: round 3 is not an evaluation round
-    (short_dir,) = run_dirs(tmp_path, "short")
+def test_extend_from_refuses_another_config_or_a_run_between_evaluations(cli, run_cli, run_dirs):
+    run_cli(*smoke("budget.episodes=12", experiment="short"))  # 3 rounds: round 3 is not an evaluation round
+    (short_dir,) = run_dirs("short")
     for overrides, message in (
         (["budget.episodes=24"], "not an evaluation round"),
         (["budget.episodes=24", "seed=1"], "another config"),
     ):
         out = subprocess.run(
-            cli(tmp_path, *overrides, f"extend_from={short_dir}", experiment="long"),
+            cli(*smoke(*overrides, f"extend_from={short_dir}", experiment="long")),
             cwd=ROOT,
             capture_output=True,
             text=True,

@@ -1,0 +1,88 @@
+"""Fixtures shared by the test files: composed configs, the platform's command line with its run directories and
+MLflow store under the test's tmp_path, and a module-wide MLflow store.
+
+Tests marked `e2e` run the real thing end to end (subprocess CLI runs, sweeps, launchers, SLURM, MLflow servers,
+docker); `pytest -m "not e2e"` runs the fast unit tests only.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from omegaconf import DictConfig
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG_DIR = ROOT / "conf"
+# 4 worlds, 6 rounds, evaluation (and checkpoint) every 2 rounds.
+SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false"]
+
+
+def compose_config(*overrides: str) -> DictConfig:
+    """conf/config.yaml composed with Hydra overrides, as a run composes it."""
+    with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
+        return compose("config", overrides=list(overrides))
+
+
+def platform_command(*args: str, store: Path | None = None) -> list[str]:
+    """`python -m platform ARGS`, with its run directories (`<store>/runs`) and its MLflow store
+    (`<store>/mlflow.db`) under `store` when given."""
+    command = [sys.executable, "-m", "platform", *args]
+    if store is not None:
+        command += [f"output_dir={store}/runs", f"tracking.uri=sqlite:///{store}/mlflow.db"]
+    return command
+
+
+@pytest.fixture
+def composed():
+    """`composed(*overrides)`: the composed config."""
+    return compose_config
+
+
+@pytest.fixture
+def cli(tmp_path):
+    """`cli(*args, store=tmp_path)`: the command line of `python -m platform ARGS` storing under `store`."""
+
+    def command(*args: str, store: Path = tmp_path) -> list[str]:
+        return platform_command(*args, store=store)
+
+    return command
+
+
+@pytest.fixture
+def run_cli(cli):
+    """`run_cli(*args, store=tmp_path)`: run `python -m platform ARGS` from the repository root; it must succeed."""
+
+    def run(*args: str, **kwargs) -> subprocess.CompletedProcess:
+        out = subprocess.run(cli(*args, **kwargs), cwd=ROOT, capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr[-3000:]
+        return out
+
+    return run
+
+
+@pytest.fixture
+def run_dirs(tmp_path):
+    """`run_dirs(experiment, store=tmp_path)`: the run directories of an experiment, sorted."""
+
+    def directories(experiment: str, store: Path = tmp_path) -> list[Path]:
+        return sorted((store / "runs" / experiment).iterdir())
+
+    return directories
+
+
+@pytest.fixture
+def tracking_uri(tmp_path) -> str:
+    """The MLflow store that `cli` and `run_cli` write to by default."""
+    return f"sqlite:///{tmp_path}/mlflow.db"
+
+
+@pytest.fixture(scope="module")
+def module_store(tmp_path_factory) -> str:
+    """One sqlite MLflow store for a whole test module: creating one runs MLflow's migrations (seconds)."""
+    from platform.tracking import default_tracking_uri
+
+    return default_tracking_uri(tmp_path_factory.mktemp("store"))
