@@ -36,6 +36,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 
+from platform.tracking import read_metrics  # noqa: E402
+
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
@@ -384,7 +386,7 @@ def platform_run(overrides: list[str]) -> tuple[str, Path, float, bool]:
 
 
 def platform_curve(run_dir: Path, metric: str = "eval/return") -> list[dict]:
-    rows = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    rows = read_metrics(run_dir)
     return [
         {
             "episodes": row["step"],

@@ -17,6 +17,10 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from platform.tracking import read_metrics  # noqa: E402
+
 SATURATED = 0.5  # a policy with more than half its action components at +-1 counts as saturated
 
 
@@ -26,7 +30,7 @@ def seeds_from(text: str) -> list[int]:
 
 
 def evaluations(run_dir: Path) -> list[dict]:
-    rows = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    rows = read_metrics(run_dir)
     return [
         {
             "episodes": row["step"],

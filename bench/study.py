@@ -7,7 +7,6 @@ from the run directories' metrics.jsonl, whatever has finished, without running 
 
 from __future__ import annotations
 
-import json
 import subprocess
 import sys
 import time
@@ -20,6 +19,7 @@ sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: thi
 from platform.build import validate  # noqa: E402
 from platform.run import FINISHED, run_identity  # noqa: E402
 from platform.sweep import compose_run  # noqa: E402
+from platform.tracking import read_metrics  # noqa: E402
 
 SATURATED = 0.5  # a policy with more than half its action components saturated counts as saturated
 # The dead-gradient measure (float32 tanh exactly +-1); runs from before it existed have only |a| >= 0.99.
@@ -81,10 +81,7 @@ def run_cli(overrides: list[str], log: Path) -> float:
 
 def evaluations(run_dir: Path) -> list[dict]:
     """Every evaluation of a run (finished or not): {"episodes", and each eval/* metric without its prefix}."""
-    metrics = run_dir / "metrics.jsonl"
-    if not metrics.exists():
-        return []
-    rows = [json.loads(line) for line in metrics.read_text().splitlines() if line.strip()]
+    rows = read_metrics(run_dir)
     by_step: dict[int, dict] = {}
     for row in rows:
         evals = {k.split("/", 1)[1]: v for k, v in row["metrics"].items() if k.startswith("eval/")}

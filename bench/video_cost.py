@@ -21,12 +21,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from platform import render  # noqa: E402
+from platform import render, tracking  # noqa: E402
 
 import torch  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
 
-LOCAL_RUN = ROOT / "bench" / "results" / "local_budget_4buttons" / "metrics.jsonl"
+LOCAL_RUN = ROOT / "bench" / "results" / "local_budget_4buttons"
 
 
 def main() -> None:
@@ -45,7 +45,7 @@ def main() -> None:
             path = render.write_video(filmed.frames, Path(tmp) / f"v{index}.mp4", fps=filmed.fps)
             seconds.append(time.perf_counter() - started)
         size = path.stat().st_size
-    times = [json.loads(line)["time"] for line in LOCAL_RUN.read_text().splitlines()]
+    times = [record["time"] for record in tracking.read_metrics(LOCAL_RUN)]
     local_s = times[-1] - times[0]
     result = {
         "run_dir": str(run_dir),

@@ -17,6 +17,7 @@ for _noisy in ("OpenGL", "absl"):
     logging.getLogger(_noisy).setLevel(logging.WARNING)
 
 from platform.build import ConfigError, validate  # noqa: E402
+from platform.paths import CONFIG_DIR  # noqa: E402
 
 import hydra  # noqa: E402
 from hydra.errors import ConfigCompositionException, MissingConfigException  # noqa: E402
@@ -31,8 +32,6 @@ def list_components() -> None:
             torchrl = f" [{entry.builds.__name__}: torchrl {entry.torchrl_base.__name__}]" if entry.torchrl_base else ""
             print(f"{kind:<12} {name:<20} {entry.description}{torchrl}")
 
-
-CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 
 USAGE = """\
 usage: python -m platform COMMAND, from the repository root (any directory in the image: docker/Dockerfile)

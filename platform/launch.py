@@ -26,10 +26,10 @@ import urllib.request
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from platform.build import ConfigError
+from platform.paths import ROOT
 
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-ROOT = Path(__file__).resolve().parents[1]
 LAUNCHERS = ("local", "submitit_local", "slurm")  # conf/launcher/<name>.yaml
 SUBMITIT_CLUSTERS = {"submitit_local": "local", "slurm": "slurm"}
 # squeue states of a job that may still run (a requeued job is pending again). A job in any other state, or

@@ -9,12 +9,11 @@ journal file for a shared cluster filesystem. Trials are ordinary runs, tracked 
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from platform.build import ConfigError, validate
 from platform.run import run, run_identity
 from platform.sweep import compose_run, split_overrides
-from platform.tracking import METRICS_FILE
+from platform.tracking import read_metrics
 
 import optuna
 
@@ -115,11 +114,7 @@ def optimize(sweep: dict, overrides: list[str]) -> optuna.Study:
             print(f"trial {trial.number}: {params} -> pruned")
             continue
         # From the run's own records, so a run that had already finished (same params) scores the same.
-        history = [
-            r["metrics"][metric]
-            for r in map(json.loads, (run_identity(cfg)[1] / METRICS_FILE).read_text().splitlines())
-            if metric in r["metrics"]
-        ]
+        history = [r["metrics"][metric] for r in read_metrics(run_identity(cfg)[1]) if metric in r["metrics"]]
         study.tell(trial, sum(history) / len(history))
         print(f"trial {trial.number}: {params} -> {metric} mean {sum(history) / len(history):.4f}")
     best = study.best_trial

@@ -30,6 +30,7 @@ import os
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from platform.tracking import latest_runs_by_key
 
 import numpy as np
 from rliable import library as rly
@@ -596,27 +597,6 @@ def performance_profile_figures(
 # -- MLflow input ----------------------------------------------------------------------------------
 
 
-def _finished_runs(client, experiment_id: str) -> dict[str, str]:
-    """run_key -> id of its most recent FINISHED run: a run restarted from scratch that has not finished
-    yet does not hide the finished result of the same config and seed."""
-    latest: dict[str, str] = {}
-    token = None
-    while True:
-        page = client.search_runs(
-            [experiment_id],
-            filter_string="attributes.status = 'FINISHED'",
-            order_by=["attributes.start_time ASC"],
-            max_results=1000,
-            page_token=token,
-        )
-        for run in page:
-            if "run_key" in run.data.tags:
-                latest[run.data.tags["run_key"]] = run.info.run_id
-        token = page.token
-        if not token:
-            return latest
-
-
 def _history(client, run_id: str, metric: str) -> History:
     """One value per step, the last logged: a resumed run that re-evaluates a step must not count twice."""
     by_step = {m.step: m.value for m in sorted(client.get_metric_history(run_id, metric), key=lambda m: m.timestamp)}
@@ -634,7 +614,7 @@ def collect(
     found = client.get_experiment_by_name(experiment)
     if found is None:
         raise ValueError(f"no MLflow experiment {experiment!r} at {tracking_uri}")
-    run_ids = _finished_runs(client, found.experiment_id)
+    run_ids = {key: run.info.run_id for key, run in latest_runs_by_key(tracking_uri, experiment, "FINISHED").items()}
     wanted = {key for keys in keys_by_cell.values() for key in keys if key in run_ids}
     histories = {key: _history(client, run_ids[key], metric) for key in wanted}
     curves_by_cell = {cell: [histories[k] for k in keys if histories.get(k)] for cell, keys in keys_by_cell.items()}

@@ -17,14 +17,13 @@ import dataclasses
 from pathlib import Path
 from platform import families, tracking
 from platform.build import ConfigError, validate
+from platform.paths import CONFIG_DIR, SWEEPS_DIR
 from platform.sweep_schema import check_sweep
 
 import yaml
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-SWEEPS_DIR = Path(__file__).resolve().parents[1] / "sweeps"
-CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 SWEEP_KEYS = ("seeds", "n_trials", "metric")  # command-line keys that change the sweep itself rather than every run
 METRICS = (
     "eval/success",
@@ -122,21 +121,6 @@ def keys_by_cell(runs: list[PlannedRun]) -> dict[tuple[str, object], list[str]]:
     return table
 
 
-def mlflow_runs_by_key(tracking_uri: str, experiment: str) -> dict[str, object]:
-    """The latest MLflow run of each run key in the sweep's experiment (none if it does not exist yet)."""
-    from mlflow import MlflowClient
-
-    client = MlflowClient(tracking_uri)
-    found = client.get_experiment_by_name(experiment)
-    if found is None:
-        return {}
-    latest: dict[str, object] = {}
-    for run in client.search_runs([found.experiment_id], max_results=50000, order_by=["attributes.start_time ASC"]):
-        if "run_key" in run.data.tags:
-            latest[run.data.tags["run_key"]] = run
-    return latest
-
-
 def tracking_uri_of(cfg: DictConfig) -> str:
     return cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
 
@@ -160,7 +144,9 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     validate_launcher(launcher)
     uri = tracking_uri_of(first)
     sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
-    finished = {key for key, r in mlflow_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"}
+    finished = {
+        key for key, r in tracking.latest_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"
+    }
     # Runs of an earlier detached submission that are still queued or running are not submitted twice.
     running = (
         {key: job for key, job in in_flight(sweep_dir / "_server").items() if key not in finished}
@@ -270,7 +256,7 @@ def status(name: str, overrides: list[str]) -> str:
     runs = expand(sweep, overrides)
     uri = tracking_uri_of(runs[0].cfg)
     planned = {planned.key for planned in runs}
-    by_key = {key: run for key, run in mlflow_runs_by_key(uri, sweep["name"]).items() if key in planned}
+    by_key = {key: run for key, run in tracking.latest_runs_by_key(uri, sweep["name"]).items() if key in planned}
     durations = [
         (r.info.end_time - r.info.start_time) / 1000
         for r in by_key.values()

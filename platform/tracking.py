@@ -21,6 +21,7 @@ import sys
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
+from platform.paths import ROOT
 from typing import Any
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
@@ -69,7 +70,6 @@ KEYS_ADDED_LATER = {
     ("env", "state_scales"): "limits",
 }
 METRICS_FILE = "metrics.jsonl"
-_REPO_DIR = Path(__file__).resolve().parents[1]
 
 
 def _plain(cfg: Any) -> Any:
@@ -187,6 +187,45 @@ def default_tracking_uri(root: str | Path) -> str:
     return f"sqlite:///{Path(root).resolve() / 'mlflow.db'}"
 
 
+def read_metrics(run_dir: str | Path) -> list[dict]:
+    """All records (`step`, `metrics`, `time`) of a run directory's metrics.jsonl in order, [] before the first;
+    a torn last line (a run killed mid-write) is ignored."""
+    path = Path(run_dir) / METRICS_FILE
+    if not path.exists():
+        return []
+    lines = path.read_text().split("\n")[:-1]  # drops "" after the last newline, or a torn tail
+    return [json.loads(line) for line in lines if line]
+
+
+def latest_runs_by_key(tracking_uri: str, experiment: str, status: str | None = None) -> dict[str, Any]:
+    """The most recent MLflow run (by start time) of each run key in `experiment`, of any status or only of
+    `status`: with FINISHED, a run restarted from scratch that has not finished yet does not hide the finished
+    result of the same config and seed. Read page by page, so no sweep is too large; {} if the experiment does
+    not exist yet."""
+    from mlflow import MlflowClient  # seconds to import: only when reading runs
+
+    client = MlflowClient(tracking_uri)
+    found = client.get_experiment_by_name(experiment)
+    if found is None:
+        return {}
+    latest: dict[str, Any] = {}
+    token = None
+    while True:
+        page = client.search_runs(
+            [found.experiment_id],
+            filter_string=f"attributes.status = '{status}'" if status else "",
+            order_by=["attributes.start_time ASC"],
+            max_results=1000,
+            page_token=token,
+        )
+        for run in page:
+            if "run_key" in run.data.tags:
+                latest[run.data.tags["run_key"]] = run
+        token = page.token
+        if not token:
+            return latest
+
+
 def _artifact_location(tracking_uri: str, experiment: str) -> str | None:
     """Artifacts next to a sqlite db (MLflow would put them under the cwd); servers choose their own."""
     if not tracking_uri.startswith("sqlite:///"):
@@ -301,7 +340,7 @@ class RunTracker:
         tags = {
             "run_key": self.run_key,
             "host": socket.gethostname(),
-            **git_info(_REPO_DIR),
+            **git_info(ROOT),
             **environment_tags(),
             **self.tags,
         }
@@ -444,10 +483,7 @@ class RunTracker:
 
     def metrics_history(self) -> list[dict]:
         """All records of metrics.jsonl in order; a torn last line (killed mid-write) is ignored."""
-        if not self.metrics_path.exists():
-            return []
-        lines = self.metrics_path.read_text().split("\n")[:-1]  # drops "" after the last newline, or a torn tail
-        return [json.loads(line) for line in lines if line]
+        return read_metrics(self.run_dir)
 
     def truncate_history(self, last_step: int) -> None:
         """Keep records with step <= last_step, so a run resumed from an older checkpoint logs like an

@@ -81,7 +81,7 @@ def tracking_uri(tmp_path) -> str:
 
 
 @pytest.fixture(scope="module")
-def module_store(tmp_path_factory) -> str:
+def tracking_store(tmp_path_factory) -> str:
     """One sqlite MLflow store for a whole test module: creating one runs MLflow's migrations (seconds)."""
     from platform.tracking import default_tracking_uri
 

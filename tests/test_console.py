@@ -7,7 +7,9 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
+
+pytestmark = pytest.mark.e2e  # the installed console command, run in subprocesses
 SCRIPT = Path(sys.executable).parent / "hrl-platform"
 
 

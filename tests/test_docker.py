@@ -8,7 +8,11 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+import pytest
+
+from conftest import ROOT
+
+pytestmark = pytest.mark.e2e  # the image recipe, linted by hadolint
 DOCKERFILE = ROOT / "docker" / "Dockerfile"
 
 

@@ -2,8 +2,6 @@
 training equal to one-at-a-time training, learning with teeth, config errors, and the smoke sweeps."""
 
 import subprocess
-import sys
-from pathlib import Path
 from platform import families
 from platform.build import ConfigError
 from platform.families.encoders import components, compose_job, expand
@@ -16,8 +14,7 @@ from mlflow import MlflowClient
 from components.encoders.architectures import cross_modality, joint_encoding
 from components.encoders.synthetic import synthetic
 from components.encoders.training import adam, batch_loss, readout_error, train_and_read_out
-
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
 
 
 @pytest.fixture(autouse=True)
@@ -118,15 +115,12 @@ def test_fig_3_4_sweep_expands_to_one_job_per_architecture_and_panel():
 
 
 @pytest.mark.slow
+@pytest.mark.e2e
 @pytest.mark.parametrize("name", ["ch3_fig_3_4_smoke", "ch3_fig_3_5_smoke"])
-def test_smoke_sweep_runs_through_the_cli_and_mlflow(tmp_path, name):
-    store = [f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
-    first = subprocess.run(
-        [sys.executable, "-m", "platform", f"sweep={name}", *store], cwd=ROOT, capture_output=True, text=True
-    )
-    assert first.returncode == 0, first.stderr[-3000:]
+def test_smoke_sweep_runs_through_the_cli_and_mlflow(tmp_path, name, cli, run_cli, tracking_uri):
+    first = run_cli(f"sweep={name}")
     assert "6 runs, 0 finished, 6 to run" in first.stdout
-    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    client = MlflowClient(tracking_uri)
     experiment = client.get_experiment_by_name(name)
     runs = client.search_runs([experiment.experiment_id])
     children = [r for r in runs if r.data.tags.get("kind") != "sweep"]
@@ -144,7 +138,5 @@ def test_smoke_sweep_runs_through_the_cli_and_mlflow(tmp_path, name):
         v in ("holds", "contradicted", "inconclusive")
         for v in [line.split("|")[3].strip() for line in findings.splitlines() if line.startswith("| F")]
     )
-    again = subprocess.run(
-        [sys.executable, "-m", "platform", "status", f"sweep={name}", *store], cwd=ROOT, capture_output=True, text=True
-    )
+    again = subprocess.run(cli("status", f"sweep={name}"), cwd=ROOT, capture_output=True, text=True)
     assert again.returncode == 0 and "0 of 6 runs left" in again.stdout, again.stderr[-2000:]

@@ -58,23 +58,9 @@ def test_bad_two_arms_config_is_one_line():
 
 
 @pytest.mark.slow
-def test_two_arms_smoke_sweep_through_the_cli(tmp_path):
-    import subprocess
-    import sys
-    from pathlib import Path
-
-    root = Path(__file__).resolve().parents[1]
-    command = [
-        sys.executable,
-        "-m",
-        "platform",
-        "sweep=ch3_two_arms_smoke",
-        f"output_dir={tmp_path}/runs",
-        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
-        f"encoders_data.cache_dir={tmp_path}/cache",
-    ]
-    done = subprocess.run(command, cwd=root, capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr[-3000:]
+@pytest.mark.e2e
+def test_two_arms_smoke_sweep_through_the_cli(tmp_path, run_cli):
+    done = run_cli("sweep=ch3_two_arms_smoke", f"encoders_data.cache_dir={tmp_path}/cache")
     assert "2 runs, 0 finished, 2 to run" in done.stdout
     report = tmp_path / "runs" / "ch3_two_arms_smoke" / "_report"
     assert all((report / name).stat().st_size > 5000 for name in ("fig_3_6.png", "fig_3_8.png", "fig_3_10.png"))

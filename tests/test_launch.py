@@ -2,22 +2,18 @@
 
 import json
 import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 from mlflow import MlflowClient
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
 
 
 @pytest.mark.slow
-def test_four_parallel_runs_lose_no_metric(tmp_path):
+@pytest.mark.e2e
+def test_four_parallel_runs_lose_no_metric(tmp_path, cli):
     out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "platform",
+        cli(
             "sweep=smoke_grid",
             "seeds=2",
             "launcher.workers=4",
@@ -25,9 +21,7 @@ def test_four_parallel_runs_lose_no_metric(tmp_path):
             "budget.eval_every_rounds=1",
             "threads=1",
             "env.num_threads=1",
-            f"output_dir={tmp_path}/runs",
-            f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
-        ],
+        ),
         cwd=ROOT,
         capture_output=True,
         text=True,

@@ -29,7 +29,9 @@ import pytest
 import slurm_cluster
 from mlflow import MlflowClient
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT, platform_command
+
+pytestmark = pytest.mark.e2e  # sweeps through the submitit launchers and a real SLURM cluster
 SLURM_RESOURCES = [
     "launcher=slurm",
     f"launcher.partition={slurm_cluster.PARTITION}",
@@ -54,20 +56,9 @@ def slurm(tmp_path_factory):
 
 
 def sweep_command(tmp_path: Path, *overrides: str) -> list[str]:
-    return [
-        sys.executable,
-        "-m",
-        "platform",
-        "sweep=smoke_grid",
-        "seeds=1",
-        "budget.episodes=4",
-        "progress=false",
-        "threads=1",
-        "env.num_threads=1",
-        f"output_dir={tmp_path}/runs",
-        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
-        *overrides,
-    ]
+    """The smoke grid at 4 episodes a run, one thread each, storing under tmp_path."""
+    smoke = ["seeds=1", "budget.episodes=4", "progress=false", "threads=1", "env.num_threads=1"]
+    return platform_command("sweep=smoke_grid", *smoke, *overrides, store=tmp_path)
 
 
 def assert_sweep_runs_once(tmp_path: Path, command: list[str], env: dict | None = None) -> str:
@@ -121,7 +112,7 @@ def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
         run_sweep("smoke_grid", ["launcher=slurm", "launcher.workers=-1", *where])
     assert not (tmp_path / "mlflow.db").exists()  # the sweep checked before it started anything
     out = subprocess.run(
-        [sys.executable, "-m", "platform", "sweep=smoke_grid", "launcher=pbs", *where],
+        platform_command("sweep=smoke_grid", "launcher=pbs", store=tmp_path),
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -131,7 +122,7 @@ def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
         "config error: launcher: no 'pbs' in conf/launcher/ (available: local, slurm, submitit_local)"
     ]
     mistyped = subprocess.run(
-        [sys.executable, "-m", "platform", "sweep=smoke_grid", "launcher=slurm", "launcher.acount=p", *where],
+        platform_command("sweep=smoke_grid", "launcher=slurm", "launcher.acount=p", store=tmp_path),
         cwd=ROOT,
         capture_output=True,
         text=True,

@@ -8,16 +8,14 @@ against ~0.7 for a uniform random policy (64 episodes).
 
 import json
 import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 import torch
 from tensordict import TensorDict
 
 from components.registry import get
+from conftest import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 TASK = ["env=dmc", "env.task=point_mass-easy", "env.num_envs=8", "env.episode_steps=100", "env.action_repeat=2"]
 
 
@@ -35,12 +33,10 @@ def random_policy_return(episodes_per_world=2) -> float:
 
 
 @pytest.mark.slow
-def test_td3_default_learns_point_mass(tmp_path):
+@pytest.mark.e2e
+def test_td3_default_learns_point_mass(tmp_path, cli):
     out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "platform",
+        cli(
             *TASK,
             "agent=td3",
             "preset=standard",
@@ -55,9 +51,7 @@ def test_td3_default_learns_point_mass(tmp_path):
             "budget.eval_every_rounds=4",
             "progress=false",
             "seed=0",
-            f"output_dir={tmp_path}/runs",
-            f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
-        ],
+        ),
         cwd=ROOT,
         capture_output=True,
         text=True,

@@ -1,33 +1,21 @@
 """Optuna search through the platform: a 4-trial study at the smoke budget, pruned, resumed, in MLflow."""
 
 import subprocess
-import sys
-from pathlib import Path
 
 import optuna
 import pytest
 from mlflow import MlflowClient
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
 
 
 @pytest.mark.slow
-def test_study_prunes_resumes_and_tracks_every_trial(tmp_path):
-    command = [
-        sys.executable,
-        "-m",
-        "platform",
-        "sweep=smoke_optuna",
-        "progress=false",
-        "threads=1",
-        f"output_dir={tmp_path}/runs",
-        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
-    ]
-    first = subprocess.run([*command, "n_trials=2"], cwd=ROOT, capture_output=True, text=True)
+@pytest.mark.e2e
+def test_study_prunes_resumes_and_tracks_every_trial(tmp_path, cli):
+    command = ["sweep=smoke_optuna", "progress=false", "threads=1"]
+    first = subprocess.run(cli(*command, "n_trials=2"), cwd=ROOT, capture_output=True, text=True)
     assert first.returncode == 0, first.stderr[-3000:]
-    second = subprocess.run(
-        [*command, "n_trials=4"], cwd=ROOT, capture_output=True, text=True
-    )  # the same study, continued
+    second = subprocess.run(cli(*command, "n_trials=4"), cwd=ROOT, capture_output=True, text=True)  # continued
     assert second.returncode == 0, second.stderr[-3000:]
     assert (
         "reproduce it with:" in second.stdout

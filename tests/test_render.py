@@ -2,7 +2,6 @@
 
 import subprocess
 import sys
-from pathlib import Path
 from platform import render
 from platform.build import build_agent, build_env
 
@@ -10,16 +9,15 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT, compose_config, platform_command
+
 SMALL = (96, 72)  # one world's picture, px
 
 
 def composed(*overrides):
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        return compose("config", overrides=["threads=1", *overrides])
+    return compose_config("threads=1", *overrides)
 
 
 def fresh_agent_state(cfg):
@@ -114,11 +112,12 @@ def test_gif_when_ffmpeg_is_not_installed(tmp_path, monkeypatch):
     assert iio.imread(path).shape[:3] == (3, 16, 24)
 
 
+@pytest.mark.e2e
 def test_render_command_writes_the_file_and_refuses_bad_input(arm_run, tmp_path):
     run_dir, _ = arm_run
     out = tmp_path / "clip.mp4"
     done = subprocess.run(
-        [sys.executable, "-m", "platform", "render", f"run={run_dir}", "episodes=2", "steps=3", f"out={out}"],
+        platform_command("render", f"run={run_dir}", "episodes=2", "steps=3", f"out={out}"),
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -136,14 +135,7 @@ def test_render_command_writes_the_file_and_refuses_bad_input(arm_run, tmp_path)
         (["episodes=0"], "config error: episodes: expected a positive int"),
         ([], None),
     ):
-        command = [
-            sys.executable,
-            "-m",
-            "platform",
-            "render",
-            *(args if message else []),
-            *([f"run={run_dir}"] if message else []),
-        ]
+        command = platform_command("render", *(args if message else []), *([f"run={run_dir}"] if message else []))
         refused = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
         expected = message or "config error: run: name a run directory"
         assert refused.returncode == 2 and refused.stderr.strip().splitlines() == [refused.stderr.strip()], (

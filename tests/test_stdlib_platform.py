@@ -3,9 +3,10 @@
 import json
 import subprocess
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+import pytest
+
+from conftest import ROOT, platform_command
 
 # Runs in a fresh interpreter from the repository root, so `import platform` finds this package first,
 # then compares every listed function with the stdlib module loaded from its own file.
@@ -36,7 +37,8 @@ def test_stdlib_platform_api_survives_with_torch_numpy_mlflow_optuna_imported():
     assert ours == stdlib and ours[:5] == ["system", "node", "release", "version", "machine"]
 
 
+@pytest.mark.e2e
 def test_python_dash_m_platform_is_the_cli():
-    out = subprocess.run([sys.executable, "-m", "platform", "--help"], cwd=ROOT, capture_output=True, text=True)
+    out = subprocess.run(platform_command("--help"), cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert "agent" in out.stdout and "Powered by Hydra" in out.stdout

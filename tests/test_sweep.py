@@ -6,7 +6,6 @@ import os
 import re
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 from platform.build import ConfigError
@@ -17,7 +16,7 @@ import pytest
 import torch
 from mlflow import MlflowClient
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
 
 
 def test_htd3_grid_expands_to_every_cell_with_duplicates_merged():
@@ -53,26 +52,15 @@ def test_bad_sweep_input_is_one_line_naming_the_key():
 
 
 @pytest.mark.slow
-def test_smoke_grid_runs_once_and_rerun_skips_finished(tmp_path):
-    command = [
-        sys.executable,
-        "-m",
-        "platform",
-        "sweep=smoke_grid",
-        "seeds=1",
-        "budget.episodes=4",
-        "progress=false",
-        f"output_dir={tmp_path}/runs",
-        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
-    ]
+@pytest.mark.e2e
+def test_smoke_grid_runs_once_and_rerun_skips_finished(tmp_path, cli):
+    command = cli("sweep=smoke_grid", "seeds=1", "budget.episodes=4", "progress=false")
     first = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     assert first.returncode == 0, first.stderr[-3000:]
     assert "3 runs, 0 finished, 3 to run" in first.stdout
     second = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     assert second.returncode == 0, second.stderr[-3000:]
     assert "3 runs, 3 finished, 0 to run" in second.stdout
-
-    from mlflow import MlflowClient
 
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
     experiment = client.get_experiment_by_name("smoke_grid")
@@ -85,20 +73,7 @@ def test_smoke_grid_runs_once_and_rerun_skips_finished(tmp_path):
         assert {"row", "param", "value", "seed", "run_key"} <= set(child.data.tags)
 
     status = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "platform",
-            "status",
-            "sweep=smoke_grid",
-            "seeds=1",
-            "budget.episodes=4",
-            f"output_dir={tmp_path}/runs",
-            f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
-        ],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
+        cli("status", "sweep=smoke_grid", "seeds=1", "budget.episodes=4"), cwd=ROOT, capture_output=True, text=True
     )
     assert status.returncode == 0, status.stderr[-3000:]
     assert "0 of 3 runs left" in status.stdout
@@ -206,7 +181,8 @@ def cells_of(run) -> list[tuple[str, str]]:
 
 
 @pytest.mark.slow
-def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
+@pytest.mark.e2e
+def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path, cli):
     """A really finished sweep (6 runs of 2 rounds, 3 evaluations each, about a minute), then every number of
     table.csv recomputed by hand from MLflow's eval/success histories; a second report gives the same bytes."""
     # PyTorch's initialisation, with which the cells' means differ at this budget; with glorot-uniform all six runs
@@ -220,12 +196,8 @@ def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
         "env.num_threads=1",
         ONE_BUTTON,
         "network.init=torch_default",
-        f"output_dir={tmp_path}/runs",
-        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
     ]
-    swept = subprocess.run(
-        [sys.executable, "-m", "platform", *args, "progress=false"], cwd=ROOT, capture_output=True, text=True
-    )
+    swept = subprocess.run(cli(*args, "progress=false"), cwd=ROOT, capture_output=True, text=True)
     assert swept.returncode == 0, swept.stderr[-3000:]
     assert "6 runs, 0 finished, 6 to run" in swept.stdout and "run(s) failed" not in swept.stdout
     report_dir = tmp_path / "runs" / "smoke_grid" / "_report"
@@ -277,9 +249,7 @@ def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path):
         re.escape(F1_ROW) + r" (holds|contradicted|inconclusive) \| no runs \|", findings_text
     )  # no standard runs
 
-    again = subprocess.run(
-        [sys.executable, "-m", "platform", "report", *args], cwd=ROOT, capture_output=True, text=True
-    )
+    again = subprocess.run(cli("report", *args), cwd=ROOT, capture_output=True, text=True)
     assert again.returncode == 0, again.stderr[-3000:]
     assert (report_dir / "table.csv").read_text() == table_text  # bootstrap CIs from a fixed seed
     assert (report_dir / "findings.md").read_text() == findings_text
@@ -334,7 +304,8 @@ def eval_steps_in_metrics_file(run_dir: Path) -> list[int]:
 
 
 @pytest.mark.slow
-def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path):
+@pytest.mark.e2e
+def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path, cli):
     """Two workers behind the sweep's MLflow server; one is SIGKILLed after a checkpoint (its MLflow run stays
     RUNNING, the sweep reports it failed). Re-running the command resumes that run from its checkpoint, in the
     same MLflow run: every run key once, all FINISHED, each evaluation step logged once."""
@@ -346,10 +317,8 @@ def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path):
         "threads=1",
         "env.num_threads=1",
         "progress=false",
-        f"output_dir={tmp_path}/runs",
-        f"tracking.uri=sqlite:///{tmp_path}/mlflow.db",
     ]
-    command = [sys.executable, "-m", "platform", "sweep=smoke_grid", *overrides]
+    command = cli("sweep=smoke_grid", *overrides)
     run_root = tmp_path / "runs" / "smoke_grid"
     with open(tmp_path / "first.log", "w") as log:
         sweep = subprocess.Popen(command, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)

@@ -1,8 +1,6 @@
 """The per-figure sweeps are slices of htd3_grid: the same rows, so their cells are Table 6.1's cells."""
 
 import subprocess
-import sys
-from pathlib import Path
 from platform.build import ConfigError
 from platform.sweep import SWEEPS_DIR, expand, keys_by_cell, load_sweep
 from platform.sweep_schema import check_sweep
@@ -10,7 +8,7 @@ from platform.sweep_schema import check_sweep
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
 
 FIGURE_SWEEPS = {  # sweep: (Table 6.1 rows, unique runs at 10 seeds)
     "default_grid": (["default (1-step TD)", "default (ada-step TD)"], 40),
@@ -84,13 +82,14 @@ def test_optuna_and_encoder_sweeps_have_their_own_keys(tmp_path):
         check_sweep(encoders, tmp_path / "o.yaml")
 
 
-def test_the_cli_refuses_a_bad_sweep_file_before_any_run(tmp_path):
+@pytest.mark.e2e
+def test_the_cli_refuses_a_bad_sweep_file_before_any_run(tmp_path, cli):
     """sweep=NAME reads sweeps/NAME.yaml; a file the schema refuses stops the sweep with one config error line."""
     bad = SWEEPS_DIR / "_schema_test_bad.yaml"
     bad.write_text(GRID.replace("seeds: 2", "seeds: 2\nseed_count: 3"))
     try:
         out = subprocess.run(
-            [sys.executable, "-m", "platform", "sweep=_schema_test_bad", f"output_dir={tmp_path}/runs"],
+            cli("sweep=_schema_test_bad"),
             cwd=ROOT,
             capture_output=True,
             text=True,

@@ -21,12 +21,6 @@ from omegaconf import OmegaConf
 CFG = {"agent": {"name": "td3", "lr": 0.001, "hidden": [256, 256]}, "env": {"id": "arm"}, "seed": 3}
 
 
-@pytest.fixture(scope="module")
-def store(tmp_path_factory):
-    """One sqlite store for the module: creating one runs MLflow's migrations (seconds)."""
-    return default_tracking_uri(tmp_path_factory.mktemp("store"))
-
-
 def make_tracker(uri, run_dir, key="k0", experiment="exp", params=None, **kwargs):
     return RunTracker(
         uri, experiment, run_dir, key, f"run-{key}", {"algo": "td3"}, params or {"agent.lr": "0.001"}, **kwargs
@@ -75,23 +69,23 @@ def test_default_tracking_uri_is_absolute(tmp_path, monkeypatch):
     assert default_tracking_uri("db") == f"sqlite:///{tmp_path / 'db' / 'mlflow.db'}"
 
 
-def test_log_and_read_back(store, tmp_path, monkeypatch):
+def test_log_and_read_back(tracking_store, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # artifacts must not follow the cwd
-    tracker = make_tracker(store, tmp_path / "run", key="readback")
+    tracker = make_tracker(tracking_store, tmp_path / "run", key="readback")
     run_id = tracker.start()
     logged = {step: {"loss": 1.0 / (step + 1), "episodes": float(step * 10)} for step in range(5)}
     for step, metrics in logged.items():
         tracker.log_metrics(metrics, step)
     tracker.finish()
 
-    client = MlflowClient(store)
+    client = MlflowClient(tracking_store)
     run = client.get_run(run_id)
     assert run.info.status == "FINISHED"
     assert run.data.params == {"agent.lr": "0.001"}
     assert run.data.tags["run_key"] == "readback" and run.data.tags["algo"] == "td3"
     assert run.data.tags["host"] == socket.gethostname()
     assert {"git_commit", "git_dirty"} <= run.data.tags.keys()
-    artifacts_root = Path(store.removeprefix("sqlite:///")).parent / "mlartifacts" / "exp"
+    artifacts_root = Path(tracking_store.removeprefix("sqlite:///")).parent / "mlartifacts" / "exp"
     assert run.info.artifact_uri.startswith(artifacts_root.as_uri())
     for key in ("loss", "episodes"):
         history = client.get_metric_history(run_id, key)
@@ -99,17 +93,17 @@ def test_log_and_read_back(store, tmp_path, monkeypatch):
     assert [r["metrics"] for r in tracker.metrics_history()] == list(logged.values())
 
 
-def test_resume_by_run_key(store, tmp_path):
-    first = make_tracker(store, tmp_path / "run", key="resume")
+def test_resume_by_run_key(tracking_store, tmp_path):
+    first = make_tracker(tracking_store, tmp_path / "run", key="resume")
     run_id = first.start()
     for step in range(3):
         first.log_metrics({"loss": float(step)}, step)
     first.finish("KILLED")
 
     # A changed param value must not raise on resume: params are skipped there.
-    second = make_tracker(store, tmp_path / "run", key="resume", params={"agent.lr": "0.5"})
+    second = make_tracker(tracking_store, tmp_path / "run", key="resume", params={"agent.lr": "0.5"})
     assert second.start() == run_id and second.resumed
-    client = MlflowClient(store)
+    client = MlflowClient(tracking_store)
     assert client.get_run(run_id).info.status == "RUNNING"
     for step in range(3, 5):
         second.log_metrics({"loss": float(step)}, step)
@@ -120,8 +114,8 @@ def test_resume_by_run_key(store, tmp_path):
     assert [r["step"] for r in second.metrics_history()] == [0, 1, 2, 3, 4]
 
 
-def test_truncate_history_and_torn_tail(store, tmp_path):
-    tracker = make_tracker(store, tmp_path / "run", key="truncate")
+def test_truncate_history_and_torn_tail(tracking_store, tmp_path):
+    tracker = make_tracker(tracking_store, tmp_path / "run", key="truncate")
     tracker.start()
     for step in range(5):
         tracker.log_metrics({"loss": float(step)}, step)
@@ -170,28 +164,28 @@ def test_start_fails_fast_on_closed_port(tmp_path):
 
 
 @pytest.mark.parametrize(("error", "status"), [(RuntimeError, "FAILED"), (KeyboardInterrupt, "KILLED")])
-def test_context_manager_status(store, tmp_path, error, status):
-    tracker = make_tracker(store, tmp_path / "run", key=f"ctx-{status}")
+def test_context_manager_status(tracking_store, tmp_path, error, status):
+    tracker = make_tracker(tracking_store, tmp_path / "run", key=f"ctx-{status}")
     with pytest.raises(error):
         with tracker:
             tracker.log_metrics({"loss": 1.0}, 0)
             raise error()
-    assert MlflowClient(store).get_run(tracker.run_id).info.status == status
+    assert MlflowClient(tracking_store).get_run(tracker.run_id).info.status == status
 
 
-def test_learning_curve_artifact(store, tmp_path):
-    tracker = make_tracker(store, tmp_path / "run", key="curve")
+def test_learning_curve_artifact(tracking_store, tmp_path):
+    tracker = make_tracker(tracking_store, tmp_path / "run", key="curve")
     with tracker:
         for step in range(10):
             tracker.log_metrics({"episodes": float(step), "return": float(step**2)}, step)
         png = tracker.log_figure_learning_curve("episodes", ["return"], tmp_path / "run" / "curve.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "curve.png" in [a.path for a in MlflowClient(store).list_artifacts(tracker.run_id)]
+    assert "curve.png" in [a.path for a in MlflowClient(tracking_store).list_artifacts(tracker.run_id)]
 
 
-def test_learning_curve_stacks_one_panel_per_entry(store, tmp_path):
+def test_learning_curve_stacks_one_panel_per_entry(tracking_store, tmp_path):
     """Success and return live on different scales: each entry of `panels` gets its own axes, stacked."""
-    tracker = make_tracker(store, tmp_path / "run", key="panels")
+    tracker = make_tracker(tracking_store, tmp_path / "run", key="panels")
     with tracker:
         for step in range(5):
             tracker.log_metrics(
@@ -220,6 +214,7 @@ tracker.finish()
 """
 
 
+@pytest.mark.e2e
 def test_processes_creating_one_new_sqlite_store_at_once_all_succeed(tmp_path):
     """Without the creation lock, MLflow's schema migration races ("Online migration expected...")."""
     uri = f"sqlite:///{tmp_path}/fresh.db"
@@ -259,15 +254,15 @@ def test_running_scores_by_hand():
     assert running_scores(history[1:2], 4) == {}
 
 
-def test_experiments_open_in_the_model_training_view_and_runs_record_what_results_depend_on(store, tmp_path):
+def test_experiments_open_in_the_model_training_view_and_runs_record_what_results_depend_on(tracking_store, tmp_path):
     """MLflow 3's UI shows an experiment in its GenAI view unless the tag mlflow.experimentKind says otherwise; an
     experiment made before the platform set it gets it at the next run."""
     from platform.tracking import EXPERIMENT_KIND_TAG
 
-    client = MlflowClient(store)
+    client = MlflowClient(tracking_store)
     old = client.create_experiment("made-elsewhere")
     for experiment in ("fresh", "made-elsewhere"):
-        tracker = make_tracker(store, tmp_path / experiment, key=f"kind-{experiment}", experiment=experiment)
+        tracker = make_tracker(tracking_store, tmp_path / experiment, key=f"kind-{experiment}", experiment=experiment)
         with tracker:
             tracker.log_metrics({"eval/success": 0.5, "eval/success_final": 0.0}, 0)
             tracker.log_running_score(0)
@@ -289,6 +284,7 @@ CHROMIUM = next((path for path in ("/usr/bin/chromium", "/usr/bin/chromium-brows
 
 
 @pytest.mark.slow
+@pytest.mark.e2e
 @pytest.mark.skipif(CHROMIUM is None, reason="no chromium (apt-get install chromium)")
 def test_the_printed_address_opens_the_runs_table_in_a_real_browser(tmp_path):
     """MLflow 3.18's UI in headless Chromium: the address runs and sweeps print shows the runs table; the bare

@@ -35,6 +35,7 @@ def post(uri: str, path: str, body: dict, credentials: dict | None = None) -> in
 
 
 @pytest.mark.slow
+@pytest.mark.e2e
 def test_authenticated_server_refuses_anonymous_writes_and_keeps_its_password_private(tmp_path):
     server_dir = tmp_path / "_server"
     with local_tracking_server(f"sqlite:///{tmp_path}/mlflow.db", server_dir, auth=True) as uri:

@@ -23,6 +23,7 @@ import time
 from pathlib import Path
 from platform import tracking
 from platform.build import ConfigError, build
+from platform.paths import CONFIG_DIR
 
 import numpy as np
 import torch
@@ -31,7 +32,6 @@ from hydra.errors import ConfigCompositionException
 from omegaconf import DictConfig, OmegaConf
 
 CONFIG_NAME = "encoders"
-CONFIG_DIR = str(Path(__file__).resolve().parents[2] / "conf")
 FINISHED = "finished.json"
 HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
 SWEEP_KEYS = ("family", "name", "architectures", "panels", "d_z", "repetitions", "budget")
@@ -182,10 +182,9 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
 
 
 def _finished_runs(jobs: list[Job]) -> dict[str, object]:
-    from platform.sweep import mlflow_runs_by_key
-
     cfg = jobs[0].cfg
-    runs = mlflow_runs_by_key(cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()), cfg.tracking.experiment)
+    uri = cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
+    runs = tracking.latest_runs_by_key(uri, cfg.tracking.experiment)
     return {key: run for key, run in runs.items() if run.info.status == "FINISHED"}
 
 
