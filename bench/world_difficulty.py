@@ -22,8 +22,9 @@ from omegaconf import OmegaConf
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from difficulty import buttons_reached, episode_statistics  # noqa: E402
+
 from components.envs.arm_buttons import make_arm_buttons  # noqa: E402
-from components.envs.arm_buttons.difficulty import buttons_reached, episode_statistics  # noqa: E402
 
 
 def world_config(world: str, overrides: list[str]) -> dict:
