@@ -28,7 +28,11 @@ import torch  # noqa: E402
 from hydra import compose, initialize_config_dir  # noqa: E402
 from tensordict import TensorDict  # noqa: E402
 
+from components.envs.arm_buttons.model import ARM_STATE_VALUES, DEFAULT_ACTUATORS, JOINTS  # noqa: E402
 from components.registry import get  # noqa: E402
+
+BUTTONS = len(DEFAULT_ACTUATORS)  # the thesis world's 4 buttons
+OBSERVATION = ARM_STATE_VALUES + BUTTONS
 
 
 def env_speed(num_envs: int, steps: int) -> float:
@@ -46,16 +50,16 @@ def thesis_agent(n_actions: int):
     """The default agent of conf/ (the thesis code's) with n actions per movement, built as a run builds it."""
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
         cfg = compose("config", overrides=[f"agent.n={n_actions}"])
-    return build_agent(cfg, observation_dim=25, goal_dim=4, action_dim=7)
+    return build_agent(cfg, observation_dim=OBSERVATION, goal_dim=BUTTONS, action_dim=JOINTS)
 
 
 def update_speed(n_actions: int, updates: int, train_actor: bool) -> float:
     agent = thesis_agent(n_actions)
     batch = TensorDict(
         {
-            "observation": torch.randn(256, n_actions, 25),
-            "action": torch.rand(256, n_actions, 7) * 2 - 1,
-            "goal": torch.randint(0, 2, (256, 4)).float(),
+            "observation": torch.randn(256, n_actions, OBSERVATION),
+            "action": torch.rand(256, n_actions, JOINTS) * 2 - 1,
+            "goal": torch.randint(0, 2, (256, BUTTONS)).float(),
             "target": torch.randn(256, n_actions),
         },
         [256],
@@ -69,12 +73,12 @@ def update_speed(n_actions: int, updates: int, train_actor: bool) -> float:
 
 
 def thesis_items(count: int, n_actions: int) -> TensorDict:
-    """Replay items of the thesis world's shapes (25 observation values, 7 joints, 4 buttons)."""
+    """Replay items of the thesis world's shapes (arm state and switches, a command per joint, the goal)."""
     return TensorDict(
         {
-            "observation": torch.randn(count, n_actions, 25),
-            "action": torch.rand(count, n_actions, 7) * 2 - 1,
-            "goal": torch.randint(0, 2, (count, 4)).float(),
+            "observation": torch.randn(count, n_actions, OBSERVATION),
+            "action": torch.rand(count, n_actions, JOINTS) * 2 - 1,
+            "goal": torch.randint(0, 2, (count, BUTTONS)).float(),
             "target": torch.randn(count, n_actions),
         },
         [count],

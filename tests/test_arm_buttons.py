@@ -14,7 +14,7 @@ from torchrl.envs.utils import check_env_specs
 from bench.difficulty import band_poses, drive, reach_seed, solve_ik
 from components import registry
 from components.envs.arm_buttons import ArmButtonsEnv, WorldSpec, make_arm_buttons
-from components.envs.arm_buttons.model import build_model
+from components.envs.arm_buttons.model import ARM_STATE_VALUES, JOINTS, build_model
 from components.envs.arm_buttons.physics import Latches
 
 # the world measured before the Chapter 6 code's details: the env block of experiment=previous_defaults
@@ -71,7 +71,7 @@ def test_quick_press_and_release_within_one_control_step(four_worlds):
     env = four_worlds
     env.reset()
     env.worlds.state[3, 1 + env.model.nq + switch_dof(env, 3)] = -3.0  # strike cap 3 downwards at 3 m/s
-    qpos, _ = env.worlds.step(np.zeros((4, 7)))
+    qpos, _ = env.worlds.step(np.zeros((4, JOINTS)))
     depth = env.latches.press_depth(qpos)[3, :, 3]
     assert depth.max() > env.world_spec.toggle_threshold and depth[-1] < env.world_spec.rearm_threshold
     toggles = env.latches.update(qpos)
@@ -126,14 +126,14 @@ def test_reward_success_toggles_consistent_with_button_states():
     env = make_arm_buttons(num_envs=8, seed=3)
     gen = torch.Generator().manual_seed(0)
     td = env.reset()
-    states = td["observation"][:, 21:] > 0
+    states = td["observation"][:, ARM_STATE_VALUES:] > 0
     goal = td["goal"].bool()
     assert torch.equal(td["success"][:, 0], (states == goal).all(-1))
     for t in range(env.episode_steps):
         action = 1.5 * (2 * torch.rand(8, 7, generator=gen) - 1)  # beyond [-1, 1]: the env clips
         out = env.step(td.set("action", action))["next"]
-        new_states = out["observation"][:, 21:] > 0
-        assert set(out["observation"][:, 21:].unique().tolist()) <= {-1.0, 1.0}
+        new_states = out["observation"][:, ARM_STATE_VALUES:] > 0
+        assert set(out["observation"][:, ARM_STATE_VALUES:].unique().tolist()) <= {-1.0, 1.0}
         assert torch.equal(out["goal"].bool(), goal), "the goal is fixed for the episode"
         distance = lambda s: (s != goal).sum(-1).double()  # noqa: E731
         expected = distance(states) - distance(new_states) - 0.005 * action.clamp(-1, 1).double().square().sum(-1)
@@ -146,7 +146,7 @@ def test_reward_success_toggles_consistent_with_button_states():
         assert bool(out["truncated"].all()) == last and bool(out["truncated"].any()) == last
         states, td = new_states, out
     with pytest.raises(RuntimeError, match="episode is over"):
-        env.step(td.set("action", torch.zeros(8, 7)))
+        env.step(td.set("action", torch.zeros(8, JOINTS)))
 
 
 @pytest.mark.parametrize("world", [{}, PREVIOUS_WORLD], ids=["chapter6", "previous"])
@@ -155,7 +155,7 @@ def test_zero_command_holds_still_and_toggles_nothing(reset_steps, world):
     env = make_arm_buttons(num_envs=40, seed=11, reset_steps=reset_steps, **world)
     lay = env.layout
     td = env.reset()
-    zero = td.set("action", torch.zeros(40, 7))
+    zero = td.set("action", torch.zeros(40, JOINTS))
     env.step(zero)
     env.step(zero)  # 0.4 s to brake from the reset velocities
     q0 = env.worlds.qpos[:, lay.arm_qpos].copy()
@@ -178,7 +178,7 @@ def swing_press_depth(timestep, speeds):
     drive(env, np.tile(press_poses(env)[0][0], (len(speeds), 1)), 15)
     toggles, depth = np.zeros(len(speeds), int), np.zeros(len(speeds))
     for direction in (1, 1, -1, -1):  # J2 forward and J4 opening: the hand drops onto the cap, then lifts off
-        action = np.zeros((len(speeds), 7))
+        action = np.zeros((len(speeds), JOINTS))
         action[:, 1], action[:, 3] = direction * speeds, -0.5 * direction * speeds
         qpos, _ = env.worlds.step(action * lay.velocity_limit)
         toggles += env.latches.update(qpos)[:, 0]
@@ -355,7 +355,7 @@ def test_band_crossed_between_two_readings_does_not_toggle(sensor_worlds):
     velocity = np.zeros((env.num_envs, env.model.nv))
     velocity[:, env.layout.arm_dof[0]] = env.layout.velocity_limit[0]
     env.worlds.set(with_arm(env, q), velocity)
-    command = np.zeros((env.num_envs, 7))
+    command = np.zeros((env.num_envs, JOINTS))
     command[:, 0] = env.layout.velocity_limit[0]
     flips, touched, readings = 0, 0, []
     for _ in range(3):
@@ -393,7 +393,7 @@ def swing_into_band(timestep, speeds):
     data = mujoco.MjData(env.model)
     toggles, readings, tips = np.zeros(len(speeds), int), [], []
     for direction in (1, 1, -1, -1):  # J2 forward and J4 opening: the hand drops towards the disc, then lifts
-        action = np.zeros((len(speeds), 7))
+        action = np.zeros((len(speeds), JOINTS))
         action[:, 1], action[:, 3] = direction * speeds, -0.5 * direction * speeds
         toggles += env.latches.update(env.worlds.step(action * lay.velocity_limit)[0])[:, 0]
         readings.append(env.latches.sensors.previous[:, 0].copy())
@@ -432,7 +432,7 @@ def test_sensor_reset_order_sets_buttons_before_the_random_steps():
     np.testing.assert_array_equal(env.goal, goal)
     # from the upright home, 0.6 s of random speeds reach no band: the states are the drawn ones
     np.testing.assert_array_equal(env.latches.state, states)
-    np.testing.assert_array_equal(td["observation"][:, 21:].numpy() > 0, states)
+    np.testing.assert_array_equal(td["observation"][:, ARM_STATE_VALUES:].numpy() > 0, states)
     assert np.abs(env.worlds.qvel[:, env.layout.arm_dof]).max() > 0.5, "the random steps ran after the draws"
 
 
@@ -459,11 +459,15 @@ def test_observation_scales():
     limits = make_arm_buttons(num_envs=2, seed=4, num_threads=1, state_scales="limits")
     a, b = original.reset()["observation"], limits.reset()["observation"]
     q = original.worlds.qpos[0, original.layout.arm_qpos]
-    np.testing.assert_allclose(a[0, :7], q / [1.6, 1.3, 1.6, 1.3, 2.2, 1.7, 2.3], rtol=1e-6)
-    np.testing.assert_allclose(b[0, :7], q / np.radians([170, 120, 170, 120, 170, 120, 175]), rtol=1e-6)
+    np.testing.assert_allclose(a[0, :JOINTS], q / [1.6, 1.3, 1.6, 1.3, 2.2, 1.7, 2.3], rtol=1e-6)
+    np.testing.assert_allclose(b[0, :JOINTS], q / np.radians([170, 120, 170, 120, 170, 120, 175]), rtol=1e-6)
     force = original.worlds.sensordata[0, original.layout.force_sensor]
-    np.testing.assert_allclose(a[0, 14:21], force / [91, 94, 43, 67, 12, 8.7, 2.3], rtol=1e-5, atol=1e-7)
-    np.testing.assert_allclose(b[0, 14:21], force / [176, 176, 100, 100, 100, 38, 38], rtol=1e-5, atol=1e-7)
+    np.testing.assert_allclose(
+        a[0, 2 * JOINTS : ARM_STATE_VALUES], force / [91, 94, 43, 67, 12, 8.7, 2.3], rtol=1e-5, atol=1e-7
+    )
+    np.testing.assert_allclose(
+        b[0, 2 * JOINTS : ARM_STATE_VALUES], force / [176, 176, 100, 100, 100, 38, 38], rtol=1e-5, atol=1e-7
+    )
 
 
 def test_bad_world_choices_name_the_key():

@@ -1,10 +1,11 @@
 """TorchRL env over N batched arm-and-buttons worlds, with the episode semantics of the Chapter 6 code.
 
-Observation (25): joint positions, velocities and actuator forces, each divided by a fixed per-joint scale
-(`WorldSpec.state_scales`), and switch states mapped to -1 (OFF) / +1 (ON). The raw 0/1 goal is the separate
-key "goal". Reward: decrease of the Hamming distance to the goal minus 0.005 * |a|^2, with `a` the executed
-action: the agent passes its noisy, clipped action (eq. 6.24), and the env clips again, so the cost is on what
-the arm was commanded, as in the Chapter 6 code. Episodes end by time limit only.
+Observation (`ARM_STATE_VALUES` = 21, plus one per switch: 25): joint positions, velocities and actuator forces,
+each divided by a fixed per-joint scale (`WorldSpec.state_scales`), and switch states mapped to -1 (OFF) / +1
+(ON). The raw 0/1 goal is the separate key "goal". Reward: decrease of the Hamming distance to the goal minus
+0.005 * |a|^2, with `a` the executed action: the agent passes its noisy, clipped action (eq. 6.24), and the env
+clips again, so the cost is on what the arm was commanded, as in the Chapter 6 code. Episodes end by time limit
+only.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from components.envs.arm_buttons.model import OFF_RGBA, ON_RGBA, WorldSpec, build_model
+from components.envs.arm_buttons.model import ARM_STATE_VALUES, JOINTS, OFF_RGBA, ON_RGBA, WorldSpec, build_model
 from components.envs.arm_buttons.physics import BatchedWorlds, Latches
 
 CONTROL_PERIOD = 0.2  # s per action (Chapter 6)
@@ -42,8 +43,8 @@ class ArmButtonsEnv(EnvBase):
         self.episode_steps = EPISODE_STEPS
         self.control_period = CONTROL_PERIOD
         self.goal_dim = len(self.world_spec.actuators)
-        self.action_dim = 7
-        self.obs_dim = 21 + self.goal_dim
+        self.action_dim = JOINTS  # a velocity command per joint
+        self.obs_dim = ARM_STATE_VALUES + self.goal_dim
         self.worlds = BatchedWorlds(self.model, num_envs, round(substeps), num_threads)
         self.latches = Latches(self.world_spec, self.layout, num_envs, self.model)
         self.goal = np.zeros((num_envs, self.goal_dim), dtype=bool)
@@ -110,7 +111,7 @@ class ArmButtonsEnv(EnvBase):
 
     def _random_steps(self) -> None:
         for _ in range(self.world_spec.reset_steps):
-            velocity = self.rng.uniform(-1.0, 1.0, (self.num_envs, 7)) * self.layout.velocity_limit
+            velocity = self.rng.uniform(-1.0, 1.0, (self.num_envs, JOINTS)) * self.layout.velocity_limit
             self.latches.update(self.worlds.step(velocity)[0])
 
     def _draw_buttons_and_goal(self) -> None:

@@ -15,6 +15,8 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 from dm_control import mjcf  # noqa: E402
 
+JOINTS = 7  # the arm's joints (KUKA LBR iiwa 14): one velocity command, position, speed and force each
+ARM_STATE_VALUES = 3 * JOINTS  # positions, velocities and actuator forces: the observation before the switches
 KINDS = ("button", "lever", "tap")
 BUTTON_KINDS = ("sensor", "mechanical")
 STATE_SCALES = ("original", "limits")
@@ -129,8 +131,8 @@ class WorldSpec:
             "home",
         )
         for name in per_joint:
-            if len(getattr(self, name)) != 7:
-                raise ValueError(f"env.{name}: needs 7 values, got {getattr(self, name)!r}")
+            if len(getattr(self, name)) != JOINTS:
+                raise ValueError(f"env.{name}: needs {JOINTS} values, got {getattr(self, name)!r}")
         for item in self.actuators:
             if item.get("kind") not in KINDS:
                 raise ValueError(f"env.actuators: kind must be one of {KINDS}, got {item!r}")
@@ -228,7 +230,7 @@ def _add_arm(world, actuator, sensor, spec: WorldSpec) -> None:
         **NO_CONTACT,
     )
     parent = world
-    for j in range(7):
+    for j in range(JOINTS):
         axis = (0, 0, 1) if j % 2 == 0 else (0, 1, 0)
         body = parent.add(
             "body",
@@ -463,7 +465,7 @@ def build_model(spec: WorldSpec) -> tuple[mujoco.MjModel, WorldLayout]:
     def geom(name):
         return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
 
-    arm = [joint(f"j{j + 1}") for j in range(7)]
+    arm = [joint(f"j{j + 1}") for j in range(JOINTS)]
     sensor = spec.buttons == "sensor"
     kinds = tuple("sensor" if a["kind"] == "button" and sensor else a["kind"] for a in spec.actuators)
     switches = [-1 if kind == "sensor" else joint(f"switch{i}") for i, kind in enumerate(kinds)]
@@ -478,7 +480,7 @@ def build_model(spec: WorldSpec) -> tuple[mujoco.MjModel, WorldLayout]:
     layout = WorldLayout(
         arm_qpos=model.jnt_qposadr[arm].copy(),
         arm_dof=model.jnt_dofadr[arm].copy(),
-        arm_geoms=np.array([geom(f"link{j + 1}") for j in range(7)] + [geom("tool")]),
+        arm_geoms=np.array([geom(f"link{j + 1}") for j in range(JOINTS)] + [geom("tool")]),
         switch_qpos=np.array([model.jnt_qposadr[s] if s >= 0 else -1 for s in switches], dtype=int),
         switch_kind=kinds,
         sensor_geom=np.array([geom(f"band{i}") if kind == "sensor" else -1 for i, kind in enumerate(kinds)], dtype=int),
@@ -486,7 +488,7 @@ def build_model(spec: WorldSpec) -> tuple[mujoco.MjModel, WorldLayout]:
         force_sensor=np.array(
             [
                 model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, f"j{j + 1}_force")]
-                for j in range(7)
+                for j in range(JOINTS)
             ]
         ),
         joint_range=joint_range,
