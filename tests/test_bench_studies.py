@@ -64,7 +64,8 @@ def test_saturation_bookkeeping(tmp_path):
         {"step": 120, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 0.8}},
         {"step": 160, "metrics": {"eval/success": 0.0, "eval/saturated_actions": 1.0}},
     ]
-    (tmp_path / "metrics.jsonl").write_text("\n".join(json.dumps(line) for line in lines))
+    # as RunTracker writes it: one line per record, each ending in a newline (a last line without one is torn)
+    (tmp_path / "metrics.jsonl").write_text("".join(json.dumps(line) + "\n" for line in lines))
     evals = study.evaluations(tmp_path)
     assert [e["episodes"] for e in evals] == [0, 40, 80, 120, 160]
     assert study.saturation_metric(evals) == "saturated_actions"  # no dead_tanh_fraction in these runs
