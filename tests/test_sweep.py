@@ -103,6 +103,7 @@ def table_means(path: Path) -> dict[tuple[str, str], float | None]:
     }
 
 
+@pytest.mark.e2e  # a sweep's whole report over a real MLflow store (tens of seconds)
 def test_report_gives_each_finding_a_verdict_per_preset(tmp_path):
     """Runs of preset=thesis and preset=standard share one experiment; the report expands the sweep for each,
     so each finding gets a verdict column per preset ("no runs" until that preset ran), while the main table
