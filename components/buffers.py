@@ -1,7 +1,8 @@
 """Replay buffers: `torchrl.data.ReplayBuffer`s of 100000 items on `LazyTensorStorage`, with the write and read
 orders of standard TD3 or of the thesis code as TorchRL writers and samplers.
 
-An item is one movement (one action for `default`, a sequence of n actions for AS/BN/H-TD3).
+The thesis samples batches of 256 from a buffer of 100000 (section 6.5.3); how its code wrote and read them is
+`cycling`. An item is one movement (one action for `default`, a sequence of n actions for AS/BN/H-TD3).
 - `uniform`: standard TD3. TorchRL's `RoundRobinWriter` (FIFO: once full, the oldest item is overwritten) and
   `RandomSampler` (uniform draws with replacement).
 - `cycling`: the thesis code. `RandomOverwriteWriter` (once full, new items overwrite random slots) and
