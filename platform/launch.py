@@ -26,10 +26,10 @@ import urllib.request
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from platform.build import ConfigError
+from platform.paths import ROOT
 
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-ROOT = Path(__file__).resolve().parents[1]
 LAUNCHERS = ("local", "submitit_local", "slurm")  # conf/launcher/<name>.yaml
 SUBMITIT_CLUSTERS = {"submitit_local": "local", "slurm": "slurm"}
 # squeue states of a job that may still run (a requeued job is pending again). A job in any other state, or
@@ -426,7 +426,8 @@ def _validate_slurm(launcher: DictConfig) -> None:
     first_class = sorted(set(extra) & (LAUNCHER_KEYS["slurm"] | {"gpus", "time", "mem", "cpus_per_task", "array"}))
     if first_class:
         raise ConfigError(
-            f"launcher.additional_parameters.{first_class[0]}: set it through its own launcher key, not additional_parameters"
+            f"launcher.additional_parameters.{first_class[0]}: set it through its own launcher key, "
+            "not additional_parameters"
         )
     if not isinstance(host, str) or not host or host == "0.0.0.0":
         raise ConfigError(
@@ -597,7 +598,8 @@ def launch_submitit(jobs: list[tuple], launcher: DictConfig, tracking_uri: str) 
                 {key: job.job_id for (key, _, _), job in zip(jobs, submitted)},
             )
         print(
-            f"submitted {len(submitted)} SLURM job(s) as job {', '.join(job_ids)} (sbatch script and logs in {executor.folder})"
+            f"submitted {len(submitted)} SLURM job(s) as job {', '.join(job_ids)} "
+            f"(sbatch script and logs in {executor.folder})"
         )
         if launcher.detach:
             return []

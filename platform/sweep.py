@@ -17,13 +17,13 @@ import dataclasses
 from pathlib import Path
 from platform import families, tracking
 from platform.build import ConfigError, validate
+from platform.paths import CONFIG_DIR, SWEEPS_DIR
+from platform.sweep_schema import check_sweep
 
 import yaml
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-SWEEPS_DIR = Path(__file__).resolve().parents[1] / "sweeps"
-CONFIG_DIR = str(Path(__file__).resolve().parents[1] / "conf")
 SWEEP_KEYS = ("seeds", "n_trials", "metric")  # command-line keys that change the sweep itself rather than every run
 METRICS = (
     "eval/success",
@@ -51,17 +51,11 @@ def load_sweep(name: str) -> dict:
     if not path.exists():
         available = ", ".join(sorted(p.stem for p in SWEEPS_DIR.glob("*.yaml")))
         raise ConfigError(f"sweep: no sweep named {name!r} in {SWEEPS_DIR} (available: {available})")
-    sweep = yaml.safe_load(path.read_text())
-    if "family" in sweep:
-        return sweep  # another experiment family (platform/families/): its module checks its own keys
-    required = (
-        ("name", "base", "space", "n_trials", "budget", "metric")
-        if sweep.get("kind") == "optuna"
-        else ("name", "rows", "seeds", "budget", "metric")
-    )
-    for key in required:
-        if key not in sweep:
-            raise ConfigError(f"sweep.{key}: missing in {path}")
+    try:
+        sweep = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as error:
+        raise ConfigError(f"{path}: not YAML: {' '.join(str(error).split())}") from None
+    check_sweep(sweep, path)
     return sweep
 
 
@@ -127,21 +121,6 @@ def keys_by_cell(runs: list[PlannedRun]) -> dict[tuple[str, object], list[str]]:
     return table
 
 
-def mlflow_runs_by_key(tracking_uri: str, experiment: str) -> dict[str, object]:
-    """The latest MLflow run of each run key in the sweep's experiment (none if it does not exist yet)."""
-    from mlflow import MlflowClient
-
-    client = MlflowClient(tracking_uri)
-    found = client.get_experiment_by_name(experiment)
-    if found is None:
-        return {}
-    latest: dict[str, object] = {}
-    for run in client.search_runs([found.experiment_id], max_results=50000, order_by=["attributes.start_time ASC"]):
-        if "run_key" in run.data.tags:
-            latest[run.data.tags["run_key"]] = run
-    return latest
-
-
 def tracking_uri_of(cfg: DictConfig) -> str:
     return cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
 
@@ -165,7 +144,9 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     validate_launcher(launcher)
     uri = tracking_uri_of(first)
     sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
-    finished = {key for key, r in mlflow_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"}
+    finished = {
+        key for key, r in tracking.latest_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"
+    }
     # Runs of an earlier detached submission that are still queued or running are not submitted twice.
     running = (
         {key: job for key, job in in_flight(sweep_dir / "_server").items() if key not in finished}
@@ -175,7 +156,8 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     todo = [planned for planned in runs if planned.key not in finished and planned.key not in running]
     workers = launcher.workers
     print(
-        f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo) - len(running)} finished, {len(todo)} to run, {workers} worker(s)"
+        f"sweep {sweep['name']}: {len(runs)} runs, {len(runs) - len(todo) - len(running)} finished, "
+        f"{len(todo)} to run, {workers} worker(s)"
         + (
             f"; {len(running)} in flight in SLURM job {', '.join(sorted({j.split('_')[0] for j in running.values()}))}"
             if running
@@ -231,7 +213,8 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
     failed = [job[0] for job, code in zip(jobs, codes) if code != 0]
     if failed:
         print(
-            f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); re-run the sweep to retry them"
+            f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); "
+            "re-run the sweep to retry them"
         )
     report(name, overrides)
     return codes
@@ -273,7 +256,7 @@ def status(name: str, overrides: list[str]) -> str:
     runs = expand(sweep, overrides)
     uri = tracking_uri_of(runs[0].cfg)
     planned = {planned.key for planned in runs}
-    by_key = {key: run for key, run in mlflow_runs_by_key(uri, sweep["name"]).items() if key in planned}
+    by_key = {key: run for key, run in tracking.latest_runs_by_key(uri, sweep["name"]).items() if key in planned}
     durations = [
         (r.info.end_time - r.info.start_time) / 1000
         for r in by_key.values()
@@ -377,7 +360,10 @@ def where_to_look(out_dir: Path, files: dict[str, Path], tracking_uri: str, expe
 
     mlflow = Path(sys.executable).parent / "mlflow"
     if tracking_uri.startswith("sqlite:"):
-        ui = f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, then {tracking.ui_address(experiment_id)}"
+        ui = (
+            f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, "
+            f"then {tracking.ui_address(experiment_id)}"
+        )
     else:
         ui = tracking.ui_address(experiment_id, tracking_uri.rstrip("/"))
     return "\n".join(

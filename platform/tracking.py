@@ -21,6 +21,7 @@ import sys
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
+from platform.paths import ROOT
 from typing import Any
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
@@ -69,7 +70,6 @@ KEYS_ADDED_LATER = {
     ("env", "state_scales"): "limits",
 }
 METRICS_FILE = "metrics.jsonl"
-_REPO_DIR = Path(__file__).resolve().parents[1]
 
 
 def _plain(cfg: Any) -> Any:
@@ -170,7 +170,8 @@ def ui_address(experiment_id: str, base: str = "http://127.0.0.1:5000") -> str:
 
 def running_scores(history: Iterable[Mapping], step: int) -> dict[str, float]:
     """Table 6.1's number so far: the mean of all evaluation success rates up to `step`, in percent, for both
-    success definitions (score/success_mean, score/success_final_mean); a re-logged step counts once (its last value)."""
+    success definitions (score/success_mean, score/success_final_mean); a re-logged step counts once (its last
+    value)."""
     by_step: dict[str, dict[int, float]] = {"success": {}, "success_final": {}}
     for record in history:
         for name, values in by_step.items():
@@ -184,6 +185,45 @@ def running_scores(history: Iterable[Mapping], step: int) -> dict[str, float]:
 def default_tracking_uri(root: str | Path) -> str:
     """The platform's default store: one sqlite file under `root` (absolute, so cwd does not matter)."""
     return f"sqlite:///{Path(root).resolve() / 'mlflow.db'}"
+
+
+def read_metrics(run_dir: str | Path) -> list[dict]:
+    """All records (`step`, `metrics`, `time`) of a run directory's metrics.jsonl in order, [] before the first;
+    a torn last line (a run killed mid-write) is ignored."""
+    path = Path(run_dir) / METRICS_FILE
+    if not path.exists():
+        return []
+    lines = path.read_text().split("\n")[:-1]  # drops "" after the last newline, or a torn tail
+    return [json.loads(line) for line in lines if line]
+
+
+def latest_runs_by_key(tracking_uri: str, experiment: str, status: str | None = None) -> dict[str, Any]:
+    """The most recent MLflow run (by start time) of each run key in `experiment`, of any status or only of
+    `status`: with FINISHED, a run restarted from scratch that has not finished yet does not hide the finished
+    result of the same config and seed. Read page by page, so no sweep is too large; {} if the experiment does
+    not exist yet."""
+    from mlflow import MlflowClient  # seconds to import: only when reading runs
+
+    client = MlflowClient(tracking_uri)
+    found = client.get_experiment_by_name(experiment)
+    if found is None:
+        return {}
+    latest: dict[str, Any] = {}
+    token = None
+    while True:
+        page = client.search_runs(
+            [found.experiment_id],
+            filter_string=f"attributes.status = '{status}'" if status else "",
+            order_by=["attributes.start_time ASC"],
+            max_results=1000,
+            page_token=token,
+        )
+        for run in page:
+            if "run_key" in run.data.tags:
+                latest[run.data.tags["run_key"]] = run
+        token = page.token
+        if not token:
+            return latest
 
 
 def _artifact_location(tracking_uri: str, experiment: str) -> str | None:
@@ -300,7 +340,7 @@ class RunTracker:
         tags = {
             "run_key": self.run_key,
             "host": socket.gethostname(),
-            **git_info(_REPO_DIR),
+            **git_info(ROOT),
             **environment_tags(),
             **self.tags,
         }
@@ -443,10 +483,7 @@ class RunTracker:
 
     def metrics_history(self) -> list[dict]:
         """All records of metrics.jsonl in order; a torn last line (killed mid-write) is ignored."""
-        if not self.metrics_path.exists():
-            return []
-        lines = self.metrics_path.read_text().split("\n")[:-1]  # drops "" after the last newline, or a torn tail
-        return [json.loads(line) for line in lines if line]
+        return read_metrics(self.run_dir)
 
     def truncate_history(self, last_step: int) -> None:
         """Keep records with step <= last_step, so a run resumed from an older checkpoint logs like an
