@@ -12,16 +12,20 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform as stdlib_platform
 import sys
 import time
 from pathlib import Path
 
-import torch
-from tensordict import TensorDict
-
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
+
+import platform as stdlib_platform  # noqa: E402
+from platform.build import build_agent  # noqa: E402
+from platform.train import run_episodes  # noqa: E402
+
+import torch  # noqa: E402
+from hydra import compose, initialize_config_dir  # noqa: E402
+from tensordict import TensorDict  # noqa: E402
 
 from components.registry import get  # noqa: E402
 
@@ -37,13 +41,18 @@ def env_speed(num_envs: int, steps: int) -> float:
     return num_envs * steps / elapsed
 
 
+def composed_agent(n_actions: int, observation_dim: int = 25, goal_dim: int = 4, action_dim: int = 7):
+    """The thesis's default agent (n = 1) or AS (n > 1), built from the config as a run builds it."""
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("config", overrides=["agent=td3", f"agent.n={n_actions}"])
+    torch.manual_seed(0)
+    agent = build_agent(cfg, observation_dim, goal_dim, action_dim)
+    agent.seed(0)
+    return agent
+
+
 def update_speed(n_actions: int, updates: int, train_actor: bool) -> float:
-    networks = get("network", "mlp").factory(25, 4, 7, n_actions, 200, [200, 200], [200, 200], [500] * 4, 1e-3, 1e-3)
-    exploration = get("exploration", "bernoulli_gaussian").factory(p_explore=0.1)
-    target = get("target", "ada_step").factory()
-    agent = get("agent", "td3").factory(
-        networks, exploration, target, n_actions, 0.965, 0.01, 0.01, 1.0, 256, 8, "every_other_round"
-    )
+    agent = composed_agent(n_actions)
     batch = TensorDict(
         {
             "observation": torch.randn(256, n_actions, 25),
@@ -61,11 +70,25 @@ def update_speed(n_actions: int, updates: int, train_actor: bool) -> float:
     return updates / (time.perf_counter() - started)
 
 
+def collection_speed(num_envs: int, episodes: int) -> float:
+    """Env steps/s of whole exploring episodes with the default agent acting (policy, noise, bookkeeping)."""
+    env = get("env", "arm_buttons").factory(num_envs=num_envs, seed=0)
+    agent = composed_agent(1, env.obs_dim, env.goal_dim, env.action_dim)
+    run_episodes(env, agent, explore=True)
+    started = time.perf_counter()
+    for _ in range(episodes):
+        run_episodes(env, agent, explore=True)
+    elapsed = time.perf_counter() - started
+    env.close()
+    return num_envs * env.episode_steps * episodes / elapsed
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--env-steps", type=int, default=150)
     parser.add_argument("--updates", type=int, default=100)
+    parser.add_argument("--episodes", type=int, default=2)
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "speed.json"))
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
@@ -76,6 +99,7 @@ def main() -> None:
         "torch_threads": args.threads,
         "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
         "env_steps_per_s_40_worlds": env_speed(40, args.env_steps),
+        "collection_env_steps_per_s_40_worlds": collection_speed(40, args.episodes),
         "critic_updates_per_s_n1": update_speed(1, args.updates, train_actor=False),
         "critic_and_actor_updates_per_s_n1": update_speed(1, args.updates, train_actor=True),
         "critic_updates_per_s_n5": update_speed(5, args.updates // 5, train_actor=False),
