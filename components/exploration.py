@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
-import dataclasses
+from collections.abc import Callable
 
 import torch
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModuleBase, TensorDictSequential
+from torchrl.envs.utils import ExplorationType, exploration_type
 
+from components.networks import PLAN, PRE_TANH, Z
 from components.registry import register
 
 
@@ -23,8 +27,7 @@ NOISES = {"truncated_normal": truncated_normal, "normal": normal}
 NOISE_NORMS = ("after_clip", "before_clip")
 
 
-@dataclasses.dataclass
-class BernoulliGaussianNoise:
+class BernoulliGaussianNoise(TensorDictModuleBase):
     """Eq. 6.19: per env and per policy call, explore with probability `p_explore`, else act greedily.
 
     An exploring call puts Gaussian noise (`noise`: truncated at 2 std as the thesis code, or untruncated) either
@@ -32,17 +35,30 @@ class BernoulliGaussianNoise:
     p_explore,H; eq. 6.23) or on every action of the sequence (std `action_std`, drawn per action; eq. 6.24), then
     clips the actions to [-1, 1]. `noise_norm` is the ||noise_i|| that ada-step's soft alpha reads: of the executed
     deviation clip(a + e) - a (`after_clip`, the thesis code) or of the drawn e (`before_clip`).
+
+    A TorchRL exploration module, like `AdditiveGaussianModule`: placed after a policy
+    (`explorative(policy)` = `TensorDictSequential(policy, self)`), it reads the greedy "z", "pre_tanh" and plan
+    "action", overwrites "z" and "action" with the executed ones and writes "explored", "on_z", "on_actions" and
+    "noise_norm"; under `set_exploration_type(DETERMINISTIC)` it leaves the plan greedy. It subclasses
+    `TensorDictModuleBase` because TorchRL's additive modules put one noise on one action key: eq. 6.19 chooses per
+    env whether and where the noise goes, and noise on z needs the policy's decoder to give its actions.
     """
 
-    p_explore: float
-    action_std: float = 0.5
-    z_std: float = 0.2
-    p_noise_on_z: float = 0.0
-    noise: str = "truncated_normal"
-    noise_norm: str = "after_clip"
-    generator: torch.Generator = dataclasses.field(default_factory=torch.Generator, repr=False)
+    in_keys = [Z, PRE_TANH, PLAN]
+    out_keys = [Z, PLAN, "explored", "on_z", "on_actions", "noise_norm"]
 
-    def __post_init__(self):
+    def __init__(
+        self,
+        p_explore: float,
+        action_std: float = 0.5,
+        z_std: float = 0.2,
+        p_noise_on_z: float = 0.0,
+        noise: str = "truncated_normal",
+        noise_norm: str = "after_clip",
+    ):
+        super().__init__()
+        self.p_explore, self.action_std, self.z_std, self.p_noise_on_z = p_explore, action_std, z_std, p_noise_on_z
+        self.noise, self.noise_norm = noise, noise_norm
         for key in ("p_explore", "p_noise_on_z"):
             value = getattr(self, key)
             if not 0.0 <= value <= 1.0:
@@ -53,18 +69,28 @@ class BernoulliGaussianNoise:
         for key, allowed in (("noise", tuple(NOISES)), ("noise_norm", NOISE_NORMS)):
             if getattr(self, key) not in allowed:
                 raise ValueError(f"exploration.{key}: {getattr(self, key)!r} is not one of {', '.join(allowed)}")
+        self.generator = torch.Generator()
+        self.decode = None  # the policy's z -> plan, set by `explorative`
 
     def seed(self, seed: int) -> None:
         self.generator.manual_seed(seed)
 
-    def __call__(self, policy, observation_goal: torch.Tensor) -> dict[str, torch.Tensor]:
-        """Noisy action sequences [N, n, A] with what the critic targets and logs need to know about the noise,
-        and the greedy plan's output-layer pre-activation ("pre_tanh")."""
-        num_envs = observation_goal.shape[0]
+    def explorative(self, policy: TensorDictModuleBase, decode: Callable[[torch.Tensor], torch.Tensor]):
+        """The exploring policy: `policy` (a TanhPolicy, or its halves), then this noise on its output; `decode`
+        is the policy's z -> plan, for noise on z."""
+        self.decode = decode
+        return TensorDictSequential(policy, self)
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        """Noisy action sequences [N, n, A] with what the critic targets and logs need to know about the noise;
+        "pre_tanh" stays the greedy plan's output-layer pre-activation."""
+        z, greedy = tensordict[Z], tensordict[PLAN]
+        num_envs = z.shape[0]
+        if exploration_type() not in (ExplorationType.RANDOM, None):
+            none = torch.zeros(num_envs, dtype=torch.bool)
+            noise_norm = torch.zeros(greedy.shape[:2])
+            return tensordict.update({"explored": none, "on_z": none, "on_actions": none, "noise_norm": noise_norm})
         draw = NOISES[self.noise]
-        z = policy.high(observation_goal)
-        pre_tanh = policy.pre_tanh(z)
-        greedy = torch.tanh(pre_tanh)
         explored = torch.rand(num_envs, generator=self.generator) < self.p_explore
         on_z = explored & (torch.rand(num_envs, generator=self.generator) < self.p_noise_on_z)
         on_actions = explored & ~on_z
@@ -73,7 +99,7 @@ class BernoulliGaussianNoise:
         noisy_z = torch.where(
             on_z.unsqueeze(-1), (z + z_noise).clamp(-1.0, 1.0), z
         )  # a plain policy's z is not in [-1, 1]
-        decoded = policy.decode(noisy_z) if on_z.any() else greedy
+        decoded = self.decode(noisy_z) if on_z.any() else greedy
         action_noise = draw(greedy.shape, self.action_std, self.generator) * on_actions.view(-1, 1, 1)
         action = (decoded + action_noise).clamp(-1.0, 1.0)
         # ||noise_i|| per executed step (soft alpha): the executed deviation from the greedy action, or the drawn noise
@@ -84,15 +110,16 @@ class BernoulliGaussianNoise:
             if self.noise_norm == "after_clip"
             else torch.where(on_z.view(-1, 1), deviation, action_noise.norm(dim=-1))
         )
-        return {
-            "action": action,
-            "z": noisy_z,
-            "explored": explored,
-            "on_z": on_z,
-            "on_actions": on_actions,
-            "noise_norm": noise_norm,
-            "pre_tanh": pre_tanh,
-        }
+        return tensordict.update(
+            {
+                PLAN: action,
+                Z: noisy_z,
+                "explored": explored,
+                "on_z": on_z,
+                "on_actions": on_actions,
+                "noise_norm": noise_norm,
+            }
+        )
 
 
 @register(

@@ -5,6 +5,12 @@ tanh output layer, so agents plan, explore and read the output layer's pre-activ
 `SequencePolicy` covers the thesis's three actors: plain (n = 1), action-sequence (n > 1, eq. 6.14) and
 bottleneck (small d_z, eqs. 6.21-6.22); its z is a tanh layer, so H-TD3 can train the halves separately.
 `PlainPolicy` is an MLP with no such layer (TD3's actor, and Table 6.1's "shallow" of the thesis code).
+
+Policies and critics are TorchRL modules (tensordict's `TensorDictModuleBase`): a policy reads "observation" and
+"goal" and writes "z", the action plan "action" [..., n, A] and its pre-activation "pre_tanh"; `halves()` is the
+same policy as a `TensorDictSequential` of pi_H and pi_L (H-TD3's two levels). The twin critics read
+"observation", "goal", "action" and write "state_action_value" [..., members]. Called on a plain tensor, both
+take the concatenated (s, g[, a]) and return tensors: that is the path the losses take on every update.
 """
 
 from __future__ import annotations
@@ -12,9 +18,14 @@ from __future__ import annotations
 import math
 
 import torch
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModule, TensorDictModuleBase, TensorDictSequential
 from torch import nn
 
 from components.registry import register
+
+OBSERVATION, GOAL, Z, PLAN, PRE_TANH = "observation", "goal", "z", "action", "pre_tanh"
+STATE_ACTION_VALUE = "state_action_value"
 
 INITIALISATIONS = ("glorot_uniform", "torch_default")
 
@@ -56,12 +67,41 @@ def mlp(sizes: list[int], out_activation: type[nn.Module] | None, init: str) -> 
     return nn.Sequential(*layers)
 
 
-class TanhPolicy(nn.Module):
+class ObservationGoalEncoder(nn.Module):
+    """pi_H as a module of (observation, goal): z = high(s, g) (eqs. 6.22, 6.33)."""
+
+    def __init__(self, high: nn.Sequential):
+        super().__init__()
+        self.high = high
+
+    def forward(self, observation: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+        return self.high(torch.cat([observation, goal], dim=-1))
+
+
+class PlanDecoder(nn.Module):
+    """pi_L as a module of z: the output layer's pre-activation and the plan tanh(pre_tanh) [..., n, A] (eq. 6.35)."""
+
+    def __init__(self, low: nn.Sequential, n_actions: int, action_dim: int):
+        super().__init__()
+        self.low, self.n_actions, self.action_dim = low, n_actions, action_dim
+
+    def forward(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        *layers, _tanh = self.low
+        for layer in layers:
+            z = layer(z)
+        pre_tanh = z.unflatten(-1, (self.n_actions, self.action_dim))
+        return pre_tanh, torch.tanh(pre_tanh)
+
+
+class TanhPolicy(TensorDictModuleBase):
     """pi(s, g) = tanh(output layer(z)), z = `high`(s, g): n actions in [-1, 1], as [..., n, action_dim].
 
     `low` ends with the output layer and its tanh; `pre_tanh` is that layer's pre-activation, where a saturated
     policy shows: float32 tanh is exactly +-1 beyond about 9, and its gradient there is exactly zero.
     """
+
+    in_keys = [OBSERVATION, GOAL]
+    out_keys = [Z, PRE_TANH, PLAN]
 
     def __init__(
         self, high: nn.Sequential, low: nn.Sequential, action_dim: int, n_actions: int, bottleneck: int | None
@@ -81,8 +121,24 @@ class TanhPolicy(nn.Module):
         """z [..., d_z] -> action sequence [..., n, action_dim]."""
         return torch.tanh(self.pre_tanh(z))
 
-    def forward(self, observation_goal: torch.Tensor) -> torch.Tensor:
-        return self.decode(self.high(observation_goal))
+    def forward(self, inputs: TensorDictBase | torch.Tensor) -> TensorDictBase | torch.Tensor:
+        """A tensordict with "observation" and "goal" gets "z", "pre_tanh" and the plan "action"; a tensor
+        (s, g) [..., obs + goal] gives the plan [..., n, A]."""
+        if not isinstance(inputs, TensorDictBase):
+            return self.decode(self.high(inputs))
+        z = self.high(torch.cat([inputs[OBSERVATION], inputs[GOAL]], dim=-1))
+        pre_tanh = self.pre_tanh(z)
+        inputs.update({Z: z, PRE_TANH: pre_tanh, PLAN: torch.tanh(pre_tanh)})
+        return inputs
+
+    def halves(self) -> TensorDictSequential:
+        """The same policy (the same parameters) as pi_H then pi_L, one TensorDictModule each (H-TD3, 6.4.5)."""
+        return TensorDictSequential(
+            TensorDictModule(ObservationGoalEncoder(self.high), in_keys=[OBSERVATION, GOAL], out_keys=[Z]),
+            TensorDictModule(
+                PlanDecoder(self.low, self.n_actions, self.action_dim), in_keys=[Z], out_keys=[PRE_TANH, PLAN]
+            ),
+        )
 
 
 class SequencePolicy(TanhPolicy):
@@ -148,12 +204,17 @@ class EnsembleLinear(nn.Module):
         return torch.baddbmm(self.bias, x, self.weight)
 
 
-class TwinCritic(nn.Module):
+class TwinCritic(TensorDictModuleBase):
     """Q_w0, Q_w1 (s, g, a): 4 x Dense 500 ReLU + linear output each (the text's "5 layers").
 
     Both critics run in one batched matmul per layer, which is what makes critic updates, two thirds of
-    a run's time, about twice as fast on a CPU as two separate networks.
+    a run's time, about twice as fast on a CPU as two separate networks. A TorchRL value module: from a
+    tensordict it writes "state_action_value" [..., members]; TorchRL's own critics are one network vmapped over
+    stacked parameters, which is the same computation.
     """
+
+    in_keys = [OBSERVATION, GOAL, PLAN]
+    out_keys = [STATE_ACTION_VALUE]
 
     def __init__(self, input_dim: int, hidden: list[int], init: str, members: int = 2):
         super().__init__()
@@ -162,7 +223,15 @@ class TwinCritic(nn.Module):
         self.members = members
         self.layers = nn.ModuleList(EnsembleLinear(members, a, b, init) for a, b in zip(sizes[:-1], sizes[1:]))
 
-    def forward(self, inputs: torch.Tensor) -> torch.Tensor:
+    def forward(self, inputs: TensorDictBase | torch.Tensor) -> TensorDictBase | torch.Tensor:
+        """A tensor (s, g, a) [..., input_dim] -> values [members, ...]; a tensordict gets "state_action_value"."""
+        if isinstance(inputs, TensorDictBase):
+            values = self.values(torch.cat([inputs[key] for key in self.in_keys], dim=-1))
+            inputs[STATE_ACTION_VALUE] = values.movedim(0, -1)
+            return inputs
+        return self.values(inputs)
+
+    def values(self, inputs: torch.Tensor) -> torch.Tensor:
         """inputs [..., input_dim] -> values [members, ...]."""
         batch_shape = inputs.shape[:-1]
         x = inputs.reshape(1, -1, inputs.shape[-1]).expand(self.members, -1, -1)
@@ -235,7 +304,8 @@ NO_BOTTLENECK = 200
 @register(
     "network",
     "plain",
-    "MLP policy without a bottleneck layer (ReLU layers, tanh output) and twin critics: TD3's, or the thesis code's shallow",
+    "MLP policy without a bottleneck layer (ReLU layers, tanh output) and twin critics: "
+    "TD3's, or the thesis code's shallow",
 )
 def make_plain_networks(
     observation_dim: int,

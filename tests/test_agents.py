@@ -147,7 +147,7 @@ def test_bn_without_bottleneck_or_z_noise_is_the_as_network():
     for explore in (False, True, True, True):
         out_as, out_bn = as_.act(observation, goal, explore), bn.act(observation, goal, explore)
         assert out_as.keys() == out_bn.keys()
-        assert all(torch.equal(out_as[k], out_bn[k]) for k in out_as)
+        assert all(torch.equal(out_as[k], out_bn[k]) for k in out_as.keys())
     # With its own bottleneck, BN's policy differs from AS's exactly at z.
     _, bn5 = built("agent=bn")
     assert bn5.policy.high[-2].out_features == 5 and bn5.policy.low[0].in_features == 5
@@ -194,7 +194,7 @@ def test_as_target_recursion_by_hand():
     # After step t: the next state s_{t+1}, the state its plan comes from, and its position in that plan.
     plan_state = s[[0, 0, 3, 3, 3, 6]]  # the movement's FIRST state; a boundary starts a new plan
     position = torch.tensor([1, 2, 0, 1, 2, 0])
-    q = agent.bootstrap_values(s[1:][None], torch.ones(1, 6, GOAL), plan_state[None], position[None])[0]
+    q = agent.loss_module.bootstrap_values(s[1:][None], torch.ones(1, 6, GOAL), plan_state[None], position[None])[0]
     gamma, r = agent.gamma, reward
     t5 = r[5] + gamma * q[5]  # episode end: always bootstrap
     t4 = r[4] + gamma * t5  # greedy movement: Monte-Carlo accumulation
@@ -206,7 +206,7 @@ def test_as_target_recursion_by_hand():
     assert torch.allclose(items["target"], torch.stack([t0, t1, t2, t3, t4, t5]).view(2, 3), atol=1e-6)
     assert torch.equal(items["observation"], episode["observation"].view(2, 3, OBS))
     # Planning from the intermediate state instead would give other values: the check above can fail.
-    q_own_plan = agent.bootstrap_values(
+    q_own_plan = agent.loss_module.bootstrap_values(
         s[1:][None], torch.ones(1, 6, GOAL), s[1:][None], torch.zeros(1, 6, dtype=torch.long)
     )[0]
     assert not torch.allclose(q_own_plan[:2], q[:2], atol=1e-4)
@@ -223,11 +223,11 @@ def test_htd3_high_level_discount_reward_and_alpha_by_hand():
     items = agent.make_items(episode)
     agent.smoothing_generator.set_state(noise_state)
     # make_items draws the low level's smoothing noise (one [1, 9, A] draw) before the high level's.
-    agent.bootstrap_values(
+    agent.loss_module.bootstrap_values(
         episode["next_observation"], episode["goal"], episode["observation"], torch.zeros(1, 9, dtype=torch.long)
     )
     after_movement = episode["next_observation"][:, [2, 5, 8]]  # s_3, s_6, s_9
-    q = agent.bootstrap_values_high(after_movement, torch.ones(1, 3, GOAL))[0]
+    q = agent.loss_module.bootstrap_values_high(after_movement, torch.ones(1, 3, GOAL))[0]
 
     gamma_h = 0.965**3
     r_h = [sum(reward[0:3]), sum(reward[3:6]), sum(reward[6:9])]  # undiscounted sums
@@ -262,11 +262,11 @@ def test_htd3_actor_objectives_move_their_own_half_only():
         agent.make_items(hand_episode(3, explored=[True, True, False], on_z=[False, True, False], reward=[1.0] * 9))
     )
     batch = buffer.sample(3)
-    agent.actor_loss_high(batch).backward()  # eq. 6.32
+    agent.loss_module.actor_loss_high(batch)[0].backward()  # eq. 6.32
     assert all(p.grad is not None for p in agent.policy.high.parameters())
     assert all(p.grad is None for p in agent.policy.low.parameters())
     agent.policy.zero_grad(set_to_none=True)
-    agent.actor_loss_low(batch).backward()  # eq. 6.34, on the stored z
+    agent.loss_module.actor_loss(batch)[0].backward()  # eq. 6.34, on the stored z
     assert all(p.grad is None for p in agent.policy.high.parameters())
     assert all(p.grad is not None for p in agent.policy.low.parameters())
 
@@ -464,9 +464,9 @@ def test_summed_actor_loss_is_batch_size_times_the_mean(agent_name):
     cfg, summed = built(f"agent={agent_name}", f"agent.n={n}", "agent.actor_loss_reduction=sum")
     _, mean = built(f"agent={agent_name}", f"agent.n={n}", "agent.actor_loss_reduction=mean")
     batch = items_of(summed, cfg, n, batch_size=6)
-    losses = ("actor_loss_high", "actor_loss_low") if agent_name == "htd3" else ("actor_loss",)
+    losses = ("actor_loss_high", "actor_loss") if agent_name == "htd3" else ("actor_loss",)  # H-TD3: high, low
     for loss in losses:
-        s, m = getattr(summed, loss)(batch), getattr(mean, loss)(batch)
+        s, m = getattr(summed.loss_module, loss)(batch)[0], getattr(mean.loss_module, loss)(batch)[0]
         assert s.item() == pytest.approx(6 * m.item(), rel=1e-5) and abs(m.item()) > 1e-6, loss
 
 
@@ -479,8 +479,10 @@ def test_actor_objective_on_q1_or_on_the_mean_of_both_critics():
         q = q1.critic(
             torch.cat([batch["observation"], batch["goal"][:, None].expand(-1, 3, -1), plan], -1)
         )  # [2, B, 3]
-    assert q1.actor_loss(batch).item() == pytest.approx(-q[0].sum(-1).mean().item(), rel=1e-6)
-    assert both.actor_loss(batch).item() == pytest.approx(-(q[0] + q[1]).div(2).sum(-1).mean().item(), rel=1e-6)
+    assert q1.loss_module.actor_loss(batch)[0].item() == pytest.approx(-q[0].sum(-1).mean().item(), rel=1e-6)
+    assert both.loss_module.actor_loss(batch)[0].item() == pytest.approx(
+        -(q[0] + q[1]).div(2).sum(-1).mean().item(), rel=1e-6
+    )
     assert abs(q[0] - q[1]).max() > 1e-3  # the two critics differ, so the two objectives do
 
 

@@ -4,6 +4,7 @@ import math
 
 import pytest
 import torch
+from tensordict import TensorDict
 
 from components.exploration import BernoulliGaussianNoise, truncated_normal
 from components.networks import SequencePolicy
@@ -21,11 +22,18 @@ def zero_policy(n_actions=3, bottleneck=5):
     return policy
 
 
+def explore(noise, policy, x):
+    """One call of the exploring policy (TorchRL's TensorDictSequential(policy, noise)) on inputs x = (s, g)."""
+    with torch.no_grad():
+        return noise.explorative(policy, policy.decode)(
+            TensorDict(observation=x, goal=x[:, :0], batch_size=x.shape[:1])
+        )
+
+
 def draw(noise, calls=4000, envs=10, n_actions=3):
     policy, x = zero_policy(n_actions), torch.randn(envs, 6)
-    with torch.no_grad():
-        outs = [noise(policy, x) for _ in range(calls)]
-    return {key: torch.stack([o[key] for o in outs]) for key in outs[0]}
+    outs = [explore(noise, policy, x) for _ in range(calls)]
+    return {key: torch.stack([o[key] for o in outs]) for key in outs[0].keys()}
 
 
 def test_explore_frequency_and_noise_std():
@@ -69,13 +77,15 @@ def test_out_of_range_values_name_their_key(key, value):
 
 
 def test_normal_noise_is_untruncated():
-    """exploration.noise=normal: N(0, 0.5^2) has |e| > 2 std = 1 in 4.6% of draws; the thesis's truncated noise never."""
+    """exploration.noise=normal: N(0, 0.5^2) has |e| > 2 std = 1 in 4.6% of draws; the thesis's truncated noise
+    never."""
     outs = {}
     for kind in ("normal", "truncated_normal"):
         noise = BernoulliGaussianNoise(p_explore=1.0, action_std=0.5, noise=kind, noise_norm="before_clip")
         noise.seed(0)
         outs[kind] = draw(noise, calls=500)
-    # The zero policy's action is the noise itself, clipped to [-1, 1]; noise_norm (before_clip) is ||e|| of the drawn e.
+    # The zero policy's action is the noise itself, clipped to [-1, 1]; noise_norm (before_clip) is ||e|| of the
+    # drawn e.
     beyond = (outs["normal"]["action"].abs() == 1.0).float().mean().item()
     assert beyond == pytest.approx(math.erfc(2 / math.sqrt(2)), abs=0.005)  # P(|e| > 2 sigma) = 0.0455
     assert (outs["truncated_normal"]["action"].abs() < 1.0).all()
@@ -96,8 +106,7 @@ def test_noise_norm_after_clip_is_the_executed_deviation():
     for kind in ("after_clip", "before_clip"):
         noise = BernoulliGaussianNoise(p_explore=1.0, action_std=0.5, noise_norm=kind)
         noise.seed(3)
-        with torch.no_grad():
-            results[kind] = noise(policy, x)
+        results[kind] = explore(noise, policy, x)
     assert torch.equal(results["after_clip"]["action"], results["before_clip"]["action"])
     # Replay e: the call draws explore flags [N], noise-on-z flags [N], the z noise, then the action noise.
     generator = torch.Generator().manual_seed(3)

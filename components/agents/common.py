@@ -13,8 +13,10 @@ from collections.abc import Iterable
 import torch
 from tensordict import TensorDict
 from torch import nn
+from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from components.exploration import BernoulliGaussianNoise, normal, truncated_normal
+from components.networks import GOAL, OBSERVATION
 from components.optimizers import check_optimizer, make_optimizer
 from components.targets import CriticTarget
 
@@ -156,39 +158,19 @@ class TD3Options:
         return make_optimizer(self.optimizer, params, lr)
 
     def updates_targets(self, train_actor: bool) -> bool:
-        """Soft target updates (eqs. 6.8-6.10) after every update (the thesis code) or after actor updates only (TD3)."""
+        """Soft target updates (eqs. 6.8-6.10) after every update (the thesis code) or after actor updates only
+        (TD3)."""
         return self.target_update == "every_step" or train_actor
 
 
 def learner_settings(keys: dict) -> tuple[TD3Options, UpdateSchedule]:
-    """An agent factory's keys (conf/agent/td3.yaml, shared by td3 and htd3) as the TD3 options and the update schedule."""
+    """An agent factory's keys (conf/agent/td3.yaml, shared by td3 and htd3) as the TD3 options and the update
+    schedule."""
     schedule_keys = {field.name for field in dataclasses.fields(UpdateSchedule)}
     return (
         TD3Options(**{k: v for k, v in keys.items() if k not in schedule_keys}),
         UpdateSchedule(**{k: v for k, v in keys.items() if k in schedule_keys}),
     )
-
-
-@torch.no_grad()
-def plan_movement(
-    policy, exploration: BernoulliGaussianNoise, observation, goal, explore: bool
-) -> dict[str, torch.Tensor]:
-    """One movement per env: [N, n, A] actions and z, plus the noise facts the targets need (eqs. 6.19, 6.23-6.24)."""
-    x = inputs(observation, goal)
-    if explore:
-        return exploration(policy, x)
-    z = policy.high(x)
-    pre_tanh = policy.pre_tanh(z)
-    none = torch.zeros(x.shape[0], dtype=torch.bool)
-    return {
-        "action": torch.tanh(pre_tanh),
-        "z": z,
-        "explored": none,
-        "on_z": none,
-        "on_actions": none,
-        "noise_norm": torch.zeros(x.shape[0], policy.n_actions),
-        "pre_tanh": pre_tanh,
-    }
 
 
 def plan_element(plan: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
@@ -198,27 +180,6 @@ def plan_element(plan: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
     sequence that the target policy planned from the movement's first state.
     """
     return plan.gather(-2, position[..., None, None].expand(*position.shape, 1, plan.shape[-1])).squeeze(-2)
-
-
-def twin_min(critic: nn.Module, x: torch.Tensor) -> torch.Tensor:
-    """min_j Q_j(x) over the twin critics."""
-    return critic(x).min(dim=0).values
-
-
-@torch.no_grad()
-def sequence_bootstrap(
-    policy_target,
-    critic_target,
-    options: TD3Options,
-    generator: torch.Generator,
-    observation,
-    goal,
-    plan_observation,
-    position,
-) -> torch.Tensor:
-    """min_j Q'_j(s, g, v') with v' = element `position` of pi'(plan_observation, g), smoothed (eqs. 6.16-6.17, 6.29-6.31)."""
-    action = options.smoothed(plan_element(policy_target(inputs(plan_observation, goal)), position), generator)
-    return twin_min(critic_target, inputs(observation, goal, action))
 
 
 def next_plan_points(episode: TensorDict, n: int) -> tuple[torch.Tensor, torch.Tensor]:
@@ -239,7 +200,7 @@ def sequence_items(episode: TensorDict, n: int, target_rule: CriticTarget, gamma
     """Replay items of the per-step critics Q(s_i, g, v_i): one per movement, [N * T/n] items of n steps.
 
     The recursion runs over the flattened episode (the sequences laid end to end); `bootstrap` is
-    `sequence_bootstrap` with the agent's target networks.
+    the loss module's `bootstrap_values` with the target networks of this moment.
     """
     num_envs = episode.batch_size[0]
     plan_observation, position = next_plan_points(episode, n)
@@ -276,13 +237,6 @@ def optimize(optimizer: torch.optim.Optimizer, loss: torch.Tensor) -> None:
     optimizer.zero_grad(set_to_none=True)
     loss.backward(inputs=[p for group in optimizer.param_groups for p in group["params"]])
     optimizer.step()
-
-
-@torch.no_grad()
-def soft_update(pairs: Iterable[tuple[nn.Module, nn.Module]], tau: float) -> None:
-    """Eqs. 6.8-6.10: theta' <- tau theta + (1 - tau) theta' for each (target, online) pair."""
-    for target, online in pairs:
-        torch._foreach_lerp_(list(target.parameters()), list(online.parameters()), tau)
 
 
 class Checkpointed:
@@ -331,13 +285,24 @@ class Learner(Checkpointed):
         self.smoothing_generator = torch.Generator()
 
     def seed(self, seed: int) -> None:
-        self.exploration.seed(seed + 1)
-        self.smoothing_generator.manual_seed(seed + 2)
+        self.exploration.seed(seed + EXPLORATION_SEED_OFFSET)
+        self.smoothing_generator.manual_seed(seed + SMOOTHING_SEED_OFFSET)
 
-    def act(self, observation: torch.Tensor, goal: torch.Tensor, explore: bool) -> dict[str, torch.Tensor]:
-        """One movement per env: [N, n, A] actions, the noise facts the targets need, and the greedy plan's
-        output-layer pre-activation "pre_tanh" [N, n, A] (H-TD3: the low level's)."""
-        return plan_movement(self.policy, self.exploration, observation, goal, explore)
+    @torch.no_grad()
+    def act(self, observation: torch.Tensor, goal: torch.Tensor, explore: bool) -> TensorDict:
+        """One movement per env: the exploring policy `actor` (TorchRL's policy, then eq. 6.19's noise) on
+        "observation" and "goal"; greedy under `explore=False`. Gives [N, n, A] actions, the noise facts the
+        targets need, and the greedy plan's output-layer pre-activation "pre_tanh" [N, n, A] (H-TD3: the low
+        level's)."""
+        tensordict = TensorDict({OBSERVATION: observation, GOAL: goal}, batch_size=observation.shape[:1])
+        with set_exploration_type(ExplorationType.RANDOM if explore else ExplorationType.DETERMINISTIC):
+            return self.actor(tensordict)
+
+
+# A run's seed s seeds the network initialisation; these streams get s + their offset (the buffer's: s + 3,
+# `platform.train.BUFFER_SEED_OFFSET`), so no two of them draw the same numbers.
+EXPLORATION_SEED_OFFSET = 1
+SMOOTHING_SEED_OFFSET = 2
 
 
 def check_policy_fits(policy, exploration: BernoulliGaussianNoise) -> None:

@@ -13,27 +13,22 @@ options (losses, smoothing, optimiser, target updates; `components.agents.common
 
 from __future__ import annotations
 
-import copy
-
 import torch
 from tensordict import TensorDict
-from torch import nn
+from torchrl.objectives import SoftUpdate
 
 from components.agents.common import (
     Learner,
     TD3Options,
     UpdateSchedule,
     check_policy_fits,
-    inputs,
     learner_settings,
     optimize,
-    per_step_goal,
-    sequence_bootstrap,
     sequence_items,
-    soft_update,
-    twin_min,
 )
+from components.agents.losses import HTD3Loss
 from components.exploration import BernoulliGaussianNoise
+from components.networks import TanhPolicy, TwinCritic
 from components.registry import register
 from components.targets import CriticTarget
 
@@ -64,47 +59,29 @@ class HTD3Agent(Learner):
         update_schedule: UpdateSchedule,
     ):
         super().__init__(exploration, target_rule, n_actions, options, update_schedule)
-        self.policy: nn.Module = networks["policy"]  # .high is pi_theta_H, .low (via .decode) is pi_theta_L
+        self.policy: TanhPolicy = networks["policy"]  # .high is pi_theta_H, .low (via .decode) is pi_theta_L
         if self.policy.bottleneck is None:
             raise ValueError(
                 "network.name: H-TD3 slices the policy at its bottleneck z, which this network does not have (use mlp)"
             )
         check_policy_fits(self.policy, exploration)
-        self.critic_low: nn.Module = networks["critic"]
-        self.critic_high: nn.Module = networks["make_critic"](self.policy.bottleneck)
+        self.critic_low: TwinCritic = networks["critic"]
+        self.critic_high: TwinCritic = networks["make_critic"](self.policy.bottleneck)
+        # pi_H then pi_L, one TorchRL module each, then the noise on z or on the actions (eqs. 6.23-6.24).
+        self.actor = exploration.explorative(self.policy.halves(), self.policy.decode)
+        self.loss_module = HTD3Loss(
+            self.policy, self.critic_low, self.critic_high, options, target_rule, n_actions, self.smoothing_generator
+        )
+        self.target_updater = SoftUpdate(self.loss_module, tau=options.tau)  # eqs. 6.8-6.10 for both levels
         # One target copy of the policy holds both pi'_H (.high) and pi'_L (.low): eq. 6.10 per half.
-        self.policy_target = copy.deepcopy(self.policy).requires_grad_(False)
-        self.critic_low_target = copy.deepcopy(self.critic_low).requires_grad_(False)
-        self.critic_high_target = copy.deepcopy(self.critic_high).requires_grad_(False)
+        self.policy_target = self.loss_module.actor_target
+        self.critic_low_target = self.loss_module.qvalue_target
+        self.critic_high_target = self.loss_module.qvalue_high_target
         self.policy_high_optimizer = options.make_optimizer(self.policy.high.parameters(), networks["policy_lr"])
         self.policy_low_optimizer = options.make_optimizer(self.policy.low.parameters(), networks["policy_lr"])
         self.critic_low_optimizer = options.make_optimizer(self.critic_low.parameters(), networks["critic_lr"])
         self.critic_high_optimizer = options.make_optimizer(self.critic_high.parameters(), networks["critic_lr"])
         self.gamma_high = self.gamma**n_actions  # gamma_H = gamma^n: one high-level step lasts n low-level steps
-
-    # -- critic targets -------------------------------------------------------------------------------
-    def bootstrap_values(self, observation, goal, plan_observation, position) -> torch.Tensor:
-        """Low level, eqs. 6.29-6.31: min_j Q'_L,j(s_{i+1}, g, v'_{i+1}), v' = pi'_L(pi'_H(plan_observation, g)).
-
-        As in AS, the target action at an intermediate state is the element of the sequence planned from
-        the movement's first state; at a movement boundary it is element 0 of a new plan.
-        """
-        return sequence_bootstrap(
-            self.policy_target,
-            self.critic_low_target,
-            self.options,
-            self.smoothing_generator,
-            observation,
-            goal,
-            plan_observation,
-            position,
-        )
-
-    @torch.no_grad()
-    def bootstrap_values_high(self, observation, goal) -> torch.Tensor:
-        """High level, eqs. 6.26-6.27: min_j Q'_H,j(s', g, z') with z' = pi'_H(s', g) plus target smoothing."""
-        z = self.options.smoothed(self.policy_target.high(inputs(observation, goal)), self.smoothing_generator)
-        return twin_min(self.critic_high_target, inputs(observation, goal, z))
 
     def high_level_steps(self, episode: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
         """Per movement [N, M]: the high-level reward and alpha_H of eq. 6.26.
@@ -125,13 +102,13 @@ class HTD3Agent(Learner):
         """Replay items, one per movement: the low level's n steps as in AS, plus the executed z and the high
         level's recursion (eq. 6.26 with the target rule's timing, flag and alpha) under "high"."""
         n = self.n_actions
-        items = sequence_items(episode, n, self.target_rule, self.gamma, self.bootstrap_values)
+        items = sequence_items(episode, n, self.target_rule, self.gamma, self.loss_module.bootstrap_values)
         reward, alpha = self.high_level_steps(episode)
         high = self.target_rule.item_fields(
             reward,
             self.target_rule.lambdas_from_alphas(alpha),
             self.gamma_high,
-            self.bootstrap_values_high,
+            self.loss_module.bootstrap_values_high,
             episode["goal"][:, ::n],
             observation=episode["next_observation"][:, n - 1 :: n],  # the state after each movement
         )
@@ -141,63 +118,29 @@ class HTD3Agent(Learner):
         )
         return items
 
-    def critic_targets(self, batch: TensorDict) -> torch.Tensor:
-        """Low level [B, n]: stored at insertion, or eq. 6.29 re-evaluated with today's target networks."""
-        return self.target_rule.item_targets(batch, self.bootstrap_values, per_step_goal(batch, self.n_actions))
-
-    def critic_targets_high(self, batch: TensorDict) -> torch.Tensor:
-        """High level [B]: stored at insertion, or eq. 6.26 re-evaluated with today's target networks."""
-        return self.target_rule.item_targets(batch["high"], self.bootstrap_values_high, batch["goal"])
-
-    # -- updates ----------------------------------------------------------------------------------------
-    def critic_loss(self, batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
-        """Low level, eq. 6.28 (Huber or MSE): Q_L(s_i, g, v_i) over the n executed steps."""
-        q = self.critic_low(
-            inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"])
-        )  # [2, B, n]
-        return self.options.critic_objective(q, self.critic_targets(batch))
-
-    def critic_loss_high(self, batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
-        """High level, eq. 6.25 (Huber or MSE): Q_H(s_0, g, z) with the executed z."""
-        q = self.critic_high(inputs(batch["observation"][:, 0], batch["goal"], batch["z"]))  # [2, B]
-        return self.options.critic_objective(q[..., None], self.critic_targets_high(batch)[..., None])
-
-    def actor_loss_high(self, batch: TensorDict) -> torch.Tensor:
-        """Minus eq. 6.32 with z = pi_H(s_0, g) (eq. 6.33); only theta_H is stepped with it."""
-        observation, goal = batch["observation"][:, 0], batch["goal"]
-        z = self.policy.high(inputs(observation, goal))
-        return self.options.actor_objective(self.critic_high(inputs(observation, goal, z))[..., None])
-
-    def actor_loss_low(self, batch: TensorDict) -> torch.Tensor:
-        """Minus eq. 6.34 with v = pi_L(z) (eq. 6.35) for the stored z, at the real intermediate states s_i
-        (as eq. 6.18 for AS); z is data here, so the gradient reaches theta_L only."""
-        plan = self.policy.decode(batch["z"])  # [B, n, A]
-        return self.options.actor_objective(
-            self.critic_low(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
-        )
-
     def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
         """One TD3 step of each level, then the soft target updates of both if `agent.target_update` says so.
         `critic_loss`, `mean_q` and `actor_loss` repeat the low level's values under the default agent's names,
         for dashboards that compare agents."""
-        critic_loss_low, mean_q_low = self.critic_loss(batch)
+        losses = self.loss_module
+        critic_loss_low, low = losses.value_loss(batch)
         optimize(self.critic_low_optimizer, critic_loss_low)
-        critic_loss_high, mean_q_high = self.critic_loss_high(batch)
+        critic_loss_high, high = losses.value_loss_high(batch)
         optimize(self.critic_high_optimizer, critic_loss_high)
         metrics = {
             "critic_loss_low": critic_loss_low.item(),
             "critic_loss_high": critic_loss_high.item(),
-            "mean_q_low": mean_q_low.item(),
-            "mean_q_high": mean_q_high.item(),
+            "mean_q_low": low["mean_q"].item(),
+            "mean_q_high": high["mean_q"].item(),
         }
         if train_actor:
-            actor_loss_high = self.actor_loss_high(batch)
+            actor_loss_high, _ = losses.actor_loss_high(batch)
             optimize(self.policy_high_optimizer, actor_loss_high)
-            actor_loss_low = self.actor_loss_low(batch)
+            actor_loss_low, _ = losses.actor_loss(batch)
             optimize(self.policy_low_optimizer, actor_loss_low)
             metrics.update(actor_loss_high=actor_loss_high.item(), actor_loss_low=actor_loss_low.item())
         if self.options.updates_targets(train_actor):
-            self.soft_update_targets()
+            self.target_updater.step()
         metrics.update(
             {
                 name: metrics[f"{name}_low"]
@@ -206,15 +149,6 @@ class HTD3Agent(Learner):
             }
         )
         return metrics
-
-    def soft_update_targets(self) -> None:
-        """Eqs. 6.8-6.10 for both levels."""
-        pairs = (
-            (self.critic_low_target, self.critic_low),
-            (self.critic_high_target, self.critic_high),
-            (self.policy_target, self.policy),
-        )
-        soft_update(pairs, self.tau)
 
 
 @register(

@@ -7,32 +7,31 @@ soft updates and episode-to-items bookkeeping that H-TD3 shares (`components.age
 
 from __future__ import annotations
 
-import copy
-
-import torch
 from tensordict import TensorDict
-from torch import nn
+from torchrl.objectives import SoftUpdate
 
 from components.agents.common import (
     Learner,
     TD3Options,
     UpdateSchedule,
     check_policy_fits,
-    inputs,
     learner_settings,
     optimize,
-    per_step_goal,
-    sequence_bootstrap,
     sequence_items,
-    soft_update,
 )
+from components.agents.losses import SequenceTD3Loss
 from components.exploration import BernoulliGaussianNoise
+from components.networks import TanhPolicy, TwinCritic
 from components.registry import register
 from components.targets import CriticTarget
 
 
 class TD3Agent(Learner):
-    """Twin critics on (state, goal, one action); a policy that plans n actions from a movement's first state."""
+    """Twin critics on (state, goal, one action); a policy that plans n actions from a movement's first state.
+
+    TorchRL objects: the policy and critics (`components.networks`), the exploring policy `actor`
+    (TensorDictSequential(policy, BernoulliGaussianNoise)), the losses `loss_module` (`SequenceTD3Loss`, holding
+    the target parameters) and `target_updater` (`SoftUpdate`)."""
 
     MODULES = ("policy", "critic", "policy_target", "critic_target", "policy_optimizer", "critic_optimizer")
 
@@ -46,31 +45,17 @@ class TD3Agent(Learner):
         update_schedule: UpdateSchedule,
     ):
         super().__init__(exploration, target_rule, n_actions, options, update_schedule)
-        self.policy: nn.Module = networks["policy"]
+        self.policy: TanhPolicy = networks["policy"]
         check_policy_fits(self.policy, exploration)
-        self.critic: nn.Module = networks["critic"]
-        self.policy_target = copy.deepcopy(self.policy).requires_grad_(False)
-        self.critic_target = copy.deepcopy(self.critic).requires_grad_(False)
+        self.critic: TwinCritic = networks["critic"]
+        self.actor = exploration.explorative(self.policy, self.policy.decode)
+        self.loss_module = SequenceTD3Loss(
+            self.policy, self.critic, options, target_rule, n_actions, self.smoothing_generator
+        )
+        self.target_updater = SoftUpdate(self.loss_module, tau=options.tau)  # eqs. 6.8-6.10
+        self.policy_target, self.critic_target = self.loss_module.actor_target, self.loss_module.qvalue_target
         self.policy_optimizer = options.make_optimizer(self.policy.parameters(), networks["policy_lr"])
         self.critic_optimizer = options.make_optimizer(self.critic.parameters(), networks["critic_lr"])
-
-    # -- critic targets -------------------------------------------------------------------------------
-    def bootstrap_values(self, observation, goal, plan_observation, position) -> torch.Tensor:
-        """min_j Q'_j(s, g, v') with v' = element `position` of pi'(plan_observation, g) plus smoothing noise.
-
-        For AS, the target action at an intermediate state is the element of the sequence that the target
-        policy plans from the movement's first state (eqs. 6.16-6.17); for n = 1 this is pi'(s, g).
-        """
-        return sequence_bootstrap(
-            self.policy_target,
-            self.critic_target,
-            self.options,
-            self.smoothing_generator,
-            observation,
-            goal,
-            plan_observation,
-            position,
-        )
 
     def make_items(self, episode: TensorDict) -> TensorDict:
         """Turn collected episodes [N, T] into replay items, one per movement ([N * T/n] items of n steps).
@@ -79,43 +64,21 @@ class TD3Agent(Learner):
         the target networks of this moment (the thesis code). With `timing=sample` each step keeps where its
         recursion bootstraps, and the target is recomputed at every update.
         """
-        return sequence_items(episode, self.n_actions, self.target_rule, self.gamma, self.bootstrap_values)
-
-    def critic_targets(self, batch: TensorDict) -> torch.Tensor:
-        """[B, n] targets: stored at insertion, or eq. 6.20 re-evaluated with today's target networks."""
-        return self.target_rule.item_targets(batch, self.bootstrap_values, per_step_goal(batch, self.n_actions))
-
-    # -- updates ----------------------------------------------------------------------------------------
-    def critic_loss(self, batch: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
-        """Eq. 6.15 (Huber or MSE, `agent.critic_loss`): summed over the n steps of a movement."""
-        q = self.critic(
-            inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"])
-        )  # [2, B, n]
-        return self.options.critic_objective(q, self.critic_targets(batch))
-
-    def actor_loss(self, batch: TensorDict) -> torch.Tensor:
-        """Minus eq. 6.18: the critics' value (both or Q1) of the n planned steps at the real states."""
-        plan = self.policy(inputs(batch["observation"][:, 0], batch["goal"]))  # [B, n, A]
-        return self.options.actor_objective(
-            self.critic(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
-        )
+        return sequence_items(episode, self.n_actions, self.target_rule, self.gamma, self.loss_module.bootstrap_values)
 
     def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
-        """One critic step, an actor step if `train_actor`, then the soft target update if `agent.target_update` says so."""
-        critic_loss, mean_q = self.critic_loss(batch)
+        """One critic step, an actor step if `train_actor`, then the soft target update if `agent.target_update`
+        says so."""
+        critic_loss, metadata = self.loss_module.value_loss(batch)
         optimize(self.critic_optimizer, critic_loss)
-        metrics = {"critic_loss": critic_loss.item(), "mean_q": mean_q.item()}
+        metrics = {"critic_loss": critic_loss.item(), "mean_q": metadata["mean_q"].item()}
         if train_actor:
-            actor_loss = self.actor_loss(batch)
+            actor_loss, _ = self.loss_module.actor_loss(batch)
             optimize(self.policy_optimizer, actor_loss)
             metrics["actor_loss"] = actor_loss.item()
         if self.options.updates_targets(train_actor):
-            self.soft_update_targets()
+            self.target_updater.step()
         return metrics
-
-    def soft_update_targets(self) -> None:
-        """Eqs. 6.8-6.10."""
-        soft_update(((self.critic_target, self.critic), (self.policy_target, self.policy)), self.tau)
 
 
 @register(
