@@ -6,6 +6,7 @@ of the wrong type or out of range all become one `ConfigError` line that names t
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import typing
 
@@ -36,6 +37,36 @@ def _check_type(key: str, value, annotation) -> None:
         raise ConfigError(f"{key}: expected {origin.__name__}, got {type(value).__name__} {value!r}")
 
 
+def config_parameter(factory) -> tuple[str, type] | None:
+    """The factory's `config` parameter when a dataclass types it (an agent family's config), else None."""
+    hint = typing.get_type_hints(factory).get("config")
+    return ("config", hint) if dataclasses.is_dataclass(hint) else None
+
+
+def factory_parameters(factory) -> tuple[dict[str, inspect.Parameter], dict]:
+    """The keys a factory takes and their types: its own parameters, with a config dataclass's fields in place of
+    the parameter it types (factories use `from __future__ import annotations`, hence get_type_hints)."""
+    parameters, hints = dict(inspect.signature(factory).parameters), typing.get_type_hints(factory)
+    config = config_parameter(factory)
+    if config is not None:
+        del parameters[config[0]]
+        for field in dataclasses.fields(config[1]):
+            default = inspect.Parameter.empty if field.default is dataclasses.MISSING else field.default
+            parameters[field.name] = inspect.Parameter(field.name, inspect.Parameter.KEYWORD_ONLY, default=default)
+        hints = {**hints, **typing.get_type_hints(config[1])}
+    return parameters, hints
+
+
+def factory_arguments(factory, kwargs: dict) -> dict:
+    """`kwargs` with a config dataclass's fields gathered into the instance the factory takes."""
+    config = config_parameter(factory)
+    if config is None:
+        return kwargs
+    fields = {field.name for field in dataclasses.fields(config[1])}
+    rest = {key: value for key, value in kwargs.items() if key not in fields}
+    return {**rest, config[0]: config[1](**{key: value for key, value in kwargs.items() if key in fields})}
+
+
 def component_kwargs(kind: str, group: str, cfg: DictConfig | dict, **provided) -> tuple[registry.Entry, dict]:
     """Look up `cfg.name` in the registry and check the remaining keys against the factory's signature."""
     values = OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else dict(cfg)
@@ -44,15 +75,15 @@ def component_kwargs(kind: str, group: str, cfg: DictConfig | dict, **provided) 
         entry = registry.get(kind, name)
     except KeyError as error:
         raise ConfigError(f"{group}.name: {error.args[0]}") from None
-    parameters = inspect.signature(entry.factory).parameters
-    hints = typing.get_type_hints(entry.factory)  # factories use `from __future__ import annotations`
+    parameters, hints = factory_parameters(entry.factory)
     open_ended = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values())
     for key, value in values.items():
         if key not in parameters and open_ended:
             continue  # the factory checks keys it takes through **kwargs itself
         if key not in parameters:
             raise ConfigError(
-                f"{group}.{key}: not a parameter of {kind} {name!r} (takes {', '.join(p for p in parameters if p not in provided)})"
+                f"{group}.{key}: not a parameter of {kind} {name!r} "
+                f"(takes {', '.join(p for p in parameters if p not in provided)})"
             )
         _check_type(f"{group}.{key}", value, hints.get(key, inspect.Parameter.empty))
     missing = [
@@ -72,7 +103,7 @@ def build(kind: str, group: str, cfg, **provided):
     """Call the factory; a ValueError it raises about its own keys is reported under the group's key."""
     entry, kwargs = component_kwargs(kind, group, cfg, **provided)
     try:
-        return entry.factory(**kwargs)
+        return entry.factory(**factory_arguments(entry.factory, kwargs))
     except ConfigError:
         raise
     except ValueError as error:

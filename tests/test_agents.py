@@ -434,7 +434,7 @@ def items_of(agent, cfg, n, batch_size=4):
 @pytest.mark.parametrize("agent_name", ["td3", "htd3"])
 def test_the_actor_starts_in_round_actor_first_round_under_both_schedules(agent_name):
     _, thesis = built(f"agent={agent_name}")  # the thesis code: rounds 1, 3, 5, ... (its 1-based rounds 2, 4, 6)
-    assert thesis.update_schedule.actor_first_round == 1
+    assert thesis.config.actor_first_round == 1
     assert [thesis.trains_actor(r, 0) for r in range(6)] == [False, True, False, True, False, True]
     _, delayed = built(f"agent={agent_name}", "agent.actor_schedule=every_other_update")
     assert not any(delayed.trains_actor(0, u) for u in range(8))
@@ -512,7 +512,7 @@ def test_critic_loss_mse_or_huber_by_hand():
     assert TD3Options(critic_loss="mse", **options).critic_objective(q, y)[0].item() == pytest.approx(mse)
     assert TD3Options(critic_loss="huber", **options).critic_objective(q, y)[0].item() == pytest.approx(huber)
     _, agent = built("agent.critic_loss=mse")
-    assert agent.options.critic_loss == "mse"
+    assert agent.config.critic_loss == "mse"
 
 
 @pytest.mark.parametrize(
@@ -528,7 +528,7 @@ def test_target_smoothing_noise_and_its_clip_by_hand(noise, clip_action):
     )
     action = torch.full((2000, 1, ACTION), 0.9)
     state = agent.smoothing_generator.get_state()
-    smoothed = agent.options.smoothed(action, agent.smoothing_generator)
+    smoothed = agent.config.smoothed(action, agent.smoothing_generator)
     replay = torch.Generator()
     replay.set_state(state)
     if noise == "truncated_normal":  # truncated at 2 std = 0.8
@@ -588,7 +588,7 @@ def test_act_returns_the_greedy_plans_pre_tanh(overrides):
 
 def test_keras_adam_agent_checkpoint_round_trip_continues_identically():
     cfg, agent = built("agent=as", "agent.n=3")
-    assert agent.options.optimizer == "keras_adam" and type(agent.policy_optimizer).__name__ == "KerasAdam"
+    assert agent.config.optimizer == "keras_adam" and type(agent.policy_optimizer).__name__ == "KerasAdam"
     batch = items_of(agent, cfg, 3)
     agent.update(batch, train_actor=True)
     _, restored = built("agent=as", "agent.n=3", seed=1)
@@ -622,7 +622,7 @@ def test_every_reference_option_runs_on_every_agent(agent_name):
     """TD3's options with the thesis's bottleneck network (H-TD3 needs one), through one actor and one critic update."""
     n = 1 if agent_name == "td3" else 3
     cfg, agent = built("preset=reference", f"agent={agent_name}", f"agent.n={n}", "network=mlp", "agent.bottleneck=5")
-    assert (agent.options.critic_loss, agent.options.actor_critics, agent.options.target_update) == (
+    assert (agent.config.critic_loss, agent.config.actor_critics, agent.config.target_update) == (
         "mse",
         "q1",
         "actor_steps",

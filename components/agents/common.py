@@ -163,14 +163,24 @@ class TD3Options:
         return self.target_update == "every_step" or train_actor
 
 
-def learner_settings(keys: dict) -> tuple[TD3Options, UpdateSchedule]:
-    """An agent factory's keys (conf/agent/td3.yaml, shared by td3 and htd3) as the TD3 options and the update
-    schedule."""
-    schedule_keys = {field.name for field in dataclasses.fields(UpdateSchedule)}
-    return (
-        TD3Options(**{k: v for k, v in keys.items() if k not in schedule_keys}),
-        UpdateSchedule(**{k: v for k, v in keys.items() if k in schedule_keys}),
-    )
+@dataclasses.dataclass(frozen=True)
+class TD3Config(TD3Options, UpdateSchedule):
+    """The keys of an agent of the TD3 family (conf/agent/td3.yaml, which says each one's thesis-code and TD3
+    values): the TD3 options, the update schedule, and `n`, the actions planned per movement (1: `default`, more:
+    AS, eq. 6.14). The factory takes this, and `platform.build` checks the YAML's keys and types against it."""
+
+    n: int
+
+    def __post_init__(self):
+        check_at_least("agent.n", self.n, 1)
+        TD3Options.__post_init__(self)
+        UpdateSchedule.__post_init__(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class HTD3Config(TD3Config):
+    """H-TD3's keys (conf/agent/htd3.yaml): those of TD3, each for both levels; `n` is one high-level step's actions,
+    and the high level's discount is gamma^n."""
 
 
 def plan_element(plan: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
@@ -261,27 +271,15 @@ class Checkpointed:
 
 
 class Learner(Checkpointed):
-    """What TD3 and H-TD3 share: the options, the exploration, the target rule, and the training loop's interface
-    (platform/train.py reads `batch_size`, `schedule`, `update_every_steps`, `random_warmup_steps`, and calls
-    `updates_due`, `trains_actor`, `act`, `make_items`, `update`)."""
+    """What TD3 and H-TD3 share: the config, the exploration, the target rule, and what the training loop needs
+    from an agent (`platform.train.Agent`)."""
 
-    def __init__(
-        self,
-        exploration: BernoulliGaussianNoise,
-        target_rule: CriticTarget,
-        n_actions: int,
-        options: TD3Options,
-        update_schedule: UpdateSchedule,
-    ):
-        self.exploration, self.target_rule, self.n_actions = exploration, target_rule, n_actions
-        self.options, self.update_schedule = options, update_schedule
-        self.gamma, self.tau = options.gamma, options.tau
-        self.batch_size, self.schedule = update_schedule.batch_size, update_schedule.schedule
-        self.update_every_steps, self.random_warmup_steps = (
-            update_schedule.update_every_steps,
-            update_schedule.random_warmup_steps,
-        )
-        self.updates_due, self.trains_actor = update_schedule.updates_due, update_schedule.trains_actor
+    def __init__(self, exploration: BernoulliGaussianNoise, target_rule: CriticTarget, config: TD3Config):
+        self.exploration, self.target_rule, self.config = exploration, target_rule, config
+        self.n_actions, self.gamma, self.tau = config.n, config.gamma, config.tau
+        self.batch_size, self.schedule = config.batch_size, config.schedule
+        self.update_every_steps, self.random_warmup_steps = config.update_every_steps, config.random_warmup_steps
+        self.updates_due, self.trains_actor = config.updates_due, config.trains_actor
         self.smoothing_generator = torch.Generator()
 
     def seed(self, seed: int) -> None:

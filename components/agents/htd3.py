@@ -8,7 +8,7 @@
 
 Exploration is BN's: noise on z (std 0.2) or on the actions (std 0.5), one level at a time (eqs. 6.23-6.24).
 Both levels learn from the same replay items (one per movement) in the same update steps, with the same TD3
-options (losses, smoothing, optimiser, target updates; `components.agents.common.TD3Options`).
+options (losses, smoothing, optimiser, target updates; `components.agents.common.HTD3Config`).
 """
 
 from __future__ import annotations
@@ -18,11 +18,10 @@ from tensordict import TensorDict
 from torchrl.objectives import SoftUpdate
 
 from components.agents.common import (
+    HTD3Config,
     Learner,
-    TD3Options,
-    UpdateSchedule,
+    TD3Config,
     check_policy_fits,
-    learner_settings,
     optimize,
     sequence_items,
 )
@@ -54,11 +53,9 @@ class HTD3Agent(Learner):
         networks: dict,
         exploration: BernoulliGaussianNoise,
         target_rule: CriticTarget,
-        n_actions: int,
-        options: TD3Options,
-        update_schedule: UpdateSchedule,
+        config: TD3Config,
     ):
-        super().__init__(exploration, target_rule, n_actions, options, update_schedule)
+        super().__init__(exploration, target_rule, config)
         self.policy: TanhPolicy = networks["policy"]  # .high is pi_theta_H, .low (via .decode) is pi_theta_L
         if self.policy.bottleneck is None:
             raise ValueError(
@@ -70,18 +67,18 @@ class HTD3Agent(Learner):
         # pi_H then pi_L, one TorchRL module each, then the noise on z or on the actions (eqs. 6.23-6.24).
         self.actor = exploration.explorative(self.policy.halves(), self.policy.decode)
         self.loss_module = HTD3Loss(
-            self.policy, self.critic_low, self.critic_high, options, target_rule, n_actions, self.smoothing_generator
+            self.policy, self.critic_low, self.critic_high, config, target_rule, self.smoothing_generator
         )
-        self.target_updater = SoftUpdate(self.loss_module, tau=options.tau)  # eqs. 6.8-6.10 for both levels
+        self.target_updater = SoftUpdate(self.loss_module, tau=config.tau)  # eqs. 6.8-6.10 for both levels
         # One target copy of the policy holds both pi'_H (.high) and pi'_L (.low): eq. 6.10 per half.
         self.policy_target = self.loss_module.actor_target
         self.critic_low_target = self.loss_module.qvalue_target
         self.critic_high_target = self.loss_module.qvalue_high_target
-        self.policy_high_optimizer = options.make_optimizer(self.policy.high.parameters(), networks["policy_lr"])
-        self.policy_low_optimizer = options.make_optimizer(self.policy.low.parameters(), networks["policy_lr"])
-        self.critic_low_optimizer = options.make_optimizer(self.critic_low.parameters(), networks["critic_lr"])
-        self.critic_high_optimizer = options.make_optimizer(self.critic_high.parameters(), networks["critic_lr"])
-        self.gamma_high = self.gamma**n_actions  # gamma_H = gamma^n: one high-level step lasts n low-level steps
+        self.policy_high_optimizer = config.make_optimizer(self.policy.high.parameters(), networks["policy_lr"])
+        self.policy_low_optimizer = config.make_optimizer(self.policy.low.parameters(), networks["policy_lr"])
+        self.critic_low_optimizer = config.make_optimizer(self.critic_low.parameters(), networks["critic_lr"])
+        self.critic_high_optimizer = config.make_optimizer(self.critic_high.parameters(), networks["critic_lr"])
+        self.gamma_high = self.gamma**self.n_actions  # gamma_H = gamma^n: one high-level step lasts n low-level steps
 
     def high_level_steps(self, episode: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
         """Per movement [N, M]: the high-level reward and alpha_H of eq. 6.26.
@@ -139,7 +136,7 @@ class HTD3Agent(Learner):
             actor_loss_low, _ = losses.actor_loss(batch)
             optimize(self.policy_low_optimizer, actor_loss_low)
             metrics.update(actor_loss_high=actor_loss_high.item(), actor_loss_low=actor_loss_low.item())
-        if self.options.updates_targets(train_actor):
+        if self.config.updates_targets(train_actor):
             self.target_updater.step()
         metrics.update(
             {
@@ -157,30 +154,7 @@ class HTD3Agent(Learner):
     "H-TD3: the BN policy sliced at z into two chained TD3s, critics Q_H(s, g, z) and Q_L(s_i, g, v_i) (6.4.5)",
 )
 def make_htd3(
-    networks: dict,
-    exploration: BernoulliGaussianNoise,
-    target: CriticTarget,
-    n: int,
-    gamma: float,
-    tau: float,
-    target_smoothing_std: float,
-    target_smoothing_noise: str,
-    target_smoothing_clip: float,
-    clip_smoothed_action: bool,
-    huber_delta: float,
-    critic_loss: str,
-    actor_critics: str,
-    actor_loss_reduction: str,
-    target_update: str,
-    optimizer: str,
-    batch_size: int,
-    critic_uses_per_item: float,
-    actor_schedule: str,
-    actor_first_round: int,
-    schedule: str,
-    update_every_steps: int,
-    random_warmup_steps: int,
+    networks: dict, exploration: BernoulliGaussianNoise, target: CriticTarget, config: HTD3Config
 ) -> HTD3Agent:
     """The keys of conf/agent/td3.yaml, for both levels (conf/agent/htd3.yaml)."""
-    keys = {key: value for key, value in locals().items() if key not in ("networks", "exploration", "target", "n")}
-    return HTD3Agent(networks, exploration, target, n, *learner_settings(keys))
+    return HTD3Agent(networks, exploration, target, config)

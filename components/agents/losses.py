@@ -23,7 +23,7 @@ from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictModuleBase, TensorDictParams
 from torchrl.objectives import LossModule
 
-from components.agents.common import TD3Options, inputs, per_step_goal, plan_element
+from components.agents.common import TD3Config, inputs, per_step_goal, plan_element
 from components.targets import CriticTarget
 
 
@@ -56,9 +56,8 @@ class SequenceTD3Loss(LossModule):
         self,
         actor_network: TensorDictModuleBase,
         qvalue_network: TensorDictModuleBase,
-        options: TD3Options,
+        config: TD3Config,
         target_rule: CriticTarget,
-        n_actions: int,
         smoothing_generator: torch.Generator,
     ):
         super().__init__()
@@ -66,7 +65,7 @@ class SequenceTD3Loss(LossModule):
         self.convert_to_functional(qvalue_network, "qvalue_network", create_target_params=True)
         self.__dict__["actor_target"] = target_module(actor_network, self._modules["target_actor_network_params"])
         self.__dict__["qvalue_target"] = target_module(qvalue_network, self._modules["target_qvalue_network_params"])
-        self.options, self.target_rule, self.n_actions = options, target_rule, n_actions
+        self.config, self.target_rule, self.n_actions = config, target_rule, config.n
         self.smoothing_generator = smoothing_generator
 
     @torch.no_grad()
@@ -76,7 +75,7 @@ class SequenceTD3Loss(LossModule):
         For AS, the target action at an intermediate state is the element of the sequence that the target policy
         plans from the movement's first state; for n = 1 this is pi'(s, g)."""
         plan = self.actor_target(inputs(plan_observation, goal))
-        action = self.options.smoothed(plan_element(plan, position), self.smoothing_generator)
+        action = self.config.smoothed(plan_element(plan, position), self.smoothing_generator)
         return twin_min(self.qvalue_target, inputs(observation, goal, action))
 
     def critic_targets(self, batch: TensorDictBase) -> torch.Tensor:
@@ -86,14 +85,14 @@ class SequenceTD3Loss(LossModule):
     def value_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Eq. 6.15 (Huber or MSE, `agent.critic_loss`) summed over the n steps of a movement; and mean Q."""
         q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"]))
-        loss, mean_q = self.options.critic_objective(q, self.critic_targets(batch))  # q: [2, B, n]
+        loss, mean_q = self.config.critic_objective(q, self.critic_targets(batch))  # q: [2, B, n]
         return loss, {"mean_q": mean_q}
 
     def actor_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Minus eq. 6.18: the critics' value (both or Q1) of the n planned steps at the real states."""
         plan = self.actor_network(inputs(batch["observation"][:, 0], batch["goal"]))  # [B, n, A]
         q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
-        return self.options.actor_objective(q), {}
+        return self.config.actor_objective(q), {}
 
     def forward(self, batch: TensorDictBase) -> TensorDict:
         """Both losses on one batch, as TorchRL losses return them (the training step takes them one at a time:
@@ -117,12 +116,11 @@ class HTD3Loss(SequenceTD3Loss):
         actor_network: TensorDictModuleBase,
         qvalue_network: TensorDictModuleBase,
         qvalue_high_network: TensorDictModuleBase,
-        options: TD3Options,
+        config: TD3Config,
         target_rule: CriticTarget,
-        n_actions: int,
         smoothing_generator: torch.Generator,
     ):
-        super().__init__(actor_network, qvalue_network, options, target_rule, n_actions, smoothing_generator)
+        super().__init__(actor_network, qvalue_network, config, target_rule, smoothing_generator)
         self.convert_to_functional(qvalue_high_network, "qvalue_high_network", create_target_params=True)
         self.__dict__["qvalue_high_target"] = target_module(
             qvalue_high_network, self._modules["target_qvalue_high_network_params"]
@@ -131,7 +129,7 @@ class HTD3Loss(SequenceTD3Loss):
     @torch.no_grad()
     def bootstrap_values_high(self, observation, goal) -> torch.Tensor:
         """High level, eqs. 6.26-6.27: min_j Q'_H,j(s', g, z') with z' = pi'_H(s', g) plus target smoothing."""
-        z = self.options.smoothed(self.actor_target.high(inputs(observation, goal)), self.smoothing_generator)
+        z = self.config.smoothed(self.actor_target.high(inputs(observation, goal)), self.smoothing_generator)
         return twin_min(self.qvalue_high_target, inputs(observation, goal, z))
 
     def critic_targets_high(self, batch: TensorDictBase) -> torch.Tensor:
@@ -141,21 +139,21 @@ class HTD3Loss(SequenceTD3Loss):
     def value_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """High level, eq. 6.25 (Huber or MSE): Q_H(s_0, g, z) with the executed z."""
         q = self.qvalue_high_network(inputs(batch["observation"][:, 0], batch["goal"], batch["z"]))  # [2, B]
-        loss, mean_q = self.options.critic_objective(q[..., None], self.critic_targets_high(batch)[..., None])
+        loss, mean_q = self.config.critic_objective(q[..., None], self.critic_targets_high(batch)[..., None])
         return loss, {"mean_q": mean_q}
 
     def actor_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Minus eq. 6.32 with z = pi_H(s_0, g) (eq. 6.33); only theta_H is stepped with it."""
         observation, goal = batch["observation"][:, 0], batch["goal"]
         z = self.actor_network.high(inputs(observation, goal))
-        return self.options.actor_objective(self.qvalue_high_network(inputs(observation, goal, z))[..., None]), {}
+        return self.config.actor_objective(self.qvalue_high_network(inputs(observation, goal, z))[..., None]), {}
 
     def actor_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Low level: minus eq. 6.34 with v = pi_L(z) (eq. 6.35) for the stored z, at the real intermediate states
         s_i (as eq. 6.18 for AS); z is data here, so the gradient reaches theta_L only."""
         plan = self.actor_network.decode(batch["z"])  # [B, n, A]
         q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
-        return self.options.actor_objective(q), {}
+        return self.config.actor_objective(q), {}
 
     def forward(self, batch: TensorDictBase) -> TensorDict:
         losses = super().forward(batch)

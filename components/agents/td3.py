@@ -12,10 +12,8 @@ from torchrl.objectives import SoftUpdate
 
 from components.agents.common import (
     Learner,
-    TD3Options,
-    UpdateSchedule,
+    TD3Config,
     check_policy_fits,
-    learner_settings,
     optimize,
     sequence_items,
 )
@@ -40,22 +38,18 @@ class TD3Agent(Learner):
         networks: dict,
         exploration: BernoulliGaussianNoise,
         target_rule: CriticTarget,
-        n_actions: int,
-        options: TD3Options,
-        update_schedule: UpdateSchedule,
+        config: TD3Config,
     ):
-        super().__init__(exploration, target_rule, n_actions, options, update_schedule)
+        super().__init__(exploration, target_rule, config)
         self.policy: TanhPolicy = networks["policy"]
         check_policy_fits(self.policy, exploration)
         self.critic: TwinCritic = networks["critic"]
         self.actor = exploration.explorative(self.policy, self.policy.decode)
-        self.loss_module = SequenceTD3Loss(
-            self.policy, self.critic, options, target_rule, n_actions, self.smoothing_generator
-        )
-        self.target_updater = SoftUpdate(self.loss_module, tau=options.tau)  # eqs. 6.8-6.10
+        self.loss_module = SequenceTD3Loss(self.policy, self.critic, config, target_rule, self.smoothing_generator)
+        self.target_updater = SoftUpdate(self.loss_module, tau=config.tau)  # eqs. 6.8-6.10
         self.policy_target, self.critic_target = self.loss_module.actor_target, self.loss_module.qvalue_target
-        self.policy_optimizer = options.make_optimizer(self.policy.parameters(), networks["policy_lr"])
-        self.critic_optimizer = options.make_optimizer(self.critic.parameters(), networks["critic_lr"])
+        self.policy_optimizer = config.make_optimizer(self.policy.parameters(), networks["policy_lr"])
+        self.critic_optimizer = config.make_optimizer(self.critic.parameters(), networks["critic_lr"])
 
     def make_items(self, episode: TensorDict) -> TensorDict:
         """Turn collected episodes [N, T] into replay items, one per movement ([N * T/n] items of n steps).
@@ -76,7 +70,7 @@ class TD3Agent(Learner):
             actor_loss, _ = self.loss_module.actor_loss(batch)
             optimize(self.policy_optimizer, actor_loss)
             metrics["actor_loss"] = actor_loss.item()
-        if self.options.updates_targets(train_actor):
+        if self.config.updates_targets(train_actor):
             self.target_updater.step()
         return metrics
 
@@ -84,31 +78,6 @@ class TD3Agent(Learner):
 @register(
     "agent", "td3", "TD3 family of Chapter 6: default (n=1), AS (n>1), BN (small bottleneck, noise on z or actions)"
 )
-def make_td3(
-    networks: dict,
-    exploration: BernoulliGaussianNoise,
-    target: CriticTarget,
-    n: int,
-    gamma: float,
-    tau: float,
-    target_smoothing_std: float,
-    target_smoothing_noise: str,
-    target_smoothing_clip: float,
-    clip_smoothed_action: bool,
-    huber_delta: float,
-    critic_loss: str,
-    actor_critics: str,
-    actor_loss_reduction: str,
-    target_update: str,
-    optimizer: str,
-    batch_size: int,
-    critic_uses_per_item: float,
-    actor_schedule: str,
-    actor_first_round: int,
-    schedule: str,
-    update_every_steps: int,
-    random_warmup_steps: int,
-) -> TD3Agent:
+def make_td3(networks: dict, exploration: BernoulliGaussianNoise, target: CriticTarget, config: TD3Config) -> TD3Agent:
     """The keys of conf/agent/td3.yaml (what each one is, and its thesis-code and TD3 values, are said there)."""
-    keys = {key: value for key, value in locals().items() if key not in ("networks", "exploration", "target", "n")}
-    return TD3Agent(networks, exploration, target, n, *learner_settings(keys))
+    return TD3Agent(networks, exploration, target, config)
