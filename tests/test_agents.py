@@ -405,7 +405,8 @@ def test_evaluation_reports_the_fraction_of_saturated_actions():
 
 
 def test_demo_experiment_runs_through_the_cli(tmp_path):
-    """experiment=demo (reference TD3 on dm_control cartpole-balance) is a real run: trains, evaluates, draws both panels."""
+    """experiment=demo (reference TD3 on dm_control cartpole-balance) is a real run: trains, evaluates, draws both
+    panels."""
     (run_dir,) = run_dirs(cli(tmp_path, "experiment=demo", "env.num_envs=2", "env.episode_steps=20").stdout)
     evaluations = [
         row["metrics"]
