@@ -17,11 +17,15 @@ from pathlib import Path
 from platform.build import build_agent, build_buffer, build_env
 from platform.checkpoint import CHECKPOINT, load_checkpoint, save_checkpoint
 from platform.tracking import RunTracker
+from typing import Protocol
 
 import torch
 from omegaconf import DictConfig
 from tensordict import TensorDict
 from tqdm import tqdm
+
+from components.exploration import BernoulliGaussianNoise
+from components.targets import CriticTarget
 
 EVAL_METRICS = (
     "success",
@@ -34,6 +38,49 @@ EVAL_METRICS = (
 )
 # |a| at which an action counts as at its limit in `saturated_actions` (the tanh output, not yet exactly 1)
 NEAR_LIMIT = 0.99
+# The run's seed s initialises the networks and the env; the agent's streams take s + 1 (exploration) and s + 2
+# (target smoothing; `components.agents.common`), the replay buffer's s + 3, so no two streams draw alike.
+BUFFER_SEED_OFFSET = 3
+
+
+class Env(Protocol):
+    """What the loop needs from an environment (a TorchRL `EnvBase` over N worlds): N synchronous episodes of
+    `episode_steps` control steps; reset() and step() give "observation", "goal", "reward", "success", "toggles"."""
+
+    num_envs: int
+    episode_steps: int
+    obs_dim: int
+    goal_dim: int
+    action_dim: int
+    batch_size: torch.Size
+
+    def reset(self) -> TensorDict: ...
+    def step(self, tensordict: TensorDict) -> TensorDict: ...
+    def rng_state(self): ...
+    def set_rng_state(self, state) -> None: ...
+    def close(self) -> None: ...
+
+
+class Agent(Protocol):
+    """What the loop needs from an agent (`components.agents`): its schedule (`agent.*` keys), acting, turning
+    episodes into replay items, and one update (critic step, actor step, soft target update)."""
+
+    n_actions: int
+    batch_size: int
+    schedule: str
+    update_every_steps: int
+    random_warmup_steps: int
+    target_rule: CriticTarget
+    exploration: BernoulliGaussianNoise
+
+    def seed(self, seed: int) -> None: ...
+    def act(self, observation: torch.Tensor, goal: torch.Tensor, explore: bool) -> TensorDict: ...
+    def make_items(self, episode: TensorDict) -> TensorDict: ...
+    def updates_due(self, items_collected: int, updates_done: int) -> int: ...
+    def trains_actor(self, round_index: int, update_index: int) -> bool: ...
+    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]: ...
+    def state_dict(self) -> dict: ...
+    def load_state_dict(self, state: dict) -> None: ...
 
 
 class EpisodeRecord:
@@ -151,12 +198,17 @@ class RoundUpdates:
         self.seconds = 0.0
 
     def store(self, episode: TensorDict) -> None:
+        """Episodes become replay items. Under `target.timing=insertion` (the thesis code) their critic targets are
+        computed here, once, with the target networks of this moment; under `sample` each item keeps where its
+        target bootstraps, and the critic step recomputes it."""
         items = self.agent.make_items(episode)
         self.buffer.extend(items)
         self.counters["items"] += items.batch_size[0]
 
     def update(self, round_index: int) -> None:
-        """The critic steps due now; the actor steps with those that `trains_actor` picks."""
+        """The critic steps due now, each on one sampled batch: `agent.update` takes the critic step (on the stored
+        targets, or on targets recomputed with today's target networks), the actor step where `trains_actor` says,
+        and the soft target update."""
         agent, counters = self.agent, self.counters
         if not len(self.buffer):
             return
@@ -224,6 +276,51 @@ def show_progress(progress: tqdm, evaluation: dict[str, float], speed: dict[str,
     )
 
 
+def build_run(cfg: DictConfig) -> tuple[Env, Agent, object]:
+    """The run's components, seeded: the networks by the run's seed, each random stream by its own offset."""
+    torch.set_num_threads(cfg.threads)
+    torch.manual_seed(cfg.seed)  # network initialisation
+    env = build_env(cfg, seed=cfg.seed)
+    agent = build_agent(cfg, env.obs_dim, env.goal_dim, env.action_dim)
+    agent.seed(cfg.seed)
+    buffer = build_buffer(cfg)
+    buffer.seed(cfg.seed + BUFFER_SEED_OFFSET)
+    return env, agent, buffer
+
+
+def resume_or_start(checkpoint: Path, resume: bool, agent: Agent, buffer, env: Env, tracker: RunTracker) -> dict:
+    """The counters to go on from: the checkpoint's (agent, buffer and env randomness restored) or a fresh start's."""
+    if resume and checkpoint.exists():
+        counters = load_checkpoint(checkpoint, agent, buffer, env)
+        tracker.truncate_history(counters["episodes"])
+        # Where it picked up, in the log and in MLflow: a resumed run must be told apart from one restarted.
+        print(f"resumed from {checkpoint} at {counters['episodes']} episodes (round {counters['round']})", flush=True)
+        tracker.set_tags({"resumed_from_episodes": counters["episodes"]})
+        return counters
+    tracker.truncate_history(-1)  # a fresh start, or a run killed before its first checkpoint: what it logged is redone
+    return {"round": 0, "episodes": 0, "items": 0, "updates": 0, "evaluated_round": -1}
+
+
+def evaluate_and_checkpoint(
+    env: Env, agent: Agent, buffer, tracker: RunTracker, checkpoint: Path, counters: dict, round_index: int
+) -> dict[str, float]:
+    """Noiseless episodes, their metrics and the running score logged, then a checkpoint of the run so far."""
+    _, evaluation = run_episodes(env, agent, explore=False)
+    tracker.log_metrics({f"eval/{k}": evaluation[k] for k in EVAL_METRICS}, step=counters["episodes"])
+    tracker.log_running_score(counters["episodes"])
+    counters.update(round=round_index, evaluated_round=round_index)
+    save_checkpoint(checkpoint, agent, buffer, env, counters)
+    return evaluation
+
+
+def log_round(tracker: RunTracker, metrics: dict[str, float], episodes: int) -> dict[str, float]:
+    """A round's training metrics, then its speed; returns the speed for the progress bar."""
+    speed = {k: v for k, v in metrics.items() if k.startswith("speed/")}
+    tracker.log_metrics({k: v for k, v in metrics.items() if not k.startswith("speed/")}, step=episodes)
+    tracker.log_metrics(speed, step=episodes)
+    return speed
+
+
 def train(
     cfg: DictConfig,
     run_dir: Path,
@@ -231,26 +328,12 @@ def train(
     resume: bool,
     should_stop: Callable[[int, dict[str, float]], bool] | None = None,
 ) -> dict[str, float]:
-    """`should_stop(episodes, evaluation)` is asked after every evaluation (a hyper-parameter search's pruner)."""
-    torch.set_num_threads(cfg.threads)
-    torch.manual_seed(cfg.seed)  # network initialisation
-    env = build_env(cfg, seed=cfg.seed)
-    agent = build_agent(cfg, env.obs_dim, env.goal_dim, env.action_dim)
-    agent.seed(cfg.seed)
-    buffer = build_buffer(cfg)
-    buffer.seed(cfg.seed + 3)
-
+    """Rounds of training with an evaluation and a checkpoint every `budget.eval_every_rounds` rounds and at the end.
+    `should_stop(episodes, evaluation)` is asked after every evaluation (a hyper-parameter search's pruner)."""
+    env, agent, buffer = build_run(cfg)
     rounds = math.ceil(cfg.budget.episodes / env.num_envs)
     checkpoint = run_dir / CHECKPOINT
-    counters = {"round": 0, "episodes": 0, "items": 0, "updates": 0, "evaluated_round": -1}
-    if resume and checkpoint.exists():
-        counters = load_checkpoint(checkpoint, agent, buffer, env)
-        tracker.truncate_history(counters["episodes"])
-        # Where it picked up, in the log and in MLflow: a resumed run must be told apart from one restarted.
-        print(f"resumed from {checkpoint} at {counters['episodes']} episodes (round {counters['round']})", flush=True)
-        tracker.set_tags({"resumed_from_episodes": counters["episodes"]})
-    else:  # a fresh start, or a run killed before its first checkpoint: what it logged is redone
-        tracker.truncate_history(-1)
+    counters = resume_or_start(checkpoint, resume, agent, buffer, env, tracker)
     warmup_items = math.ceil(agent.random_warmup_steps / agent.n_actions) * env.num_envs  # the warm-up's movements
 
     progress = tqdm(
@@ -262,19 +345,13 @@ def train(
     )
     evaluation, speed, stopped_early = {}, {}, False
     for round_index in range(counters["round"], rounds + 1):
-        if round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds:
-            if counters["evaluated_round"] != round_index:
-                _, evaluation = run_episodes(env, agent, explore=False)
-                tracker.log_metrics({f"eval/{k}": evaluation[k] for k in EVAL_METRICS}, step=counters["episodes"])
-                tracker.log_running_score(counters["episodes"])
-                counters.update(round=round_index, evaluated_round=round_index)
-                save_checkpoint(checkpoint, agent, buffer, env, counters)
-                show_progress(progress, evaluation, speed)
-                stopped_early = (
-                    should_stop is not None
-                    and round_index < rounds
-                    and bool(should_stop(counters["episodes"], evaluation))
-                )
+        evaluation_due = round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds
+        if evaluation_due and counters["evaluated_round"] != round_index:
+            evaluation = evaluate_and_checkpoint(env, agent, buffer, tracker, checkpoint, counters, round_index)
+            show_progress(progress, evaluation, speed)
+            stopped_early = (
+                should_stop is not None and round_index < rounds and bool(should_stop(counters["episodes"], evaluation))
+            )
         if round_index == rounds or stopped_early:
             break
 
@@ -282,9 +359,7 @@ def train(
         metrics = train_round(env, agent, learner, round_index)
         counters["episodes"] += env.num_envs
         counters["round"] = round_index + 1
-        speed = {k: v for k, v in metrics.items() if k.startswith("speed/")}
-        tracker.log_metrics({k: v for k, v in metrics.items() if not k.startswith("speed/")}, step=counters["episodes"])
-        tracker.log_metrics(speed, step=counters["episodes"])
+        speed = log_round(tracker, metrics, counters["episodes"])
         progress.update(env.num_envs)
         show_progress(progress, evaluation, speed)
     progress.close()
