@@ -8,7 +8,7 @@ Both are one recursion over an episode, with the action sequences of AS/BN laid 
 where Q'[i+1] is the target critics' minimum at the next state with the target policy's action.
 1-step TD is alpha = 1 everywhere; ada-step TD sets alpha from the exploration noise, so greedy steps
 accumulate rewards Monte-Carlo style until the next exploring step.  This is TD(lambda) with a per-step
-lambda_i = 1 - alpha_i, which TorchRL's `td_lambda_return_estimate` computes.
+lambda_i = 1 - alpha_i, which TorchRL's `td_lambda_return_estimate` computes (`AdaStepEstimator`).
 
 A target is computed either once, when the episode is stored (`timing=insertion`, the thesis code), or
 again at every update from the current target networks (`timing=sample`, standard TD3).  For sampling
@@ -23,6 +23,8 @@ import dataclasses
 from collections.abc import Callable
 
 import torch
+from tensordict import TensorDict
+from torchrl.objectives.value import ValueEstimatorBase
 from torchrl.objectives.value.functional import td_lambda_return_estimate
 
 from components.registry import register
@@ -60,14 +62,42 @@ def one_step_targets(reward: torch.Tensor, next_value: torch.Tensor, gamma: floa
     return reward + gamma * next_value
 
 
+class AdaStepEstimator(ValueEstimatorBase):
+    """Eq. 6.20 as a TorchRL value estimator: TD(lambda) over [episodes, steps] with a per-step lambda_i = 1 - alpha_i
+    (`continuation`), read from the tensordict's "lmbda" [..., 1] beside ("next", "reward") and the next values
+    ("next", "state_action_value"); it writes "value_target".
+
+    A subclass of `ValueEstimatorBase` rather than `TDLambdaEstimator`, whose lambda is one number: here it changes
+    from step to step with the exploration noise. The next values come in the tensordict because they are not one
+    value network's output at the next state: they are the target critics' minimum at the target policy's action,
+    which for action sequences is an element of the plan made at the movement's first state (eqs. 6.16-6.17).
+    Episodes end by time limit only, so the last step bootstraps ("done" without "terminated")."""
+
+    def __init__(self, gamma: float):
+        super().__init__(value_network=None)
+        self.gamma = gamma
+
+    def value_estimate(self, tensordict, target_params=None, next_value=None, **kwargs) -> torch.Tensor:
+        reward = tensordict["next", "reward"]
+        if next_value is None:
+            next_value = tensordict["next", "state_action_value"]
+        done = torch.zeros(reward.shape, dtype=torch.bool)
+        done[:, -1] = True
+        return td_lambda_return_estimate(
+            self.gamma, tensordict["lmbda"], next_value, reward, done, torch.zeros_like(done)
+        )
+
+    def forward(self, tensordict, *, params=None, target_params=None):
+        return tensordict.set("value_target", self.value_estimate(tensordict))
+
+
 def ada_step_targets(reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float) -> torch.Tensor:
-    """Eq. 6.20 as TD(lambda) with per-step lambda (from `continuation`). Tensors are [episodes, steps]."""
-    done = torch.zeros(reward.shape + (1,), dtype=torch.bool)
-    done[:, -1] = True
-    returns = td_lambda_return_estimate(
-        gamma, lmbda.unsqueeze(-1), next_value.unsqueeze(-1), reward.unsqueeze(-1), done, torch.zeros_like(done)
+    """Eq. 6.20 by `AdaStepEstimator`. Tensors are [episodes, steps]."""
+    episodes = TensorDict(
+        {"lmbda": lmbda[..., None], "next": {"reward": reward[..., None], "state_action_value": next_value[..., None]}},
+        batch_size=reward.shape,
     )
-    return returns.squeeze(-1)
+    return AdaStepEstimator(gamma)(episodes)["value_target"].squeeze(-1)
 
 
 def bootstrap_points(reward: torch.Tensor, lmbda: torch.Tensor, gamma: float):
@@ -150,7 +180,8 @@ class CriticTarget:
         return {**fields, "boot_return": partial_return, "boot_discount": discount}
 
     def item_targets(self, item, bootstrap: Callable[..., torch.Tensor], goal) -> torch.Tensor:
-        """The targets of sampled items: stored (`insertion`) or G + gamma^m * Q' with today's target networks (`sample`)."""
+        """The targets of sampled items: stored (`insertion`) or G + gamma^m * Q' with today's target networks
+        (`sample`)."""
         if self.timing == "insertion":
             return item["target"]
         after = {
