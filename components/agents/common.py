@@ -27,6 +27,10 @@ CRITIC_LOSSES = ("huber", "mse")
 ACTOR_CRITICS = ("mean", "q1")
 REDUCTIONS = ("mean", "sum")
 TARGET_UPDATES = ("every_step", "actor_steps")
+# A run's seed s seeds the network initialisation; these streams get s + their offset (the buffer's: s + 3,
+# `platform.train.BUFFER_SEED_OFFSET`), so no two of them draw the same numbers.
+EXPLORATION_SEED_OFFSET = 1
+SMOOTHING_SEED_OFFSET = 2
 
 
 def check_choice(key: str, value, allowed: tuple[str, ...]) -> None:
@@ -295,12 +299,6 @@ class Learner(Checkpointed):
         tensordict = TensorDict({OBSERVATION: observation, GOAL: goal}, batch_size=observation.shape[:1])
         with set_exploration_type(ExplorationType.RANDOM if explore else ExplorationType.DETERMINISTIC):
             return self.actor(tensordict)
-
-
-# A run's seed s seeds the network initialisation; these streams get s + their offset (the buffer's: s + 3,
-# `platform.train.BUFFER_SEED_OFFSET`), so no two of them draw the same numbers.
-EXPLORATION_SEED_OFFSET = 1
-SMOOTHING_SEED_OFFSET = 2
 
 
 def check_policy_fits(policy, exploration: BernoulliGaussianNoise) -> None:

@@ -1,8 +1,9 @@
 """TD3 as the thesis uses it (sections 6.4.1-6.4.4): `default` (n = 1), `AS` (n > 1) and `BN` (small z).
 
-The pieces it is composed of live elsewhere: the networks (`components.networks`), the exploration
-noise (`components.exploration`), the critic-target rule (`components.targets`), and the TD3 options, losses,
-soft updates and episode-to-items bookkeeping that H-TD3 shares (`components.agents.common`).
+The pieces it is composed of live elsewhere, all TorchRL objects but the config: the networks
+(`components.networks`), the exploration noise (`components.exploration`), the critic-target rule and its value
+estimator (`components.targets`), the losses with their target parameters (`components.agents.losses`), and the
+config and episode-to-items bookkeeping that H-TD3 shares (`components.agents.common`).
 """
 
 from __future__ import annotations
