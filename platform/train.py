@@ -17,7 +17,7 @@ from pathlib import Path
 from platform.build import build_agent, build_buffer, build_env
 from platform.checkpoint import CHECKPOINT, load_checkpoint, save_checkpoint
 from platform.tracking import RunTracker
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 import torch
 from omegaconf import DictConfig
@@ -43,6 +43,7 @@ NEAR_LIMIT = 0.99
 BUFFER_SEED_OFFSET = 3
 
 
+@runtime_checkable
 class Env(Protocol):
     """What the loop needs from an environment (a TorchRL `EnvBase` over N worlds): N synchronous episodes of
     `episode_steps` control steps; reset() and step() give "observation", "goal", "reward", "success", "toggles"."""
@@ -61,6 +62,7 @@ class Env(Protocol):
     def close(self) -> None: ...
 
 
+@runtime_checkable
 class Agent(Protocol):
     """What the loop needs from an agent (`components.agents`): its schedule (`agent.*` keys), acting, turning
     episodes into replay items, and one update (critic step, actor step, soft target update)."""

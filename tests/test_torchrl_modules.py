@@ -2,8 +2,9 @@
 and checkpoints written before these parts were TorchRL objects."""
 
 from pathlib import Path
-from platform.build import build_agent
+from platform.build import build_agent, build_env
 from platform.cli import CONFIG_DIR
+from platform.train import Agent, Env, run_episodes
 
 import pytest
 import torch
@@ -22,9 +23,13 @@ FIXTURES = Path(__file__).resolve().parent / "fixtures"
 OBS, GOAL, ACTION = 4, 1, 2
 
 
-def built(*overrides, seed=0):
+def composed(*overrides):
     with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=list(overrides))
+        return compose("config", overrides=list(overrides))
+
+
+def built(*overrides, seed=0):
+    cfg = composed(*overrides)
     torch.manual_seed(seed)
     agent = build_agent(cfg, OBS, GOAL, ACTION)
     agent.seed(seed)
@@ -50,6 +55,21 @@ def test_policy_critic_and_exploration_work_on_tensordicts():
             noisy = agent.actor(td.clone())
     assert noisy["explored"].any() or not agent.exploration.p_explore  # p 0.1 over 8 envs: drawn until one explores
     assert set(noisy.keys()) >= {"z", "action", "pre_tanh", "explored", "on_z", "on_actions", "noise_norm"}
+
+
+@pytest.mark.parametrize("agent_name", ["td3", "htd3"])
+def test_the_loss_modules_forward_returns_every_loss_and_the_agents_meet_the_loops_contract(agent_name):
+    cfg = composed(f"agent={agent_name}", "agent.n=3", "env.num_envs=1")
+    env = build_env(cfg, seed=0)
+    agent = build_agent(cfg, env.obs_dim, env.goal_dim, env.action_dim)
+    assert isinstance(env, Env) and isinstance(agent, Agent)
+    episode, _ = run_episodes(env, agent, explore=True)
+    env.close()
+    losses = agent.loss_module(agent.make_items(episode)[:8])
+    expected = {"loss_qvalue", "loss_actor", "mean_q"} | (
+        {"loss_qvalue_high", "loss_actor_high", "mean_q_high"} if agent_name == "htd3" else set()
+    )
+    assert set(losses.keys()) == expected and all(torch.isfinite(value) for value in losses.values())
 
 
 def test_htd3_policy_is_two_chained_halves_with_the_policys_parameters():
