@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import torch
 from tensordict import TensorDict
-from torchrl.objectives import SoftUpdate
 
 from components.agents.common import (
     HTD3Config,
@@ -25,7 +24,7 @@ from components.agents.common import (
     optimize,
     sequence_items,
 )
-from components.agents.losses import HTD3Loss
+from components.agents.losses import FusedSoftUpdate, HTD3Loss
 from components.exploration import BernoulliGaussianNoise
 from components.networks import TanhPolicy, TwinCritic
 from components.registry import register
@@ -69,7 +68,7 @@ class HTD3Agent(Learner):
         self.loss_module = HTD3Loss(
             self.policy, self.critic_low, self.critic_high, config, target_rule, self.smoothing_generator
         )
-        self.target_updater = SoftUpdate(self.loss_module, tau=config.tau)  # eqs. 6.8-6.10 for both levels
+        self.target_updater = FusedSoftUpdate(self.loss_module, tau=config.tau)  # eqs. 6.8-6.10 for both levels
         # One target copy of the policy holds both pi'_H (.high) and pi'_L (.low): eq. 6.10 per half.
         self.policy_target = self.loss_module.actor_target
         self.critic_low_target = self.loss_module.qvalue_target

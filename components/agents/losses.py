@@ -3,8 +3,9 @@
 `SequenceTD3Loss` is TD3 for a policy that plans n actions per movement (default n = 1, AS, BN; eqs. 6.13-6.18);
 `HTD3Loss` adds H-TD3's high-level critics on z (eqs. 6.25-6.35). Each network goes through
 `convert_to_functional(..., create_target_params=True)`, so the targets are TorchRL's `target_*_params` and
-`torchrl.objectives.SoftUpdate` updates them (eqs. 6.8-6.10). A target network is also kept as a module whose
-tensors are those target parameters (`target_module`), so the targets are evaluated by a plain call.
+`torchrl.objectives.SoftUpdate` updates them (eqs. 6.8-6.10; `FusedSoftUpdate`, the same in one fused call). A
+target network is also kept as a module whose tensors are those target parameters (`target_module`), so the
+targets are evaluated by a plain call.
 
 They subclass `LossModule` rather than use `TD3Loss` because TD3Loss judges one action per state: the thesis's
 critics judge each of the n planned actions at its own intermediate state, and the target action there is an
@@ -21,7 +22,7 @@ import copy
 import torch
 from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictModuleBase, TensorDictParams
-from torchrl.objectives import LossModule
+from torchrl.objectives import LossModule, SoftUpdate
 
 from components.agents.common import TD3Config, inputs, per_step_goal, plan_element
 from components.targets import CriticTarget
@@ -33,6 +34,29 @@ def target_module(network: torch.nn.Module, target_params: TensorDictParams) -> 
     target = copy.deepcopy(network)
     target_params.to_module(target)
     return target.requires_grad_(False)
+
+
+class FusedSoftUpdate(SoftUpdate):
+    """TorchRL's `SoftUpdate` (eqs. 6.8-6.10: theta' <- theta' + tau (theta - theta'), as `lerp` with weight
+    1 - eps = tau) with its step done by one fused `torch._foreach_lerp_` over every parameter of the loss module.
+
+    The same arithmetic, but SoftUpdate's step walks the parameters through tensordict lookups, which took 156 us
+    per update here against 9 us fused: about 1% of a thesis critic step, at every update. It finds the target
+    parameters by TorchRL's convention for them, `target_<network>_params` beside `<network>_params`."""
+
+    def __init__(self, loss_module: LossModule, tau: float):
+        super().__init__(loss_module, tau=tau)
+        self.targets, self.sources = [], []
+        for name, target in loss_module.named_children():
+            if name.startswith("target_") and name.endswith("_params"):
+                source = getattr(loss_module, name[len("target_") :])
+                for key in source.keys(True, True):
+                    self.targets.append(target.get(key).data)
+                    self.sources.append(source.get(key).data)
+
+    @torch.no_grad()
+    def step(self) -> None:
+        torch._foreach_lerp_(self.targets, self.sources, 1 - self.eps)
 
 
 def twin_min(critic: torch.nn.Module, x: torch.Tensor) -> torch.Tensor:

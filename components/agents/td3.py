@@ -9,7 +9,6 @@ config and episode-to-items bookkeeping that H-TD3 shares (`components.agents.co
 from __future__ import annotations
 
 from tensordict import TensorDict
-from torchrl.objectives import SoftUpdate
 
 from components.agents.common import (
     Learner,
@@ -18,7 +17,7 @@ from components.agents.common import (
     optimize,
     sequence_items,
 )
-from components.agents.losses import SequenceTD3Loss
+from components.agents.losses import FusedSoftUpdate, SequenceTD3Loss
 from components.exploration import BernoulliGaussianNoise
 from components.networks import TanhPolicy, TwinCritic
 from components.registry import register
@@ -30,7 +29,7 @@ class TD3Agent(Learner):
 
     TorchRL objects: the policy and critics (`components.networks`), the exploring policy `actor`
     (TensorDictSequential(policy, BernoulliGaussianNoise)), the losses `loss_module` (`SequenceTD3Loss`, holding
-    the target parameters) and `target_updater` (`SoftUpdate`)."""
+    the target parameters) and `target_updater` (TorchRL's `SoftUpdate`, fused)."""
 
     MODULES = ("policy", "critic", "policy_target", "critic_target", "policy_optimizer", "critic_optimizer")
 
@@ -47,7 +46,7 @@ class TD3Agent(Learner):
         self.critic: TwinCritic = networks["critic"]
         self.actor = exploration.explorative(self.policy, self.policy.decode)
         self.loss_module = SequenceTD3Loss(self.policy, self.critic, config, target_rule, self.smoothing_generator)
-        self.target_updater = SoftUpdate(self.loss_module, tau=config.tau)  # eqs. 6.8-6.10
+        self.target_updater = FusedSoftUpdate(self.loss_module, tau=config.tau)  # eqs. 6.8-6.10
         self.policy_target, self.critic_target = self.loss_module.actor_target, self.loss_module.qvalue_target
         self.policy_optimizer = config.make_optimizer(self.policy.parameters(), networks["policy_lr"])
         self.critic_optimizer = config.make_optimizer(self.critic.parameters(), networks["critic_lr"])
