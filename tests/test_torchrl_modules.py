@@ -12,6 +12,7 @@ from hydra import compose, initialize_config_dir
 from tensordict import TensorDict
 from tensordict.nn import TensorDictModule, TensorDictModuleBase, TensorDictSequential
 from torch import nn
+from torchrl.collectors import Collector
 from torchrl.data import Bounded
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.modules import ValueOperator
@@ -230,3 +231,23 @@ def test_an_agent_checkpoint_written_before_the_torchrl_modules_loads_and_contin
         (agent.policy_target, saved["policy_target_after"]),
     ):
         assert all(torch.equal(value, expected[key]) for key, value in module.state_dict().items())
+
+
+def test_the_exploring_policy_collects_with_torchrls_collector():
+    """The default agent's exploring policy (n = 1; the collector steps the plan's one action) in a `Collector`."""
+    cfg = composed("env.num_envs=2", "exploration.p_explore=0.5")
+    env = build_env(cfg, seed=0)
+    agent = build_agent(cfg, env.obs_dim, env.goal_dim, env.action_dim)
+    first_action = TensorDictModule(lambda plan: plan[:, 0], in_keys=["action"], out_keys=["action"])
+    collector = Collector(
+        env,
+        TensorDictSequential(agent.actor, first_action),
+        frames_per_batch=2 * 20,
+        total_frames=2 * 20,
+        auto_register_policy_transforms=False,
+    )
+    (batch,) = list(collector)
+    collector.shutdown()
+    assert batch.batch_size == (2, 20) and batch["action"].shape == (2, 20, env.action_dim)
+    assert 0 < batch["explored"].float().mean() < 1 and torch.equal(batch["explored"], batch["on_actions"])
+    assert torch.equal(batch["noise_norm"][..., 0] > 0, batch["explored"])  # eq. 6.19's noise where it explored
