@@ -233,7 +233,11 @@ def stores_each_movement(agent) -> bool:
 
 
 def train_round(env, agent, learner: RoundUpdates, round_index: int) -> dict[str, float]:
-    """One round: collect an episode per env, store it as replay items, and take the learner's steps."""
+    """One round of the training step, top to bottom: collect an episode per env (`run_episodes`, the agent's
+    exploring policy), store it as replay items (`RoundUpdates.store`: the critic targets are computed there under
+    `target.timing=insertion`), then each update due: critic step, actor step, soft target update
+    (`RoundUpdates.update` -> `agent.update`). Under `agent.schedule=interleaved` the store and the updates also
+    happen after movements, inside the collection."""
     movements = env.episode_steps // agent.n_actions
     first_movement = round_index * movements  # movements per env so far, for the warm-up
     warmup_movements = max(0, math.ceil(agent.random_warmup_steps / agent.n_actions) - first_movement)
