@@ -37,8 +37,8 @@ class BernoulliGaussianNoise(TensorDictModuleBase):
     deviation clip(a + e) - a (`after_clip`, the thesis code) or of the drawn e (`before_clip`).
 
     A TorchRL exploration module, like `AdditiveGaussianModule`: placed after a policy
-    (`explorative(policy)` = `TensorDictSequential(policy, self)`), it reads the greedy "z", "pre_tanh" and plan
-    "action", overwrites "z" and "action" with the executed ones and writes "explored", "on_z", "on_actions" and
+    (`explorative(policy, decode)` = `TensorDictSequential(policy, self)`), it reads the greedy "z", "pre_tanh" and
+    plan "action", overwrites "z" and "action" with the executed ones and writes "explored", "on_z", "on_actions" and
     "noise_norm"; under `set_exploration_type(DETERMINISTIC)` it leaves the plan greedy. It subclasses
     `TensorDictModuleBase` because TorchRL's additive modules put one noise on one action key: eq. 6.19 chooses per
     env whether and where the noise goes, and noise on z needs the policy's decoder to give its actions.
