@@ -22,17 +22,16 @@ def zero_policy(n_actions=3, bottleneck=5):
     return policy
 
 
-def explore(noise, policy, x):
-    """One call of the exploring policy (TorchRL's TensorDictSequential(policy, noise)) on inputs x = (s, g)."""
+def explore(noise, policy, x, calls=1):
+    """`calls` calls of the exploring policy (TorchRL's TensorDictSequential(policy, noise)) on inputs x = (s, g)."""
+    actor = noise.explorative(policy, policy.decode)
     with torch.no_grad():
-        return noise.explorative(policy, policy.decode)(
-            TensorDict(observation=x, goal=x[:, :0], batch_size=x.shape[:1])
-        )
+        return [actor(TensorDict(observation=x, goal=x[:, :0], batch_size=x.shape[:1])) for _ in range(calls)]
 
 
 def draw(noise, calls=4000, envs=10, n_actions=3):
     policy, x = zero_policy(n_actions), torch.randn(envs, 6)
-    outs = [explore(noise, policy, x) for _ in range(calls)]
+    outs = explore(noise, policy, x, calls)
     return {key: torch.stack([o[key] for o in outs]) for key in outs[0].keys()}
 
 
@@ -106,7 +105,7 @@ def test_noise_norm_after_clip_is_the_executed_deviation():
     for kind in ("after_clip", "before_clip"):
         noise = BernoulliGaussianNoise(p_explore=1.0, action_std=0.5, noise_norm=kind)
         noise.seed(3)
-        results[kind] = explore(noise, policy, x)
+        (results[kind],) = explore(noise, policy, x)
     assert torch.equal(results["after_clip"]["action"], results["before_clip"]["action"])
     # Replay e: the call draws explore flags [N], noise-on-z flags [N], the z noise, then the action noise.
     generator = torch.Generator().manual_seed(3)
