@@ -20,9 +20,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
-
 import platform  # noqa: E402
 from platform.build import build_agent  # noqa: E402
+from platform.train import run_episodes  # noqa: E402
 
 import torch  # noqa: E402
 from hydra import compose, initialize_config_dir  # noqa: E402
@@ -46,15 +46,20 @@ def env_speed(num_envs: int, steps: int) -> float:
     return num_envs * steps / elapsed
 
 
-def thesis_agent(n_actions: int):
-    """The default agent of conf/ (the thesis code's) with n actions per movement, built as a run builds it."""
+def composed_agent(
+    n_actions: int, observation_dim: int = OBSERVATION, goal_dim: int = BUTTONS, action_dim: int = JOINTS
+):
+    """The thesis's default agent (n = 1) or AS (n > 1), built from the config as a run builds it."""
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("config", overrides=[f"agent.n={n_actions}"])
-    return build_agent(cfg, observation_dim=OBSERVATION, goal_dim=BUTTONS, action_dim=JOINTS)
+        cfg = compose("config", overrides=["agent=td3", f"agent.n={n_actions}"])
+    torch.manual_seed(0)
+    agent = build_agent(cfg, observation_dim, goal_dim, action_dim)
+    agent.seed(0)
+    return agent
 
 
 def update_speed(n_actions: int, updates: int, train_actor: bool) -> float:
-    agent = thesis_agent(n_actions)
+    agent = composed_agent(n_actions)
     batch = TensorDict(
         {
             "observation": torch.randn(256, n_actions, OBSERVATION),
@@ -103,12 +108,26 @@ def buffer_speed(name: str, rounds: int) -> tuple[float, float]:
     return rounds * 6000 / stored, rounds * 188 / sampled
 
 
+def collection_speed(num_envs: int, episodes: int) -> float:
+    """Env steps/s of whole exploring episodes with the default agent acting (policy, noise, bookkeeping)."""
+    env = get("env", "arm_buttons").factory(num_envs=num_envs, seed=0)
+    agent = composed_agent(1, env.obs_dim, env.goal_dim, env.action_dim)
+    run_episodes(env, agent, explore=True)
+    started = time.perf_counter()
+    for _ in range(episodes):
+        run_episodes(env, agent, explore=True)
+    elapsed = time.perf_counter() - started
+    env.close()
+    return num_envs * env.episode_steps * episodes / elapsed
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--env-steps", type=int, default=150)
     parser.add_argument("--updates", type=int, default=100)
     parser.add_argument("--buffer-rounds", type=int, default=25)
+    parser.add_argument("--episodes", type=int, default=2)
     parser.add_argument("--out", default=str(ROOT / "bench" / "results" / "speed.json"))
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
@@ -119,6 +138,7 @@ def main() -> None:
         "torch_threads": args.threads,
         "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
         "env_steps_per_s_40_worlds": env_speed(40, args.env_steps),
+        "collection_env_steps_per_s_40_worlds": collection_speed(40, args.episodes),
         "critic_updates_per_s_n1": update_speed(1, args.updates, train_actor=False),
         "critic_and_actor_updates_per_s_n1": update_speed(1, args.updates, train_actor=True),
         "critic_updates_per_s_n5": update_speed(5, args.updates // 5, train_actor=False),
