@@ -11,15 +11,14 @@ import subprocess
 import sys
 from pathlib import Path
 from platform.build import build_agent, build_buffer
-from platform.cli import CONFIG_DIR
 
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
 from tensordict import TensorDict
 
 from components.agents.htd3 import HTD3Agent
 from components.agents.td3 import TD3Agent
+from conftest import compose_config
 
 ROOT = Path(__file__).resolve().parents[1]
 OBS, GOAL, ACTION = 4, 1, 2  # tiny env dims; the networks keep the configured layer sizes
@@ -60,9 +59,7 @@ def one_thread():
     torch.set_num_threads(threads)
 
 
-def composed(*overrides):
-    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
-        return compose("config", overrides=list(overrides))
+composed = compose_config
 
 
 def built(*overrides, seed=0):
@@ -349,6 +346,7 @@ def learning_curve(run_dir: Path):
     ]
 
 
+@pytest.mark.e2e
 def test_as_with_n_1_is_the_default_agent(sweep, tmp_path):
     """`agent=as agent.n=1` in its own process against `agent=td3`, the first job of the sweep's process."""
     _, dirs = sweep
@@ -360,6 +358,7 @@ def test_as_with_n_1_is_the_default_agent(sweep, tmp_path):
     assert learning_curve(as_n1) == curve
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("agent_name", ["as", "bn", "htd3"])
 def test_smoke_run_logs_what_the_default_agent_logs(sweep, agent_name):
     from mlflow import MlflowClient
@@ -404,6 +403,7 @@ def test_evaluation_reports_the_fraction_of_saturated_actions():
     assert partly["saturated_actions"] == pytest.approx(4 / 7)
 
 
+@pytest.mark.e2e
 def test_demo_experiment_runs_through_the_cli(tmp_path):
     """experiment=demo (reference TD3 on dm_control cartpole-balance) is a real run: trains, evaluates, draws both
     panels."""

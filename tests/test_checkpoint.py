@@ -12,6 +12,8 @@ import torch
 
 ROOT = Path(__file__).resolve().parents[1]
 # 4 worlds, 6 rounds, an evaluation and checkpoint every 2 rounds; no video (not what these tests are about).
+pytestmark = pytest.mark.e2e  # every test here runs the CLI end to end
+
 SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false", "threads=1"]
 
 
@@ -49,7 +51,8 @@ def finished(tmp_path_factory):
     )
     assert done.returncode == 0, done.stderr[-3000:]
     (run_dir,) = (root / "runs" / "test").iterdir()
-    # Evaluations at 0, 8 and 16 episodes are followed by the callback (the last one, at 24, ends the run): the 2nd is filmed.
+    # Evaluations at 0, 8 and 16 episodes are followed by the callback (the last one, at 24, ends the run):
+    # the 2nd is filmed.
     assert sorted(p.name for p in (run_dir / "videos").iterdir()) == ["evaluation_0000008.mp4"]
     assert (run_dir / "evaluation.mp4").exists()
     return root, run_dir.name

@@ -1,4 +1,5 @@
-"""Network initialisation: Keras Dense's glorot-uniform with zero biases (the thesis's TensorFlow code), or nn.Linear's."""
+"""Network initialisation: Keras Dense's glorot-uniform with zero biases (the thesis's TensorFlow code), or
+nn.Linear's."""
 
 import math
 

@@ -9,24 +9,21 @@ limit only, so every step bootstraps. The state given to the networks is (observ
 
 import copy
 from platform.build import build_agent
-from platform.cli import CONFIG_DIR
 
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
 from tensordict import TensorDict
 from torch import nn
 from torch.nn import functional as F
 
 from components.networks import EnsembleLinear, PlainPolicy
+from conftest import compose_config
 
 OBS, GOAL, ACTION = 4, 1, 2
 STEPS, BATCH = 16, 8  # one episode of 16 steps: two batches of 8 items
 
 
-def composed(*overrides):
-    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
-        return compose("config", overrides=list(overrides))
+composed = compose_config
 
 
 def plain_copies(agent):

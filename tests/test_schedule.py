@@ -6,19 +6,18 @@ a round the buffer holds 4 t new items, and the replay ratio asks for ceil(8 * i
 
 import math
 from platform.build import build_agent, build_buffer, build_env
-from platform.cli import CONFIG_DIR
 from platform.train import RoundUpdates, run_episodes, train_round
 
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
+
+from conftest import compose_config
 
 SMOKE = ["budget=smoke", "progress=false", "threads=1"]
 
 
 def composed(*overrides):
-    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
-        return compose("config", overrides=[*SMOKE, *overrides])
+    return compose_config(*SMOKE, *overrides)
 
 
 def parts(*overrides):
@@ -78,7 +77,8 @@ def test_warmup_acts_uniformly_at_random_then_with_the_policy():
     assert bool(episode["explored"][:, :warmup_movements].all()) and not bool(
         episode["explored"][:, warmup_movements:].any()
     )
-    # uniform on [-1, 1]: mean |a| near 1/2 over 10 x 4 x 7 draws; the greedy policy's actions are small at initialisation
+    # uniform on [-1, 1]: mean |a| near 1/2 over 10 x 4 x 7 draws; the greedy policy's actions are small at
+    # initialisation
     assert abs(early.abs().mean().item() - 0.5) < 0.1 and late.abs().mean().item() < 0.3
     env.close()
 

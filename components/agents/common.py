@@ -55,7 +55,8 @@ class UpdateSchedule:
     `interleaved` (TD3: updates after every `update_every_steps` control steps of the world batch). Both keep the
     replay ratio `critic_uses_per_item`. The actor takes no step in rounds before `actor_first_round` (a round is
     num_envs episodes); from there it trains in every other round (the thesis), or every other update from the
-    first (`every_other_update`: updates 0, 2, 4, ...) or from the second (`td3_policy_delay`: 1, 3, 5, ..., TD3). The first `random_warmup_steps` control steps act uniformly at random. The training loop reads these.
+    first (`every_other_update`: updates 0, 2, 4, ...) or from the second (`td3_policy_delay`: 1, 3, 5, ..., TD3).
+    The first `random_warmup_steps` control steps act uniformly at random. The training loop reads these.
     """
 
     batch_size: int
