@@ -301,7 +301,11 @@ class Learner(Checkpointed):
         level's)."""
         tensordict = TensorDict({OBSERVATION: observation, GOAL: goal}, batch_size=observation.shape[:1])
         with set_exploration_type(ExplorationType.RANDOM if explore else ExplorationType.DETERMINISTIC):
-            return self.actor(tensordict)
+            # `actor`'s modules in its order, without TensorDictSequential's per-call key selection (about 50 us of
+            # a 40-world call): the same tensordict out
+            for module in self.actor.module:
+                tensordict = module(tensordict)
+            return tensordict
 
 
 def check_policy_fits(policy, exploration: BernoulliGaussianNoise) -> None:
