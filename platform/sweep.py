@@ -335,19 +335,7 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
         *reporting.performance_profile_figures(sweep, collected[asked][0], out_dir),
     ]
     files = reporting.write_report(out_dir, tables[asked], findings, figures, other_tables)
-    parent = tracking.RunTracker(
-        uri,
-        sweep["name"],
-        out_dir.parent / "_sweep",
-        f"sweep:{sweep['name']}",
-        sweep["name"],
-        {"sweep": sweep["name"], "kind": "sweep"},
-        {},
-    )
-    parent.start()
-    for path in files.values():
-        parent.log_artifact(path, "report")
-    parent.finish()
+    parent = tracking.log_sweep_report(uri, sweep["name"], out_dir, files, {"sweep": sweep["name"], "kind": "sweep"})
     print(files["table.md"].read_text())
     print(files["findings.md"].read_text())
     print(where_to_look(out_dir, files, uri, parent.experiment_id))

@@ -579,3 +579,18 @@ class RunTracker:
                 if attempt == retries:
                     raise
                 time.sleep(self.backoff_s * 2**attempt)
+
+
+def log_sweep_report(
+    tracking_uri: str, sweep_name: str, out_dir: Path, files: dict[str, Path], tags: dict
+) -> RunTracker:
+    """A sweep's report files as artifacts of its MLflow run `sweep:<name>` (the parent of the sweep's runs, in
+    the sweep's experiment); returns that run's tracker."""
+    parent = RunTracker(
+        tracking_uri, sweep_name, out_dir.parent / "_sweep", f"sweep:{sweep_name}", sweep_name, tags, {}
+    )
+    parent.start()
+    for path in files.values():
+        parent.log_artifact(path, "report")
+    parent.finish()
+    return parent

@@ -461,19 +461,9 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
 
 def _log_report(sweep: dict, first: DictConfig, files: dict[str, Path], out_dir: Path) -> None:
     uri = first.tracking.uri or tracking.default_tracking_uri(Path.cwd())
-    parent = tracking.RunTracker(
-        uri,
-        sweep["name"],
-        out_dir.parent / "_sweep",
-        f"sweep:{sweep['name']}",
-        sweep["name"],
-        {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"},
-        {},
+    tracking.log_sweep_report(
+        uri, sweep["name"], out_dir, files, {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"}
     )
-    parent.start()
-    for path in files.values():
-        parent.log_artifact(path, "report")
-    parent.finish()
     print(files["findings.md"].read_text())
 
 
