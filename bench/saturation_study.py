@@ -35,7 +35,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import yaml  # noqa: E402
-from study import (
+from study import (  # noqa: E402
     ROOT,
     SATURATED,
     Row,
@@ -44,7 +44,7 @@ from study import (
     is_finished,
     planned,
     resolved,
-    run_rows,  # noqa: E402
+    run_rows,
     saturated_since,
     saturation_metric,
     seeds_from,

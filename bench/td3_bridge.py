@@ -31,7 +31,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from study import (
+from study import (  # noqa: E402
     ROOT,
     SATURATED,
     Row,
@@ -40,7 +40,7 @@ from study import (
     is_finished,
     planned,
     resolved,
-    run_rows,  # noqa: E402
+    run_rows,
     saturation_metric,
     seeds_from,
     value_at,
