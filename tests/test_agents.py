@@ -531,7 +531,7 @@ def test_target_smoothing_noise_and_its_clip_by_hand(noise, clip_action):
     )
     action = torch.full((2000, 1, ACTION), 0.9)
     state = agent.smoothing_generator.get_state()
-    smoothed = agent.config.smoothed(action, agent.smoothing_generator)
+    smoothed = agent.config.smooth(action, agent.config.smoothing_noise(action.shape, agent.smoothing_generator))
     replay = torch.Generator()
     replay.set_state(state)
     if noise == "truncated_normal":  # truncated at 2 std = 0.8

@@ -126,16 +126,18 @@ class TD3Options:
         for key in ("target_smoothing_std", "target_smoothing_clip", "huber_delta"):
             check_at_least(f"agent.{key}", getattr(self, key), 0.0)
 
-    def smoothed(self, action: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
-        """TD3's target policy smoothing (eqs. 6.13, 6.16): a' + noise, noise truncated at 2 std (the thesis code's
-        TensorFlow truncated_normal) or N(0, std) clipped at +-`target_smoothing_clip` (TD3); the sum clipped to
-        [-1, 1] only with `clip_smoothed_action` (TD3 clips, the thesis code does not)."""
+    def smoothing_noise(self, shape: torch.Size, generator: torch.Generator) -> torch.Tensor:
+        """TD3's target policy smoothing noise (eqs. 6.13, 6.16): truncated at 2 std (the thesis code's TensorFlow
+        truncated_normal) or N(0, std) clipped at +-`target_smoothing_clip` (TD3)."""
         if self.target_smoothing_noise == "truncated_normal":
-            noise = truncated_normal(action.shape, self.target_smoothing_std, generator)
-        else:
-            noise = normal(action.shape, self.target_smoothing_std, generator).clamp(
-                -self.target_smoothing_clip, self.target_smoothing_clip
-            )
+            return truncated_normal(shape, self.target_smoothing_std, generator)
+        return normal(shape, self.target_smoothing_std, generator).clamp(
+            -self.target_smoothing_clip, self.target_smoothing_clip
+        )
+
+    def smooth(self, action: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
+        """a' + noise, the sum clipped to [-1, 1] only with `clip_smoothed_action` (TD3 clips, the thesis code does
+        not)."""
         action = action + noise
         return action.clamp(-1.0, 1.0) if self.clip_smoothed_action else action
 
@@ -248,12 +250,27 @@ def per_step_goal(batch: TensorDict, n: int) -> torch.Tensor:
     return batch["goal"][:, None].expand(-1, n, -1)
 
 
+def with_aliases(metrics: dict, aliases: dict[str, str]) -> dict:
+    return {**metrics, **{alias: metrics[name] for alias, name in aliases.items() if name in metrics}}
+
+
 def optimize(optimizer: torch.optim.Optimizer, loss: torch.Tensor) -> None:
     """One step on `optimizer`'s parameters only. Backpropagating to those alone skips, for an actor loss,
     the critic's weight gradients, which would be computed and thrown away (actor steps ~10% faster)."""
     optimizer.zero_grad(set_to_none=True)
     loss.backward(inputs=[p for group in optimizer.param_groups for p in group["params"]])
     optimizer.step()
+
+
+@dataclasses.dataclass(frozen=True)
+class Step:
+    """One optimiser step of an update: the loss module's method `loss`, the agent's optimiser `optimizer` over the
+    parameters that loss moves, and the names its loss (and mean Q, for a critic) are logged under."""
+
+    loss: str
+    optimizer: str
+    metric: str
+    mean_q_metric: str | None = None
 
 
 class Checkpointed:
@@ -279,7 +296,18 @@ class Checkpointed:
 
 class Learner(Checkpointed):
     """What TD3 and H-TD3 share: the config, the exploration, the target rule, and what the training loop needs
-    from an agent (`platform.train.Agent`)."""
+    from an agent (`platform.train.Agent`).
+
+    An agent declares its update as data, which `update` runs and `components.agents.stacked` runs for K learners
+    at once: `CRITIC_STEPS` and `ACTOR_STEPS` in order, the modules that hold parameters (`NETWORKS`), and the
+    (target, source) pairs of the soft target update (`TARGETS`)."""
+
+    CRITIC_STEPS: tuple[Step, ...] = ()
+    ACTOR_STEPS: tuple[Step, ...] = ()
+    NETWORKS: tuple[str, ...] = ()
+    TARGETS: tuple[tuple[str, str], ...] = ()
+    # metrics repeated under other names (H-TD3 logs its low level's values under the default agent's names too)
+    METRIC_ALIASES: dict[str, str] = {}
 
     def __init__(self, exploration: BernoulliGaussianNoise, target_rule: CriticTarget, config: TD3Config):
         self.exploration, self.target_rule, self.config = exploration, target_rule, config
@@ -292,6 +320,25 @@ class Learner(Checkpointed):
     def seed(self, seed: int) -> None:
         self.exploration.seed(seed + EXPLORATION_SEED_OFFSET)
         self.smoothing_generator.manual_seed(seed + SMOOTHING_SEED_OFFSET)
+
+    def steps(self, train_actor: bool) -> tuple[Step, ...]:
+        return self.CRITIC_STEPS + (self.ACTOR_STEPS if train_actor else ())
+
+    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
+        """One update: each critic step, each actor step if `train_actor` (every loss is computed after the step
+        before it), then the soft target update (eqs. 6.8-6.10) if `agent.target_update` says so. The smoothing
+        noise of sample-time targets is drawn first, from this learner's generator."""
+        batch = self.loss_module.with_smoothing_noise(batch)
+        metrics = {}
+        for step in self.steps(train_actor):
+            loss, metadata = getattr(self.loss_module, step.loss)(batch)
+            optimize(getattr(self, step.optimizer), loss)
+            metrics[step.metric] = loss.item()
+            if step.mean_q_metric:
+                metrics[step.mean_q_metric] = metadata["mean_q"].item()
+        if self.config.updates_targets(train_actor):
+            self.target_updater.step()
+        return with_aliases(metrics, self.METRIC_ALIASES)
 
     @torch.no_grad()
     def act(self, observation: torch.Tensor, goal: torch.Tensor, explore: bool) -> TensorDict:

@@ -19,9 +19,9 @@ from tensordict import TensorDict
 from components.agents.common import (
     HTD3Config,
     Learner,
+    Step,
     TD3Config,
     check_policy_fits,
-    optimize,
     sequence_items,
 )
 from components.agents.losses import FusedSoftUpdate, HTD3Loss
@@ -34,18 +34,29 @@ from components.targets import CriticTarget
 class HTD3Agent(Learner):
     """Two TD3s chained at z: own critics, target networks and optimisers per level; one policy network."""
 
+    CRITIC_STEPS = (
+        Step("value_loss", "critic_low_optimizer", "critic_loss_low", "mean_q_low"),  # eq. 6.28
+        Step("value_loss_high", "critic_high_optimizer", "critic_loss_high", "mean_q_high"),  # eq. 6.25
+    )
+    ACTOR_STEPS = (
+        Step("actor_loss_high", "policy_high_optimizer", "actor_loss_high"),  # eq. 6.32, theta_H only
+        Step("actor_loss", "policy_low_optimizer", "actor_loss_low"),  # eq. 6.34, theta_L only
+    )
+    NETWORKS = ("policy", "critic_low", "critic_high", "policy_target", "critic_low_target", "critic_high_target")
+    TARGETS = (
+        ("policy_target", "policy"),
+        ("critic_low_target", "critic_low"),
+        ("critic_high_target", "critic_high"),
+    )
     MODULES = (
-        "policy",
-        "critic_low",
-        "critic_high",
-        "policy_target",
-        "critic_low_target",
-        "critic_high_target",
+        *NETWORKS,
         "policy_high_optimizer",
         "policy_low_optimizer",
         "critic_low_optimizer",
         "critic_high_optimizer",
     )
+    # the low level's values also under the default agent's names, for dashboards that compare agents
+    METRIC_ALIASES = {"critic_loss": "critic_loss_low", "mean_q": "mean_q_low", "actor_loss": "actor_loss_low"}
 
     def __init__(
         self,
@@ -113,38 +124,6 @@ class HTD3Agent(Learner):
             {key: value.flatten(0, 1) for key, value in high.items()}, batch_size=items.batch_size
         )
         return items
-
-    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
-        """One TD3 step of each level, then the soft target updates of both if `agent.target_update` says so.
-        `critic_loss`, `mean_q` and `actor_loss` repeat the low level's values under the default agent's names,
-        for dashboards that compare agents."""
-        losses = self.loss_module
-        critic_loss_low, low = losses.value_loss(batch)
-        optimize(self.critic_low_optimizer, critic_loss_low)
-        critic_loss_high, high = losses.value_loss_high(batch)
-        optimize(self.critic_high_optimizer, critic_loss_high)
-        metrics = {
-            "critic_loss_low": critic_loss_low.item(),
-            "critic_loss_high": critic_loss_high.item(),
-            "mean_q_low": low["mean_q"].item(),
-            "mean_q_high": high["mean_q"].item(),
-        }
-        if train_actor:
-            actor_loss_high, _ = losses.actor_loss_high(batch)
-            optimize(self.policy_high_optimizer, actor_loss_high)
-            actor_loss_low, _ = losses.actor_loss(batch)
-            optimize(self.policy_low_optimizer, actor_loss_low)
-            metrics.update(actor_loss_high=actor_loss_high.item(), actor_loss_low=actor_loss_low.item())
-        if self.config.updates_targets(train_actor):
-            self.target_updater.step()
-        metrics.update(
-            {
-                name: metrics[f"{name}_low"]
-                for name in ("critic_loss", "mean_q", "actor_loss")
-                if f"{name}_low" in metrics
-            }
-        )
-        return metrics
 
 
 @register(

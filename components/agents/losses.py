@@ -92,15 +92,27 @@ class SequenceTD3Loss(LossModule):
         self.config, self.target_rule, self.n_actions = config, target_rule, config.n
         self.smoothing_generator = smoothing_generator
 
+    def smoothing_noise(self, shape: torch.Size) -> torch.Tensor:
+        return self.config.smoothing_noise(shape, self.smoothing_generator)
+
+    def with_smoothing_noise(self, batch: TensorDictBase) -> TensorDictBase:
+        """The sampled batch with the target smoothing noise of its sample-time targets as "boot_noise", drawn
+        from this learner's generator before any step: the losses are then pure functions of (parameters,
+        batch), which is what lets K learners' steps run as one vmapped call (`components.agents.stacked`)."""
+        if self.target_rule.timing == "sample":
+            batch["boot_noise"] = self.smoothing_noise((*batch["boot_position"].shape, self.actor_network.action_dim))
+        return batch
+
     @torch.no_grad()
-    def bootstrap_values(self, observation, goal, plan_observation, position) -> torch.Tensor:
-        """min_j Q'_j(s, g, v') with v' = element `position` of pi'(plan_observation, g), smoothed (eqs. 6.16-6.17).
+    def bootstrap_values(self, observation, goal, plan_observation, position, noise=None) -> torch.Tensor:
+        """min_j Q'_j(s, g, v') with v' = element `position` of pi'(plan_observation, g), smoothed (eqs. 6.16-6.17)
+        by `noise` (drawn here when not given).
 
         For AS, the target action at an intermediate state is the element of the sequence that the target policy
         plans from the movement's first state; for n = 1 this is pi'(s, g)."""
-        plan = self.actor_target(inputs(plan_observation, goal))
-        action = self.config.smoothed(plan_element(plan, position), self.smoothing_generator)
-        return twin_min(self.qvalue_target, inputs(observation, goal, action))
+        action = plan_element(self.actor_target(inputs(plan_observation, goal)), position)
+        noise = self.smoothing_noise(action.shape) if noise is None else noise
+        return twin_min(self.qvalue_target, inputs(observation, goal, self.config.smooth(action, noise)))
 
     def critic_targets(self, batch: TensorDictBase) -> torch.Tensor:
         """[B, n] targets: stored at insertion, or eq. 6.20 re-evaluated with today's target networks."""
@@ -150,11 +162,20 @@ class HTD3Loss(SequenceTD3Loss):
             qvalue_high_network, self._modules["target_qvalue_high_network_params"]
         )
 
+    def with_smoothing_noise(self, batch: TensorDictBase) -> TensorDictBase:
+        """Both levels' smoothing noise, the low level's first (the order of the update's critic steps)."""
+        batch = super().with_smoothing_noise(batch)
+        if self.target_rule.timing == "sample":
+            states = batch["high", "boot_observation"].shape[:-1]
+            batch["high", "boot_noise"] = self.smoothing_noise((*states, self.actor_network.bottleneck))
+        return batch
+
     @torch.no_grad()
-    def bootstrap_values_high(self, observation, goal) -> torch.Tensor:
+    def bootstrap_values_high(self, observation, goal, noise=None) -> torch.Tensor:
         """High level, eqs. 6.26-6.27: min_j Q'_H,j(s', g, z') with z' = pi'_H(s', g) plus target smoothing."""
-        z = self.config.smoothed(self.actor_target.high(inputs(observation, goal)), self.smoothing_generator)
-        return twin_min(self.qvalue_high_target, inputs(observation, goal, z))
+        z = self.actor_target.high(inputs(observation, goal))
+        noise = self.smoothing_noise(z.shape) if noise is None else noise
+        return twin_min(self.qvalue_high_target, inputs(observation, goal, self.config.smooth(z, noise)))
 
     def critic_targets_high(self, batch: TensorDictBase) -> torch.Tensor:
         """High level [B]: stored at insertion, or eq. 6.26 re-evaluated with today's target networks."""

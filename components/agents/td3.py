@@ -12,9 +12,9 @@ from tensordict import TensorDict
 
 from components.agents.common import (
     Learner,
+    Step,
     TD3Config,
     check_policy_fits,
-    optimize,
     sequence_items,
 )
 from components.agents.losses import FusedSoftUpdate, SequenceTD3Loss
@@ -31,7 +31,11 @@ class TD3Agent(Learner):
     (TensorDictSequential(policy, BernoulliGaussianNoise)), the losses `loss_module` (`SequenceTD3Loss`, holding
     the target parameters) and `target_updater` (TorchRL's `SoftUpdate`, fused)."""
 
-    MODULES = ("policy", "critic", "policy_target", "critic_target", "policy_optimizer", "critic_optimizer")
+    CRITIC_STEPS = (Step("value_loss", "critic_optimizer", "critic_loss", "mean_q"),)  # eq. 6.15
+    ACTOR_STEPS = (Step("actor_loss", "policy_optimizer", "actor_loss"),)  # eq. 6.18
+    NETWORKS = ("policy", "critic", "policy_target", "critic_target")
+    TARGETS = (("policy_target", "policy"), ("critic_target", "critic"))
+    MODULES = (*NETWORKS, "policy_optimizer", "critic_optimizer")
 
     def __init__(
         self,
@@ -59,20 +63,6 @@ class TD3Agent(Learner):
         recursion bootstraps, and the target is recomputed at every update.
         """
         return sequence_items(episode, self.n_actions, self.target_rule, self.gamma, self.loss_module.bootstrap_values)
-
-    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
-        """One critic step, an actor step if `train_actor`, then the soft target update if `agent.target_update`
-        says so."""
-        critic_loss, metadata = self.loss_module.value_loss(batch)
-        optimize(self.critic_optimizer, critic_loss)
-        metrics = {"critic_loss": critic_loss.item(), "mean_q": metadata["mean_q"].item()}
-        if train_actor:
-            actor_loss, _ = self.loss_module.actor_loss(batch)
-            optimize(self.policy_optimizer, actor_loss)
-            metrics["actor_loss"] = actor_loss.item()
-        if self.config.updates_targets(train_actor):
-            self.target_updater.step()
-        return metrics
 
 
 @register(
