@@ -23,6 +23,13 @@ resume: auto
 # nothing before the smaller budget's end depends on the total budget; see platform/run.py.
 extend_from: null
 threads: 2          # torch intra-op threads; MuJoCo worlds use their own thread pool
+# K runs of this config, seeds seed .. seed+K-1, in one process: lock-step collection and one stacked update
+# (components/agents/stacked.py). Each stays a run of its own (run key, directory, MLflow run). How, not what:
+# not in the run key.
+seeds_per_process: 1
+# stacked: the K updates as one vmapped call (for a GPU; rounds differently from K separate runs, within float
+# tolerance); one_by_one: each learner updates itself, so each run is bitwise the run made alone (for CPU nodes).
+seed_updates: stacked
 progress: true      # tqdm progress bar
 output_dir: runs    # run directories (checkpoint, metrics.jsonl, config.yaml), one per run key
 tracking:

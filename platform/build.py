@@ -153,3 +153,10 @@ def validate(cfg: DictConfig) -> None:
             raise ConfigError(f"budget.{key}: expected a positive int, got {budget[key]!r}")
     if cfg.resume not in ("auto", True, False):
         raise ConfigError(f"resume: expected auto, true or false, got {cfg.resume!r}")
+    seeds_per_process = cfg.get("seeds_per_process", 1)
+    if not isinstance(seeds_per_process, int) or isinstance(seeds_per_process, bool) or seeds_per_process < 1:
+        raise ConfigError(f"seeds_per_process: expected a positive int, got {seeds_per_process!r}")
+    if cfg.get("seed_updates", "stacked") not in ("stacked", "one_by_one"):
+        raise ConfigError(f"seed_updates: {cfg.seed_updates!r} is not one of stacked, one_by_one")
+    if seeds_per_process > 1 and cfg.get("extend_from"):
+        raise ConfigError("extend_from: continues one run; with seeds_per_process > 1 run each seed's extension alone")

@@ -64,18 +64,19 @@ def app(cfg: DictConfig) -> dict | None:
         sys.exit(2)
 
     from platform import tracking
-    from platform.run import closing_lines, run_identity
+    from platform.run import closing_lines, run_identity, run_lockstep, seed_configs
 
+    configs = seed_configs(cfg)  # seeds_per_process=K: seeds s .. s+K-1, trained together
     try:
-        summary = run(cfg)
+        summaries = run_lockstep(configs, [None] * len(configs)) if len(configs) > 1 else [run(cfg)]
     except ConfigError as error:  # found once the run directory is known, e.g. a checkpoint that does not load
         print(f"config error: {error}", file=sys.stderr)
         sys.exit(2)
-    print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in summary.items()))
-    print(
-        closing_lines(cfg, summary, run_identity(cfg)[1], cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()))
-    )
-    return summary
+    for seeded, summary in zip(configs, summaries):
+        print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in summary.items()))
+        uri = cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
+        print(closing_lines(seeded, summary, run_identity(seeded)[1], uri))
+    return summaries[0]
 
 
 def sweep_command(args: list[str]) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import shutil
 import signal
@@ -10,7 +11,7 @@ from pathlib import Path
 from platform import tracking
 from platform.build import ConfigError
 from platform.checkpoint import CHECKPOINT, check_resumable
-from platform.train import train
+from platform.train import Member, train_lockstep
 
 import torch
 from omegaconf import DictConfig, OmegaConf
@@ -120,20 +121,21 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
 
     `extra_tags` label a sweep's child runs (row, param, value, and `mlflow.parentRunId`); `should_stop`
     is asked after every evaluation (see `train`)."""
-    key, run_dir = run_identity(cfg)
-    finished = run_dir / FINISHED
-    if cfg.resume is False and run_dir.exists():
-        shutil.rmtree(run_dir)
-    elif finished.exists():
-        summary = json.loads(finished.read_text())
-        print(f"run {key} already finished ({run_dir}); resume=false starts it over")
-        return summary
+    return run_lockstep([cfg], [extra_tags], should_stop)[0]
 
-    if cfg.resume is not False:
-        check_resumable(run_dir / CHECKPOINT, key)
-    extra_tags = dict(extra_tags or {})
-    if cfg.extend_from and not (run_dir / CHECKPOINT).exists():
-        extra_tags["extended_from"] = start_from_shorter_run(cfg, run_dir)
+
+def seed_configs(cfg: DictConfig) -> list[DictConfig]:
+    """The K runs of `seeds_per_process=K`: this config with seeds s, s+1, ..., s+K-1."""
+    configs = []
+    for k in range(cfg.seeds_per_process):
+        seeded = cfg.copy()
+        seeded.seed = cfg.seed + k
+        configs.append(seeded)
+    return configs
+
+
+def start_tracking(cfg: DictConfig, key: str, run_dir: Path, extra_tags: dict[str, str]) -> tracking.RunTracker:
+    """The run's MLflow run (resumed by run key) with its tags and params; its resolved config.yaml beside it."""
     resolved = OmegaConf.to_container(cfg, resolve=True)
     tracker = tracking.RunTracker(
         tracking_uri=cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()),
@@ -150,48 +152,80 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
             "seed": str(cfg.seed),
             "threads": str(cfg.threads),
             "env_threads": str(cfg.env.get("num_threads")),
+            "seeds_per_process": str(cfg.seeds_per_process),
+            "seed_updates": cfg.seed_updates,
             **extra_tags,
         },
         params=tracking.flatten_config(resolved),
     )
-    # SLURM preemption and `kill` send SIGTERM: exit through Python so MLflow marks the run KILLED; the
-    # checkpoint and metrics.jsonl are already on disk, and re-running the command resumes it.
-    signal.signal(signal.SIGTERM, _exit_on_sigterm)
-    with tracker:
-        tracker.start(resume=cfg.resume is not False)
-        run_dir.mkdir(parents=True, exist_ok=True)
-        config_file = run_dir / "config.yaml"
-        config_file.write_text(OmegaConf.to_yaml(resolved))
-        tracker.log_artifact(config_file)
-        print(f"run {key}: {run_dir}  (MLflow run {tracker.run_id}, {tracker.tracking_uri})")
-        summary = train(
-            cfg,
-            run_dir,
-            tracker,
-            resume=cfg.resume is not False,
-            should_stop=_every_kth_evaluation_video(cfg, run_dir, tracker, should_stop),
-        )
-        tracker.log_figure_learning_curve(
-            "step",
-            [["eval/success", "eval/success_final"], "eval/return"],
-            run_dir / "learning_curve.png",
-            x_label="training episodes",
-        )
-        tracker.log_artifact(run_dir / "final_agent.pt")
-        if cfg.tracking.video_episodes:
-            log_video(
-                cfg, torch.load(run_dir / "final_agent.pt", weights_only=False), tracker, run_dir / "evaluation.mp4"
-            )
-        history = tracker.metrics_history()
-        summary = meaningful(summary, {k for record in history for k in record["metrics"]})
-        summary.update(tracking.running_scores(history, summary["episodes"]))
-        summary["run_key"], summary["mlflow_run_id"], summary["mlflow_experiment_id"] = (
-            key,
-            tracker.run_id,
-            tracker.experiment_id,
-        )
-        finished.write_text(json.dumps(summary, indent=1))
+    tracker.start(resume=cfg.resume is not False)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    config_file = run_dir / "config.yaml"
+    config_file.write_text(OmegaConf.to_yaml(resolved))
+    tracker.log_artifact(config_file)
+    print(f"run {key}: {run_dir}  (MLflow run {tracker.run_id}, {tracker.tracking_uri})")
+    return tracker
+
+
+def finish_run(cfg: DictConfig, key: str, run_dir: Path, tracker: tracking.RunTracker, summary: dict) -> dict:
+    """A trained run's learning curve, final agent and video in MLflow, then its summary in finished.json."""
+    tracker.log_figure_learning_curve(
+        "step",
+        [["eval/success", "eval/success_final"], "eval/return"],
+        run_dir / "learning_curve.png",
+        x_label="training episodes",
+    )
+    tracker.log_artifact(run_dir / "final_agent.pt")
+    if cfg.tracking.video_episodes:
+        log_video(cfg, torch.load(run_dir / "final_agent.pt", weights_only=False), tracker, run_dir / "evaluation.mp4")
+    history = tracker.metrics_history()
+    summary = meaningful(summary, {k for record in history for k in record["metrics"]})
+    summary.update(tracking.running_scores(history, summary["episodes"]))
+    summary["run_key"], summary["mlflow_run_id"], summary["mlflow_experiment_id"] = (
+        key,
+        tracker.run_id,
+        tracker.experiment_id,
+    )
+    (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
     return summary
+
+
+def run_lockstep(cfgs: list[DictConfig], extra_tags: list[dict[str, str] | None], should_stop=None) -> list[dict]:
+    """`run` for K configs that differ only in their seeds, trained in one process (`seeds_per_process=K`). Each
+    is a run of its own (run key, directory, checkpoint, MLflow run); those finished already are skipped, and
+    the others resume together from their checkpoints."""
+    summaries: dict[int, dict] = {}
+    pending = []
+    for i, (cfg, tags) in enumerate(zip(cfgs, extra_tags)):
+        key, run_dir = run_identity(cfg)
+        if cfg.resume is False and run_dir.exists():
+            shutil.rmtree(run_dir)
+        elif (run_dir / FINISHED).exists():
+            print(f"run {key} already finished ({run_dir}); resume=false starts it over")
+            summaries[i] = json.loads((run_dir / FINISHED).read_text())
+            continue
+        if cfg.resume is not False:
+            check_resumable(run_dir / CHECKPOINT, key)
+        tags = dict(tags or {})
+        if cfg.extend_from and not (run_dir / CHECKPOINT).exists():
+            tags["extended_from"] = start_from_shorter_run(cfg, run_dir)
+        pending.append((i, cfg, key, run_dir, tags))
+    if not pending:
+        return [summaries[i] for i in range(len(cfgs))]
+
+    # SLURM preemption and `kill` send SIGTERM: exit through Python so MLflow marks the runs KILLED; the
+    # checkpoints and metrics.jsonl are already on disk, and re-running the command resumes them.
+    signal.signal(signal.SIGTERM, _exit_on_sigterm)
+    with contextlib.ExitStack() as tracked:
+        members = []
+        for _, cfg, key, run_dir, tags in pending:
+            tracker = tracked.enter_context(start_tracking(cfg, key, run_dir, tags))
+            stop = _every_kth_evaluation_video(cfg, run_dir, tracker, should_stop)
+            members.append(Member(cfg, run_dir, tracker, stop))
+        trained = train_lockstep(members, resume=cfgs[0].resume is not False)
+        for (i, cfg, key, run_dir, _), member, summary in zip(pending, members, trained):
+            summaries[i] = finish_run(cfg, key, run_dir, member.tracker, summary)
+    return [summaries[i] for i in range(len(cfgs))]
 
 
 def closing_lines(cfg: DictConfig, summary: dict, run_dir: Path, tracking_uri: str) -> str:

@@ -38,6 +38,8 @@ RUN_KEY_EXCLUDE = (
     "hydra",
     "output_dir",
     "threads",
+    "seeds_per_process",
+    "seed_updates",
 )  # where and how, not what
 # Config keys added after runs had been measured, each with the value that reproduces those runs. A config that holds
 # exactly that value hashes as if the key did not exist, so the measured runs keep their keys (and their resumes).

@@ -10,12 +10,13 @@ average: all of them after the round (`agent.schedule=rounds`, the thesis code),
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable
 from pathlib import Path
-from platform.build import build_agent, build_buffer, build_env
-from platform.checkpoint import CHECKPOINT, load_checkpoint, save_checkpoint
+from platform.build import ConfigError, build_agent, build_buffer, build_env
+from platform.checkpoint import CHECKPOINT, load_checkpoint, previous_of, save_checkpoint
 from platform.tracking import RunTracker
 from typing import Protocol, runtime_checkable
 
@@ -24,6 +25,7 @@ from omegaconf import DictConfig
 from tensordict import TensorDict
 from tqdm import tqdm
 
+from components.agents.stacked import StackedLearners
 from components.exploration import BernoulliGaussianNoise
 from components.targets import CriticTarget
 
@@ -139,31 +141,52 @@ def run_episodes(
 
     The first `warmup_movements` movements act uniformly at random; `after_movement(record, m)` is called after
     each movement's steps (the interleaved schedule stores and updates there)."""
-    td = env.reset()
-    goal = td["goal"]
-    success_any = td["success"].squeeze(-1).clone()  # the thesis code counts the first observation too
-    record = EpisodeRecord(goal, agent.n_actions)
-    observation = td["observation"]
-    for m in range(env.episode_steps // agent.n_actions):
-        plan = agent.act(observation, goal, explore)
-        if m < warmup_movements:
-            plan = uniform_random_plan(plan, agent.exploration.generator)
-        record.movements.append(plan)
-        for k in range(agent.n_actions):
-            nxt = env.step(TensorDict(action=plan["action"][:, k], batch_size=env.batch_size))["next"]
-            record.steps.append(
-                {
-                    "observation": observation,
-                    "action": plan["action"][:, k],
-                    "reward": nxt["reward"].squeeze(-1),
-                    "next_observation": nxt["observation"],
-                    "toggles": nxt["toggles"].squeeze(-1),
-                }
-            )
-            success_any |= nxt["success"].squeeze(-1)
-            observation = nxt["observation"]
+    each_movement = None if after_movement is None else lambda records, m: after_movement(records[0], m)
+    return run_lockstep_episodes([env], [agent], explore, warmup_movements, each_movement)[0]
+
+
+@torch.no_grad()
+def run_lockstep_episodes(
+    envs: list,
+    agents: list,
+    explore: bool,
+    warmup_movements: int = 0,
+    after_movement: Callable[[list[EpisodeRecord], int], None] | None = None,
+) -> list[tuple[TensorDict, dict[str, float]]]:
+    """`run_episodes` for K runs in lock-step (`seeds_per_process=K`), each its own env and agent: every run
+    makes movement m before `after_movement(records, m)`, so the K learners' updates can run as one."""
+    starts = [env.reset() for env in envs]
+    goals = [td["goal"] for td in starts]
+    success_any = [td["success"].squeeze(-1).clone() for td in starts]  # the thesis code counts the first one too
+    records = [EpisodeRecord(goal, agent.n_actions) for goal, agent in zip(goals, agents)]
+    observations = [td["observation"] for td in starts]
+    last = [None] * len(envs)
+    for m in range(envs[0].episode_steps // agents[0].n_actions):
+        for k, (env, agent, record) in enumerate(zip(envs, agents, records)):
+            plan = agent.act(observations[k], goals[k], explore)
+            if m < warmup_movements:
+                plan = uniform_random_plan(plan, agent.exploration.generator)
+            record.movements.append(plan)
+            for i in range(agent.n_actions):
+                nxt = env.step(TensorDict(action=plan["action"][:, i], batch_size=env.batch_size))["next"]
+                record.steps.append(
+                    {
+                        "observation": observations[k],
+                        "action": plan["action"][:, i],
+                        "reward": nxt["reward"].squeeze(-1),
+                        "next_observation": nxt["observation"],
+                        "toggles": nxt["toggles"].squeeze(-1),
+                    }
+                )
+                success_any[k] |= nxt["success"].squeeze(-1)
+                observations[k] = nxt["observation"]
+            last[k] = nxt
         if after_movement is not None:
-            after_movement(record, m)
+            after_movement(records, m)
+    return [episode_statistics(record, success, nxt) for record, success, nxt in zip(records, success_any, last)]
+
+
+def episode_statistics(record: EpisodeRecord, success_any: torch.Tensor, last: TensorDict):
     episode = record.episode()
     on_z = torch.stack([m["on_z"] for m in record.movements], 1)
     on_actions = torch.stack([m["on_actions"] for m in record.movements], 1)
@@ -171,7 +194,7 @@ def run_episodes(
     pre_tanh = torch.stack([m["pre_tanh"] for m in record.movements], 1)
     stats = {
         "success": success_any.float().mean().item(),
-        "success_final": nxt["success"].float().mean().item(),
+        "success_final": last["success"].float().mean().item(),
         "return": episode["reward"].sum(1).mean().item(),
         "toggles_per_episode": episode["toggles"].sum(1).mean().item(),
         "saturated_actions": (episode["action"].abs() >= NEAR_LIMIT).float().mean().item(),
@@ -185,7 +208,8 @@ def run_episodes(
 
 
 class RoundUpdates:
-    """The replay buffer and the learner's steps, with the counters they advance and what they logged.
+    """The replay buffers and the learners' steps of a round, with the counters they advance and what they
+    logged: one run's, or K runs' in lock-step (`seeds_per_process=K`, their steps stacked in `stack`).
 
     The replay ratio counts the items stored after the warm-up (`learning_start_items`), so steps start with the
     first item past it, as in SB3; a batch drawn from fewer items repeats them. (The thesis code starts once the
@@ -193,35 +217,42 @@ class RoundUpdates:
     interleaved schedule catch up on every step due so far in one burst on the same few items.
     """
 
-    def __init__(self, agent, buffer, counters: dict, learning_start_items: int):
-        self.agent, self.buffer, self.counters = agent, buffer, counters
-        self.learning_start_items = learning_start_items
-        self.losses: dict[str, list[float]] = {}
+    def __init__(self, agents: list, buffers: list, counters: dict, learning_start_items: int, stack=None):
+        self.agents, self.buffers, self.counters = agents, buffers, counters
+        self.learning_start_items, self.stack = learning_start_items, stack
+        self.losses: list[dict[str, list[float]]] = [{} for _ in agents]
         self.seconds = 0.0
 
-    def store(self, episode: TensorDict) -> None:
+    def store(self, episodes: list[TensorDict]) -> None:
         """Episodes become replay items. Under `target.timing=insertion` (the thesis code) their critic targets are
         computed here, once, with the target networks of this moment; under `sample` each item keeps where its
         target bootstraps, and the critic step recomputes it."""
-        items = self.agent.make_items(episode)
-        self.buffer.extend(items)
+        for agent, buffer, episode in zip(self.agents, self.buffers, episodes):
+            items = agent.make_items(episode)
+            buffer.extend(items)
         self.counters["items"] += items.batch_size[0]
 
     def update(self, round_index: int) -> None:
-        """The critic steps due now, each on one sampled batch: `agent.update` takes the critic step (on the stored
-        targets, or on targets recomputed with today's target networks), the actor step where `trains_actor` says,
-        and the soft target update."""
-        agent, counters = self.agent, self.counters
-        if not len(self.buffer):
+        """The critic steps due now, each on one sampled batch per run: `agent.update` (or the stack's, for K runs)
+        takes the critic step (on the stored targets, or on targets recomputed with today's target networks), the
+        actor step where `trains_actor` says, and the soft target update."""
+        agent, counters = self.agents[0], self.counters
+        if not len(self.buffers[0]):
             return
         started = time.perf_counter()
         with torch.enable_grad():  # the interleaved schedule steps from inside the no-grad collection
             for _ in range(
                 agent.updates_due(max(0, counters["items"] - self.learning_start_items), counters["updates"])
             ):
-                batch = self.buffer.sample(agent.batch_size)
-                for key, value in agent.update(batch, agent.trains_actor(round_index, counters["updates"])).items():
-                    self.losses.setdefault(key, []).append(value)
+                train_actor = agent.trains_actor(round_index, counters["updates"])
+                batches = [buffer.sample(agent.batch_size) for buffer in self.buffers]
+                if self.stack is None:
+                    metrics = [a.update(batch, train_actor) for a, batch in zip(self.agents, batches)]
+                else:
+                    metrics = self.stack.update(batches, train_actor)
+                for losses, values in zip(self.losses, metrics):
+                    for key, value in values.items():
+                        losses.setdefault(key, []).append(value)
                 counters["updates"] += 1
         self.seconds += time.perf_counter() - started
 
@@ -232,12 +263,13 @@ def stores_each_movement(agent) -> bool:
     return agent.target_rule.name == "one_step"
 
 
-def train_round(env, agent, learner: RoundUpdates, round_index: int) -> dict[str, float]:
-    """One round of the training step, top to bottom: collect an episode per env (`run_episodes`, the agent's
-    exploring policy), store it as replay items (`RoundUpdates.store`: the critic targets are computed there under
-    `target.timing=insertion`), then each update due: critic step, actor step, soft target update
+def train_round(envs: list, agents: list, learner: RoundUpdates, round_index: int) -> list[dict[str, float]]:
+    """One round of the training step, top to bottom: collect an episode per env (`run_lockstep_episodes`, the
+    agent's exploring policy), store it as replay items (`RoundUpdates.store`: the critic targets are computed
+    there under `target.timing=insertion`), then each update due: critic step, actor step, soft target update
     (`RoundUpdates.update` -> `agent.update`). Under `agent.schedule=interleaved` the store and the updates also
-    happen after movements, inside the collection."""
+    happen after movements, inside the collection. Per run (K in lock-step), its round's metrics."""
+    agent, env = agents[0], envs[0]
     movements = env.episode_steps // agent.n_actions
     first_movement = round_index * movements  # movements per env so far, for the warm-up
     warmup_movements = max(0, math.ceil(agent.random_warmup_steps / agent.n_actions) - first_movement)
@@ -245,9 +277,9 @@ def train_round(env, agent, learner: RoundUpdates, round_index: int) -> dict[str
     if agent.schedule == "interleaved":
         stored = {"movements": 0}
 
-        def store_and_step(record: EpisodeRecord, m: int) -> None:
+        def store_and_step(records: list[EpisodeRecord], m: int) -> None:
             if stores_each_movement(agent):
-                learner.store(record.episode(stored["movements"], m + 1))
+                learner.store([record.episode(stored["movements"], m + 1) for record in records])
                 stored["movements"] = m + 1
             steps_before, steps_now = (first_movement + m) * agent.n_actions, (first_movement + m + 1) * agent.n_actions
             if steps_now // agent.update_every_steps > steps_before // agent.update_every_steps:
@@ -256,19 +288,27 @@ def train_round(env, agent, learner: RoundUpdates, round_index: int) -> dict[str
         after_movement = store_and_step
 
     started = time.perf_counter()
-    episode, collection = run_episodes(
-        env, agent, explore=True, warmup_movements=warmup_movements, after_movement=after_movement
+    collected = run_lockstep_episodes(
+        envs, agents, explore=True, warmup_movements=warmup_movements, after_movement=after_movement
     )
     collect_seconds = time.perf_counter() - started - learner.seconds  # without the steps taken in between
     if agent.schedule == "rounds" or not stores_each_movement(agent):
-        learner.store(episode)
+        learner.store([episode for episode, _ in collected])
     learner.update(round_index)
-    return {
-        **{f"train/{k}": v for k, v in collection.items()},
-        **{f"train/{k}": sum(v) / len(v) for k, v in learner.losses.items()},
+    speed = {  # each run's own: its worlds' steps and its learner's updates
         "speed/env_steps_per_s": env.num_envs * env.episode_steps / collect_seconds,
-        "speed/updates_per_s": len(learner.losses.get("critic_loss", [])) / learner.seconds if learner.seconds else 0.0,
+        "speed/updates_per_s": len(learner.losses[0].get("critic_loss", [])) / learner.seconds
+        if learner.seconds
+        else 0.0,
     }
+    return [
+        {
+            **{f"train/{k}": v for k, v in collection.items()},
+            **{f"train/{k}": sum(v) / len(v) for k, v in losses.items()},
+            **speed,
+        }
+        for (_, collection), losses in zip(collected, learner.losses)
+    ]
 
 
 def show_progress(progress: tqdm, evaluation: dict[str, float], speed: dict[str, float]) -> None:
@@ -327,6 +367,57 @@ def log_round(tracker: RunTracker, metrics: dict[str, float], episodes: int) -> 
     return speed
 
 
+@dataclasses.dataclass
+class Member:
+    """One run of the K that a process trains in lock-step (`seeds_per_process=K`; K = 1 for a run alone): its
+    config, directory, tracker and pruner, and once built its env, agent and replay buffer."""
+
+    cfg: DictConfig
+    run_dir: Path
+    tracker: RunTracker
+    should_stop: Callable[[int, dict[str, float]], bool] | None = None
+    env: Env | None = None
+    agent: Agent | None = None
+    buffer: object = None
+
+    @property
+    def checkpoint(self) -> Path:
+        return self.run_dir / CHECKPOINT
+
+    def build(self) -> None:
+        self.env, self.agent, self.buffer = build_run(self.cfg)
+
+
+def progress_of(counters: dict) -> tuple[int, int]:
+    return counters["episodes"], counters["evaluated_round"]
+
+
+def resume_lockstep(members: list[Member], resume: bool) -> dict:
+    """The counters all K runs go on from (`resume_or_start` for each). A kill between the K checkpoints of one
+    evaluation leaves the runs one checkpoint apart: those ahead go back to their previous checkpoint, kept beside
+    the latest; at the first evaluation, which has none, they start again with the others."""
+    counters = [resume_or_start(m.checkpoint, resume, m.agent, m.buffer, m.env, m.tracker) for m in members]
+    behind = min(counters, key=progress_of)
+    for member, mine in zip(members, counters):
+        if progress_of(mine) > progress_of(behind):
+            if behind["evaluated_round"] < 0:
+                member.env.close()
+                member.build()
+                mine = resume_or_start(
+                    member.checkpoint, False, member.agent, member.buffer, member.env, member.tracker
+                )
+            else:
+                mine = load_checkpoint(previous_of(member.checkpoint), member.agent, member.buffer, member.env)
+                member.tracker.truncate_history(mine["episodes"])
+                print(f"went back to {previous_of(member.checkpoint)}, where the other runs of this process are")
+        if mine != behind:
+            raise ConfigError(
+                f"resume: {member.checkpoint} is at {progress_of(mine)} (episodes, evaluated round) and cannot go back "
+                f"to the other runs' {progress_of(behind)}; resume=false starts them over"
+            )
+    return dict(behind)
+
+
 def train(
     cfg: DictConfig,
     run_dir: Path,
@@ -336,10 +427,21 @@ def train(
 ) -> dict[str, float]:
     """Rounds of training with an evaluation and a checkpoint every `budget.eval_every_rounds` rounds and at the end.
     `should_stop(episodes, evaluation)` is asked after every evaluation (a hyper-parameter search's pruner)."""
-    env, agent, buffer = build_run(cfg)
+    return train_lockstep([Member(cfg, run_dir, tracker, should_stop)], resume)[0]
+
+
+def train_lockstep(members: list[Member], resume: bool) -> list[dict[str, float]]:
+    """`train` for K runs of one config with seeds s, s+1, ... in one process (`seeds_per_process=K`), each with
+    its own worlds, buffer, random streams, checkpoint, metrics and MLflow run. They collect in lock-step and
+    their updates run as one (`components.agents.stacked`, `seed_updates=stacked`) or one after another
+    (`one_by_one`: each run's numbers are then bitwise those it makes alone); for K = 1 the agent updates itself."""
+    for member in members:
+        member.build()
+    counters = resume_lockstep(members, resume)
+    envs, agents, buffers = [m.env for m in members], [m.agent for m in members], [m.buffer for m in members]
+    cfg, env, agent = members[0].cfg, envs[0], agents[0]
     rounds = math.ceil(cfg.budget.episodes / env.num_envs)
-    checkpoint = run_dir / CHECKPOINT
-    counters = resume_or_start(checkpoint, resume, agent, buffer, env, tracker)
+    stack = StackedLearners(agents) if len(members) > 1 and cfg.seed_updates == "stacked" else None
     warmup_items = math.ceil(agent.random_warmup_steps / agent.n_actions) * env.num_envs  # the warm-up's movements
 
     progress = tqdm(
@@ -349,32 +451,42 @@ def train(
         disable=not cfg.progress,
         dynamic_ncols=True,
     )
-    evaluation, speed, stopped_early = {}, {}, False
+    evaluations, speed, stopped_early = [{} for _ in members], {}, False
     for round_index in range(counters["round"], rounds + 1):
         evaluation_due = round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds
         if evaluation_due and counters["evaluated_round"] != round_index:
-            evaluation = evaluate_and_checkpoint(env, agent, buffer, tracker, checkpoint, counters, round_index)
-            show_progress(progress, evaluation, speed)
-            stopped_early = (
-                should_stop is not None and round_index < rounds and bool(should_stop(counters["episodes"], evaluation))
-            )
+            if stack is not None:
+                stack.write_back()  # the optimiser states each checkpoint holds
+            evaluations = [
+                evaluate_and_checkpoint(m.env, m.agent, m.buffer, m.tracker, m.checkpoint, counters, round_index)
+                for m in members
+            ]
+            show_progress(progress, evaluations[0], speed)
+            if round_index < rounds:  # asked of every run (each may film), stopping once all of them say so
+                asked = [m.should_stop(counters["episodes"], e) for m, e in zip(members, evaluations) if m.should_stop]
+                stopped_early = len(asked) == len(members) and all(bool(a) for a in asked)
         if round_index == rounds or stopped_early:
             break
 
-        learner = RoundUpdates(agent, buffer, counters, learning_start_items=warmup_items)
-        metrics = train_round(env, agent, learner, round_index)
+        learner = RoundUpdates(agents, buffers, counters, warmup_items, stack)
+        metrics = train_round(envs, agents, learner, round_index)
         counters["episodes"] += env.num_envs
         counters["round"] = round_index + 1
-        speed = log_round(tracker, metrics, counters["episodes"])
+        speed = [log_round(m.tracker, values, counters["episodes"]) for m, values in zip(members, metrics)][0]
         progress.update(env.num_envs)
-        show_progress(progress, evaluation, speed)
+        show_progress(progress, evaluations[0], speed)
     progress.close()
-    env.close()
-    torch.save(agent.state_dict(), run_dir / "final_agent.pt")
-    return {
-        "rounds": rounds,
-        "episodes": counters["episodes"],
-        "updates": counters["updates"],
-        "stopped_early": stopped_early,
-        **{f"final_eval/{k}": v for k, v in evaluation.items()},
-    }
+    summaries = []
+    for member, evaluation in zip(members, evaluations):
+        member.env.close()
+        torch.save(member.agent.state_dict(), member.run_dir / "final_agent.pt")
+        summaries.append(
+            {
+                "rounds": rounds,
+                "episodes": counters["episodes"],
+                "updates": counters["updates"],
+                "stopped_early": stopped_early,
+                **{f"final_eval/{k}": v for k, v in evaluation.items()},
+            }
+        )
+    return summaries

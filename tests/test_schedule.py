@@ -51,7 +51,7 @@ def test_interleaved_schedule_steps_every_s_control_steps_at_the_replay_ratio(ev
     assert agent.schedule == "interleaved" and agent.update_every_steps == every
     counters = {"items": 0, "updates": 0}
     steps = record_update_steps(agent, env)
-    train_round(env, agent, RoundUpdates(agent, buffer, counters, learning_start_items=0), round_index=0)
+    train_round([env], [agent], RoundUpdates([agent], [buffer], counters, learning_start_items=0), round_index=0)[0]
     expected = []  # by hand: after control step t (a multiple of S), the updates due for the 4 t items stored
     for t in range(every, env.episode_steps + 1, every):
         expected += [t] * (math.ceil(8 * 4 * t / 256) - len(expected))
@@ -64,7 +64,7 @@ def test_rounds_schedule_steps_only_after_the_round():
     env, agent, buffer = parts("agent.actor_first_round=0")
     counters = {"items": 0, "updates": 0}
     steps = record_update_steps(agent, env)
-    train_round(env, agent, RoundUpdates(agent, buffer, counters, learning_start_items=0), round_index=0)
+    train_round([env], [agent], RoundUpdates([agent], [buffer], counters, learning_start_items=0), round_index=0)[0]
     assert steps == [env.episode_steps] * math.ceil(8 * 600 / 256)
     env.close()
 
@@ -86,7 +86,9 @@ def test_warmup_acts_uniformly_at_random_then_with_the_policy():
 def test_warmup_items_do_not_count_towards_the_replay_ratio():
     env, agent, buffer = parts("preset=reference", "target=one_step", "agent.random_warmup_steps=100")
     counters = {"items": 0, "updates": 0}
-    train_round(env, agent, RoundUpdates(agent, buffer, counters, learning_start_items=100 * 4), round_index=0)
+    train_round([env], [agent], RoundUpdates([agent], [buffer], counters, learning_start_items=100 * 4), round_index=0)[
+        0
+    ]
     assert counters["updates"] == math.ceil(8 * 4 * (env.episode_steps - 100) / 256)
     env.close()
 
@@ -97,11 +99,15 @@ def test_with_the_original_schedule_the_actor_takes_no_step_in_round_0(actor_sch
     policy_before = {k: v.clone() for k, v in agent.policy.state_dict().items()}
     critic_before = {k: v.clone() for k, v in agent.critic.state_dict().items()}
     counters = {"items": 0, "updates": 0}
-    metrics = train_round(env, agent, RoundUpdates(agent, buffer, counters, learning_start_items=0), round_index=0)
+    metrics = train_round(
+        [env], [agent], RoundUpdates([agent], [buffer], counters, learning_start_items=0), round_index=0
+    )[0]
     assert counters["updates"] > 0 and "train/actor_loss" not in metrics
     assert all(torch.equal(policy_before[k], v) for k, v in agent.policy.state_dict().items())
     assert not all(torch.equal(critic_before[k], v) for k, v in agent.critic.state_dict().items())
-    metrics = train_round(env, agent, RoundUpdates(agent, buffer, counters, learning_start_items=0), round_index=1)
+    metrics = train_round(
+        [env], [agent], RoundUpdates([agent], [buffer], counters, learning_start_items=0), round_index=1
+    )[0]
     assert "train/actor_loss" in metrics
     env.close()
 

@@ -273,6 +273,16 @@ class Step:
     mean_q_metric: str | None = None
 
 
+def clone_tensors(state):
+    if isinstance(state, torch.Tensor):
+        return state.clone()
+    if isinstance(state, dict):
+        return {key: clone_tensors(value) for key, value in state.items()}
+    if isinstance(state, list):
+        return [clone_tensors(value) for value in state]
+    return state
+
+
 class Checkpointed:
     """state_dict / load_state_dict over the agent's `MODULES` (networks, optimisers) and its random generators."""
 
@@ -283,7 +293,8 @@ class Checkpointed:
 
     def state_dict(self) -> dict:
         return {
-            **{name: getattr(self, name).state_dict() for name in self.MODULES},
+            # copies: a stacked learner's tensors are views of the whole stack, which torch.save would write out
+            **{name: clone_tensors(getattr(self, name).state_dict()) for name in self.MODULES},
             **{name: g.get_state() for name, g in self._generators().items()},
         }
 

@@ -1,0 +1,145 @@
+"""K seeds in one process (`seeds_per_process=K`): updates/s of K stacked learners against the same K learners
+updated one after another, interleaved in one process, at the thesis's shapes (batch 256, critics 4 x 500, the
+mlp policy), for `default` and AS n = 5; and the GEMM-bound limit of one update (its FLOPs from
+`torch.utils.flop_counter` over this CPU's measured fp32 GEMM rate at the critic's layer size). Run on demand:
+
+    .venv/bin/python bench/stacked_speed.py [--k 1,2,4,10] [--threads 1,2] [--pairs 3] [--out FILE]
+
+Half the updates train the actor (the thesis's rate: every other round).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
+import platform  # noqa: E402
+
+import torch  # noqa: E402
+from speed import BUTTONS, OBSERVATION, composed_agent, thesis_items  # noqa: E402
+from torch.utils.flop_counter import FlopCounterMode  # noqa: E402
+
+from components.agents.stacked import StackedLearners  # noqa: E402
+
+BATCH = 256
+SHAPES = {"default": 1, "AS n=5": 5}
+
+
+def learners(n_actions: int, k: int) -> list:
+    agents = []
+    for seed in range(k):
+        agent = composed_agent(n_actions)
+        torch.manual_seed(seed)  # distinct numbers per learner; the shapes are what is measured
+        for p in agent.policy.parameters():
+            p.data.add_(torch.randn_like(p) * 1e-3)
+        agents.append(agent)
+    return agents
+
+
+def one_by_one(agents, batches, updates: int) -> float:
+    started = time.perf_counter()
+    for u in range(updates):
+        for agent, batch in zip(agents, batches):
+            agent.update(batch, train_actor=u % 2 == 1)
+    return time.perf_counter() - started
+
+
+def stacked(group: StackedLearners, batches, updates: int) -> float:
+    started = time.perf_counter()
+    for u in range(updates):
+        group.update(batches, train_actor=u % 2 == 1)
+    return time.perf_counter() - started
+
+
+def update_flops(n_actions: int) -> float:
+    """FLOPs of one update, the mean of a critic-only and a critic + actor update."""
+    agent = composed_agent(n_actions)
+    batch = thesis_items(BATCH, n_actions)
+    total = 0
+    for train_actor in (False, True):
+        with FlopCounterMode(display=False) as counter:
+            agent.update(batch.clone(), train_actor)
+        total += counter.get_total_flops()
+    return total / 2
+
+
+def gemm_rate(repeats: int = 50) -> float:
+    """fp32 FLOP/s of this CPU's matmul at the critic's hidden layer: [256, 500] x [500, 500]."""
+    a, b = torch.randn(BATCH, 500), torch.randn(500, 500)
+    for _ in range(5):
+        a @ b
+    started = time.perf_counter()
+    for _ in range(repeats):
+        a @ b
+    return 2 * BATCH * 500 * 500 * repeats / (time.perf_counter() - started)
+
+
+def measure(n_actions: int, k: int, updates: int, pairs: int) -> dict:
+    batches = [thesis_items(BATCH, n_actions) for _ in range(k)]
+    alone = learners(n_actions, k)
+    group = StackedLearners(learners(n_actions, k))
+    one_by_one(alone, batches, 2), stacked(group, batches, 2)  # warm-up
+    times = {"one_by_one": [], "stacked": []}
+    for _ in range(pairs):  # A/B interleaved: both see the same machine load
+        times["one_by_one"].append(one_by_one(alone, batches, updates))
+        times["stacked"].append(stacked(group, batches, updates))
+    best = {name: min(values) for name, values in times.items()}
+    return {
+        "k": k,
+        "updates_per_s_per_seed": {name: updates / t for name, t in best.items()},
+        "updates_per_s_total": {name: k * updates / t for name, t in best.items()},
+        "stacked_over_one_by_one_time": best["stacked"] / best["one_by_one"],
+        "seconds": times,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--k", default="1,2,4,10")
+    parser.add_argument("--threads", default="1,2")
+    parser.add_argument("--updates", type=int, default=20)
+    parser.add_argument("--pairs", type=int, default=3)
+    parser.add_argument("--out", type=Path, default=ROOT / "bench" / "results" / "stacked_speed.json")
+    args = parser.parse_args()
+    results = {
+        "command": "python bench/stacked_speed.py " + " ".join(sys.argv[1:]),
+        "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
+        "cpu": platform.processor() or platform.machine(),
+        "torch": torch.__version__,
+        "batch": BATCH,
+        "observation": OBSERVATION,
+        "goal": BUTTONS,
+        "by_threads": {},
+    }
+    for threads in [int(t) for t in args.threads.split(",")]:
+        torch.set_num_threads(threads)
+        rate = gemm_rate()
+        per_threads = {"gemm_flops_per_s": rate, "shapes": {}}
+        for shape, n_actions in SHAPES.items():
+            flops = update_flops(n_actions)
+            rows = []
+            for k in [int(k) for k in args.k.split(",")]:
+                row = measure(n_actions, k, args.updates, args.pairs)
+                row["gemm_bound_updates_per_s_total"] = rate / flops
+                row["fraction_of_gemm_bound"] = row["updates_per_s_total"]["stacked"] / (rate / flops)
+                rows.append(row)
+                print(
+                    f"threads {threads} {shape} K={k}: stacked {row['updates_per_s_total']['stacked']:.1f} updates/s "
+                    f"in total, one by one {row['updates_per_s_total']['one_by_one']:.1f}; time ratio "
+                    f"{row['stacked_over_one_by_one_time']:.3f}; {row['fraction_of_gemm_bound']:.0%} of the GEMM bound",
+                    flush=True,
+                )
+            per_threads["shapes"][shape] = {"flops_per_update": flops, "rows": rows}
+        results["by_threads"][str(threads)] = per_threads
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(results, indent=1))
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,196 @@
+"""`seeds_per_process=K` through the real CLI: K runs in one process against the same runs made alone, and a kill."""
+
+import json
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+import torch
+
+from conftest import ROOT, SMOKE
+
+pytestmark = pytest.mark.e2e
+
+# 4 worlds, the actor trains from round 0 so that its steps are compared too
+RUN = [*SMOKE, "threads=1", "tracking.video_episodes=0", "agent.actor_first_round=0", "tracking.experiment=k"]
+# Two rounds, evaluated after each: one round of updates.
+SHORT = ["budget.episodes=8", "budget.eval_every_rounds=1"]
+# Stacked matmuls may round differently from single ones (about 1e-7 per update, tests/test_stacked.py); Adam moves
+# parameters with near-zero gradients by up to lr whatever the gradient's size, so after one round of updates the
+# stacked runs were within 5.3e-4 of the runs made alone (seed 1's evaluation return, the largest gap). The arm
+# world's contacts amplify that: after the second round the gap was 3e-2 (a round's mean critic loss).
+STACKED_RELATIVE = 1e-3
+
+
+def records(run_dir: Path) -> list[tuple[int, dict]]:
+    lines = (run_dir / "metrics.jsonl").read_text().splitlines()
+    return [
+        (r["step"], {k: v for k, v in r["metrics"].items() if not k.startswith("speed/")})
+        for r in map(json.loads, lines)
+    ]
+
+
+def close(ours: dict, theirs: dict, relative: float) -> bool:
+    return ours.keys() == theirs.keys() and all(
+        ours[k] == pytest.approx(theirs[k], rel=relative, abs=1e-6) for k in theirs
+    )
+
+
+def agent_tensors(path: Path) -> dict[str, torch.Tensor]:
+    state = torch.load(path, weights_only=False)
+    return {
+        f"{module}/{name}": tensor
+        for module in ("policy", "critic", "policy_target", "critic_target")
+        for name, tensor in state[module].items()
+    }
+
+
+def identical(ours, theirs) -> bool:
+    """Nested checkpoint states, tensor for tensor."""
+    if isinstance(theirs, torch.Tensor):
+        return isinstance(ours, torch.Tensor) and torch.equal(ours, theirs)
+    if isinstance(theirs, dict):
+        return ours.keys() == theirs.keys() and all(identical(ours[k], theirs[k]) for k in theirs)
+    if isinstance(theirs, (list, tuple)):
+        return len(ours) == len(theirs) and all(identical(a, b) for a, b in zip(ours, theirs))
+    return ours == theirs
+
+
+def cli_run(store: Path, *overrides: str) -> subprocess.CompletedProcess:
+    out = subprocess.run([*command(store), *overrides], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return out
+
+
+@pytest.fixture(scope="module")
+def alone_and_together(tmp_path_factory) -> dict[str, Path]:
+    """Seeds 0 and 1 as two ordinary runs, and as one `seeds_per_process=2` process, one by one and stacked."""
+    store = tmp_path_factory.mktemp("k")
+    for seed in (0, 1):
+        cli_run(store / "alone", *SHORT, f"seed={seed}")
+    for updates in ("one_by_one", "stacked"):
+        out = cli_run(store / updates, *SHORT, "seed=0", "seeds_per_process=2", f"seed_updates={updates}")
+        assert out.stdout.count("score:") == 2  # each run ends with its own closing lines
+    return {name: store / name for name in ("alone", "one_by_one", "stacked")}
+
+
+@pytest.fixture(scope="module")
+def together_whole(tmp_path_factory) -> list[Path]:
+    """Seeds 0 and 1 in one process at the smoke budget (6 rounds, checkpoints at rounds 0, 2, 4 and 6)."""
+    store = tmp_path_factory.mktemp("whole")
+    out = subprocess.run([*command(store), "seed=0", "seeds_per_process=2"], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return run_dirs(store)
+
+
+def command(store: Path) -> list[str]:
+    from conftest import platform_command
+
+    return platform_command(*RUN, store=store)
+
+
+def run_dirs(store: Path) -> list[Path]:
+    return sorted((store / "runs" / "k").iterdir())
+
+
+def test_k_runs_in_one_process_one_by_one_are_bitwise_the_runs_made_alone(alone_and_together):
+    alone, together = run_dirs(alone_and_together["alone"]), run_dirs(alone_and_together["one_by_one"])
+    assert [d.name for d in together] == [d.name for d in alone]  # the same run keys: K is how, not what
+    for mine, theirs in zip(together, alone):
+        assert records(mine) == records(theirs), mine.name
+        final, expected = agent_tensors(mine / "final_agent.pt"), agent_tensors(theirs / "final_agent.pt")
+        assert all(torch.equal(final[name], tensor) for name, tensor in expected.items())
+        ours, reference = (torch.load(d / "checkpoint.pt", weights_only=False) for d in (mine, theirs))
+        assert ours["counters"] == reference["counters"]
+        assert identical(ours["agent"], reference["agent"])
+        filled = ours["counters"]["items"]  # the storage's slots past it were never written (torch.empty)
+        mine_items, their_items = (state["buffer"].pop("_storage")["_storage"] for state in (ours, reference))
+        assert identical(
+            {k: v[:filled] for k, v in mine_items.items()}, {k: v[:filled] for k, v in their_items.items()}
+        )
+        assert identical(ours["buffer"], reference["buffer"])
+
+
+def test_k_stacked_runs_agree_with_the_runs_made_alone_to_float_tolerance(alone_and_together):
+    alone, stacked = run_dirs(alone_and_together["alone"]), run_dirs(alone_and_together["stacked"])
+    assert [d.name for d in stacked] == [d.name for d in alone]
+    for mine, theirs in zip(stacked, alone):
+        ours, reference = records(mine), records(theirs)
+        assert [step for step, _ in ours] == [step for step, _ in reference]
+        assert ours[0] == reference[0]  # the first evaluation, before any update: bitwise
+        first_round = [(a, b) for (step, a), (_, b) in zip(ours, reference) if step <= 4]
+        assert all(close(a, b, STACKED_RELATIVE) for a, b in first_round), mine.name
+        assert all(a.keys() == b.keys() for (_, a), (_, b) in zip(ours, reference))
+        # each run's checkpoint holds its own numbers only, not the whole stack its tensors were views of
+        size, expected = ((d / "checkpoint.pt").stat().st_size for d in (mine, theirs))
+        assert size == pytest.approx(expected, rel=0.01)
+
+
+def test_each_of_the_k_runs_is_an_mlflow_run_of_its_own(alone_and_together):
+    from mlflow import MlflowClient
+
+    store = alone_and_together["stacked"]
+    client = MlflowClient(f"sqlite:///{store}/mlflow.db")
+    experiment = client.get_experiment_by_name("k")
+    runs = client.search_runs([experiment.experiment_id])
+    assert sorted(r.data.tags["seed"] for r in runs) == ["0", "1"]
+    assert all(r.info.status == "FINISHED" for r in runs)
+    assert {r.data.tags["run_key"] for r in runs} == {d.name for d in run_dirs(store)}
+    assert all(r.data.tags["seeds_per_process"] == "2" for r in runs)
+    assert all("eval/return" in r.data.metrics and "train/critic_loss" in r.data.metrics for r in runs)
+
+
+def test_a_killed_process_of_k_runs_resumes_them_to_the_uninterrupted_result(together_whole, tmp_path):
+    uninterrupted = together_whole
+    broken = tmp_path / "broken"
+    process = subprocess.Popen(
+        [*command(broken), "seed=0", "seeds_per_process=2"],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
+    checkpoints = [broken / "runs" / "k" / d.name / "checkpoint.pt" for d in uninterrupted]
+    deadline = time.time() + 240
+    while time.time() < deadline and process.poll() is None:
+        if checkpoints[-1].exists() and torch.load(checkpoints[-1], weights_only=False)["counters"]["round"] >= 2:
+            break
+        time.sleep(0.05)
+    assert process.poll() is None, "the process ended before it could be killed"
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    again = subprocess.run(
+        [*command(broken), "seed=0", "seeds_per_process=2"], cwd=ROOT, capture_output=True, text=True
+    )
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "resumed from" in again.stdout
+    for resumed, whole in zip(run_dirs(broken), uninterrupted):
+        assert records(resumed) == records(whole)  # the same stacked arithmetic, so bitwise
+
+
+def test_one_of_the_k_runs_one_checkpoint_ahead_goes_back_to_the_others(together_whole, tmp_path):
+    """A kill between the K checkpoints of one evaluation: the run ahead resumes from its previous checkpoint."""
+    uninterrupted = together_whole
+    ahead, behind = [tmp_path / "runs" / "k" / d.name for d in uninterrupted]
+    for whole, copy in zip(uninterrupted, (ahead, behind)):
+        copy.mkdir(parents=True)
+        for name in ("checkpoint.pt", "checkpoint.previous.pt", "metrics.jsonl"):
+            (copy / name).write_bytes((whole / name).read_bytes())
+    # the second run loses its last checkpoint (round 6, the end): it is at round 4, the first one round ahead
+    os.replace(behind / "checkpoint.previous.pt", behind / "checkpoint.pt")
+    again = subprocess.run(
+        [*command(tmp_path), "seed=0", "seeds_per_process=2"], cwd=ROOT, capture_output=True, text=True
+    )
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "went back to" in again.stdout
+    for resumed, whole in zip((ahead, behind), uninterrupted):
+        assert records(resumed) == records(whole)
+
+
+def test_seeds_per_process_must_be_a_positive_int(cli):
+    out = subprocess.run(cli(*RUN, "seeds_per_process=0"), cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 2
+    assert out.stderr.strip().splitlines() == ["config error: seeds_per_process: expected a positive int, got 0"]
