@@ -25,6 +25,7 @@ import urllib.error
 import urllib.request
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from platform import tracking
 from platform.build import ConfigError
 from platform.paths import ROOT
 
@@ -455,35 +456,56 @@ def write_job_files(key: str, cfg: DictConfig, tags: dict[str, str], tracking_ur
     return config_file, tags_file
 
 
-def run_in_worker(key: str, cfg, tags: dict[str, str], tracking_uri: str) -> int:
-    """One run in a fresh `python -m platform.worker` process; returns its exit code."""
-    config_file, tags_file = write_job_files(key, cfg, tags, tracking_uri)
-    with open(config_file.with_suffix(".log"), "w") as log:
+def job_files(group: list[tuple], tracking_uri: str) -> list[str]:
+    """The worker's arguments for a job: each run's config and tags files, in turn."""
+    return [str(f) for key, cfg, tags in group for f in write_job_files(key, cfg, tags, tracking_uri)]
+
+
+def run_in_worker(group: list[tuple], tracking_uri: str) -> int:
+    """One job (a run, or K runs trained together) in a fresh `python -m platform.worker` process; its exit code."""
+    files = job_files(group, tracking_uri)
+    with open(Path(files[0]).with_suffix(".log"), "w") as log:
         return subprocess.run(
-            [sys.executable, "-m", "platform.worker", str(config_file), str(tags_file)],
-            cwd=ROOT,
-            stdout=log,
-            stderr=subprocess.STDOUT,
+            [sys.executable, "-m", "platform.worker", *files], cwd=ROOT, stdout=log, stderr=subprocess.STDOUT
         ).returncode
 
 
-def launch_local(jobs: list[tuple], workers: int, tracking_uri: str) -> list[int]:
-    """`jobs` are (run key, cfg, tags). Exit codes in job order (0 for in-process runs, which raise instead)."""
+def group_jobs(jobs: list[tuple], seeds_per_process: int) -> list[list[tuple]]:
+    """Runs (run key, cfg, tags) in jobs of up to `seeds_per_process` runs of one config but their seeds (a cell's
+    seeds, trained together in one process); the runs' order is kept within a job."""
+    by_config: dict[str, list[tuple]] = {}
+    for job in jobs:
+        unseeded = OmegaConf.to_container(job[1], resolve=True)
+        unseeded["seed"] = 0
+        by_config.setdefault(tracking.run_key(unseeded, 0), []).append(job)
+    return [
+        runs[i : i + seeds_per_process] for runs in by_config.values() for i in range(0, len(runs), seeds_per_process)
+    ]
+
+
+def launch_local(groups: list[list[tuple]], workers: int, tracking_uri: str) -> list[int]:
+    """`groups` are jobs of runs (run key, cfg, tags). Exit codes in job order (0 for in-process runs, which raise
+    instead)."""
     if workers <= 1:
-        from platform.run import run
+        from platform.run import run_lockstep
 
-        for _, cfg, tags in jobs:
-            run(cfg, extra_tags=tags)
-        return [0] * len(jobs)
+        for group in groups:
+            run_lockstep([cfg for _, cfg, _ in group], [tags for _, _, tags in group])
+        return [0] * len(groups)
     with ThreadPoolExecutor(workers) as pool:
-        return list(pool.map(lambda job: run_in_worker(*job, tracking_uri), jobs))
+        return list(pool.map(lambda group: run_in_worker(group, tracking_uri), groups))
 
 
-def launch(jobs: list[tuple], launcher: DictConfig, tracking_uri: str) -> list[int]:
-    """Run `jobs` ((run key, cfg, tags)) with the launcher the config names; exit codes in job order."""
+def launch(jobs: list[tuple], launcher: DictConfig, tracking_uri: str, seeds_per_process: int = 1) -> list[int]:
+    """Run `jobs` ((run key, cfg, tags)) with the launcher the config names, a cell's seeds `seeds_per_process` to a
+    job; exit codes in the runs' order (a job's for each of its runs)."""
+    groups = group_jobs(jobs, seeds_per_process)
     if launcher.name == "local":
-        return launch_local(jobs, launcher.workers, tracking_uri)
-    return launch_submitit(jobs, launcher, tracking_uri)
+        codes = launch_local(groups, launcher.workers, tracking_uri)
+    else:
+        codes = launch_submitit(groups, launcher, tracking_uri)
+    by_key = {key: code for group, code in zip(groups, codes) for key, _, _ in group}
+    return [by_key[key] for key, _, _ in jobs]
 
 
 def submitit_executor(launcher: DictConfig, job_name: str):
@@ -577,25 +599,29 @@ def wait_for_slurm(jobs: list, poll_s: float = 5.0, grace_s: float = 30.0) -> li
         time.sleep(poll_s)
 
 
-def launch_submitit(jobs: list[tuple], launcher: DictConfig, tracking_uri: str) -> list[int]:
-    """Each run as a submitit job calling `platform.worker.SweepJob` on its resolved config; exit codes.
+def launch_submitit(groups: list[list[tuple]], launcher: DictConfig, tracking_uri: str) -> list[int]:
+    """Each job (a run, or a cell's K seeds) as a submitit job calling `platform.worker.SweepJob` on its resolved
+    configs; exit codes in job order.
 
-    SLURM gets the runs as one job array, at most `array_parallelism` running at once. submitit's local
+    SLURM gets the jobs as one job array, at most `array_parallelism` running at once. submitit's local
     executor starts every job it is given at once, so there `workers` threads each submit a job and wait."""
-    if not jobs:
+    if not groups:
         return []
     from platform.worker import SweepJob
 
-    executor = submitit_executor(launcher, jobs[0][1].tracking.experiment)
-    files = [write_job_files(key, cfg, tags, tracking_uri) for key, cfg, tags in jobs]
+    first = groups[0][0][1]
+    executor = submitit_executor(launcher, first.tracking.experiment)
+    files = [
+        [str(f) for key, cfg, tags in group for f in write_job_files(key, cfg, tags, tracking_uri)] for group in groups
+    ]
     if launcher.name == "slurm":
         with executor.batch():
-            submitted = [executor.submit(SweepJob(), str(config), str(tags)) for config, tags in files]
+            submitted = [executor.submit(SweepJob(), *job_files) for job_files in files]
         job_ids = sorted({job.job_id.split("_")[0] for job in submitted})
         if launcher.detach:  # under detached_tracking_server's lock
             record_detached_jobs(
-                Path(jobs[0][1].output_dir).resolve() / jobs[0][1].tracking.experiment / "_server",
-                {key: job.job_id for (key, _, _), job in zip(jobs, submitted)},
+                Path(first.output_dir).resolve() / first.tracking.experiment / "_server",
+                {key: job.job_id for group, job in zip(groups, submitted) for key, _, _ in group},
             )
         print(
             f"submitted {len(submitted)} SLURM job(s) as job {', '.join(job_ids)} "
@@ -611,16 +637,17 @@ def launch_submitit(jobs: list[tuple], launcher: DictConfig, tracking_uri: str) 
     else:
         lock = threading.Lock()
 
-        def submit_and_wait(config_and_tags: tuple[Path, Path]):
+        def submit_and_wait(job_files: list[str]):
             with lock:  # submitit does not promise a thread-safe executor
-                job = executor.submit(SweepJob(), *map(str, config_and_tags))
+                job = executor.submit(SweepJob(), *job_files)
             return job, job_error(job)
 
         with ThreadPoolExecutor(launcher.workers) as pool:
             submitted, errors = zip(*pool.map(submit_and_wait, files))
-    for (key, _, _), job, error in zip(jobs, submitted, errors):
+    for group, job, error in zip(groups, submitted, errors):
         if error is not None:
-            print(f"run {key}: job {job.job_id} failed: {error} (logs: {job.paths.stdout}, {job.paths.stderr})")
+            keys = ", ".join(key for key, _, _ in group)
+            print(f"run {keys}: job {job.job_id} failed: {error} (logs: {job.paths.stdout}, {job.paths.stderr})")
     return [0 if error is None else 1 for error in errors]
 
 

@@ -206,7 +206,7 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
                     "cells": "; ".join(f"{c.row} {c.param}={c.value}" for c in planned.cells),
                 }
                 jobs.append((planned.key, planned.cfg, tags))
-            codes = launch(jobs, launcher, shared_uri)
+            codes = launch(jobs, launcher, shared_uri, first.seeds_per_process)
     if detach and todo:
         print(follow_up(name, overrides))
         return codes

@@ -1,4 +1,5 @@
-"""`python -m platform.worker RUN.yaml TAGS.json`, or a submitit job: one run of a sweep in its own process.
+"""`python -m platform.worker RUN.yaml TAGS.json [RUN.yaml TAGS.json ...]`, or a submitit job: one run of a sweep
+in its own process, or the K runs of a cell's seeds trained together (`seeds_per_process=K`).
 
 The launcher writes each run's resolved config, so a worker trains exactly what the sweep expanded, without
 composing it again. It runs from the repository root, where `platform` is this package.
@@ -7,19 +8,21 @@ composing it again. It runs from the repository root, where `platform` is this p
 import json
 import sys
 from pathlib import Path
-from platform.run import run
+from platform.run import run_lockstep
 
 import submitit
 from omegaconf import OmegaConf
 
 
-def run_files(config_file: str, tags_file: str) -> dict:
-    """The run of a config file written by the launcher, tagged with the sweep's tags; its summary."""
-    return run(OmegaConf.load(config_file), extra_tags=json.loads(Path(tags_file).read_text()))
+def run_files(*files: str) -> list[dict]:
+    """The runs of config files written by the launcher (config, tags, config, tags, ...), tagged with the sweep's
+    tags, trained together; their summaries."""
+    configs, tags = files[0::2], files[1::2]
+    return run_lockstep([OmegaConf.load(config) for config in configs], [json.loads(Path(t).read_text()) for t in tags])
 
 
 class SweepJob(submitit.helpers.Checkpointable):
-    """One sweep run as a submitit job (launchers submitit_local and slurm): `run_files` in the job process.
+    """One sweep job as a submitit job (launchers submitit_local and slurm): `run_files` in the job process.
 
     Checkpointable, so a job is requeued instead of lost: when SLURM's time limit nears or a preemption
     sends submitit's USR2 signal, submitit calls `checkpoint` (the default: this same call again), requeues
@@ -29,9 +32,9 @@ class SweepJob(submitit.helpers.Checkpointable):
     from `scancel`, `scontrol requeue` or a preemption without the user signal also stops the run as KILLED,
     and if SLURM requeues the job it resumes the same way."""
 
-    def __call__(self, config_file: str, tags_file: str) -> dict:
-        return run_files(config_file, tags_file)
+    def __call__(self, *files: str) -> list[dict]:
+        return run_files(*files)
 
 
 if __name__ == "__main__":
-    run_files(*sys.argv[1:3])
+    run_files(*sys.argv[1:])

@@ -194,3 +194,39 @@ def test_seeds_per_process_must_be_a_positive_int(cli):
     out = subprocess.run(cli(*RUN, "seeds_per_process=0"), cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 2
     assert out.stderr.strip().splitlines() == ["config error: seeds_per_process: expected a positive int, got 0"]
+
+
+def test_a_sweep_groups_each_cells_seeds_into_one_job():
+    from platform.launch import group_jobs
+    from platform.sweep import expand, load_sweep
+
+    runs = expand(load_sweep("smoke_grid"), ["seeds=3", "seeds_per_process=2"])
+    jobs = [(r.key, r.cfg, {}) for r in runs]
+    groups = group_jobs(jobs, 2)
+    assert sorted(len(g) for g in groups) == [1, 1, 1, 2, 2, 2]  # 3 cells of 3 seeds: a pair and one left
+    for group in groups:
+        assert len({r.cfg.exploration.p_explore for r in runs if r.key in {key for key, _, _ in group}}) == 1
+        assert len({(cfg.agent.name, cfg.agent.n, cfg.target.name) for _, cfg, _ in group}) == 1
+    assert sorted(key for g in groups for key, _, _ in g) == sorted(r.key for r in runs)
+    assert all(len(g) == 1 for g in group_jobs(jobs, 1))
+
+
+def test_a_grouped_sweep_finishes_every_run_once_and_a_rerun_skips_them(tmp_path, cli):
+    from mlflow import MlflowClient
+
+    command = cli(
+        "sweep=smoke_grid", "seeds=2", "seeds_per_process=2", "budget.episodes=4", "launcher.workers=2", "threads=1"
+    )
+    first = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+    assert first.returncode == 0, first.stderr[-3000:]
+    assert "6 runs, 0 finished, 6 to run" in first.stdout
+    launched = sorted((tmp_path / "runs" / "smoke_grid" / "_launch").glob("*.log"))
+    assert len(launched) == 3  # one worker process per cell, each training its cell's 2 seeds
+    again = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert "6 runs, 6 finished, 0 to run" in again.stdout
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    experiment = client.get_experiment_by_name("smoke_grid")
+    children = [r for r in client.search_runs([experiment.experiment_id]) if r.data.tags.get("kind") != "sweep"]
+    assert len(children) == 6 and len({r.data.tags["run_key"] for r in children}) == 6
+    assert all(r.info.status == "FINISHED" and r.data.tags["seeds_per_process"] == "2" for r in children)
