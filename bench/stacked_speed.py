@@ -1,7 +1,8 @@
 """K seeds in one process (`seeds_per_process=K`): updates/s of K stacked learners against the same K learners
 updated one after another, interleaved in one process, at the thesis's shapes (batch 256, critics 4 x 500, the
-mlp policy), for `default` and AS n = 5; and the GEMM-bound limit of one update (its FLOPs from
-`torch.utils.flop_counter` over this CPU's measured fp32 GEMM rate at the critic's layer size). Run on demand:
+mlp policy), for `default` and AS n = 5; env steps/s of K x 40 worlds collecting in lock-step; and the GEMM-bound
+limit of one update (its FLOPs from `torch.utils.flop_counter` over this CPU's measured fp32 GEMM rate at the
+critic's layer size). Run on demand:
 
     .venv/bin/python bench/stacked_speed.py [--k 1,2,4,10] [--threads 1,2] [--pairs 3] [--out FILE]
 
@@ -19,12 +20,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 import platform  # noqa: E402
+from platform.train import run_lockstep_episodes  # noqa: E402
 
 import torch  # noqa: E402
 from speed import BUTTONS, OBSERVATION, composed_agent, thesis_items  # noqa: E402
 from torch.utils.flop_counter import FlopCounterMode  # noqa: E402
 
 from components.agents.stacked import StackedLearners  # noqa: E402
+from components.registry import get  # noqa: E402
 
 BATCH = 256
 SHAPES = {"default": 1, "AS n=5": 5}
@@ -79,6 +82,21 @@ def gemm_rate(repeats: int = 50) -> float:
     return 2 * BATCH * 500 * 500 * repeats / (time.perf_counter() - started)
 
 
+def collection_speed(k: int, threads: int, episodes: int = 2) -> float:
+    """Env steps/s in total of K runs' exploring episodes in lock-step (`run_lockstep_episodes`), K x 40 worlds,
+    each run's worlds stepped by its own MuJoCo rollout pool of `threads` threads."""
+    envs = [get("env", "arm_buttons").factory(num_envs=40, seed=seed, num_threads=threads) for seed in range(k)]
+    agents = [composed_agent(1, envs[0].obs_dim, envs[0].goal_dim, envs[0].action_dim) for _ in range(k)]
+    run_lockstep_episodes(envs, agents, explore=True)
+    started = time.perf_counter()
+    for _ in range(episodes):
+        run_lockstep_episodes(envs, agents, explore=True)
+    elapsed = time.perf_counter() - started
+    for env in envs:
+        env.close()
+    return k * 40 * envs[0].episode_steps * episodes / elapsed
+
+
 def measure(n_actions: int, k: int, updates: int, pairs: int) -> dict:
     batches = [thesis_items(BATCH, n_actions) for _ in range(k)]
     alone = learners(n_actions, k)
@@ -118,15 +136,15 @@ def main() -> None:
     }
     for threads in [int(t) for t in args.threads.split(",")]:
         torch.set_num_threads(threads)
-        rate = gemm_rate()
-        per_threads = {"gemm_flops_per_s": rate, "shapes": {}}
+        gemm = gemm_rate()
+        per_threads = {"gemm_flops_per_s": gemm, "shapes": {}}
         for shape, n_actions in SHAPES.items():
             flops = update_flops(n_actions)
             rows = []
             for k in [int(k) for k in args.k.split(",")]:
                 row = measure(n_actions, k, args.updates, args.pairs)
-                row["gemm_bound_updates_per_s_total"] = rate / flops
-                row["fraction_of_gemm_bound"] = row["updates_per_s_total"]["stacked"] / (rate / flops)
+                row["gemm_bound_updates_per_s_total"] = gemm / flops
+                row["fraction_of_gemm_bound"] = row["updates_per_s_total"]["stacked"] / (gemm / flops)
                 rows.append(row)
                 print(
                     f"threads {threads} {shape} K={k}: stacked {row['updates_per_s_total']['stacked']:.1f} updates/s "
@@ -135,6 +153,10 @@ def main() -> None:
                     flush=True,
                 )
             per_threads["shapes"][shape] = {"flops_per_update": flops, "rows": rows}
+        per_threads["env_steps_per_s_total"] = {}
+        for k in [int(k) for k in args.k.split(",")]:
+            per_threads["env_steps_per_s_total"][str(k)] = rate = collection_speed(k, threads)
+            print(f"threads {threads} K={k}: {rate:.0f} env steps/s in total over {k} x 40 worlds", flush=True)
         results["by_threads"][str(threads)] = per_threads
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=1))
