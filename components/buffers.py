@@ -40,9 +40,9 @@ class RandomOverwriteWriter(Writer):
     def extend(self, data: TensorDictBase) -> torch.Tensor:
         count, size, capacity = len(data), len(self._storage), self._storage.max_size
         free = min(count, capacity - size)
-        fill = torch.arange(size, size + free)
+        fill = torch.arange(size, size + free, device=self._storage.device)
         # drawn even when nothing overflows, as the thesis code does, so that later draws stay in step with it
-        replaced = torch.randperm(size, generator=self._rng)[: count - free]
+        replaced = torch.randperm(size, generator=self._rng, device=self._rng.device)[: count - free]
         index = torch.cat([fill, replaced])
         self._storage.set(index, data)
         return index
@@ -78,7 +78,7 @@ class CyclingSampler(Sampler):
         size = len(storage)
         if size == 0:
             raise RuntimeError("cannot sample from an empty replay buffer")
-        index = (self.read_position + torch.arange(batch_size)) % size
+        index = (self.read_position + torch.arange(batch_size, device=storage.device)) % size
         self.read_position = int((self.read_position + batch_size) % size)
         return index, {}
 
@@ -101,18 +101,22 @@ class CyclingSampler(Sampler):
 
 
 class SeededReplayBuffer(ReplayBuffer):
-    """A TorchRL `ReplayBuffer` on `LazyTensorStorage(capacity)` with its own generator, which `seed` sets.
+    """A TorchRL `ReplayBuffer` on `LazyTensorStorage(capacity, device)` with its own generator on that device (the
+    samplers draw indices there), which `seed` sets.
 
     `load_state_dict` also reads the checkpoints of the platform's earlier buffer (keys `storage`, `size`,
     `cursor`, `read_position`, `generator`), so runs saved by it resume where they stopped.
     """
 
-    def __init__(self, capacity: int, writer: Writer, sampler: Sampler):
+    def __init__(self, capacity: int, writer: Writer, sampler: Sampler, device: torch.device | str = "cpu"):
         if capacity <= 0:
             raise ValueError(f"buffer.capacity: must be positive, got {capacity}")
         self.capacity = capacity
         super().__init__(
-            storage=LazyTensorStorage(capacity), writer=writer, sampler=sampler, generator=torch.Generator()
+            storage=LazyTensorStorage(capacity, device=device),
+            writer=writer,
+            sampler=sampler,
+            generator=torch.Generator(device=device),
         )
 
     def seed(self, seed: int) -> None:
@@ -145,10 +149,12 @@ class SeededReplayBuffer(ReplayBuffer):
 
 
 @register("buffer", "uniform", "FIFO writes, uniform random batches (standard TD3)")
-def make_uniform(capacity: int = 100000) -> SeededReplayBuffer:
-    return SeededReplayBuffer(capacity, RoundRobinWriter(), RandomSampler())
+def make_uniform(capacity: int = 100000, device: torch.device | str = "cpu") -> SeededReplayBuffer:
+    """`device`: the run's (not a buffer key)."""
+    return SeededReplayBuffer(capacity, RoundRobinWriter(), RandomSampler(), device)
 
 
 @register("buffer", "cycling", "random-slot overwrites, consecutive chunks cycling through the buffer (thesis code)")
-def make_cycling(capacity: int = 100000) -> SeededReplayBuffer:
-    return SeededReplayBuffer(capacity, RandomOverwriteWriter(), CyclingSampler())
+def make_cycling(capacity: int = 100000, device: torch.device | str = "cpu") -> SeededReplayBuffer:
+    """`device`: the run's (not a buffer key)."""
+    return SeededReplayBuffer(capacity, RandomOverwriteWriter(), CyclingSampler(), device)

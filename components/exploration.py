@@ -14,13 +14,16 @@ from components.registry import register
 
 
 def truncated_normal(shape, std: float, generator: torch.Generator) -> torch.Tensor:
-    """Normal noise truncated at two standard deviations, as TensorFlow's truncated_normal of the thesis code."""
-    return torch.nn.init.trunc_normal_(torch.empty(shape), 0.0, std, -2.0 * std, 2.0 * std, generator=generator)
+    """Normal noise truncated at two standard deviations, as TensorFlow's truncated_normal of the thesis code; on the
+    generator's device."""
+    return torch.nn.init.trunc_normal_(
+        torch.empty(shape, device=generator.device), 0.0, std, -2.0 * std, 2.0 * std, generator=generator
+    )
 
 
 def normal(shape, std: float, generator: torch.Generator) -> torch.Tensor:
-    """Untruncated N(0, std^2) noise, as TD3's exploration (Fujimoto et al. 2018)."""
-    return torch.randn(shape, generator=generator) * std
+    """Untruncated N(0, std^2) noise, as TD3's exploration (Fujimoto et al. 2018); on the generator's device."""
+    return torch.randn(shape, generator=generator, device=generator.device) * std
 
 
 NOISES = {"truncated_normal": truncated_normal, "normal": normal}
@@ -87,20 +90,21 @@ class BernoulliGaussianNoise(TensorDictModuleBase):
         z, greedy = tensordict[Z], tensordict[PLAN]
         num_envs = z.shape[0]
         if exploration_type() not in (ExplorationType.RANDOM, None):
-            none = torch.zeros(num_envs, dtype=torch.bool)
-            noise_norm = torch.zeros(greedy.shape[:2])
+            none = torch.zeros(num_envs, dtype=torch.bool, device=z.device)
+            noise_norm = torch.zeros(greedy.shape[:2], device=z.device)
             return tensordict.update({"explored": none, "on_z": none, "on_actions": none, "noise_norm": noise_norm})
-        draw = NOISES[self.noise]
-        explored = torch.rand(num_envs, generator=self.generator) < self.p_explore
-        on_z = explored & (torch.rand(num_envs, generator=self.generator) < self.p_noise_on_z)
+        # drawn on the CPU from the CPU generator, then moved to the networks' device: the same draws on any device
+        draw, device = NOISES[self.noise], z.device
+        explored = (torch.rand(num_envs, generator=self.generator) < self.p_explore).to(device)
+        on_z = explored & (torch.rand(num_envs, generator=self.generator) < self.p_noise_on_z).to(device)
         on_actions = explored & ~on_z
 
-        z_noise = draw(z.shape, self.z_std, self.generator) * on_z.unsqueeze(-1)
+        z_noise = draw(z.shape, self.z_std, self.generator).to(device) * on_z.unsqueeze(-1)
         noisy_z = torch.where(
             on_z.unsqueeze(-1), (z + z_noise).clamp(-1.0, 1.0), z
         )  # a plain policy's z is not in [-1, 1]
         decoded = self.decode(noisy_z) if on_z.any() else greedy
-        action_noise = draw(greedy.shape, self.action_std, self.generator) * on_actions.view(-1, 1, 1)
+        action_noise = draw(greedy.shape, self.action_std, self.generator).to(device) * on_actions.view(-1, 1, 1)
         action = (decoded + action_noise).clamp(-1.0, 1.0)
         # ||noise_i|| per executed step (soft alpha): the executed deviation from the greedy action, or the drawn noise
         # (noise on z has no drawn action noise: its deviation counts either way).

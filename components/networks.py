@@ -15,6 +15,7 @@ take the concatenated (s, g[, a]) and return tensors: that is the path the losse
 
 from __future__ import annotations
 
+import contextlib
 import math
 
 import torch
@@ -28,6 +29,17 @@ OBSERVATION, GOAL, Z, PLAN, PRE_TANH = "observation", "goal", "z", "action", "pr
 STATE_ACTION_VALUE = "state_action_value"
 
 INITIALISATIONS = ("glorot_uniform", "torch_default")
+PRECISIONS = ("fp32", "bf16")
+
+
+def forward_precision(device: torch.device, precision: str):
+    """The context of the networks' forward passes (`precision`): `fp32` as they are, or `bf16` under
+    torch.autocast(bfloat16), whose matmuls run in bfloat16 on fp32 parameters (the optimisers' states stay fp32
+    too). The networks give their outputs (values, pre-activations, plans) in fp32 either way, so losses and
+    targets are computed in fp32."""
+    if precision == "fp32":
+        return contextlib.nullcontext()
+    return torch.autocast(device.type, dtype=torch.bfloat16)
 
 
 def glorot_bound(fan_in: int, fan_out: int) -> float:
@@ -89,7 +101,7 @@ class PlanDecoder(nn.Module):
         *layers, _tanh = self.low
         for layer in layers:
             z = layer(z)
-        pre_tanh = z.unflatten(-1, (self.n_actions, self.action_dim))
+        pre_tanh = z.unflatten(-1, (self.n_actions, self.action_dim)).float()  # fp32 out of a bf16 autocast
         return pre_tanh, torch.tanh(pre_tanh)
 
 
@@ -115,7 +127,7 @@ class TanhPolicy(TensorDictModuleBase):
         *layers, _tanh = self.low
         for layer in layers:
             z = layer(z)
-        return z.unflatten(-1, (self.n_actions, self.action_dim))
+        return z.unflatten(-1, (self.n_actions, self.action_dim)).float()  # fp32 out of a bf16 autocast
 
     def decode(self, z: torch.Tensor) -> torch.Tensor:
         """z [..., d_z] -> action sequence [..., n, action_dim]."""
@@ -239,7 +251,7 @@ class TwinCritic(TensorDictModuleBase):
             x = layer(x)
             if i < len(self.layers) - 1:
                 x = torch.relu(x)
-        return x.reshape(self.members, *batch_shape)
+        return x.reshape(self.members, *batch_shape).float()  # fp32 out of a bf16 autocast
 
 
 @register("network", "mlp", "thesis MLPs: policy 200-200-d_z(tanh)-200-200-tanh, twin critics 4x500 (section 6.5.3)")

@@ -81,7 +81,7 @@ class AdaStepEstimator(ValueEstimatorBase):
         reward = tensordict["next", "reward"]
         if next_value is None:
             next_value = tensordict["next", "state_action_value"]
-        done = torch.zeros(reward.shape, dtype=torch.bool)
+        done = torch.zeros(reward.shape, dtype=torch.bool, device=reward.device)
         done[:, -1] = True
         return td_lambda_return_estimate(
             self.gamma, tensordict["lmbda"], next_value, reward, done, torch.zeros_like(done)
@@ -106,7 +106,7 @@ def bootstrap_points(reward: torch.Tensor, lmbda: torch.Tensor, gamma: float):
     T[i] = G[i] + discount[i] * Q'[k(i)+1]; k(i) is the first step j >= i with lambda_j = 0.
     """
     episodes, steps = reward.shape
-    index = torch.empty(episodes, steps, dtype=torch.long)
+    index = torch.empty(episodes, steps, dtype=torch.long, device=reward.device)
     partial_return = torch.empty_like(reward)
     discount = torch.empty_like(reward)
     for i in reversed(range(steps)):
@@ -150,7 +150,7 @@ class CriticTarget:
     def lambdas_from_alphas(self, alpha: torch.Tensor) -> torch.Tensor:
         """lambda [episodes, steps] from alphas [episodes, steps] (H-TD3's high level has its own alphas)."""
         if self.name == "one_step":
-            return torch.zeros(alpha.shape, dtype=torch.float32)
+            return torch.zeros(alpha.shape, dtype=torch.float32, device=alpha.device)
         return continuation(alpha, self.flag)
 
     def lambdas(self, explored: torch.Tensor, noise_norm: torch.Tensor) -> torch.Tensor:
@@ -175,7 +175,7 @@ class CriticTarget:
         if self.timing == "insertion":
             return {"target": self.targets(reward, bootstrap(goal=goal, **after), lmbda, gamma)}
         index, partial_return, discount = bootstrap_points(reward, lmbda, gamma)
-        rows = torch.arange(reward.shape[0])[:, None]
+        rows = torch.arange(reward.shape[0], device=reward.device)[:, None]
         fields = {f"boot_{name}": value[rows, index] for name, value in after.items()}
         return {**fields, "boot_return": partial_return, "boot_discount": discount}
 

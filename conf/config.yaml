@@ -23,6 +23,12 @@ resume: auto
 # nothing before the smaller budget's end depends on the total budget; see platform/run.py.
 extend_from: null
 threads: 2          # torch intra-op threads; MuJoCo worlds use their own thread pool
+# Where the networks, their targets and optimisers and the replay buffer live (the MuJoCo worlds stay on the CPU):
+# auto: cuda if torch sees a CUDA device, else cpu. Where a run ran, not what it is: not part of the run key.
+device: auto
+# fp32; bf16: the networks' forward passes under torch.autocast(bfloat16), parameters and optimiser states in fp32.
+# A different experiment (its own run key), off by default.
+precision: fp32
 progress: true      # tqdm progress bar
 output_dir: runs    # run directories (checkpoint, metrics.jsonl, config.yaml), one per run key
 tracking:

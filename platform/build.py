@@ -14,6 +14,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from components import registry
 
+DEVICES = ("auto", "cpu", "cuda")
+
 
 class ConfigError(ValueError):
     """A bad config value; its message is one line that starts with the dotted config key."""
@@ -113,12 +115,30 @@ def build(kind: str, group: str, cfg, **provided):
         ) from None
 
 
+def resolve_device(device: str):
+    """The run's `device` as a torch.device: `auto` is cuda where torch sees a CUDA device, else cpu; `cuda`
+    without one is a ConfigError. (torch is imported here: the command line starts without it.)"""
+    import torch
+
+    if device not in DEVICES:
+        raise ConfigError(f"device: {device!r} is not one of {', '.join(DEVICES)}")
+    if device == "cuda" and not torch.cuda.is_available():
+        raise ConfigError(
+            f"device: cuda, but this torch {torch.__version__} sees no CUDA device (device=auto or cpu runs on the CPU)"
+        )
+    if device == "auto":
+        device = "cuda" if torch.cuda.is_available() else "cpu"
+    return torch.device(device)
+
+
 def build_env(cfg: DictConfig, seed: int):
     return build("env", "env", cfg.env, seed=seed)
 
 
 def build_agent(cfg: DictConfig, observation_dim: int, goal_dim: int, action_dim: int):
-    """Networks, exploration and critic target first, then the agent that is composed of them."""
+    """Networks, exploration and critic target first, then the agent that is composed of them. The networks are
+    initialised on the CPU (the same draws whatever the device), then moved to the run's `device`; the agent
+    creates their targets and optimisers there."""
     agent_cfg = OmegaConf.to_container(cfg.agent, resolve=True)
     bottleneck = agent_cfg.pop("bottleneck")
     networks = build(
@@ -131,17 +151,39 @@ def build_agent(cfg: DictConfig, observation_dim: int, goal_dim: int, action_dim
         n_actions=agent_cfg["n"],
         bottleneck=bottleneck,
     )
+    device = resolve_device(cfg.get("device", "auto"))  # a run's config.yaml from before the key: auto
+    make_critic = networks["make_critic"]
+    networks = {
+        **networks,
+        "policy": networks["policy"].to(device),
+        "critic": networks["critic"].to(device),
+        "make_critic": lambda judged_dim: make_critic(judged_dim).to(device),
+    }
     exploration = build("exploration", "exploration", cfg.exploration)
     target = build("target", "target", cfg.target)
-    return build("agent", "agent", agent_cfg, networks=networks, exploration=exploration, target=target)
+    return build(
+        "agent",
+        "agent",
+        agent_cfg,
+        networks=networks,
+        exploration=exploration,
+        target=target,
+        precision=cfg.get("precision", "fp32"),
+    )
 
 
 def build_buffer(cfg: DictConfig):
-    return build("buffer", "buffer", cfg.buffer)
+    """The replay buffer, its storage on the run's `device`."""
+    return build("buffer", "buffer", cfg.buffer, device=resolve_device(cfg.get("device", "auto")))
 
 
 def validate(cfg: DictConfig) -> None:
     """Check a composed config completely without starting the simulator: names, keys, types and ranges."""
+    from components.networks import PRECISIONS
+
+    resolve_device(cfg.device)
+    if cfg.precision not in PRECISIONS:
+        raise ConfigError(f"precision: {cfg.precision!r} is not one of {', '.join(PRECISIONS)}")
     entry, _ = component_kwargs("env", "env", cfg.env, seed=cfg.seed)
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in inspect.signature(entry.factory).parameters.values()):
         build("env", "env", {**OmegaConf.to_container(cfg.env, resolve=True), "num_envs": 1}, seed=cfg.seed).close()

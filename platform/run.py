@@ -8,7 +8,7 @@ import signal
 import sys
 from pathlib import Path
 from platform import tracking
-from platform.build import ConfigError
+from platform.build import ConfigError, resolve_device
 from platform.checkpoint import CHECKPOINT, check_resumable
 from platform.train import train
 
@@ -150,6 +150,8 @@ def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=N
             "seed": str(cfg.seed),
             "threads": str(cfg.threads),
             "env_threads": str(cfg.env.get("num_threads")),
+            "device": str(resolve_device(cfg.device)),  # where it ran; the run key leaves it out
+            "precision": cfg.precision,
             **extra_tags,
         },
         params=tracking.flatten_config(resolved),

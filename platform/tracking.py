@@ -38,10 +38,13 @@ RUN_KEY_EXCLUDE = (
     "hydra",
     "output_dir",
     "threads",
+    "device",
 )  # where and how, not what
 # Config keys added after runs had been measured, each with the value that reproduces those runs. A config that holds
 # exactly that value hashes as if the key did not exist, so the measured runs keep their keys (and their resumes).
+# A top-level key has the group None.
 KEYS_ADDED_LATER = {
+    (None, "precision"): "fp32",
     ("network", "init"): "torch_default",
     # the learner options of the thesis code and of TD3 (conf/agent/td3.yaml, conf/exploration/bernoulli_gaussian.yaml)
     ("agent", "actor_first_round"): 0,
@@ -101,7 +104,9 @@ def run_key(resolved_cfg: Mapping | DictConfig, seed: int, exclude: Iterable[str
     excluded = set(exclude)
     cfg = {k: v for k, v in _plain(resolved_cfg).items() if k not in excluded}
     for (group, key), value_before_the_key_existed in KEYS_ADDED_LATER.items():
-        if isinstance(cfg.get(group), dict) and cfg[group].get(key) == value_before_the_key_existed:
+        if group is None and key in cfg and cfg[key] == value_before_the_key_existed:
+            del cfg[key]
+        elif isinstance(cfg.get(group), dict) and cfg[group].get(key) == value_before_the_key_existed:
             cfg[group] = {k: v for k, v in cfg[group].items() if k != key}
     payload = json.dumps({"config": cfg, "seed": int(seed)}, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]

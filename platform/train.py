@@ -80,7 +80,7 @@ class Agent(Protocol):
     def make_items(self, episode: TensorDict) -> TensorDict: ...
     def updates_due(self, items_collected: int, updates_done: int) -> int: ...
     def trains_actor(self, round_index: int, update_index: int) -> bool: ...
-    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]: ...
+    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, torch.Tensor]: ...
     def state_dict(self) -> dict: ...
     def load_state_dict(self, state: dict) -> None: ...
 
@@ -196,14 +196,14 @@ class RoundUpdates:
     def __init__(self, agent, buffer, counters: dict, learning_start_items: int):
         self.agent, self.buffer, self.counters = agent, buffer, counters
         self.learning_start_items = learning_start_items
-        self.losses: dict[str, list[float]] = {}
+        self.losses: dict[str, list[torch.Tensor]] = {}  # on the agent's device, read once per round (`means`)
         self.seconds = 0.0
 
     def store(self, episode: TensorDict) -> None:
         """Episodes become replay items. Under `target.timing=insertion` (the thesis code) their critic targets are
         computed here, once, with the target networks of this moment; under `sample` each item keeps where its
-        target bootstraps, and the critic step recomputes it."""
-        items = self.agent.make_items(episode)
+        target bootstraps, and the critic step recomputes it. The episode goes to the agent's device in one copy."""
+        items = self.agent.make_items(episode.to(self.agent.device))
         self.buffer.extend(items)
         self.counters["items"] += items.batch_size[0]
 
@@ -224,6 +224,17 @@ class RoundUpdates:
                     self.losses.setdefault(key, []).append(value)
                 counters["updates"] += 1
         self.seconds += time.perf_counter() - started
+
+    def means(self) -> dict[str, float]:
+        """Each logged value's mean over the round's updates, read from the device in one transfer."""
+        values = (
+            torch.stack([value for logged in self.losses.values() for value in logged]).tolist() if self.losses else []
+        )
+        means, start = {}, 0
+        for key, logged in self.losses.items():
+            means[key] = sum(values[start : start + len(logged)]) / len(logged)
+            start += len(logged)
+        return means
 
 
 def stores_each_movement(agent) -> bool:
@@ -265,7 +276,7 @@ def train_round(env, agent, learner: RoundUpdates, round_index: int) -> dict[str
     learner.update(round_index)
     return {
         **{f"train/{k}": v for k, v in collection.items()},
-        **{f"train/{k}": sum(v) / len(v) for k, v in learner.losses.items()},
+        **{f"train/{k}": v for k, v in learner.means().items()},
         "speed/env_steps_per_s": env.num_envs * env.episode_steps / collect_seconds,
         "speed/updates_per_s": len(learner.losses.get("critic_loss", [])) / learner.seconds if learner.seconds else 0.0,
     }

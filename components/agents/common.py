@@ -16,7 +16,7 @@ from torch import nn
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from components.exploration import BernoulliGaussianNoise, normal, truncated_normal
-from components.networks import GOAL, OBSERVATION
+from components.networks import GOAL, OBSERVATION, PRECISIONS, forward_precision
 from components.optimizers import check_optimizer, make_optimizer
 from components.targets import CriticTarget
 
@@ -205,10 +205,10 @@ def next_plan_points(episode: TensorDict, n: int) -> tuple[torch.Tensor, torch.T
     The state after step t continues the movement that started at its first state, or starts movement
     (t+1)/n itself (position 0) when t ends a movement; after the episode's last step that is the final state.
     """
-    steps = episode["reward"].shape[1]
-    movement_start = torch.arange(steps) // n * n
-    next_start = torch.cat([movement_start[1:], torch.tensor([steps])])
-    next_position = torch.arange(1, steps + 1) % n
+    steps, device = episode["reward"].shape[1], episode["reward"].device
+    movement_start = torch.arange(steps, device=device) // n * n
+    next_start = torch.cat([movement_start[1:], torch.tensor([steps], device=device)])
+    next_position = torch.arange(1, steps + 1, device=device) % n
     observations_with_last = torch.cat([episode["observation"], episode["next_observation"][:, -1:]], dim=1)
     return observations_with_last[:, next_start], next_position
 
@@ -279,15 +279,32 @@ class Checkpointed:
 
 class Learner(Checkpointed):
     """What TD3 and H-TD3 share: the config, the exploration, the target rule, and what the training loop needs
-    from an agent (`platform.train.Agent`)."""
+    from an agent (`platform.train.Agent`).
 
-    def __init__(self, exploration: BernoulliGaussianNoise, target_rule: CriticTarget, config: TD3Config):
+    The networks, their targets and optimisers live on `device` (the policy's); so does the target smoothing's
+    generator, which the updates draw from. The exploration draws on the CPU when acting (`BernoulliGaussianNoise`).
+    `precision` is the networks' forward passes' (`components.networks.forward_precision`)."""
+
+    def __init__(
+        self,
+        exploration: BernoulliGaussianNoise,
+        target_rule: CriticTarget,
+        config: TD3Config,
+        policy: nn.Module,
+        precision: str,
+    ):
+        check_choice("precision", precision, PRECISIONS)
         self.exploration, self.target_rule, self.config = exploration, target_rule, config
         self.n_actions, self.gamma, self.tau = config.n, config.gamma, config.tau
         self.batch_size, self.schedule = config.batch_size, config.schedule
         self.update_every_steps, self.random_warmup_steps = config.update_every_steps, config.random_warmup_steps
         self.updates_due, self.trains_actor = config.updates_due, config.trains_actor
-        self.smoothing_generator = torch.Generator()
+        self.device, self.precision = next(policy.parameters()).device, precision
+        self.smoothing_generator = torch.Generator(device=self.device)
+
+    def autocast(self):
+        """The context of the networks' forward passes under this run's `precision`."""
+        return forward_precision(self.device, self.precision)
 
     def seed(self, seed: int) -> None:
         self.exploration.seed(seed + EXPLORATION_SEED_OFFSET)
@@ -298,14 +315,17 @@ class Learner(Checkpointed):
         """One movement per env: the exploring policy `actor` (TorchRL's policy, then eq. 6.19's noise) on
         "observation" and "goal"; greedy under `explore=False`. Gives [N, n, A] actions, the noise facts the
         targets need, and the greedy plan's output-layer pre-activation "pre_tanh" [N, n, A] (H-TD3: the low
-        level's)."""
+        level's). The observation and goal go to the networks' device in one copy, the plan comes back to the CPU,
+        where the worlds are."""
         tensordict = TensorDict({OBSERVATION: observation, GOAL: goal}, batch_size=observation.shape[:1])
-        with set_exploration_type(ExplorationType.RANDOM if explore else ExplorationType.DETERMINISTIC):
+        tensordict = tensordict.to(self.device)
+        exploration_type = ExplorationType.RANDOM if explore else ExplorationType.DETERMINISTIC
+        with set_exploration_type(exploration_type), self.autocast():
             # `actor`'s modules in its order, without TensorDictSequential's per-call key selection (about 50 us of
             # a 40-world call): the same tensordict out
             for module in self.actor.module:
                 tensordict = module(tensordict)
-            return tensordict
+        return tensordict.to("cpu")
 
 
 def check_policy_fits(policy, exploration: BernoulliGaussianNoise) -> None:

@@ -53,8 +53,9 @@ class HTD3Agent(Learner):
         exploration: BernoulliGaussianNoise,
         target_rule: CriticTarget,
         config: TD3Config,
+        precision: str = "fp32",
     ):
-        super().__init__(exploration, target_rule, config)
+        super().__init__(exploration, target_rule, config, networks["policy"], precision)
         self.policy: TanhPolicy = networks["policy"]  # .high is pi_theta_H, .low (via .decode) is pi_theta_L
         if self.policy.bottleneck is None:
             raise ValueError(
@@ -98,43 +99,48 @@ class HTD3Agent(Learner):
         """Replay items, one per movement: the low level's n steps as in AS, plus the executed z and the high
         level's recursion (eq. 6.26 with the target rule's timing, flag and alpha) under "high"."""
         n = self.n_actions
-        items = sequence_items(episode, n, self.target_rule, self.gamma, self.loss_module.bootstrap_values)
-        reward, alpha = self.high_level_steps(episode)
-        high = self.target_rule.item_fields(
-            reward,
-            self.target_rule.lambdas_from_alphas(alpha),
-            self.gamma_high,
-            self.loss_module.bootstrap_values_high,
-            episode["goal"][:, ::n],
-            observation=episode["next_observation"][:, n - 1 :: n],  # the state after each movement
-        )
+        with self.autocast():
+            items = sequence_items(episode, n, self.target_rule, self.gamma, self.loss_module.bootstrap_values)
+            reward, alpha = self.high_level_steps(episode)
+            high = self.target_rule.item_fields(
+                reward,
+                self.target_rule.lambdas_from_alphas(alpha),
+                self.gamma_high,
+                self.loss_module.bootstrap_values_high,
+                episode["goal"][:, ::n],
+                observation=episode["next_observation"][:, n - 1 :: n],  # the state after each movement
+            )
         items["z"] = episode["z"][:, ::n].flatten(0, 1)
         items["high"] = TensorDict(
             {key: value.flatten(0, 1) for key, value in high.items()}, batch_size=items.batch_size
         )
         return items
 
-    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
+    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, torch.Tensor]:
         """One TD3 step of each level, then the soft target updates of both if `agent.target_update` says so.
         `critic_loss`, `mean_q` and `actor_loss` repeat the low level's values under the default agent's names,
-        for dashboards that compare agents."""
+        for dashboards that compare agents. The logged values stay on the device, detached."""
         losses = self.loss_module
-        critic_loss_low, low = losses.value_loss(batch)
+        with self.autocast():
+            critic_loss_low, low = losses.value_loss(batch)
         optimize(self.critic_low_optimizer, critic_loss_low)
-        critic_loss_high, high = losses.value_loss_high(batch)
+        with self.autocast():
+            critic_loss_high, high = losses.value_loss_high(batch)
         optimize(self.critic_high_optimizer, critic_loss_high)
         metrics = {
-            "critic_loss_low": critic_loss_low.item(),
-            "critic_loss_high": critic_loss_high.item(),
-            "mean_q_low": low["mean_q"].item(),
-            "mean_q_high": high["mean_q"].item(),
+            "critic_loss_low": critic_loss_low.detach(),
+            "critic_loss_high": critic_loss_high.detach(),
+            "mean_q_low": low["mean_q"],
+            "mean_q_high": high["mean_q"],
         }
         if train_actor:
-            actor_loss_high, _ = losses.actor_loss_high(batch)
+            with self.autocast():
+                actor_loss_high, _ = losses.actor_loss_high(batch)
             optimize(self.policy_high_optimizer, actor_loss_high)
-            actor_loss_low, _ = losses.actor_loss(batch)
+            with self.autocast():
+                actor_loss_low, _ = losses.actor_loss(batch)
             optimize(self.policy_low_optimizer, actor_loss_low)
-            metrics.update(actor_loss_high=actor_loss_high.item(), actor_loss_low=actor_loss_low.item())
+            metrics.update(actor_loss_high=actor_loss_high.detach(), actor_loss_low=actor_loss_low.detach())
         if self.config.updates_targets(train_actor):
             self.target_updater.step()
         metrics.update(
@@ -153,7 +159,12 @@ class HTD3Agent(Learner):
     "H-TD3: the BN policy sliced at z into two chained TD3s, critics Q_H(s, g, z) and Q_L(s_i, g, v_i) (6.4.5)",
 )
 def make_htd3(
-    networks: dict, exploration: BernoulliGaussianNoise, target: CriticTarget, config: HTD3Config
+    networks: dict,
+    exploration: BernoulliGaussianNoise,
+    target: CriticTarget,
+    config: HTD3Config,
+    precision: str = "fp32",
 ) -> HTD3Agent:
-    """The keys of conf/agent/td3.yaml, for both levels (conf/agent/htd3.yaml)."""
-    return HTD3Agent(networks, exploration, target, config)
+    """The keys of conf/agent/td3.yaml, for both levels (conf/agent/htd3.yaml); `precision` is the run's (not an
+    agent key)."""
+    return HTD3Agent(networks, exploration, target, config, precision)

@@ -8,6 +8,7 @@ config and episode-to-items bookkeeping that H-TD3 shares (`components.agents.co
 
 from __future__ import annotations
 
+import torch
 from tensordict import TensorDict
 
 from components.agents.common import (
@@ -39,8 +40,9 @@ class TD3Agent(Learner):
         exploration: BernoulliGaussianNoise,
         target_rule: CriticTarget,
         config: TD3Config,
+        precision: str = "fp32",
     ):
-        super().__init__(exploration, target_rule, config)
+        super().__init__(exploration, target_rule, config, networks["policy"], precision)
         self.policy: TanhPolicy = networks["policy"]
         check_policy_fits(self.policy, exploration)
         self.critic: TwinCritic = networks["critic"]
@@ -58,18 +60,23 @@ class TD3Agent(Learner):
         the target networks of this moment (the thesis code). With `timing=sample` each step keeps where its
         recursion bootstraps, and the target is recomputed at every update.
         """
-        return sequence_items(episode, self.n_actions, self.target_rule, self.gamma, self.loss_module.bootstrap_values)
+        with self.autocast():
+            return sequence_items(
+                episode, self.n_actions, self.target_rule, self.gamma, self.loss_module.bootstrap_values
+            )
 
-    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]:
+    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, torch.Tensor]:
         """One critic step, an actor step if `train_actor`, then the soft target update if `agent.target_update`
-        says so."""
-        critic_loss, metadata = self.loss_module.value_loss(batch)
+        says so. The logged values stay on the device, detached (reading them would wait for the device)."""
+        with self.autocast():
+            critic_loss, metadata = self.loss_module.value_loss(batch)
         optimize(self.critic_optimizer, critic_loss)
-        metrics = {"critic_loss": critic_loss.item(), "mean_q": metadata["mean_q"].item()}
+        metrics = {"critic_loss": critic_loss.detach(), "mean_q": metadata["mean_q"]}
         if train_actor:
-            actor_loss, _ = self.loss_module.actor_loss(batch)
+            with self.autocast():
+                actor_loss, _ = self.loss_module.actor_loss(batch)
             optimize(self.policy_optimizer, actor_loss)
-            metrics["actor_loss"] = actor_loss.item()
+            metrics["actor_loss"] = actor_loss.detach()
         if self.config.updates_targets(train_actor):
             self.target_updater.step()
         return metrics
@@ -78,6 +85,13 @@ class TD3Agent(Learner):
 @register(
     "agent", "td3", "TD3 family of Chapter 6: default (n=1), AS (n>1), BN (small bottleneck, noise on z or actions)"
 )
-def make_td3(networks: dict, exploration: BernoulliGaussianNoise, target: CriticTarget, config: TD3Config) -> TD3Agent:
-    """The keys of conf/agent/td3.yaml (what each one is, and its thesis-code and TD3 values, are said there)."""
-    return TD3Agent(networks, exploration, target, config)
+def make_td3(
+    networks: dict,
+    exploration: BernoulliGaussianNoise,
+    target: CriticTarget,
+    config: TD3Config,
+    precision: str = "fp32",
+) -> TD3Agent:
+    """The keys of conf/agent/td3.yaml (what each one is, and its thesis-code and TD3 values, are said there);
+    `precision` is the run's (not an agent key)."""
+    return TD3Agent(networks, exploration, target, config, precision)
