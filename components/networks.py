@@ -35,8 +35,8 @@ PRECISIONS = ("fp32", "bf16")
 def forward_precision(device: torch.device, precision: str):
     """The context of the networks' forward passes (`precision`): `fp32` as they are, or `bf16` under
     torch.autocast(bfloat16), whose matmuls run in bfloat16 on fp32 parameters (the optimisers' states stay fp32
-    too). The networks give their outputs (values, pre-activations, plans) in fp32 either way, so losses and
-    targets are computed in fp32."""
+    too). The networks give their outputs (values, pre-activations, plans) in their parameters' dtype either way,
+    so losses and targets are computed in fp32."""
     if precision == "fp32":
         return contextlib.nullcontext()
     return torch.autocast(device.type, dtype=torch.bfloat16)
@@ -101,7 +101,8 @@ class PlanDecoder(nn.Module):
         *layers, _tanh = self.low
         for layer in layers:
             z = layer(z)
-        pre_tanh = z.unflatten(-1, (self.n_actions, self.action_dim)).float()  # fp32 out of a bf16 autocast
+        # in the parameters' dtype out of a bf16 autocast
+        pre_tanh = z.unflatten(-1, (self.n_actions, self.action_dim)).to(layers[-1].weight.dtype)
         return pre_tanh, torch.tanh(pre_tanh)
 
 
@@ -127,7 +128,8 @@ class TanhPolicy(TensorDictModuleBase):
         *layers, _tanh = self.low
         for layer in layers:
             z = layer(z)
-        return z.unflatten(-1, (self.n_actions, self.action_dim)).float()  # fp32 out of a bf16 autocast
+        # in the parameters' dtype out of a bf16 autocast
+        return z.unflatten(-1, (self.n_actions, self.action_dim)).to(layers[-1].weight.dtype)
 
     def decode(self, z: torch.Tensor) -> torch.Tensor:
         """z [..., d_z] -> action sequence [..., n, action_dim]."""
@@ -251,7 +253,7 @@ class TwinCritic(TensorDictModuleBase):
             x = layer(x)
             if i < len(self.layers) - 1:
                 x = torch.relu(x)
-        return x.reshape(self.members, *batch_shape).float()  # fp32 out of a bf16 autocast
+        return x.reshape(self.members, *batch_shape).to(self.layers[-1].weight.dtype)  # out of a bf16 autocast
 
 
 @register("network", "mlp", "thesis MLPs: policy 200-200-d_z(tanh)-200-200-tanh, twin critics 4x500 (section 6.5.3)")

@@ -9,6 +9,7 @@ drop into a TorchRL script (a `ReplayBuffer`, an `EnvBase`, a `TensorDictModule`
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import typing
 from collections.abc import Callable
 from typing import Any
@@ -71,7 +72,7 @@ def register(kind: str, name: str, description: str):
 
 
 def entries(kind: str) -> dict[str, Entry]:
-    load_all()
+    load(kind)
     return dict(_REGISTRY[kind])
 
 
@@ -82,12 +83,27 @@ def get(kind: str, name: str) -> Entry:
     return table[name]
 
 
+# The module whose import registers each kind's components (registration happens at import): building an agent
+# imports no world (MuJoCo, dm_control) and no encoder, so the update path runs where only torch and TorchRL are.
+KIND_MODULES = {
+    "env": "components.envs",
+    "agent": "components.agents",
+    "network": "components.networks",
+    "buffer": "components.buffers",
+    "exploration": "components.exploration",
+    "target": "components.targets",
+    "encoder_data": "components.encoders",
+    "encoder_arch": "components.encoders",
+    "encoder_training": "components.encoders",
+}
+
+
+def load(kind: str) -> None:
+    """Import the module that registers `kind`'s components."""
+    importlib.import_module(KIND_MODULES[kind])
+
+
 def load_all() -> None:
-    """Import every module that registers components (registration happens at import)."""
-    import components.agents  # noqa: F401
-    import components.buffers  # noqa: F401
-    import components.encoders  # noqa: F401
-    import components.envs  # noqa: F401
-    import components.exploration  # noqa: F401
-    import components.networks  # noqa: F401
-    import components.targets  # noqa: F401
+    """Import every module that registers components."""
+    for kind in KINDS:
+        load(kind)
