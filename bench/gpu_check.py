@@ -1,0 +1,335 @@
+"""The GPU check: the update path (networks, targets, losses, optimisers, the replay buffer) on a CUDA device, on
+synthetic episodes of the thesis world's shapes. It needs torch, tensordict, torchrl, omegaconf and hydra, no MuJoCo,
+dm_control or MLflow, so it runs on a machine that has only torch (bench/gpu_wheels.txt carries the rest).
+
+  (a) smoke: `device=cuda` agents and buffer built by the platform's factories from composed configs, a round of
+      replay items stored and updated through the training loop's `RoundUpdates`, with the host syncs inside the
+      update loop counted (torch.cuda.set_sync_debug_mode);
+  (b) equivalence: 10 updates of the same agent on the CPU and on CUDA from the same initial parameters on the same
+      fixed batches (stored targets, so no random draws), the largest relative difference of any parameter tensor;
+  (c) speed: updates/s (batch 256, the actor on every other update) for `default` and AS n = 5 with the thesis
+      networks (conf/network/mlp.yaml: policy 200-200-z-200-200, critics 4 x 500), fp32 and bf16: eager, with the
+      losses under torch.compile, and as one replayed CUDA graph per update where that reproduces eager updates.
+
+`--k` is the number of seeds trained in one process; only 1 exists yet. `--cpu` runs everything that does not need
+CUDA on the CPU with small counts, to check the script. Results: OUT/gpu_check.json (bench/gpu_check.sh).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+import warnings
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
+import platform  # noqa: E402,F401
+from platform.build import build_agent, build_buffer  # noqa: E402
+from platform.train import RoundUpdates  # noqa: E402
+
+import torch  # noqa: E402
+from hydra import compose, initialize_config_dir  # noqa: E402
+from tensordict import TensorDict  # noqa: E402
+
+# The thesis world's shapes (components/envs/arm_buttons/model.py, which needs MuJoCo): 7 joints, their positions,
+# velocities and forces plus the 4 switch states observed, a 4-switch goal, 150 control steps per episode.
+JOINTS, BUTTONS, EPISODE_STEPS = 7, 4, 150
+OBSERVATION, GOAL, ACTION = 3 * JOINTS + BUTTONS, BUTTONS, JOINTS
+SHAPES = {"default": ["agent=td3"], "as_n5": ["agent=as"]}
+PRECISIONS = ("fp32", "bf16")
+
+
+def composed(*overrides: str):
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        return compose("config", overrides=list(overrides))
+
+
+def episodes(num_envs: int, n: int, generator: torch.Generator, d_z: int) -> TensorDict:
+    """Synthetic episodes [num_envs, EPISODE_STEPS] as `platform.train.run_episodes` records them: random states
+    and rewards, every other movement exploring (on the actions)."""
+    movements = EPISODE_STEPS // n
+    steps = movements * n
+    states = torch.randn(num_envs, steps + 1, OBSERVATION, generator=generator)
+    explored = (torch.arange(movements) % 2 == 0).repeat(num_envs, 1).repeat_interleave(n, 1)
+    return TensorDict(
+        {
+            "observation": states[:, :-1],
+            "next_observation": states[:, 1:],
+            "action": torch.rand(num_envs, steps, ACTION, generator=generator) * 2 - 1,
+            "reward": torch.rand(num_envs, steps, generator=generator),
+            "toggles": torch.zeros(num_envs, steps),
+            "goal": torch.randint(0, 2, (num_envs, 1, GOAL), generator=generator).float().expand(-1, steps, -1),
+            "explored": explored,
+            "on_z": torch.zeros_like(explored),
+            "noise_norm": explored.float() * 0.5,
+            "z": (torch.rand(num_envs, movements, d_z, generator=generator) * 2 - 1).repeat_interleave(n, 1),
+        },
+        batch_size=[num_envs, steps],
+    )
+
+
+def agent_and_buffer(overrides: list[str], device: str, seed: int = 0):
+    cfg = composed(f"device={device}", *overrides)
+    torch.manual_seed(seed)
+    agent = build_agent(cfg, OBSERVATION, GOAL, ACTION)
+    agent.seed(seed)
+    buffer = build_buffer(cfg)
+    buffer.seed(seed + 3)
+    return cfg, agent, buffer
+
+
+def synchronize(device: str) -> None:
+    if device == "cuda":
+        torch.cuda.synchronize()
+
+
+def smoke(device: str, num_envs: int) -> dict:
+    """(a) A round of the training loop's storing and updating on `device`, for every agent family."""
+    results = {}
+    for name, overrides in {**SHAPES, "htd3": ["agent=htd3"], "standard": ["preset=standard"]}.items():
+        cfg, agent, buffer = agent_and_buffer([*overrides, "agent.critic_uses_per_item=1"], device)
+        counters = {"items": 0, "updates": 0}
+        learner = RoundUpdates(agent, buffer, counters, learning_start_items=0)
+        learner.store(episodes(num_envs, agent.n_actions, torch.Generator().manual_seed(0), cfg.agent.bottleneck))
+        learner.update(round_index=0)  # compiles nothing, allocates the optimiser states
+        syncs = None
+        if device == "cuda":
+            learner.store(episodes(num_envs, agent.n_actions, torch.Generator().manual_seed(1), cfg.agent.bottleneck))
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                torch.cuda.set_sync_debug_mode("warn")
+                try:
+                    learner.update(round_index=1)
+                finally:
+                    torch.cuda.set_sync_debug_mode("default")
+            syncs = sorted({str(w.message).splitlines()[0] for w in caught})
+        means = learner.means()
+        results[name] = {
+            "updates": counters["updates"],
+            "means": means,
+            "finite": all(math.isfinite(v) for v in means.values()),
+            "parameter_devices": sorted({str(p.device) for p in agent.policy.parameters()}),
+            "buffer_device": str(buffer.storage.device),
+            "host_syncs_in_update_loop": syncs,
+        }
+    return results
+
+
+def parameters(agent) -> dict[str, torch.Tensor]:
+    return {
+        f"{name}.{key}": value.detach().cpu()
+        for name in agent.MODULES
+        if isinstance(getattr(agent, name), torch.nn.Module)
+        for key, value in getattr(agent, name).state_dict().items()
+    }
+
+
+def equivalence(device: str, updates: int = 10) -> dict:
+    """(b) The same updates on the CPU and on `device`: largest |a - b| / max|a| over the parameter tensors."""
+    results = {}
+    for name, overrides in {**SHAPES, "htd3": ["agent=htd3"]}.items():
+        cfg, cpu_agent, _ = agent_and_buffer(overrides, "cpu")
+        _, other, _ = agent_and_buffer(overrides, device)
+        items = cpu_agent.make_items(
+            episodes(8, cpu_agent.n_actions, torch.Generator().manual_seed(0), cfg.agent.bottleneck)
+        )
+        batch_size = cfg.agent.batch_size
+        for step in range(updates):
+            rows = torch.arange(step * batch_size, (step + 1) * batch_size) % len(items)
+            cpu_agent.update(items[rows], train_actor=step % 2 == 1)
+            other.update(items[rows].to(device), train_actor=step % 2 == 1)
+        ours, theirs = parameters(cpu_agent), parameters(other)
+        relative = {k: ((ours[k] - theirs[k]).abs().max() / ours[k].abs().max().clamp_min(1e-30)).item() for k in ours}
+        worst = max(relative, key=relative.get)
+        results[name] = {"updates": updates, "max_relative_difference": relative[worst], "where": worst}
+    return results
+
+
+def compiled(agent) -> None:
+    """The losses (forward and backward) under torch.compile; the optimisers' steps stay eager."""
+    losses = agent.loss_module
+    for name in ("value_loss", "actor_loss", "value_loss_high", "actor_loss_high"):
+        if hasattr(losses, name):
+            setattr(losses, name, torch.compile(getattr(losses, name)))
+
+
+def graphed_update(agent, batch: TensorDict, train_actor: bool):
+    """One update (critic step, actor step, target update) captured as a CUDA graph on static batch tensors;
+    returns (replay, static batch). The optimisers must be capturable."""
+    static = batch.clone()
+    stream = torch.cuda.Stream()
+    stream.wait_stream(torch.cuda.current_stream())
+    with torch.cuda.stream(stream):
+        for _ in range(3):  # warm-up on a side stream, as CUDA graph capture requires
+            agent.update(static, train_actor)
+    torch.cuda.current_stream().wait_stream(stream)
+    graph = torch.cuda.CUDAGraph()
+    with torch.cuda.graph(graph):
+        agent.update(static, train_actor)
+    return graph.replay, static
+
+
+def capturable_adam(agent) -> None:
+    """torch.optim.Adam(capturable=True) in place of each optimiser: its step count lives on the device, so a graph
+    replays it. (KerasAdam's bias-corrected step size is a host number, which a captured graph would freeze.)"""
+    for name in agent.MODULES:
+        optimizer = getattr(agent, name)
+        if isinstance(optimizer, torch.optim.Optimizer):
+            lr = optimizer.param_groups[0]["lr"]
+            params = [p for group in optimizer.param_groups for p in group["params"]]
+            setattr(agent, name, torch.optim.Adam(params, lr=lr, capturable=True))
+
+
+def timed(step, device: str, count: int) -> float:
+    synchronize(device)
+    started = time.perf_counter()
+    for i in range(count):
+        step(i)
+    synchronize(device)
+    return count / (time.perf_counter() - started)
+
+
+def speed(device: str, modes: list[str], counts: tuple[int, int], k: int, deadline: float) -> dict:
+    """(c) updates/s per shape, precision and mode; the actor trains on every other update."""
+    warmup, count = counts
+    results = {}
+    for name, overrides in SHAPES.items():
+        for precision in PRECISIONS:
+            for mode in modes:
+                row = f"{name}/{precision}/{mode}"
+                if time.monotonic() > deadline:
+                    results[row] = {"skipped": "time budget spent"}
+                    continue
+                optimizer = ["agent.optimizer=torch_adam"] if mode == "cuda_graph" else []
+
+                def make(overrides=(*overrides, f"precision={precision}", *optimizer)):
+                    cfg, agent, buffer = agent_and_buffer(list(overrides), device)
+                    generator = torch.Generator().manual_seed(0)
+                    buffer.extend(agent.make_items(episodes(40, agent.n_actions, generator, cfg.agent.bottleneck)))
+                    return cfg, agent, buffer
+
+                try:
+                    cfg, agent, buffer = make()
+                    batch_size = cfg.agent.batch_size
+                    if mode == "cuda_graph":
+                        results[row] = graph_speed(make, batch_size, warmup, count)
+                        print(row, results[row], flush=True)
+                        continue
+                    if mode == "compile":
+                        compiled(agent)
+                    started = time.perf_counter()
+                    timed(lambda i: agent.update(buffer.sample(batch_size), i % 2 == 1), device, warmup)
+                    warm_seconds = time.perf_counter() - started
+                    rate = timed(lambda i: agent.update(buffer.sample(batch_size), i % 2 == 1), device, count)
+                    results[row] = {"updates_per_s": rate * k, "per_seed": rate, "warmup_s": warm_seconds}
+                except Exception as error:  # one mode failing must not hide the others
+                    results[row] = {"error": f"{type(error).__name__}: {str(error).splitlines()[0][:300]}"}
+                print(row, results[row], flush=True)
+    return results
+
+
+def graph_speed(make, batch_size: int, warmup: int, count: int) -> dict:
+    """Graphs of the critic-only and the critic+actor update, checked against the same updates taken eagerly by a
+    second agent built alike (the capture's warm-up updates included; a capture itself runs nothing) before they
+    are timed on batches sampled from the device buffer."""
+    started = time.perf_counter()
+    _, agent, buffer = make()
+    _, eager, _ = make()
+    capturable_adam(agent)
+    capturable_adam(eager)
+    replays = {}
+    for train_actor in (False, True):
+        batch = buffer.sample(batch_size)
+        replays[train_actor] = graphed_update(agent, batch, train_actor)
+        for _ in range(3):
+            eager.update(batch, train_actor)
+    for i in range(6):
+        batch = buffer.sample(batch_size)
+        replay, static = replays[i % 2 == 1]
+        static.update_(batch)
+        replay()
+        eager.update(batch, i % 2 == 1)
+    torch.cuda.synchronize()
+    ours, theirs = parameters(eager), parameters(agent)
+    difference = max(((ours[k] - theirs[k]).abs().max() / ours[k].abs().max().clamp_min(1e-30)).item() for k in ours)
+    capture_seconds = time.perf_counter() - started
+
+    def step(i: int) -> None:
+        replay, static = replays[i % 2 == 1]
+        static.update_(buffer.sample(batch_size))
+        replay()
+
+    timed(step, "cuda", warmup)
+    rate = timed(step, "cuda", count)
+    return {
+        "updates_per_s": rate,
+        "capture_and_check_s": capture_seconds,
+        "optimizer": "torch.optim.Adam(capturable=True)",
+        "max_relative_difference_to_eager_after_6_updates": difference,
+        "reproduces_eager": difference < 1e-4,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cpu", action="store_true", help="check the script on the CPU with small counts")
+    parser.add_argument("--k", type=int, default=1, help="seeds per process (only 1 exists yet)")
+    parser.add_argument("--out", default=os.environ.get("OUT", str(ROOT / "bench" / "results")))
+    parser.add_argument("--budget-s", type=float, default=420.0, help="skip speed rows once this many s have passed")
+    parser.add_argument("--modes", default=None, help="speed modes, comma-separated (eager, compile, cuda_graph)")
+    args = parser.parse_args()
+    if args.k != 1:
+        parser.error("--k: only 1 seed per process exists yet")
+    started = time.monotonic()
+    device = "cpu" if args.cpu else "cuda"
+    if device == "cuda" and not torch.cuda.is_available():
+        parser.error("no CUDA device here; --cpu checks the script on the CPU")
+    torch.set_num_threads(2 if args.cpu else 8)
+    report: dict = {
+        "device": torch.cuda.get_device_name() if device == "cuda" else "cpu",
+        "torch": torch.__version__,
+        "cuda": torch.version.cuda,
+        "k": args.k,
+        "matmul_fp32_precision": torch.get_float32_matmul_precision(),
+    }
+    import tensordict
+    import torchrl
+
+    report.update(tensordict=tensordict.__version__, torchrl=torchrl.__version__)
+    print(json.dumps(report), flush=True)
+    sections = {
+        "smoke": lambda: smoke(device, num_envs=4 if args.cpu else 40),
+        "equivalence": lambda: equivalence(device) if device == "cuda" else "needs CUDA",
+        "speed": lambda: speed(
+            device,
+            (args.modes or ("eager,compile" if args.cpu else "eager,compile,cuda_graph")).split(","),
+            (2, 4) if args.cpu else (30, 200),
+            args.k,
+            started + args.budget_s,
+        ),
+    }
+    for name, section in sections.items():
+        t0 = time.perf_counter()
+        try:
+            report[name] = section()
+        except Exception as error:  # report and go on: the next section may still work
+            report[name] = {"error": f"{type(error).__name__}: {str(error).splitlines()[0][:300]}"}
+        report[f"{name}_s"] = time.perf_counter() - t0
+        print(name, json.dumps(report[name])[:2000], flush=True)
+    report["seconds"] = time.monotonic() - started
+    report["imported_packages"] = sorted(
+        {m.split(".")[0] for m in sys.modules if not m.startswith("_")} - set(sys.stdlib_module_names)
+    )
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / ("gpu_check_cpu.json" if args.cpu else "gpu_check.json")).write_text(json.dumps(report, indent=1))
+    print(f"wrote {out}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

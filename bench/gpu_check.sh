@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The GPU check (bench/gpu_check.py): a device=cuda smoke of the update path, CPU-vs-CUDA equivalence of 10 updates,
+# and updates/s eager, compiled and as CUDA graphs; results in $OUT/gpu_check.json (bench/results/ without $OUT).
+# Under 8 minutes on an H100. Needs the wheels of bench/gpu_wheels.txt in .whl/ (bench/gpu_wheels.sh) where
+# tensordict, torchrl, omegaconf or hydra are missing; with the device tool:
+#   run(command="bash bench/gpu_check.sh", carry=[".whl"], timeout_s=540)
+#   bench/gpu_check.sh --cpu      checks the script here, on the CPU, with small counts
+# Other arguments go to bench/gpu_check.py (--k, --modes, --budget-s).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+PYTHON=${PYTHON:-python3}
+[ -x .venv/bin/python ] && [ "${1:-}" = "--cpu" ] && PYTHON=.venv/bin/python
+if ! "$PYTHON" -c "import tensordict, torchrl, hydra" 2>/dev/null; then
+    ls .whl/*.whl >/dev/null 2>&1 || { echo "no .whl/: run bench/gpu_wheels.sh first and carry .whl" >&2; exit 2; }
+    "$PYTHON" -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --upgrade --target /tmp/site .whl/*.whl || exit
+    export PYTHONPATH=/tmp/site
+fi
+export PYTHONUNBUFFERED=1 RL_LOGGING_LEVEL=WARNING
+OUT=${OUT:-bench/results}
+mkdir -p "$OUT"
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null | tee "$OUT/gpu_check_nvidia_smi.txt"
+timeout 470 "$PYTHON" bench/gpu_check.py --out "$OUT" "$@" 2>&1 | tee "$OUT/gpu_check.log"
