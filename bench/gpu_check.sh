@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The GPU check (bench/gpu_check.py): a device=cuda smoke of the update path, CPU-vs-CUDA equivalence of 10 updates,
 # and updates/s eager, compiled and as CUDA graphs; results in $OUT/gpu_check.json (bench/results/ without $OUT).
-# Under 8 minutes on an H100. Needs the wheels of bench/gpu_wheels.txt in .whl/ (bench/gpu_wheels.sh) where
-# tensordict, torchrl, omegaconf or hydra are missing; with the device tool:
-#   run(command="bash bench/gpu_check.sh", carry=[".whl"], timeout_s=540)
-#   bench/gpu_check.sh --cpu      checks the script here, on the CPU, with small counts
+# Under 8 minutes on an H100. Where tensordict, torchrl, omegaconf or hydra are missing (a GPU machine with torch
+# alone), it installs the wheels of bench/gpu_wheels.txt from .whl/ (bench/gpu_wheels.sh downloads them; .whl/ is
+# git-ignored, so copy it along with the repository). Give it at least 540 s: it stops itself at 470 s.
+#   bash bench/gpu_check.sh          on the GPU machine, from the repository root
+#   bash bench/gpu_check.sh --cpu    checks the script here, on the CPU, with small counts
 # Other arguments go to bench/gpu_check.py (--k, --modes, --budget-s).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -18,5 +19,7 @@ fi
 export PYTHONUNBUFFERED=1 RL_LOGGING_LEVEL=WARNING
 OUT=${OUT:-bench/results}
 mkdir -p "$OUT"
-nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null | tee "$OUT/gpu_check_nvidia_smi.txt"
+if command -v nvidia-smi >/dev/null; then
+    nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu_check_nvidia_smi.txt"
+fi
 timeout 470 "$PYTHON" bench/gpu_check.py --out "$OUT" "$@" 2>&1 | tee "$OUT/gpu_check.log"

@@ -6,8 +6,8 @@
 # directory (it keeps the standard library's platform API intact).
 #
 # TORCH picks the build target:
-#   cpu  (default) torch 2.13.0 from PyTorch's CPU wheel index: what every run uses until `device=cuda` exists
-#   cuda           torch 2.13.0 as PyPI ships it, the CUDA build (several GB), for GPU nodes once `device=cuda` exists
+#   cpu  (default) torch 2.13.0 from PyTorch's CPU wheel index: for CPU nodes
+#   cuda           torch 2.13.0 as PyPI ships it, the CUDA build (several GB), for GPU nodes (`device=auto` picks the GPU)
 # TORCH_INDEX_URL replaces the index of either target, and PIP_FIND_LINKS adds a directory of wheels (e.g. a
 # CPU torch wheel on local disk, mounted at build time) for machines that cannot reach PyTorch's index;
 # PIP_CERT is a CA bundle (mounted at build time) for networks whose proxy re-signs TLS.

@@ -2,7 +2,7 @@
 # the run's checkpoint when it is preempted or nears its time limit. Start the sweep on a login node, from
 # the repository root, on a filesystem the nodes share (the repository and its .venv at the same path on
 # every node, output_dir, the SQLite store): the jobs start in the repository root and log to an MLflow
-# server the sweep starts at tracking_host. Runs use the CPU (there is no device=cuda yet).
+# server the sweep starts at tracking_host. On GPU nodes: gpus_per_node 1 and device=auto (README, "Scaling out").
 name: slurm
 workers: 32                     # runs at once: the job array's %-limit (array_parallelism follows it)
 array_parallelism: ${.workers}  # sbatch --array=0-N%this: SLURM runs at most this many of the sweep's jobs at once
@@ -12,7 +12,7 @@ mem_gb: 8                       # sbatch --mem: a run needs about 1 GB (networks
 partition: null                 # sbatch --partition; null: the cluster's default partition (a CPU one: runs do not use GPUs)
 account: null                   # sbatch --account: the allocation the jobs are charged to; null: your default account
 qos: null                       # sbatch --qos; null: the account's default
-gpus_per_node: null             # sbatch --gpus-per-node; leave null until device=cuda exists, runs use the CPU
+gpus_per_node: null             # sbatch --gpus-per-node; null: CPU nodes; 1 with device=auto: the run takes its node's GPU
 constraint: null                # sbatch --constraint: node features, e.g. "intel&avx512"
 exclusive: false                # sbatch --exclusive: whole nodes per job (for timing runs)
 additional_parameters: {}       # any other sbatch option, e.g. +launcher.additional_parameters.mail_user=me@example.org; chdir is the repository root
