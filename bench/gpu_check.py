@@ -18,6 +18,7 @@ CUDA on the CPU with small counts, to check the script. Results: OUT/gpu_check.j
 from __future__ import annotations
 
 import argparse
+import collections
 import json
 import math
 import os
@@ -107,7 +108,8 @@ def smoke(device: str, num_envs: int) -> dict:
                     learner.update(round_index=1)
                 finally:
                     torch.cuda.set_sync_debug_mode("default")
-            syncs = sorted({str(w.message).splitlines()[0] for w in caught})
+            # where each synchronizing call was made (the Python line that called the operation)
+            syncs = dict(collections.Counter(f"{Path(w.filename).name}:{w.lineno}" for w in caught))
         means = learner.means()
         results[name] = {
             "updates": counters["updates"],
