@@ -306,7 +306,8 @@ def main() -> None:
     print(json.dumps(report), flush=True)
     sections = {
         "smoke": lambda: smoke(device, num_envs=4 if args.cpu else 40),
-        "equivalence": lambda: equivalence(device) if device == "cuda" else "needs CUDA",
+        # on the CPU: the CPU against itself, which checks the code path only
+        "equivalence": lambda: equivalence(device, updates=10 if device == "cuda" else 2),
         "speed": lambda: speed(
             device,
             (args.modes or ("eager,compile" if args.cpu else "eager,compile,cuda_graph")).split(","),
