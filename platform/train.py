@@ -69,6 +69,7 @@ class Agent(Protocol):
 
     n_actions: int
     batch_size: int
+    device: torch.device
     schedule: str
     update_every_steps: int
     random_warmup_steps: int
@@ -223,6 +224,8 @@ class RoundUpdates:
                 for key, value in agent.update(batch, agent.trains_actor(round_index, counters["updates"])).items():
                     self.losses.setdefault(key, []).append(value)
                 counters["updates"] += 1
+        if agent.device.type == "cuda":
+            torch.cuda.synchronize(agent.device)  # once per call, so that the seconds hold the device's work
         self.seconds += time.perf_counter() - started
 
     def means(self) -> dict[str, float]:
