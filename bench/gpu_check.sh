@@ -22,4 +22,6 @@ mkdir -p "$OUT"
 if command -v nvidia-smi >/dev/null; then
     nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu_check_nvidia_smi.txt"
 fi
-timeout 470 "$PYTHON" bench/gpu_check.py --out "$OUT" "$@" 2>&1 | tee "$OUT/gpu_check.log"
+log="$OUT/gpu_check.log"
+[ "${1:-}" = "--cpu" ] && log="$OUT/gpu_check_cpu.log"
+timeout 470 "$PYTHON" bench/gpu_check.py --out "$OUT" "$@" 2>&1 | tee "$log"
