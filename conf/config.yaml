@@ -30,6 +30,12 @@ seeds_per_process: 1
 # stacked: the K updates as one vmapped call (for a GPU; rounds differently from K separate runs, within float
 # tolerance); one_by_one: each learner updates itself, so each run is bitwise the run made alone (for CPU nodes).
 seed_updates: stacked
+# Where the networks, their targets and optimisers and the replay buffer live (the MuJoCo worlds stay on the CPU):
+# auto: cuda if torch sees a CUDA device, else cpu. Where a run ran, not what it is: not part of the run key.
+device: auto
+# fp32; bf16: the networks' forward passes under torch.autocast(bfloat16), parameters and optimiser states in fp32.
+# A different experiment (its own run key), off by default.
+precision: fp32
 progress: true      # tqdm progress bar
 output_dir: runs    # run directories (checkpoint, metrics.jsonl, config.yaml), one per run key
 tracking:

@@ -71,6 +71,7 @@ class Agent(Protocol):
 
     n_actions: int
     batch_size: int
+    device: torch.device
     schedule: str
     update_every_steps: int
     random_warmup_steps: int
@@ -82,7 +83,7 @@ class Agent(Protocol):
     def make_items(self, episode: TensorDict) -> TensorDict: ...
     def updates_due(self, items_collected: int, updates_done: int) -> int: ...
     def trains_actor(self, round_index: int, update_index: int) -> bool: ...
-    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, float]: ...
+    def update(self, batch: TensorDict, train_actor: bool) -> dict[str, torch.Tensor]: ...
     def state_dict(self) -> dict: ...
     def load_state_dict(self, state: dict) -> None: ...
 
@@ -220,15 +221,16 @@ class RoundUpdates:
     def __init__(self, agents: list, buffers: list, counters: dict, learning_start_items: int, stack=None):
         self.agents, self.buffers, self.counters = agents, buffers, counters
         self.learning_start_items, self.stack = learning_start_items, stack
-        self.losses: list[dict[str, list[float]]] = [{} for _ in agents]
+        # per run, on the agents' device, read once per round (`means`)
+        self.losses: list[dict[str, list[torch.Tensor]]] = [{} for _ in agents]
         self.seconds = 0.0
 
     def store(self, episodes: list[TensorDict]) -> None:
         """Episodes become replay items. Under `target.timing=insertion` (the thesis code) their critic targets are
         computed here, once, with the target networks of this moment; under `sample` each item keeps where its
-        target bootstraps, and the critic step recomputes it."""
+        target bootstraps, and the critic step recomputes it. Each episode goes to its agent's device in one copy."""
         for agent, buffer, episode in zip(self.agents, self.buffers, episodes):
-            items = agent.make_items(episode)
+            items = agent.make_items(episode.to(agent.device))
             buffer.extend(items)
         self.counters["items"] += items.batch_size[0]
 
@@ -254,7 +256,18 @@ class RoundUpdates:
                     for key, value in values.items():
                         losses.setdefault(key, []).append(value)
                 counters["updates"] += 1
+        if agent.device.type == "cuda":
+            torch.cuda.synchronize(agent.device)  # once per call, so that the seconds hold the device's work
         self.seconds += time.perf_counter() - started
+
+    def means(self) -> list[dict[str, float]]:
+        """Per run, each logged value's mean over the round's updates, read from the device in one transfer."""
+        logged = [value for losses in self.losses for values in losses.values() for value in values]
+        numbers = iter(torch.stack(logged).tolist() if logged else [])
+        return [
+            {key: sum(next(numbers) for _ in values) / len(values) for key, values in losses.items()}
+            for losses in self.losses
+        ]
 
 
 def stores_each_movement(agent) -> bool:
@@ -304,10 +317,10 @@ def train_round(envs: list, agents: list, learner: RoundUpdates, round_index: in
     return [
         {
             **{f"train/{k}": v for k, v in collection.items()},
-            **{f"train/{k}": sum(v) / len(v) for k, v in losses.items()},
+            **{f"train/{k}": v for k, v in means.items()},
             **speed,
         }
-        for (_, collection), losses in zip(collected, learner.losses)
+        for (_, collection), means in zip(collected, learner.means())
     ]
 
 

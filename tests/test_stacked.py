@@ -100,7 +100,7 @@ def test_stacked_learners_update_as_the_same_learners_one_by_one(overrides):
         for mine, theirs in zip(got, expected):
             assert mine.keys() == theirs.keys()
             for name in theirs:
-                assert mine[name] == pytest.approx(theirs[name], rel=RELATIVE, abs=1e-6), (update, name)
+                assert mine[name].item() == pytest.approx(theirs[name].item(), rel=RELATIVE, abs=1e-6), (update, name)
     stacked.write_back()
     for mine, theirs in zip(together, alone):
         ours, reference = dict(tensors(mine.state_dict())), dict(tensors(theirs.state_dict()))
@@ -142,7 +142,10 @@ def test_a_stack_built_from_restored_learners_continues_their_optimiser_states()
     batches = [b.sample(32) for b in buffers]
     continued = StackedLearners(restored).update([b.clone() for b in batches], train_actor=True)
     original = stacked.update(batches, train_actor=True)
-    assert continued == original  # the same stacked arithmetic from the same state: bitwise
+    # the same stacked arithmetic from the same state: bitwise
+    assert [{k: v.item() for k, v in m.items()} for m in continued] == [
+        {k: v.item() for k, v in m.items()} for m in original
+    ]
 
 
 def test_learners_of_different_configs_do_not_stack():

@@ -109,13 +109,14 @@ class StackedLearners:
                             for key, value in state.items()
                         }
 
-    def update(self, batches: list[TensorDict], train_actor: bool) -> list[dict[str, float]]:
+    def update(self, batches: list[TensorDict], train_actor: bool) -> list[dict[str, torch.Tensor]]:
         """One update of each learner on its own batch (`Learner.update`'s steps, all K at once); returns each
         learner's metrics."""
         batch = torch.stack([learner.loss_module.with_smoothing_noise(b) for learner, b in zip(self.learners, batches)])
         metrics = {}
         for step in self.template.steps(train_actor):
-            loss, metadata = self.losses[step.loss](self.params, batch)  # [K] losses
+            with self.template.autocast():
+                loss, metadata = self.losses[step.loss](self.params, batch)  # [K] losses
             optimize(self.optimizers[step.optimizer], loss.sum())  # the sum's gradient on slice k is loss k's
             metrics[step.metric] = loss.detach()
             if step.mean_q_metric:
@@ -123,9 +124,8 @@ class StackedLearners:
         if self.template.config.updates_targets(train_actor):
             with torch.no_grad():
                 torch._foreach_lerp_(self.lerp_targets, self.lerp_sources, self.lerp_weight)
-        values = {name: value.tolist() for name, value in metrics.items()}
-        return [
-            with_aliases({name: value[k] for name, value in values.items()}, self.template.METRIC_ALIASES)
+        return [  # on the device, as a learner's own update leaves them
+            with_aliases({name: value[k] for name, value in metrics.items()}, self.template.METRIC_ALIASES)
             for k in range(len(self.learners))
         ]
 

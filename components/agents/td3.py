@@ -43,8 +43,9 @@ class TD3Agent(Learner):
         exploration: BernoulliGaussianNoise,
         target_rule: CriticTarget,
         config: TD3Config,
+        precision: str = "fp32",
     ):
-        super().__init__(exploration, target_rule, config)
+        super().__init__(exploration, target_rule, config, networks["policy"], precision)
         self.policy: TanhPolicy = networks["policy"]
         check_policy_fits(self.policy, exploration)
         self.critic: TwinCritic = networks["critic"]
@@ -62,12 +63,22 @@ class TD3Agent(Learner):
         the target networks of this moment (the thesis code). With `timing=sample` each step keeps where its
         recursion bootstraps, and the target is recomputed at every update.
         """
-        return sequence_items(episode, self.n_actions, self.target_rule, self.gamma, self.loss_module.bootstrap_values)
+        with self.autocast():
+            return sequence_items(
+                episode, self.n_actions, self.target_rule, self.gamma, self.loss_module.bootstrap_values
+            )
 
 
 @register(
     "agent", "td3", "TD3 family of Chapter 6: default (n=1), AS (n>1), BN (small bottleneck, noise on z or actions)"
 )
-def make_td3(networks: dict, exploration: BernoulliGaussianNoise, target: CriticTarget, config: TD3Config) -> TD3Agent:
-    """The keys of conf/agent/td3.yaml (what each one is, and its thesis-code and TD3 values, are said there)."""
-    return TD3Agent(networks, exploration, target, config)
+def make_td3(
+    networks: dict,
+    exploration: BernoulliGaussianNoise,
+    target: CriticTarget,
+    config: TD3Config,
+    precision: str = "fp32",
+) -> TD3Agent:
+    """The keys of conf/agent/td3.yaml (what each one is, and its thesis-code and TD3 values, are said there);
+    `precision` is the run's (not an agent key)."""
+    return TD3Agent(networks, exploration, target, config, precision)
