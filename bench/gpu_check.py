@@ -11,8 +11,9 @@ dm_control or MLflow, so it runs on a machine that has only torch (bench/gpu_whe
       networks (conf/network/mlp.yaml: policy 200-200-z-200-200, critics 4 x 500), fp32 and bf16: eager, with the
       losses under torch.compile, and as one replayed CUDA graph per update where that reproduces eager updates.
 
-`--k` is the number of seeds trained in one process; only 1 exists yet. `--cpu` runs everything that does not need
-CUDA on the CPU with small counts, to check the script. Results: OUT/gpu_check.json (bench/gpu_check.sh).
+`--k` lists the numbers of seeds trained in one process (`seeds_per_process`: K learners stacked into one update,
+components/agents/stacked.py); the speed table has a row per K. `--cpu` runs everything that does not need CUDA on
+the CPU with small counts, to check the script. Results: OUT/gpu_check.json (bench/gpu_check.sh).
 """
 
 from __future__ import annotations
@@ -36,6 +37,8 @@ from platform.train import RoundUpdates  # noqa: E402
 import torch  # noqa: E402
 from hydra import compose, initialize_config_dir  # noqa: E402
 from tensordict import TensorDict  # noqa: E402
+
+from components.agents.stacked import StackedLearners  # noqa: E402
 
 # The thesis world's shapes (components/envs/arm_buttons/model.py, which needs MuJoCo): 7 joints, their positions,
 # velocities and forces plus the 4 switch states observed, a 4-switch goal, 150 control steps per episode.
@@ -95,12 +98,12 @@ def smoke(device: str, num_envs: int) -> dict:
     for name, overrides in {**SHAPES, "htd3": ["agent=htd3"], "standard": ["preset=standard"]}.items():
         cfg, agent, buffer = agent_and_buffer([*overrides, "agent.critic_uses_per_item=1"], device)
         counters = {"items": 0, "updates": 0}
-        learner = RoundUpdates(agent, buffer, counters, learning_start_items=0)
-        learner.store(episodes(num_envs, agent.n_actions, torch.Generator().manual_seed(0), cfg.agent.bottleneck))
+        learner = RoundUpdates([agent], [buffer], counters, learning_start_items=0)
+        learner.store([episodes(num_envs, agent.n_actions, torch.Generator().manual_seed(0), cfg.agent.bottleneck)])
         learner.update(round_index=0)  # compiles nothing, allocates the optimiser states
         syncs = None
         if device == "cuda":
-            learner.store(episodes(num_envs, agent.n_actions, torch.Generator().manual_seed(1), cfg.agent.bottleneck))
+            learner.store([episodes(num_envs, agent.n_actions, torch.Generator().manual_seed(1), cfg.agent.bottleneck)])
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
                 torch.cuda.set_sync_debug_mode("warn")
@@ -110,7 +113,7 @@ def smoke(device: str, num_envs: int) -> dict:
                     torch.cuda.set_sync_debug_mode("default")
             # where each synchronizing call was made (the Python line that called the operation)
             syncs = dict(collections.Counter(f"{Path(w.filename).name}:{w.lineno}" for w in caught))
-        means = learner.means()
+        (means,) = learner.means()
         results[name] = {
             "updates": counters["updates"],
             "means": means,
@@ -152,39 +155,52 @@ def equivalence(device: str, updates: int = 10) -> dict:
     return results
 
 
-def compiled(agent) -> None:
-    """The losses (forward and backward) under torch.compile; the optimisers' steps stay eager."""
-    losses = agent.loss_module
+def compiled(updater) -> None:
+    """The losses (forward and backward) under torch.compile, an agent's or a stack's vmapped ones; the optimisers'
+    steps stay eager."""
+    if isinstance(updater, StackedLearners):
+        updater.losses = {name: torch.compile(loss) for name, loss in updater.losses.items()}
+        return
+    losses = updater.loss_module
     for name in ("value_loss", "actor_loss", "value_loss_high", "actor_loss_high"):
         if hasattr(losses, name):
             setattr(losses, name, torch.compile(getattr(losses, name)))
 
 
-def graphed_update(agent, batch: TensorDict, train_actor: bool):
-    """One update (critic step, actor step, target update) captured as a CUDA graph on static batch tensors;
-    returns (replay, static batch). The optimisers must be capturable."""
-    static = batch.clone()
+def graphed_update(update, batches: list[TensorDict], train_actor: bool):
+    """One update of K learners (critic steps, actor steps, target updates) captured as a CUDA graph on static batch
+    tensors; returns (replay, static batches). The optimisers must be capturable."""
+    static = [batch.clone() for batch in batches]
     stream = torch.cuda.Stream()
     stream.wait_stream(torch.cuda.current_stream())
     with torch.cuda.stream(stream):
         for _ in range(3):  # warm-up on a side stream, as CUDA graph capture requires
-            agent.update(static, train_actor)
+            update(static, train_actor)
     torch.cuda.current_stream().wait_stream(stream)
     graph = torch.cuda.CUDAGraph()
     with torch.cuda.graph(graph):
-        agent.update(static, train_actor)
+        update(static, train_actor)
     return graph.replay, static
 
 
-def capturable_adam(agent) -> None:
-    """torch.optim.Adam(capturable=True) in place of each optimiser: its step count lives on the device, so a graph
-    replays it. (KerasAdam's bias-corrected step size is a host number, which a captured graph would freeze.)"""
-    for name in agent.MODULES:
-        optimizer = getattr(agent, name)
+def capturable_adam(updater) -> None:
+    """torch.optim.Adam(capturable=True) in place of each optimiser (an agent's, or a stack's over its stacked
+    tensors): its step count lives on the device, so a graph replays it. (KerasAdam's bias-corrected step size is a
+    host number, which a captured graph would freeze.)"""
+    optimizers = (
+        updater.optimizers
+        if isinstance(updater, StackedLearners)
+        else {name: getattr(updater, name) for name in updater.MODULES}
+    )
+    for name, optimizer in optimizers.items():
         if isinstance(optimizer, torch.optim.Optimizer):
             lr = optimizer.param_groups[0]["lr"]
             params = [p for group in optimizer.param_groups for p in group["params"]]
-            setattr(agent, name, torch.optim.Adam(params, lr=lr, capturable=True))
+            replacement = torch.optim.Adam(params, lr=lr, capturable=True)
+            if isinstance(updater, StackedLearners):
+                updater.optimizers[name] = replacement
+            else:
+                setattr(updater, name, replacement)
 
 
 def timed(step, device: str, count: int) -> float:
@@ -196,80 +212,107 @@ def timed(step, device: str, count: int) -> float:
     return count / (time.perf_counter() - started)
 
 
-def speed(device: str, modes: list[str], counts: tuple[int, int], k: int, deadline: float) -> dict:
-    """(c) updates/s per shape, precision and mode; the actor trains on every other update."""
+def learners(overrides: tuple[str, ...], device: str, k: int):
+    """K learners of one config (seeds 0 .. K-1) with a filled buffer each, and their update of K batches: the
+    agent's own for K = 1, the stacked one (`components.agents.stacked`, what `seeds_per_process=K` runs) above."""
+    built = []
+    for seed in range(k):
+        cfg, agent, buffer = agent_and_buffer(list(overrides), device, seed)
+        generator = torch.Generator().manual_seed(seed)
+        buffer.extend(agent.make_items(episodes(40, agent.n_actions, generator, cfg.agent.bottleneck)))
+        built.append((agent, buffer))
+    agents, buffers = [a for a, _ in built], [b for _, b in built]
+    if k == 1:
+        return cfg, agents, buffers, agents[0], lambda batches, train_actor: agents[0].update(batches[0], train_actor)
+    stack = StackedLearners(agents)
+    return cfg, agents, buffers, stack, stack.update
+
+
+def speed(device: str, modes: list[str], counts: tuple[int, int], ks: list[int], deadline: float) -> dict:
+    """(c) updates/s per shape, precision, mode and K (in total: K learners' updates per second, and per seed); the
+    actor trains on every other update."""
     warmup, count = counts
     results = {}
-    for name, overrides in SHAPES.items():
-        for precision in PRECISIONS:
-            for mode in modes:
-                row = f"{name}/{precision}/{mode}"
-                if time.monotonic() > deadline:
-                    results[row] = {"skipped": "time budget spent"}
-                    continue
-                optimizer = ["agent.optimizer=torch_adam"] if mode == "cuda_graph" else []
-
-                def make(overrides=(*overrides, f"precision={precision}", *optimizer)):
-                    cfg, agent, buffer = agent_and_buffer(list(overrides), device)
-                    generator = torch.Generator().manual_seed(0)
-                    buffer.extend(agent.make_items(episodes(40, agent.n_actions, generator, cfg.agent.bottleneck)))
-                    return cfg, agent, buffer
-
-                try:
-                    cfg, agent, buffer = make()
-                    batch_size = cfg.agent.batch_size
-                    if mode == "cuda_graph":
-                        results[row] = graph_speed(make, batch_size, warmup, count)
-                        print(row, results[row], flush=True)
+    # mode outermost: eager for every K first, then graphs, then the slow compilations, as the time budget allows
+    for mode in modes:
+        for name, overrides in SHAPES.items():
+            for precision in PRECISIONS:
+                for k in ks:
+                    row = f"{name}/{precision}/{mode}/k{k}"
+                    if time.monotonic() > deadline:
+                        results[row] = {"skipped": "time budget spent"}
                         continue
-                    if mode == "compile":
-                        compiled(agent)
-                    started = time.perf_counter()
-                    timed(lambda i: agent.update(buffer.sample(batch_size), i % 2 == 1), device, warmup)
-                    warm_seconds = time.perf_counter() - started
-                    rate = timed(lambda i: agent.update(buffer.sample(batch_size), i % 2 == 1), device, count)
-                    results[row] = {"updates_per_s": rate * k, "per_seed": rate, "warmup_s": warm_seconds}
-                except Exception as error:  # one mode failing must not hide the others
-                    results[row] = {"error": f"{type(error).__name__}: {str(error).splitlines()[0][:300]}"}
-                print(row, results[row], flush=True)
+                    optimizer = ["agent.optimizer=torch_adam"] if mode == "cuda_graph" else []
+                    config = (*overrides, f"precision={precision}", *optimizer)
+                    try:
+                        results[row] = timed_updates(config, device, mode, k, warmup, count)
+                    except Exception as error:  # one mode failing must not hide the others
+                        results[row] = {"error": f"{type(error).__name__}: {str(error).splitlines()[0][:300]}"}
+                    print(row, results[row], flush=True)
     return results
 
 
-def graph_speed(make, batch_size: int, warmup: int, count: int) -> dict:
-    """Graphs of the critic-only and the critic+actor update, checked against the same updates taken eagerly by a
-    second agent built alike (the capture's warm-up updates included; a capture itself runs nothing) before they
-    are timed on batches sampled from the device buffer."""
+def timed_updates(config: tuple[str, ...], device: str, mode: str, k: int, warmup: int, count: int) -> dict:
+    cfg, agents, buffers, updater, update = learners(config, device, k)
+    batch_size = cfg.agent.batch_size
+    if mode == "cuda_graph":
+        return graph_speed(lambda: learners(config, device, k), batch_size, warmup, count, k)
+    if mode == "compile":
+        compiled(updater)
+
+    def step(i: int) -> None:
+        update([buffer.sample(batch_size) for buffer in buffers], i % 2 == 1)
+
     started = time.perf_counter()
-    _, agent, buffer = make()
-    _, eager, _ = make()
-    capturable_adam(agent)
-    capturable_adam(eager)
+    timed(step, device, warmup)
+    warm_seconds = time.perf_counter() - started
+    rate = timed(step, device, count)
+    return {"updates_per_s": rate * k, "per_seed": rate, "warmup_s": warm_seconds}
+
+
+def graph_speed(make, batch_size: int, warmup: int, count: int, k: int) -> dict:
+    """Graphs of the critic-only and the critic+actor update of K learners, checked against the same updates taken
+    eagerly by a second set built alike (the capture's warm-up updates included; a capture itself runs nothing)
+    before they are timed on batches sampled from the device buffers."""
+    started = time.perf_counter()
+    _, agents, buffers, updater, update = make()
+    _, eager_agents, _, eager_updater, eager_update = make()
+    capturable_adam(updater)
+    capturable_adam(eager_updater)
     replays = {}
     for train_actor in (False, True):
-        batch = buffer.sample(batch_size)
-        replays[train_actor] = graphed_update(agent, batch, train_actor)
+        batches = [buffer.sample(batch_size) for buffer in buffers]
+        replays[train_actor] = graphed_update(update, batches, train_actor)
         for _ in range(3):
-            eager.update(batch, train_actor)
+            eager_update(batches, train_actor)
     for i in range(6):
-        batch = buffer.sample(batch_size)
+        batches = [buffer.sample(batch_size) for buffer in buffers]
         replay, static = replays[i % 2 == 1]
-        static.update_(batch)
+        for target, batch in zip(static, batches):
+            target.update_(batch)
         replay()
-        eager.update(batch, i % 2 == 1)
+        eager_update(batches, i % 2 == 1)
     torch.cuda.synchronize()
-    ours, theirs = parameters(eager), parameters(agent)
-    difference = max(((ours[k] - theirs[k]).abs().max() / ours[k].abs().max().clamp_min(1e-30)).item() for k in ours)
+    difference = 0.0
+    for eager, agent in zip(eager_agents, agents):
+        ours, theirs = parameters(eager), parameters(agent)
+        difference = max(
+            difference,
+            max(((ours[n] - theirs[n]).abs().max() / ours[n].abs().max().clamp_min(1e-30)).item() for n in ours),
+        )
     capture_seconds = time.perf_counter() - started
 
     def step(i: int) -> None:
         replay, static = replays[i % 2 == 1]
-        static.update_(buffer.sample(batch_size))
+        for target, buffer in zip(static, buffers):
+            target.update_(buffer.sample(batch_size))
         replay()
 
     timed(step, "cuda", warmup)
     rate = timed(step, "cuda", count)
     return {
-        "updates_per_s": rate,
+        "updates_per_s": rate * k,
+        "per_seed": rate,
         "capture_and_check_s": capture_seconds,
         "optimizer": "torch.optim.Adam(capturable=True)",
         "max_relative_difference_to_eager_after_6_updates": difference,
@@ -280,13 +323,12 @@ def graph_speed(make, batch_size: int, warmup: int, count: int) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cpu", action="store_true", help="check the script on the CPU with small counts")
-    parser.add_argument("--k", type=int, default=1, help="seeds per process (only 1 exists yet)")
+    parser.add_argument("--k", default="1,4,10,20", help="seeds per process (seeds_per_process), comma-separated")
     parser.add_argument("--out", default=os.environ.get("OUT", str(ROOT / "bench" / "results")))
     parser.add_argument("--budget-s", type=float, default=420.0, help="skip speed rows once this many s have passed")
     parser.add_argument("--modes", default=None, help="speed modes, comma-separated (eager, compile, cuda_graph)")
     args = parser.parse_args()
-    if args.k != 1:
-        parser.error("--k: only 1 seed per process exists yet")
+    ks = [int(k) for k in args.k.split(",")]
     started = time.monotonic()
     device = "cpu" if args.cpu else "cuda"
     if device == "cuda" and not torch.cuda.is_available():
@@ -296,7 +338,7 @@ def main() -> None:
         "device": torch.cuda.get_device_name() if device == "cuda" else "cpu",
         "torch": torch.__version__,
         "cuda": torch.version.cuda,
-        "k": args.k,
+        "k": ks,
         "matmul_fp32_precision": torch.get_float32_matmul_precision(),
     }
     import tensordict
@@ -310,9 +352,9 @@ def main() -> None:
         "equivalence": lambda: equivalence(device, updates=10 if device == "cuda" else 2),
         "speed": lambda: speed(
             device,
-            (args.modes or ("eager,compile" if args.cpu else "eager,compile,cuda_graph")).split(","),
+            (args.modes or ("eager,compile" if args.cpu else "eager,cuda_graph,compile")).split(","),
             (2, 4) if args.cpu else (30, 200),
-            args.k,
+            ks,
             started + args.budget_s,
         ),
     }
