@@ -158,6 +158,37 @@ def common_overrides(study: dict, episodes: int) -> list[str]:
     return [*study["common"], f"budget.episodes={episodes}", f"tracking.experiment={study['experiment']}"]
 
 
+SWEEP = ROOT / "sweeps" / "saturation_study.yaml"
+
+
+def sweep_file(rows: list[Row], episodes: int) -> str:
+    """The saturation study as a sweep (`python -m platform sweep=saturation_study launcher=slurm ...`): the same
+    runs, so the same run keys and directories, which `--table-only` then reads. Each row is a cell at its
+    p_explore; the common overrides are every row's base."""
+    common = [o for o in SATURATION["common"] if not o.startswith("budget=")]
+    sweep_rows = []
+    for row in rows:
+        p_explore = [o for o in row.overrides if o.startswith("exploration.p_explore=")]
+        base = [o for o in row.overrides if o not in p_explore]
+        sweep_rows.append(
+            {
+                "label": row.label,
+                "base": [*common, f"budget.episodes={episodes}", *base],
+                "param": "exploration.p_explore",
+                "values": [float(p_explore[0].split("=")[1]) if p_explore else 0.1],
+                "seeds": row.seeds,
+            }
+        )
+    body = {"name": SATURATION["experiment"], "kind": "grid", "budget": "local", "seeds": 16, "metric": "eval/success"}
+    header = (
+        "# How often the thesis's default TD3 saturates, and whether it recovers: bench/saturation_study.py's runs\n"
+        "# as a sweep, for a cluster (written by `bench/saturation_study.py --write-sweep`: edit the bench).\n"
+        "#   python -m platform sweep=saturation_study launcher=slurm seeds_per_process=8\n"
+        "#   .venv/bin/python bench/saturation_study.py --direction both --table-only   # the saturation table\n"
+    )
+    return header + yaml.safe_dump({**body, "rows": sweep_rows}, sort_keys=False, width=200)
+
+
 def seed_runs(row: Row, seeds: list[int], common: list[str]) -> list[tuple[int, list[dict] | None, bool]]:
     """(seed, evaluations or None if it cannot be composed here, finished) for each of the row's seeds."""
     out = []
@@ -308,7 +339,12 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=RESULTS)
     parser.add_argument("--dry-run", action="store_true")
     parser.add_argument("--table-only", action="store_true")
+    parser.add_argument("--write-sweep", action="store_true", help=f"write {SWEEP.relative_to(ROOT)} and stop")
     args = parser.parse_args()
+    if args.write_sweep:
+        SWEEP.write_text(sweep_file(saturation_rows("both"), SATURATION["episodes"]))
+        print(f"wrote {SWEEP}")
+        return
     os.chdir(ROOT)
     study = SATURATION if args.study == "saturation" else CURVES
     episodes = args.episodes or study["episodes"]

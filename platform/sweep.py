@@ -104,7 +104,7 @@ def expand(sweep: dict, overrides: list[str]) -> list[PlannedRun]:
                 validate(cfg)
             except ConfigError as error:
                 raise ConfigError(f"{error} (sweep row {row['label']!r}, {row['param']}={value})") from None
-            for seed in range(seeds):
+            for seed in range(sweep_level.get("seeds", row.get("seeds", seeds))):
                 seeded = cfg.copy()
                 with open_dict(seeded):
                     seeded.seed = seed

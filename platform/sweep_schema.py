@@ -60,6 +60,7 @@ GRID = Record(
                     "base": list_of(STRINGS, required=True),
                     "param": required(str),
                     "values": list_of(Field(SCALAR), required=True),
+                    "seeds": Field(int),  # this row's seeds, instead of the sweep's (a `seeds=` override sets all)
                     "comparable": Field(bool),  # false: shown in the table with a * and left out of the figures
                     "figure": Field(str),
                 }

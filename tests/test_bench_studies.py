@@ -98,3 +98,16 @@ def test_saturation_study_rows():
     assert len(both) <= 2 + 2 * len(saturation_study.DIFFERENCES) + 1 and both[-1].overrides == [
         "exploration.p_explore=1.0"
     ]
+
+
+def test_the_saturation_sweep_is_the_saturation_study():
+    """sweeps/saturation_study.yaml is what the bench writes, and it expands to the bench's runs: the same run keys,
+    so a cluster's sweep fills the directories that `--table-only` reads."""
+    from platform.sweep import expand, load_sweep
+
+    rows = saturation_study.saturation_rows("both")
+    written = saturation_study.sweep_file(rows, saturation_study.SATURATION["episodes"])
+    assert saturation_study.SWEEP.read_text() == written
+    common = saturation_study.common_overrides(saturation_study.SATURATION, saturation_study.SATURATION["episodes"])
+    expected = {study.planned([*common, *row.overrides, f"seed={seed}"])[0] for row in rows for seed in (0, 1)}
+    assert {run.key for run in expand(load_sweep("saturation_study"), ["seeds=2"])} == expected  # 2 seeds: seconds
