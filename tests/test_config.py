@@ -102,7 +102,7 @@ def test_the_chapter6_world_has_new_run_keys(composed):
 
 def test_demo_experiment_is_reference_td3_on_cartpole(composed):
     """experiment=demo is the run measured over seeds in bench/results/demo_reference: preset=reference (TD3 as in
-    Fujimoto et al. 2018 and SB3) on dm_control cartpole-balance, 400 episodes."""
+    Fujimoto et al. 2018 and SB3) on dm_control cartpole-balance, both networks at 3e-4, 800 episodes."""
     cfg = composed("experiment=demo")
     assert (cfg.preset, cfg.env.name, cfg.env.task, cfg.network.name, cfg.agent.schedule) == (
         "reference",
@@ -111,7 +111,9 @@ def test_demo_experiment_is_reference_td3_on_cartpole(composed):
         "plain",
         "interleaved",
     )
-    assert (cfg.budget.episodes, cfg.tracking.experiment) == (400, "demo")
+    assert (cfg.budget.episodes, cfg.network.policy_lr, cfg.network.critic_lr) == (800, 3e-4, 3e-4)
+    assert cfg.tracking.experiment == "demo"
+    assert run_key(OmegaConf.to_container(cfg, resolve=True), cfg.seed) == "60b6d09859f6caee"  # its seed 0, measured
 
 
 def test_the_first_demo_is_the_measured_thesis_agent_run(composed):
