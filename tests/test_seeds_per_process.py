@@ -214,14 +214,12 @@ def test_a_sweep_groups_each_cells_seeds_into_one_job():
 def test_a_grouped_sweep_finishes_every_run_once_and_a_rerun_skips_them(tmp_path, cli):
     from mlflow import MlflowClient
 
-    command = cli(
-        "sweep=smoke_grid", "seeds=2", "seeds_per_process=2", "budget.episodes=4", "launcher.workers=2", "threads=1"
-    )
+    # in-process (the launchers' worker processes pass a job's K config files to platform.worker as they are)
+    command = cli("sweep=smoke_grid", "seeds=2", "seeds_per_process=2", "budget.episodes=4", "threads=1")
     first = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     assert first.returncode == 0, first.stderr[-3000:]
     assert "6 runs, 0 finished, 6 to run" in first.stdout
-    launched = sorted((tmp_path / "runs" / "smoke_grid" / "_launch").glob("*.log"))
-    assert len(launched) == 3  # one worker process per cell, each training its cell's 2 seeds
+    assert first.stdout.count("MLflow run") == 6  # each run started once, two by two
     again = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     assert again.returncode == 0, again.stderr[-3000:]
     assert "6 runs, 6 finished, 0 to run" in again.stdout
@@ -230,3 +228,10 @@ def test_a_grouped_sweep_finishes_every_run_once_and_a_rerun_skips_them(tmp_path
     children = [r for r in client.search_runs([experiment.experiment_id]) if r.data.tags.get("kind") != "sweep"]
     assert len(children) == 6 and len({r.data.tags["run_key"] for r in children}) == 6
     assert all(r.info.status == "FINISHED" and r.data.tags["seeds_per_process"] == "2" for r in children)
+    by_cell: dict[str, list] = {}
+    for run in children:
+        by_cell.setdefault(run.data.tags["cells"], []).append(run)
+    assert sorted(len(runs) for runs in by_cell.values()) == [2, 2, 2]
+    for first_seed, second_seed in by_cell.values():  # trained together: each started before the other ended
+        assert first_seed.info.start_time < second_seed.info.end_time
+        assert second_seed.info.start_time < first_seed.info.end_time
