@@ -47,9 +47,9 @@ class StackedLearners:
             modules = [getattr(learner, name) for learner in learners]
             trainable = any(p.requires_grad for p in modules[0].parameters())
             stacks[name], own = stacked_tensors(modules, trainable)
-            for k, tensors in enumerate(own):
+            for tensors in own:  # a learner's tensor -> the stack that holds it, for its optimisers
                 for key, tensor in tensors.items(True, True):
-                    stacked_of[id(tensor)] = (stacks[name].get(key), k)
+                    stacked_of[id(tensor)] = stacks[name].get(key)
         self.params = TensorDict(stacks, batch_size=[len(learners)])
         self.optimizers = {
             step.optimizer: self._stacked_optimizer(step.optimizer, stacked_of)
@@ -85,7 +85,7 @@ class StackedLearners:
         """The learners' optimiser `name` as one over the stacked tensors, its state stacked from theirs."""
         own = [getattr(learner, name) for learner in self.learners]
         (group,) = own[0].param_groups
-        stacked = [stacked_of[id(p)][0] for p in group["params"]]
+        stacked = [stacked_of[id(p)] for p in group["params"]]
         optimizer = self.template.config.make_optimizer(stacked, group["lr"])
         for i, stacked_param in enumerate(stacked):
             states = [o.state[o.param_groups[0]["params"][i]] for o in own]
