@@ -54,7 +54,7 @@ Results: runs/<experiment>/<run key>/ and MLflow (mlflow.db; .venv/bin/mlflow ui
 
 @hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="config")
 def app(cfg: DictConfig) -> dict | None:
-    from platform.run import check_extension, run
+    from platform.run import check_extension
 
     try:
         validate(cfg)
@@ -66,15 +66,15 @@ def app(cfg: DictConfig) -> dict | None:
     from platform import tracking
     from platform.run import closing_lines, run_identity, run_lockstep, seed_configs
 
-    configs = seed_configs(cfg)  # seeds_per_process=K: seeds s .. s+K-1, trained together
+    configs = seed_configs(cfg)  # seeds_per_process=K: seeds s .. s+K-1, trained together (K = 1: this run)
     try:
-        summaries = run_lockstep(configs, [None] * len(configs)) if len(configs) > 1 else [run(cfg)]
+        summaries = run_lockstep(configs, [None] * len(configs))
     except ConfigError as error:  # found once the run directory is known, e.g. a checkpoint that does not load
         print(f"config error: {error}", file=sys.stderr)
         sys.exit(2)
+    uri = cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
     for seeded, summary in zip(configs, summaries):
         print(" ".join(f"{k}={v:.3f}" if isinstance(v, float) else f"{k}={v}" for k, v in summary.items()))
-        uri = cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
         print(closing_lines(seeded, summary, run_identity(seeded)[1], uri))
     return summaries[0]
 
