@@ -485,7 +485,8 @@ def train_lockstep(members: list[Member], resume: bool) -> list[dict[str, float]
         metrics = train_round(envs, agents, learner, round_index)
         counters["episodes"] += env.num_envs
         counters["round"] = round_index + 1
-        speed = [log_round(m.tracker, values, counters["episodes"]) for m, values in zip(members, metrics)][0]
+        speeds = [log_round(m.tracker, values, counters["episodes"]) for m, values in zip(members, metrics)]
+        speed = speeds[0]  # the progress bar shows the first run's
         progress.update(env.num_envs)
         show_progress(progress, evaluations[0], speed)
     progress.close()
