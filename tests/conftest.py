@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
@@ -86,3 +87,22 @@ def tracking_store(tmp_path_factory) -> str:
     from platform.tracking import default_tracking_uri
 
     return default_tracking_uri(tmp_path_factory.mktemp("store"))
+
+
+@pytest.fixture
+def one_thread():
+    """One torch intra-op thread for a test, as the platform's runs use (threads=1): on 2 shared cores, small
+    batches run faster on one thread than on two that wait for each other. A module opts in with
+    `pytestmark = pytest.mark.usefixtures("one_thread")`."""
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)
+
+
+def child_runs(client, experiment: str) -> list:
+    """A sweep's child runs in an MLflow store (every run of `experiment` but the sweep's parent)."""
+    found = client.get_experiment_by_name(experiment)
+    return [
+        r for r in client.search_runs([found.experiment_id], max_results=1000) if r.data.tags.get("kind") != "sweep"
+    ]

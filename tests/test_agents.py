@@ -20,6 +20,8 @@ from components.agents.htd3 import HTD3Agent
 from components.agents.td3 import TD3Agent
 from conftest import compose_config
 
+pytestmark = pytest.mark.usefixtures("one_thread")
+
 ROOT = Path(__file__).resolve().parents[1]
 OBS, GOAL, ACTION = 4, 1, 2  # tiny env dims; the networks keep the configured layer sizes
 # A smoke budget that still trains: one round of 2 episodes, evaluated before and after.
@@ -48,15 +50,6 @@ DEFAULT_AGENT_KEYS = (
 HTD3_LEVEL_KEYS = tuple(
     f"train/{name}_{level}" for name in ("critic_loss", "actor_loss", "mean_q") for level in ("high", "low")
 )
-
-
-@pytest.fixture(autouse=True, scope="module")
-def one_thread():
-    """Small batches: one intra-op thread is faster than two that wait for each other on a busy machine."""
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(threads)
 
 
 composed = compose_config

@@ -16,14 +16,7 @@ from components.encoders.synthetic import synthetic
 from components.encoders.training import adam, batch_loss, readout_error, train_and_read_out
 from conftest import ROOT
 
-
-@pytest.fixture(autouse=True)
-def one_thread():
-    """As the platform's runs do (threads=1): on 2 shared cores more threads only spin."""
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(threads)
+pytestmark = pytest.mark.usefixtures("one_thread")
 
 
 def test_views_have_zero_mean_unit_variance_and_share_x_m():

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import torch
 
-from conftest import ROOT, SMOKE
+from conftest import ROOT, SMOKE, child_runs
 
 pytestmark = pytest.mark.e2e
 
@@ -224,8 +224,7 @@ def test_a_grouped_sweep_finishes_every_run_once_and_a_rerun_skips_them(tmp_path
     assert again.returncode == 0, again.stderr[-3000:]
     assert "6 runs, 6 finished, 0 to run" in again.stdout
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
-    experiment = client.get_experiment_by_name("smoke_grid")
-    children = [r for r in client.search_runs([experiment.experiment_id]) if r.data.tags.get("kind") != "sweep"]
+    children = child_runs(client, "smoke_grid")
     assert len(children) == 6 and len({r.data.tags["run_key"] for r in children}) == 6
     assert all(r.info.status == "FINISHED" and r.data.tags["seeds_per_process"] == "2" for r in children)
     by_cell: dict[str, list] = {}

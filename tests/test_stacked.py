@@ -11,6 +11,8 @@ from tensordict import TensorDict
 from components.agents.stacked import StackedLearners
 from conftest import compose_config
 
+pytestmark = pytest.mark.usefixtures("one_thread")
+
 OBS, GOAL, ACTION = 6, 2, 3
 SEEDS = (0, 1)
 # relative tolerance of the stacked numbers: batched matmuls may sum in another order than single ones
@@ -23,14 +25,6 @@ CONFIGS = {
     "H-TD3, sample-time targets": ["preset=thesis", "agent=htd3", "target.timing=sample", "target.alpha=binary"],
     "keras Adam": ["preset=thesis", "agent.optimizer=keras_adam"],
 }
-
-
-@pytest.fixture(autouse=True)
-def one_thread():
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(threads)
 
 
 def learner(cfg, seed: int):

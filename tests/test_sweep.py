@@ -16,7 +16,7 @@ import pytest
 import torch
 from mlflow import MlflowClient
 
-from conftest import ROOT
+from conftest import ROOT, child_runs
 
 
 def test_htd3_grid_expands_to_every_cell_with_duplicates_merged():
@@ -64,7 +64,7 @@ def test_smoke_grid_runs_once_and_rerun_skips_finished(tmp_path, cli):
 
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
     experiment = client.get_experiment_by_name("smoke_grid")
-    children = [r for r in client.search_runs([experiment.experiment_id]) if r.data.tags.get("kind") != "sweep"]
+    children = child_runs(client, "smoke_grid")
     assert len(children) == 3 and len({r.data.tags["run_key"] for r in children}) == 3
     parent = [r for r in client.search_runs([experiment.experiment_id]) if r.data.tags.get("kind") == "sweep"]
     assert len(parent) == 1
@@ -163,13 +163,6 @@ def test_report_gives_each_finding_a_verdict_per_preset(tmp_path):
 # One button: an agent that has barely trained succeeds whenever its goal is "off", so scores are neither all 0
 # nor equal across cells (with 4 buttons, seconds of training score 0 everywhere, and a mix-up would go unseen).
 ONE_BUTTON = "++env.actuators=[{kind:button,position:[0.65,0.0,0.0]}]"
-
-
-def child_runs(client: MlflowClient, experiment: str) -> list:
-    found = client.get_experiment_by_name(experiment)
-    return [
-        r for r in client.search_runs([found.experiment_id], max_results=1000) if r.data.tags.get("kind") != "sweep"
-    ]
 
 
 def cells_of(run) -> list[tuple[str, str]]:
