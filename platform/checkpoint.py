@@ -5,6 +5,9 @@ intact, and a damaged latest (a truncated copy, a full disk) costs one evaluatio
 resuming falls back to the previous one with a one-line warning. When neither loads, `check_resumable` says so
 in one line before the run starts, and keeps copies of the damaged files outside the run directory, where
 `resume=false` (which removes the run directory) cannot delete them.
+
+A checkpoint records the device type it was written on. A run resumes on that type only: CPU and CUDA
+generators are different algorithms (Mersenne Twister, Philox), so the random streams cannot go on elsewhere.
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ def save_checkpoint(path: Path, agent, buffer, env, counters: dict) -> None:
         "buffer": buffer.state_dict(),
         "env_rng": env.rng_state(),
         "counters": counters,
+        "device": agent.device.type,
     }
     tmp = path.with_suffix(".tmp")
     torch.save(state, tmp)
@@ -57,22 +61,34 @@ def _load_error(path: Path) -> str | None:
     if not path.exists():
         return "absent"
     try:
-        torch.load(path, weights_only=False, mmap=True)["counters"]
+        torch.load(path, weights_only=False, mmap=True, map_location="cpu")["counters"]
     except Exception as error:  # a damaged file raises whatever its bytes trigger (EOFError, RuntimeError, ...)
         return f"{type(error).__name__}: {' '.join(str(error).split())[:200]}"
     return None
 
 
-def check_resumable(path: Path, run_key: str) -> None:
-    """Raise a one-line CheckpointError if neither `path` nor the previous checkpoint loads; copies of both
-    damaged files are kept in runs/<experiment>/_damaged/<run key>/ first. A missing latest is no error: the
-    run starts from scratch."""
+def written_device(path: Path) -> str:
+    """The device type a checkpoint was written on; the platform's checkpoints before this field are CPU ones."""
+    return torch.load(path, weights_only=False, mmap=True, map_location="cpu").get("device", "cpu")
+
+
+def check_resumable(path: Path, run_key: str, device: torch.device) -> None:
+    """Raise a one-line CheckpointError if neither `path` nor the previous checkpoint loads (copies of both
+    damaged files are kept in runs/<experiment>/_damaged/<run key>/ first), or if the one that loads was
+    written on another device type than `device`. A missing latest is no error: the run starts from scratch."""
     if not path.exists():
         return
     latest_error = _load_error(path)
     previous = previous_of(path)
     previous_error = _load_error(previous) if latest_error else None
     if latest_error is None or previous_error is None:
+        written_on = written_device(previous if latest_error else path)
+        if written_on != device.type:
+            raise CheckpointError(
+                f"resume: {path} was written by this run on {written_on}, and this process runs it on "
+                f"{device.type}; its random streams go on on {written_on} only: set device={written_on}, "
+                f"or resume=false to start over"
+            )
         return
     aside = path.parent.parent / DAMAGED_DIR / run_key
     aside.mkdir(parents=True, exist_ok=True)

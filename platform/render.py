@@ -53,7 +53,7 @@ def load_agent_state(run_dir: Path, checkpoint: str) -> dict:
             " (the run has not finished; checkpoint=latest films its last evaluation)" if checkpoint == "final" else ""
         )
         raise ConfigError(f"checkpoint: no {path}{hint}")
-    state = torch.load(path, weights_only=False)
+    state = torch.load(path, weights_only=False, map_location="cpu")  # a GPU run films on a machine without one
     return state["agent"] if checkpoint == "latest" else state
 
 
@@ -125,6 +125,7 @@ def film(
     cfg = cfg.copy()
     with open_dict(cfg):
         cfg.env.num_envs = episodes
+        cfg.device = "cpu"  # one greedy episode per world: nothing to gain on a GPU, and the login node has none
         if "num_threads" in cfg.env:
             cfg.env.num_threads = 1
     seed = cfg.seed if seed is None else seed
@@ -134,7 +135,7 @@ def film(
         try:
             env = build_env(cfg, seed=seed)
             agent = build_agent(cfg, env.obs_dim, env.goal_dim, env.action_dim)
-            agent.load_state_dict(agent_state)
+            agent.load_state_dict(agent_state, generators=False)  # greedy: draws nothing
             filmed = _episode(env, agent, size, max_steps)
             env.close()
         finally:

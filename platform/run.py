@@ -95,7 +95,7 @@ def _every_kth_evaluation_video(cfg: DictConfig, run_dir: Path, tracker: trackin
     def after_evaluation(episodes: int, evaluation: dict) -> bool:
         evaluations[0] += 1
         if every and cfg.tracking.video_episodes and evaluations[0] % every == 0:
-            state = torch.load(run_dir / CHECKPOINT, weights_only=False)["agent"]
+            state = torch.load(run_dir / CHECKPOINT, weights_only=False, map_location="cpu")["agent"]
             log_video(cfg, state, tracker, run_dir / "videos" / f"evaluation_{episodes:07d}.mp4", "videos")
         return bool(should_stop(episodes, evaluation)) if should_stop is not None else False
 
@@ -179,7 +179,12 @@ def finish_run(cfg: DictConfig, key: str, run_dir: Path, tracker: tracking.RunTr
     )
     tracker.log_artifact(run_dir / "final_agent.pt")
     if cfg.tracking.video_episodes:
-        log_video(cfg, torch.load(run_dir / "final_agent.pt", weights_only=False), tracker, run_dir / "evaluation.mp4")
+        log_video(
+            cfg,
+            torch.load(run_dir / "final_agent.pt", weights_only=False, map_location="cpu"),
+            tracker,
+            run_dir / "evaluation.mp4",
+        )
     history = tracker.metrics_history()
     summary = meaningful(summary, {k for record in history for k in record["metrics"]})
     summary.update(tracking.running_scores(history, summary["episodes"]))
@@ -207,7 +212,7 @@ def run_lockstep(cfgs: list[DictConfig], extra_tags: list[dict[str, str] | None]
             summaries[i] = json.loads((run_dir / FINISHED).read_text())
             continue
         if cfg.resume is not False:
-            check_resumable(run_dir / CHECKPOINT, key)
+            check_resumable(run_dir / CHECKPOINT, key, resolve_device(cfg.device))
         tags = dict(tags or {})
         if cfg.extend_from and not (run_dir / CHECKPOINT).exists():
             tags["extended_from"] = start_from_shorter_run(cfg, run_dir)

@@ -109,3 +109,17 @@ def test_when_neither_checkpoint_loads_one_error_line_and_the_files_are_kept(fin
     assert again.returncode == 0, again.stderr[-3000:]
     assert (aside / CHECKPOINT).read_bytes() == damaged  # starting over does not delete the damaged file
     assert records_without_timing(run_dir) == records_without_timing(root / "runs" / "test" / key)
+
+
+def test_a_checkpoint_written_on_another_device_type_is_one_error_line(finished, tmp_path):
+    root, key = finished
+    run_dir = interrupted_copy(finished, tmp_path)
+    assert torch.load(run_dir / CHECKPOINT, weights_only=False)["device"] == "cpu"
+    state = torch.load(run_dir / CHECKPOINT, weights_only=False)
+    state["device"] = "cuda"  # as a GPU node writes it: its generator states are Philox ones
+    torch.save(state, run_dir / CHECKPOINT)
+    refused = subprocess.run(cli(tmp_path), cwd=ROOT, capture_output=True, text=True)
+    assert refused.returncode == 2, refused.stderr[-3000:]
+    (line,) = refused.stderr.strip().splitlines()
+    assert line.startswith(f"config error: resume: {run_dir / CHECKPOINT} was written by this run on cuda"), line
+    assert "device=cuda" in line and "resume=false" in line

@@ -142,3 +142,18 @@ def test_render_command_writes_the_file_and_refuses_bad_input(arm_run, tmp_path)
             refused.stderr
         )
         assert refused.stderr.startswith(expected), refused.stderr
+
+
+def test_a_gpu_runs_agent_films_on_a_machine_without_one(arm_run):
+    """A run trained with device=cuda, filmed on a CPU node: its config names cuda and its generator states are
+    CUDA's (Philox: 16 bytes), which no CPU generator takes. Filming builds the agent on the CPU and restores
+    the networks only, so the film is the same as the CPU agent's."""
+    run_dir, cfg = arm_run
+    state = torch.load(run_dir / render.FINAL_AGENT)
+    on_gpu = {
+        key: torch.zeros(16, dtype=torch.uint8) if key.endswith("_generator") else value for key, value in state.items()
+    }
+    gpu_cfg = OmegaConf.merge(cfg, {"device": "cuda"})
+    filmed = render.film(gpu_cfg, on_gpu, episodes=1, size=SMALL, max_steps=2)
+    reference = render.film(cfg, state, episodes=1, size=SMALL, max_steps=2)
+    assert all(np.array_equal(a, b) for a, b in zip(filmed.frames, reference.frames)) and len(filmed.frames) == 3

@@ -298,10 +298,12 @@ class Checkpointed:
             **{name: g.get_state() for name, g in self._generators().items()},
         }
 
-    def load_state_dict(self, state: dict) -> None:
+    def load_state_dict(self, state: dict, generators: bool = True) -> None:
+        """`generators=False` restores the networks and optimisers only: a state written on another device
+        type, whose generators (CPU Mersenne Twister, CUDA Philox) do not fit these, still films."""
         for name in self.MODULES:
             getattr(self, name).load_state_dict(state[name])
-        for name, generator in self._generators().items():
+        for name, generator in self._generators().items() if generators else ():
             generator.set_state(state[name])
 
 
