@@ -7,6 +7,8 @@ dm_control or MLflow, so it runs on a machine that has only torch (bench/gpu_whe
       update loop counted (torch.cuda.set_sync_debug_mode);
   (b) equivalence: 10 updates of the same agent on the CPU and on CUDA from the same initial parameters on the same
       fixed batches (stored targets, so no random draws), the largest relative difference of any parameter tensor;
+  (b') resume: an agent's and its buffer's state saved and loaded on the device, then the same sampled updates
+      from both, bitwise (what a resumed CUDA run needs);
   (c) speed: updates/s (batch 256, the actor on every other update) for `default` and AS n = 5 with the thesis
       networks (conf/network/mlp.yaml: policy 200-200-z-200-200, critics 4 x 500), fp32 and bf16: eager, with the
       losses under torch.compile, and as one replayed CUDA graph per update where that reproduces eager updates.
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import io
 import json
 import math
 import os
@@ -152,6 +155,35 @@ def equivalence(device: str, updates: int = 10) -> dict:
         relative = {k: ((ours[k] - theirs[k]).abs().max() / ours[k].abs().max().clamp_min(1e-30)).item() for k in ours}
         worst = max(relative, key=relative.get)
         results[name] = {"updates": updates, "max_relative_difference": relative[worst], "where": worst}
+    return results
+
+
+def resume(device: str, updates: int = 4) -> dict:
+    """(b') A checkpoint's round trip on `device`: the agent's and the buffer's state through torch.save and
+    torch.load into fresh ones, then the same sampled updates on both; bitwise, as a resumed run must be."""
+    results = {}
+    for name, overrides in {**SHAPES, "htd3": ["agent=htd3"]}.items():
+        cfg, agent, buffer = agent_and_buffer(overrides, device)
+        buffer.extend(
+            agent.make_items(episodes(8, agent.n_actions, torch.Generator().manual_seed(0), cfg.agent.bottleneck))
+        )
+        for step in range(updates):
+            agent.update(buffer.sample(cfg.agent.batch_size), train_actor=step % 2 == 1)
+        saved = io.BytesIO()
+        torch.save({"agent": agent.state_dict(), "buffer": buffer.state_dict()}, saved)
+        saved.seek(0)
+        state = torch.load(saved, weights_only=False)
+        _, restored, restored_buffer = agent_and_buffer(overrides, device, seed=1)
+        restored.load_state_dict(state["agent"])
+        restored_buffer.load_state_dict(state["buffer"])
+        for step in range(updates):
+            agent.update(buffer.sample(cfg.agent.batch_size), train_actor=step % 2 == 1)
+            restored.update(restored_buffer.sample(cfg.agent.batch_size), train_actor=step % 2 == 1)
+        ours, theirs = parameters(agent), parameters(restored)
+        results[name] = {
+            "bitwise": all(torch.equal(ours[k], theirs[k]) for k in ours),
+            "buffer_device": str(restored_buffer.storage.device),
+        }
     return results
 
 
@@ -350,6 +382,7 @@ def main() -> None:
         "smoke": lambda: smoke(device, num_envs=4 if args.cpu else 40),
         # on the CPU: the CPU against itself, which checks the code path only
         "equivalence": lambda: equivalence(device, updates=10 if device == "cuda" else 2),
+        "resume": lambda: resume(device),
         "speed": lambda: speed(
             device,
             (args.modes or ("eager,compile" if args.cpu else "eager,cuda_graph,compile")).split(","),
