@@ -217,6 +217,36 @@ def test_determinism():
     assert not torch.equal(first[:10], episode(6, threads=2, steps=10))
 
 
+def test_worlds_of_several_learners_share_one_thread_pool_and_step_as_alone():
+    """seeds_per_process=K: K envs in one process step on one MuJoCo pool, one env after another, each as if
+    it were alone; closing one leaves the others stepping."""
+
+    def actions(seed, steps):
+        gen = torch.Generator().manual_seed(seed)
+        return [2 * torch.rand(4, 7, generator=gen) - 1 for _ in range(steps)]
+
+    def alone(seed, steps=40):
+        env = make_arm_buttons(num_envs=4, seed=seed, num_threads=2)
+        td, observations = env.reset(), []
+        for action in actions(seed, steps):
+            td = env.step(td.set("action", action))["next"]
+            observations.append(td["observation"])
+        env.close()
+        return torch.stack(observations)
+
+    envs = [make_arm_buttons(num_envs=4, seed=seed, num_threads=2) for seed in (3, 4)]
+    assert envs[0].worlds._rollout is envs[1].worlds._rollout
+    tds = [env.reset() for env in envs]
+    interleaved = [[], []]
+    for a, b in zip(actions(3, 40), actions(4, 40)):
+        for k, action in enumerate((a, b)):
+            tds[k] = envs[k].step(tds[k].set("action", action))["next"]
+            interleaved[k].append(tds[k]["observation"])
+    envs[0].close()
+    envs[1].step(tds[1].set("action", torch.zeros(4, 7)))
+    assert torch.equal(torch.stack(interleaved[0]), alone(3)) and torch.equal(torch.stack(interleaved[1]), alone(4))
+
+
 def test_set_seed_repeats_resets():
     env = make_arm_buttons(num_envs=4, seed=0)
     env.set_seed(9)

@@ -183,7 +183,6 @@ class ArmButtonsEnv(EnvBase):
         return self._renderer.render()
 
     def close(self, *, raise_if_closed: bool = True) -> None:
-        self.worlds.close()
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None

@@ -3,11 +3,16 @@
 One control step is one rollout of `substeps` physics steps per world. The rollout returns every substep's
 state, so the mechanical latches see each substep's switch positions: a press and release inside one control
 step counts. Sensor buttons (the Chapter 6 code's) are read once per control step, at its last substep.
+
+All the worlds of a process share one MuJoCo thread pool per thread count (`thread_pool`): the K learners of
+`seeds_per_process=K` step their worlds one learner after another, so K x 40 worlds run on `num_threads`
+threads, not on K x `num_threads`.
 """
 
 from __future__ import annotations
 
 import os
+import threading
 
 import mujoco
 import mujoco.rollout
@@ -22,6 +27,19 @@ def default_threads() -> int:
     return len(os.sched_getaffinity(0))
 
 
+_POOLS: dict[int, mujoco.rollout.Rollout] = {}
+_POOL_LOCK = threading.Lock()  # one rollout at a time on a pool, should two Python threads step worlds
+
+
+def thread_pool(threads: int) -> mujoco.rollout.Rollout:
+    """The process's rollout pool of `threads` threads (0: rollouts run on the calling thread), made on first
+    use and kept for the process's life."""
+    with _POOL_LOCK:
+        if threads not in _POOLS:
+            _POOLS[threads] = mujoco.rollout.Rollout(nthread=threads)
+        return _POOLS[threads]
+
+
 class BatchedWorlds:
     """Full physics state of N worlds as one array; `step` advances all of them with constant controls."""
 
@@ -32,7 +50,7 @@ class BatchedWorlds:
         self.substeps = substeps
         threads = max(1, min(num_threads or default_threads(), num_worlds))
         self._datas = [mujoco.MjData(model) for _ in range(threads)]
-        self._rollout = mujoco.rollout.Rollout(nthread=threads if threads > 1 else 0)
+        self._rollout = thread_pool(threads if threads > 1 else 0)
         self._spec = mujoco.mjtState.mjSTATE_FULLPHYSICS.value
         nstate = mujoco.mj_stateSize(model, self._spec)
         self._qpos = slice(1, 1 + model.nq)  # FULLPHYSICS state = [time, qpos, qvel, act, ...]
@@ -64,25 +82,21 @@ class BatchedWorlds:
     def step(self, ctrl: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Hold ctrl [N, nu] for one control step; return per-substep qpos [N, S, nq] and sensordata [N, S, ns]."""
         self._control[:] = ctrl[:, None, :]
-        self._rollout.rollout(
-            self._models,
-            self._datas,
-            self.state,
-            self._control,
-            control_spec=mujoco.mjtState.mjSTATE_CTRL.value,
-            skip_checks=True,
-            nstep=self.substeps,
-            state=self._states,
-            sensordata=self._sensors,
-        )
+        with _POOL_LOCK:
+            self._rollout.rollout(
+                self._models,
+                self._datas,
+                self.state,
+                self._control,
+                control_spec=mujoco.mjtState.mjSTATE_CTRL.value,
+                skip_checks=True,
+                nstep=self.substeps,
+                state=self._states,
+                sensordata=self._sensors,
+            )
         self.state[:] = self._states[:, -1]
         self.sensordata[:] = self._sensors[:, -1]
         return self._states[:, :, self._qpos], self._sensors
-
-    def close(self) -> None:
-        if self._rollout is not None:
-            self._rollout.close()
-            self._rollout = None
 
 
 class ProximityButtons:
