@@ -143,6 +143,8 @@ def saturation_rows(direction: str) -> list[Row]:
             if differs(["experiment=previous_defaults"], key, original)
         ]
     rows.append(Row("p_explore_1", "new default, p_explore 1.0", ["exploration.p_explore=1.0"]))
+    # bf16 (`precision`, its own run keys) beside the new default's seeds 0-3: does it learn as fp32 does here?
+    rows.append(Row("bf16", "new default, precision=bf16", ["precision=bf16"], seeds=4))
     return rows
 
 

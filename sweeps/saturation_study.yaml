@@ -408,3 +408,18 @@ rows:
   values:
   - 1.0
   seeds: 8
+- label: new default, precision=bf16
+  base:
+  - agent=td3
+  - target=ada_step
+  - env=arm_buttons
+  - env.num_threads=1
+  - budget.eval_every_rounds=2
+  - threads=1
+  - progress=false
+  - budget.episodes=2000
+  - precision=bf16
+  param: exploration.p_explore
+  values:
+  - 0.1
+  seeds: 4
