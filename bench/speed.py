@@ -47,11 +47,15 @@ def env_speed(num_envs: int, steps: int) -> float:
 
 
 def composed_agent(
-    n_actions: int, observation_dim: int = OBSERVATION, goal_dim: int = BUTTONS, action_dim: int = JOINTS
+    n_actions: int,
+    observation_dim: int = OBSERVATION,
+    goal_dim: int = BUTTONS,
+    action_dim: int = JOINTS,
+    overrides: tuple[str, ...] = (),
 ):
     """The thesis's default agent (n = 1) or AS (n > 1), built from the config as a run builds it."""
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("config", overrides=["agent=td3", f"agent.n={n_actions}"])
+        cfg = compose("config", overrides=["agent=td3", f"agent.n={n_actions}", *overrides])
     torch.manual_seed(0)
     agent = build_agent(cfg, observation_dim, goal_dim, action_dim)
     agent.seed(0)

@@ -1,10 +1,11 @@
 """K seeds in one process (`seeds_per_process=K`): updates/s of K stacked learners against the same K learners
 updated one after another, interleaved in one process, at the thesis's shapes (batch 256, critics 4 x 500, the
-mlp policy), for `default` and AS n = 5; env steps/s of K x 40 worlds collecting in lock-step; and the GEMM-bound
-limit of one update (its FLOPs from `torch.utils.flop_counter` over this CPU's measured fp32 GEMM rate at the
-critic's layer size). Run on demand:
+mlp policy), for `default` and AS n = 5, in fp32 and bf16 (`precision`); env steps/s of K x 40 worlds collecting
+in lock-step on the process's one MuJoCo pool against one pool per run (A/B interleaved); and the GEMM-bound limit
+of one update (its FLOPs from `torch.utils.flop_counter` over this CPU's measured GEMM rate, in that precision, at
+the critic's layer size). Run on demand:
 
-    .venv/bin/python bench/stacked_speed.py [--k 1,2,4,10] [--threads 1,2] [--pairs 3] [--out FILE]
+    .venv/bin/python bench/stacked_speed.py [--k 1,2,4,10] [--threads 1,2] [--precision fp32,bf16] [--pairs 3]
 
 Half the updates train the actor (the thesis's rate: every other round).
 """
@@ -22,21 +23,23 @@ sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: thi
 import platform  # noqa: E402
 from platform.train import run_lockstep_episodes  # noqa: E402
 
+import mujoco.rollout  # noqa: E402
 import torch  # noqa: E402
 from speed import BUTTONS, OBSERVATION, composed_agent, thesis_items  # noqa: E402
 from torch.utils.flop_counter import FlopCounterMode  # noqa: E402
 
 from components.agents.stacked import StackedLearners  # noqa: E402
+from components.envs.arm_buttons import physics  # noqa: E402
 from components.registry import get  # noqa: E402
 
 BATCH = 256
 SHAPES = {"default": 1, "AS n=5": 5}
 
 
-def learners(n_actions: int, k: int) -> list:
+def learners(n_actions: int, k: int, precision: str) -> list:
     agents = []
     for seed in range(k):
-        agent = composed_agent(n_actions)
+        agent = composed_agent(n_actions, overrides=(f"precision={precision}",))
         torch.manual_seed(seed)  # distinct numbers per learner; the shapes are what is measured
         for p in agent.policy.parameters():
             p.data.add_(torch.randn_like(p) * 1e-3)
@@ -71,9 +74,12 @@ def update_flops(n_actions: int) -> float:
     return total / 2
 
 
-def gemm_rate(repeats: int = 50) -> float:
-    """fp32 FLOP/s of this CPU's matmul at the critic's hidden layer: [256, 500] x [500, 500]."""
-    a, b = torch.randn(BATCH, 500), torch.randn(500, 500)
+DTYPES = {"fp32": torch.float32, "bf16": torch.bfloat16}
+
+
+def gemm_rate(precision: str, repeats: int = 50) -> float:
+    """FLOP/s of this CPU's matmul at the critic's hidden layer, [256, 500] x [500, 500], in `precision`."""
+    a, b = torch.randn(BATCH, 500, dtype=DTYPES[precision]), torch.randn(500, 500, dtype=DTYPES[precision])
     for _ in range(5):
         a @ b
     started = time.perf_counter()
@@ -82,25 +88,44 @@ def gemm_rate(repeats: int = 50) -> float:
     return 2 * BATCH * 500 * 500 * repeats / (time.perf_counter() - started)
 
 
-def collection_speed(k: int, threads: int, episodes: int = 2) -> float:
-    """Env steps/s in total of K runs' exploring episodes in lock-step (`run_lockstep_episodes`), K x 40 worlds,
-    each run's worlds stepped by its own MuJoCo rollout pool of `threads` threads."""
-    envs = [get("env", "arm_buttons").factory(num_envs=40, seed=seed, num_threads=threads) for seed in range(k)]
+def lockstep_runs(k: int, threads: int, pools: str) -> tuple[list, list]:
+    """K runs' envs (40 worlds each) and agents; `pools`: "shared", the process's one MuJoCo pool (what runs use),
+    or "one_per_run", a pool of `threads` threads for each run's worlds (the baseline, as before the pool was
+    shared)."""
+    make_pool = physics.thread_pool if pools == "shared" else (lambda n: mujoco.rollout.Rollout(nthread=n))
+    original, physics.thread_pool = physics.thread_pool, make_pool
+    try:
+        envs = [get("env", "arm_buttons").factory(num_envs=40, seed=seed, num_threads=threads) for seed in range(k)]
+    finally:
+        physics.thread_pool = original
     agents = [composed_agent(1, envs[0].obs_dim, envs[0].goal_dim, envs[0].action_dim) for _ in range(k)]
-    run_lockstep_episodes(envs, agents, explore=True)
-    started = time.perf_counter()
-    for _ in range(episodes):
+    return envs, agents
+
+
+def collection_speed(k: int, threads: int, pairs: int, episodes: int = 1) -> dict:
+    """Env steps/s in total of K runs' exploring episodes in lock-step (`run_lockstep_episodes`), K x 40 worlds,
+    on the shared pool and on one pool per run, A/B interleaved; the best of `pairs`."""
+    runs = {pools: lockstep_runs(k, threads, pools) for pools in ("shared", "one_per_run")}
+    seconds = {pools: [] for pools in runs}
+    for envs, agents in runs.values():  # warm-up
         run_lockstep_episodes(envs, agents, explore=True)
-    elapsed = time.perf_counter() - started
-    for env in envs:
-        env.close()
-    return k * 40 * envs[0].episode_steps * episodes / elapsed
+    for _ in range(pairs):
+        for pools, (envs, agents) in runs.items():
+            started = time.perf_counter()
+            for _ in range(episodes):
+                run_lockstep_episodes(envs, agents, explore=True)
+            seconds[pools].append(time.perf_counter() - started)
+    steps = k * 40 * runs["shared"][0][0].episode_steps * episodes
+    for envs, _ in runs.values():
+        for env in envs:
+            env.close()
+    return {pools: steps / min(times) for pools, times in seconds.items()} | {"seconds": seconds}
 
 
-def measure(n_actions: int, k: int, updates: int, pairs: int) -> dict:
+def measure(n_actions: int, k: int, precision: str, updates: int, pairs: int) -> dict:
     batches = [thesis_items(BATCH, n_actions) for _ in range(k)]
-    alone = learners(n_actions, k)
-    group = StackedLearners(learners(n_actions, k))
+    alone = learners(n_actions, k, precision)
+    group = StackedLearners(learners(n_actions, k, precision))
     one_by_one(alone, batches, 2), stacked(group, batches, 2)  # warm-up
     times = {"one_by_one": [], "stacked": []}
     for _ in range(pairs):  # A/B interleaved: both see the same machine load
@@ -120,6 +145,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--k", default="1,2,4,10")
     parser.add_argument("--threads", default="1,2")
+    parser.add_argument("--precision", default="fp32,bf16")
     parser.add_argument("--updates", type=int, default=20)
     parser.add_argument("--pairs", type=int, default=3)
     parser.add_argument("--out", type=Path, default=ROOT / "bench" / "results" / "stacked_speed.json")
@@ -134,29 +160,39 @@ def main() -> None:
         "goal": BUTTONS,
         "by_threads": {},
     }
+    ks = [int(k) for k in args.k.split(",")]
     for threads in [int(t) for t in args.threads.split(",")]:
         torch.set_num_threads(threads)
-        gemm = gemm_rate()
-        per_threads = {"gemm_flops_per_s": gemm, "shapes": {}}
-        for shape, n_actions in SHAPES.items():
-            flops = update_flops(n_actions)
-            rows = []
-            for k in [int(k) for k in args.k.split(",")]:
-                row = measure(n_actions, k, args.updates, args.pairs)
-                row["gemm_bound_updates_per_s_total"] = gemm / flops
-                row["fraction_of_gemm_bound"] = row["updates_per_s_total"]["stacked"] / (gemm / flops)
-                rows.append(row)
-                print(
-                    f"threads {threads} {shape} K={k}: stacked {row['updates_per_s_total']['stacked']:.1f} updates/s "
-                    f"in total, one by one {row['updates_per_s_total']['one_by_one']:.1f}; time ratio "
-                    f"{row['stacked_over_one_by_one_time']:.3f}; {row['fraction_of_gemm_bound']:.0%} of the GEMM bound",
-                    flush=True,
-                )
-            per_threads["shapes"][shape] = {"flops_per_update": flops, "rows": rows}
+        per_threads = {"gemm_flops_per_s": {}, "shapes": {}}
+        for precision in args.precision.split(","):
+            gemm = per_threads["gemm_flops_per_s"][precision] = gemm_rate(precision)
+            for shape, n_actions in SHAPES.items():
+                flops = update_flops(n_actions)
+                rows = []
+                for k in ks:
+                    row = measure(n_actions, k, precision, args.updates, args.pairs)
+                    row["gemm_bound_updates_per_s_total"] = gemm / flops
+                    row["fraction_of_gemm_bound"] = row["updates_per_s_total"]["stacked"] / (gemm / flops)
+                    rows.append(row)
+                    print(
+                        f"threads {threads} {shape} {precision} K={k}: stacked "
+                        f"{row['updates_per_s_total']['stacked']:.1f} updates/s in total, one by one "
+                        f"{row['updates_per_s_total']['one_by_one']:.1f}; time ratio "
+                        f"{row['stacked_over_one_by_one_time']:.3f}; {row['fraction_of_gemm_bound']:.0%} of the "
+                        "GEMM bound",
+                        flush=True,
+                    )
+                shape_rows = per_threads["shapes"].setdefault(shape, {"flops_per_update": flops, "by_precision": {}})
+                shape_rows["by_precision"][precision] = rows
         per_threads["env_steps_per_s_total"] = {}
-        for k in [int(k) for k in args.k.split(",")]:
-            per_threads["env_steps_per_s_total"][str(k)] = rate = collection_speed(k, threads)
-            print(f"threads {threads} K={k}: {rate:.0f} env steps/s in total over {k} x 40 worlds", flush=True)
+        for k in ks:
+            per_threads["env_steps_per_s_total"][str(k)] = rates = collection_speed(k, threads, args.pairs)
+            print(
+                f"threads {threads} K={k}: {rates['shared']:.0f} env steps/s in total over {k} x 40 worlds on the "
+                f"shared pool, {rates['one_per_run']:.0f} "
+                "on one pool per run",
+                flush=True,
+            )
         results["by_threads"][str(threads)] = per_threads
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=1))

@@ -55,9 +55,9 @@ def episode(seed: int, n: int, movements: int = 6, worlds: int = 3) -> TensorDic
     )
 
 
-def buffers_of(cfg, agents):
+def buffers_of(cfg, agents, seeds=SEEDS):
     buffers = []
-    for seed, agent in zip(SEEDS, agents):
+    for seed, agent in zip(seeds, agents):
         buffer = build_buffer(cfg)
         buffer.seed(seed + 3)
         buffer.extend(agent.make_items(episode(seed, agent.n_actions)))
@@ -104,6 +104,29 @@ def test_stacked_learners_update_as_the_same_learners_one_by_one(overrides):
             assert relative_gap(ours[path].float(), tensor.float()) <= RELATIVE, path
             # a checkpoint holds this learner's numbers only, not the whole stack behind its views
             assert ours[path].untyped_storage().nbytes() == tensor.untyped_storage().nbytes(), path
+
+
+@pytest.mark.parametrize("overrides", [["preset=thesis"], ["preset=thesis", "agent=as"]], ids=["default", "AS n=5"])
+def test_a_learners_numbers_do_not_depend_on_how_many_share_its_stack(overrides):
+    """Each slice of a batched matmul sums as every other slice does, so seeds 0 and 1 stacked with two more
+    learners take the same steps, bit for bit, as stacked alone: a sweep may group a cell's seeds in jobs of
+    any K >= 2 (a job of one is the run made alone)."""
+    cfg = compose_config(*overrides, "agent.batch_size=16")
+    seeds = {2: (0, 1), 4: (0, 1, 2, 3)}
+    learners = {k: [learner(cfg, seed) for seed in group] for k, group in seeds.items()}
+    buffers = {k: buffers_of(cfg, learners[k], group) for k, group in seeds.items()}
+    stacks = {k: StackedLearners(group) for k, group in learners.items()}
+    for update in range(6):
+        metrics = {k: stacks[k].update([b.sample(16) for b in buffers[k]], update % 2 == 1) for k in seeds}
+        for pair, quad in zip(metrics[2], metrics[4][:2]):
+            assert {name: value.item() for name, value in pair.items()} == {
+                name: value.item() for name, value in quad.items()
+            }, update
+    for stack in stacks.values():
+        stack.write_back()
+    for pair, quad in zip(learners[2], learners[4][:2]):
+        theirs = dict(tensors(quad.state_dict()))
+        assert all(torch.equal(tensor, theirs[path]) for path, tensor in tensors(pair.state_dict()))
 
 
 def test_each_learner_acts_with_its_own_slice_of_the_stack():
