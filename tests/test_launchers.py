@@ -291,7 +291,7 @@ def test_preempted_slurm_job_is_requeued_and_resumes_from_its_checkpoint(tmp_pat
         [
             *SLURM_RESOURCES,
             "budget=smoke",
-            "budget.episodes=12",
+            "budget.episodes=24",  # 5 rounds still to train when the signal comes, so it comes mid-run
             "budget.eval_every_rounds=1",
             "progress=false",
             "threads=1",
@@ -307,7 +307,7 @@ def test_preempted_slurm_job_is_requeued_and_resumes_from_its_checkpoint(tmp_pat
             target=lambda: codes.extend(launch([(key, cfg, {"row": "preempted"})], cfg.launcher, uri)), daemon=True
         )
         sweep.start()
-        wait_for_checkpoint_after_eval(run_dir, step=4)  # then rounds 2 and 3 of 3 are still to train
+        wait_for_checkpoint_after_eval(run_dir, step=4)  # then rounds 2 to 6 of 6 are still to train
         job_id = next((tmp_path / "runs" / "preemption" / "_submitit").glob("*_submission.sh")).name.split("_")[0]
         subprocess.run(["scancel", "--signal=USR2", job_id], env=slurm, check=True)
         sweep.join(timeout=600)
@@ -320,8 +320,9 @@ def test_preempted_slurm_job_is_requeued_and_resumes_from_its_checkpoint(tmp_pat
     runs = client.search_runs([client.get_experiment_by_name("preemption").experiment_id])
     assert len(runs) == 1 and runs[0].info.status == "FINISHED" and runs[0].data.tags["run_key"] == key
     records = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
-    assert [r["step"] for r in records if "eval/success" in r["metrics"]] == [0, 4, 8, 12]  # resumed, not restarted
-    assert sorted(m.step for m in client.get_metric_history(runs[0].info.run_id, "eval/success")) == [0, 4, 8, 12]
+    evaluations = list(range(0, 25, 4))
+    assert [r["step"] for r in records if "eval/success" in r["metrics"]] == evaluations  # resumed, not restarted
+    assert sorted(m.step for m in client.get_metric_history(runs[0].info.run_id, "eval/success")) == evaluations
 
 
 def wait_until(condition, what: str, timeout_s: float, poll_s: float = 2):
