@@ -12,6 +12,7 @@ from tensordict import TensorDict
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 
+import first_actor_steps  # noqa: E402
 import saturation_study  # noqa: E402
 import study  # noqa: E402
 import td3_bridge  # noqa: E402
@@ -110,3 +111,17 @@ def test_the_saturation_sweep_is_the_saturation_study():
     common = saturation_study.common_overrides(saturation_study.SATURATION, saturation_study.SATURATION["episodes"])
     expected = {study.planned([*common, *row.overrides, f"seed={seed}"])[0] for row in rows for seed in (0, 1)}
     assert {run.key for run in expand(load_sweep("saturation_study"), ["seeds=2"])} == expected  # 2 seeds: seconds
+
+
+def test_first_actor_steps_sees_the_actor_start_in_round_1(one_thread):
+    """The diagnostic runs the real training step: with the original code's schedule round 0 trains the critic
+    only, round 1 trains the actor on every update; each actor step's view is a share, a norm and a move."""
+    steps, rounds = first_actor_steps.run_seed(0, 2, ["env.num_envs=4", "buffer.capacity=2000"])
+    assert [r["actor_steps"] for r in rounds][0] == 0 and rounds[1]["actor_steps"] > 0
+    assert len(steps) == rounds[1]["actor_steps"] and {s["round"] for s in steps} == {1}
+    for step in steps:
+        assert 0.0 <= step["sign_agreement"] <= 1.0 and 0.0 <= step["dead_share_after"] <= 1.0
+        assert step["grad_norm"] > 0 and step["median_abs_pre_after"] > 0
+    # the step itself is the agent's: the pre-activations move, and mostly the way the critic pushes them
+    assert steps[-1]["median_abs_pre_after"] != steps[0]["median_abs_pre_before"]
+    assert sum(s["pre_move_along_push"] for s in steps) > 0
