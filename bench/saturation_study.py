@@ -145,6 +145,8 @@ def saturation_rows(direction: str) -> list[Row]:
     rows.append(Row("p_explore_1", "new default, p_explore 1.0", ["exploration.p_explore=1.0"]))
     # bf16 (`precision`, its own run keys) beside the new default's seeds 0-3: does it learn as fp32 does here?
     rows.append(Row("bf16", "new default, precision=bf16", ["precision=bf16"], seeds=4))
+    # Table 6.1's "low LR" default (policy LR 1e-4), the thesis's remedy for saturation (section 6.6)
+    rows.append(Row("low_lr", "new default, network=low_lr (policy LR 1e-4)", ["network=low_lr"], seeds=4))
     return rows
 
 

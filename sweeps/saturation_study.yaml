@@ -423,3 +423,18 @@ rows:
   values:
   - 0.1
   seeds: 4
+- label: new default, network=low_lr (policy LR 1e-4)
+  base:
+  - agent=td3
+  - target=ada_step
+  - env=arm_buttons
+  - env.num_threads=1
+  - budget.eval_every_rounds=2
+  - threads=1
+  - progress=false
+  - budget.episodes=2000
+  - network=low_lr
+  param: exploration.p_explore
+  values:
+  - 0.1
+  seeds: 4

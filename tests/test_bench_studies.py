@@ -96,8 +96,12 @@ def test_saturation_study_rows():
     assert not saturation_study.differs([], "agent.actor_first_round", "1")
     assert not saturation_study.differs(["experiment=previous_defaults"], "agent.actor_first_round", "0")
     both = saturation_study.saturation_rows("both")
-    assert len(both) <= 2 + 2 * len(saturation_study.DIFFERENCES) + 2
-    assert [(r.overrides, r.seeds) for r in both[-2:]] == [(["exploration.p_explore=1.0"], 8), (["precision=bf16"], 4)]
+    assert len(both) <= 2 + 2 * len(saturation_study.DIFFERENCES) + 3
+    assert [(r.overrides, r.seeds) for r in both[-3:]] == [
+        (["exploration.p_explore=1.0"], 8),
+        (["precision=bf16"], 4),
+        (["network=low_lr"], 4),
+    ]
 
 
 def test_the_saturation_sweep_is_the_saturation_study():
