@@ -31,7 +31,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 sys.path.insert(0, str(ROOT / "bench"))
-import platform  # noqa: E402, F401
 from platform.train import RoundUpdates, build_run, train_round  # noqa: E402
 
 import torch  # noqa: E402
