@@ -8,7 +8,8 @@ dm_control or MLflow, so it runs on a machine that has only torch (bench/gpu_whe
   (b) equivalence: 10 updates of the same agent on the CPU and on CUDA from the same initial parameters on the same
       fixed batches (stored targets, so no random draws), the largest relative difference of any parameter tensor;
   (b') resume: an agent's and its buffer's state saved and loaded on the device, then the same sampled updates
-      from both, bitwise (what a resumed CUDA run needs);
+      from both, bitwise (what a resumed CUDA run needs); stack_size: seeds 0 and 1 stacked with K = 2 and
+      K = 4 learners, bitwise the same or not;
   (c) speed: updates/s (batch 256, the actor on every other update) for `default` and AS n = 5 with the thesis
       networks (conf/network/mlp.yaml: policy 200-200-z-200-200, critics 4 x 500), fp32 and bf16: eager, with the
       losses under torch.compile, and as one replayed CUDA graph per update where that reproduces eager updates.
@@ -184,6 +185,30 @@ def resume(device: str, updates: int = 4) -> dict:
             "bitwise": all(torch.equal(ours[k], theirs[k]) for k in ours),
             "buffer_device": str(restored_buffer.storage.device),
         }
+    return results
+
+
+def stack_size(device: str, updates: int = 6) -> dict:
+    """(b'') Seeds 0 and 1 stacked with each other and with two more learners on `device`: whether their updates
+    are bitwise the same (on the CPU they are: every slice of a batched matmul sums alike), so that a sweep may
+    group a cell's seeds in jobs of any K >= 2."""
+    results = {}
+    for name, overrides in SHAPES.items():
+        runs = {k: learners(tuple(overrides), device, k) for k in (2, 4)}
+        equal = True
+        for step in range(updates):
+            metrics = {}
+            for k, (cfg, _, buffers, _, update) in runs.items():
+                metrics[k] = update([b.sample(cfg.agent.batch_size) for b in buffers], step % 2 == 1)
+            equal &= all(
+                torch.equal(two[key], four[key]) for two, four in zip(metrics[2], metrics[4][:2]) for key in two
+            )
+        for _, _, _, stack, _ in runs.values():
+            stack.write_back()
+        for two, four in zip(runs[2][1], runs[4][1][:2]):
+            ours, theirs = parameters(two), parameters(four)
+            equal &= all(torch.equal(ours[key], theirs[key]) for key in ours)
+        results[name] = {"updates": updates, "bitwise": bool(equal)}
     return results
 
 
@@ -383,6 +408,7 @@ def main() -> None:
         # on the CPU: the CPU against itself, which checks the code path only
         "equivalence": lambda: equivalence(device, updates=10 if device == "cuda" else 2),
         "resume": lambda: resume(device),
+        "stack_size": lambda: stack_size(device),
         "speed": lambda: speed(
             device,
             (args.modes or ("eager,compile" if args.cpu else "eager,cuda_graph,compile")).split(","),
