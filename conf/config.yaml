@@ -28,8 +28,9 @@ threads: 2          # torch intra-op threads; MuJoCo worlds use their own thread
 # not in the run key.
 seeds_per_process: 1
 # stacked: the K updates as one vmapped call (for a GPU; rounds differently from K separate runs, within float
-# tolerance); one_by_one: each learner updates itself, so each run is bitwise the run made alone (for CPU nodes).
-seed_updates: stacked
+# tolerance); one_by_one: each learner updates itself, so each run is bitwise the run made alone (for CPU nodes);
+# auto: stacked on a GPU, one_by_one on a CPU.
+seed_updates: auto
 # Where the networks, their targets and optimisers and the replay buffer live (the MuJoCo worlds stay on the CPU):
 # auto: cuda if torch sees a CUDA device, else cpu. Where a run ran, not what it is: not part of the run key.
 device: auto

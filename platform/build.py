@@ -131,6 +131,19 @@ def resolve_device(device: str):
     return torch.device(device)
 
 
+SEED_UPDATES = ("auto", "stacked", "one_by_one")
+
+
+def resolve_seed_updates(cfg: DictConfig) -> str:
+    """How K runs in one process update (`seed_updates`): `auto` stacks them on a GPU, where one update at the
+    thesis's sizes is too small to fill the device, and updates them one by one on a CPU, where stacking gained
+    at most 1.11x in fp32 and lost in bf16 (bench/results/stacked_speed.json), and each run is then bitwise the
+    run made alone."""
+    if cfg.seed_updates != "auto":
+        return cfg.seed_updates
+    return "stacked" if resolve_device(cfg.device).type == "cuda" else "one_by_one"
+
+
 def build_env(cfg: DictConfig, seed: int):
     return build("env", "env", cfg.env, seed=seed)
 
@@ -198,7 +211,7 @@ def validate(cfg: DictConfig) -> None:
     seeds_per_process = cfg.get("seeds_per_process", 1)
     if not isinstance(seeds_per_process, int) or isinstance(seeds_per_process, bool) or seeds_per_process < 1:
         raise ConfigError(f"seeds_per_process: expected a positive int, got {seeds_per_process!r}")
-    if cfg.get("seed_updates", "stacked") not in ("stacked", "one_by_one"):
-        raise ConfigError(f"seed_updates: {cfg.seed_updates!r} is not one of stacked, one_by_one")
+    if cfg.get("seed_updates", "auto") not in SEED_UPDATES:
+        raise ConfigError(f"seed_updates: {cfg.seed_updates!r} is not one of {', '.join(SEED_UPDATES)}")
     if seeds_per_process > 1 and cfg.get("extend_from"):
         raise ConfigError("extend_from: continues one run; with seeds_per_process > 1 run each seed's extension alone")

@@ -9,7 +9,7 @@ import signal
 import sys
 from pathlib import Path
 from platform import tracking
-from platform.build import ConfigError, resolve_device
+from platform.build import ConfigError, resolve_device, resolve_seed_updates
 from platform.checkpoint import CHECKPOINT, check_resumable
 from platform.train import Member, train_lockstep
 
@@ -153,7 +153,7 @@ def start_tracking(cfg: DictConfig, key: str, run_dir: Path, extra_tags: dict[st
             "threads": str(cfg.threads),
             "env_threads": str(cfg.env.get("num_threads")),
             "seeds_per_process": str(cfg.seeds_per_process),
-            "seed_updates": cfg.seed_updates,
+            "seed_updates": resolve_seed_updates(cfg),  # auto resolved: what the runs did
             "device": str(resolve_device(cfg.device)),  # where it ran; the run key leaves it out
             "precision": cfg.precision,
             **extra_tags,

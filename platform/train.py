@@ -15,7 +15,7 @@ import math
 import time
 from collections.abc import Callable
 from pathlib import Path
-from platform.build import ConfigError, build_agent, build_buffer, build_env
+from platform.build import ConfigError, build_agent, build_buffer, build_env, resolve_seed_updates
 from platform.checkpoint import CHECKPOINT, load_checkpoint, previous_of, save_checkpoint
 from platform.tracking import RunTracker
 from typing import Protocol, runtime_checkable
@@ -454,7 +454,7 @@ def train_lockstep(members: list[Member], resume: bool) -> list[dict[str, float]
     envs, agents, buffers = [m.env for m in members], [m.agent for m in members], [m.buffer for m in members]
     cfg, env, agent = members[0].cfg, envs[0], agents[0]
     rounds = math.ceil(cfg.budget.episodes / env.num_envs)
-    stack = StackedLearners(agents) if len(members) > 1 and cfg.seed_updates == "stacked" else None
+    stack = StackedLearners(agents) if len(members) > 1 and resolve_seed_updates(cfg) == "stacked" else None
     warmup_items = math.ceil(agent.random_warmup_steps / agent.n_actions) * env.num_envs  # the warm-up's movements
 
     progress = tqdm(

@@ -18,6 +18,8 @@ pytestmark = pytest.mark.e2e
 RUN = [*SMOKE, "threads=1", "tracking.video_episodes=0", "agent.actor_first_round=0", "tracking.experiment=k"]
 # Two rounds, evaluated after each: one round of updates.
 SHORT = ["budget.episodes=8", "budget.eval_every_rounds=1"]
+# the kill and go-back tests resume the stacked path (write_back before each checkpoint, a new stack after a resume)
+TOGETHER = ["seed=0", "seeds_per_process=2", "seed_updates=stacked"]
 # Stacked matmuls may round differently from single ones (about 1e-7 per update, tests/test_stacked.py); Adam moves
 # parameters with near-zero gradients by up to lr whatever the gradient's size, so after one round of updates the
 # stacked runs were within 5.3e-4 of the runs made alone (seed 1's evaluation return, the largest gap). The arm
@@ -81,7 +83,7 @@ def alone_and_together(tmp_path_factory) -> dict[str, Path]:
 def together_whole(tmp_path_factory) -> list[Path]:
     """Seeds 0 and 1 in one process at the smoke budget (6 rounds, checkpoints at rounds 0, 2, 4 and 6)."""
     store = tmp_path_factory.mktemp("whole")
-    out = subprocess.run([*command(store), "seed=0", "seeds_per_process=2"], cwd=ROOT, capture_output=True, text=True)
+    out = subprocess.run([*command(store), *TOGETHER], cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-3000:]
     return run_dirs(store)
 
@@ -139,7 +141,7 @@ def test_each_of_the_k_runs_is_an_mlflow_run_of_its_own(alone_and_together):
     assert sorted(r.data.tags["seed"] for r in runs) == ["0", "1"]
     assert all(r.info.status == "FINISHED" for r in runs)
     assert {r.data.tags["run_key"] for r in runs} == {d.name for d in run_dirs(store)}
-    assert all(r.data.tags["seeds_per_process"] == "2" for r in runs)
+    assert all(r.data.tags["seeds_per_process"] == "2" and r.data.tags["seed_updates"] == "stacked" for r in runs)
     assert all("eval/return" in r.data.metrics and "train/critic_loss" in r.data.metrics for r in runs)
 
 
@@ -147,7 +149,7 @@ def test_a_killed_process_of_k_runs_resumes_them_to_the_uninterrupted_result(tog
     uninterrupted = together_whole
     broken = tmp_path / "broken"
     process = subprocess.Popen(
-        [*command(broken), "seed=0", "seeds_per_process=2"],
+        [*command(broken), *TOGETHER],
         cwd=ROOT,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
@@ -162,9 +164,7 @@ def test_a_killed_process_of_k_runs_resumes_them_to_the_uninterrupted_result(tog
     assert process.poll() is None, "the process ended before it could be killed"
     os.killpg(process.pid, signal.SIGKILL)
     process.wait()
-    again = subprocess.run(
-        [*command(broken), "seed=0", "seeds_per_process=2"], cwd=ROOT, capture_output=True, text=True
-    )
+    again = subprocess.run([*command(broken), *TOGETHER], cwd=ROOT, capture_output=True, text=True)
     assert again.returncode == 0, again.stderr[-3000:]
     assert "resumed from" in again.stdout
     for resumed, whole in zip(run_dirs(broken), uninterrupted):
@@ -181,13 +181,22 @@ def test_one_of_the_k_runs_one_checkpoint_ahead_goes_back_to_the_others(together
             (copy / name).write_bytes((whole / name).read_bytes())
     # the second run loses its last checkpoint (round 6, the end): it is at round 4, the first one round ahead
     os.replace(behind / "checkpoint.previous.pt", behind / "checkpoint.pt")
-    again = subprocess.run(
-        [*command(tmp_path), "seed=0", "seeds_per_process=2"], cwd=ROOT, capture_output=True, text=True
-    )
+    again = subprocess.run([*command(tmp_path), *TOGETHER], cwd=ROOT, capture_output=True, text=True)
     assert again.returncode == 0, again.stderr[-3000:]
     assert "went back to" in again.stdout
     for resumed, whole in zip((ahead, behind), uninterrupted):
         assert records(resumed) == records(whole)
+
+
+def test_seed_updates_auto_is_one_by_one_on_a_cpu_and_stacked_on_a_gpu():
+    from platform.build import resolve_seed_updates
+
+    from conftest import compose_config
+
+    assert resolve_seed_updates(compose_config("device=cpu")) == "one_by_one"
+    assert resolve_seed_updates(compose_config("device=cpu", "seed_updates=stacked")) == "stacked"
+    if torch.cuda.is_available():
+        assert resolve_seed_updates(compose_config("device=cuda")) == "stacked"
 
 
 def test_seeds_per_process_must_be_a_positive_int(cli):
