@@ -56,20 +56,17 @@ def save_checkpoint(path: Path, agent, buffer, env, counters: dict) -> None:
     os.replace(tmp, path)
 
 
-def _load_error(path: Path) -> str | None:
-    """Why `path` does not load (one line), or None if it does; mmap reads only the archive's index."""
+def _load_error(path: Path) -> tuple[str | None, str]:
+    """Why `path` does not load (one line), or None if it does, and the device type it was written on (the
+    platform's checkpoints before that field are CPU ones); mmap reads only the archive's index."""
     if not path.exists():
-        return "absent"
+        return "absent", "cpu"
     try:
-        torch.load(path, weights_only=False, mmap=True, map_location="cpu")["counters"]
+        state = torch.load(path, weights_only=False, mmap=True, map_location="cpu")
+        state["counters"]
     except Exception as error:  # a damaged file raises whatever its bytes trigger (EOFError, RuntimeError, ...)
-        return f"{type(error).__name__}: {' '.join(str(error).split())[:200]}"
-    return None
-
-
-def written_device(path: Path) -> str:
-    """The device type a checkpoint was written on; the platform's checkpoints before this field are CPU ones."""
-    return torch.load(path, weights_only=False, mmap=True, map_location="cpu").get("device", "cpu")
+        return f"{type(error).__name__}: {' '.join(str(error).split())[:200]}", "cpu"
+    return None, state.get("device", "cpu")
 
 
 def check_resumable(path: Path, run_key: str, device: torch.device) -> None:
@@ -78,11 +75,12 @@ def check_resumable(path: Path, run_key: str, device: torch.device) -> None:
     written on another device type than `device`. A missing latest is no error: the run starts from scratch."""
     if not path.exists():
         return
-    latest_error = _load_error(path)
+    latest_error, written_on = _load_error(path)
     previous = previous_of(path)
-    previous_error = _load_error(previous) if latest_error else None
+    previous_error = None
+    if latest_error:
+        previous_error, written_on = _load_error(previous)
     if latest_error is None or previous_error is None:
-        written_on = written_device(previous if latest_error else path)
         if written_on != device.type:
             raise CheckpointError(
                 f"resume: {path} was written by this run on {written_on}, and this process runs it on "
