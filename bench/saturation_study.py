@@ -39,11 +39,10 @@ from study import (  # noqa: E402
     ROOT,
     SATURATED,
     Row,
-    evaluations,
     fraction,
-    is_finished,
     planned,
     resolved,
+    run_record,
     run_rows,
     saturated_since,
     saturation_metric,
@@ -68,12 +67,14 @@ SATURATION = {
         "progress=false",
     ],
     "checkpoints": (160, 400, 800, 2000),
+    "records": "runs",  # each run's evaluations, committed (study.run_record)
 }
 CURVES = {
     "experiment": "curves-20k-original",
     "episodes": 20000,
     "common": ["env=arm_buttons", "env.num_threads=1", "budget=local", "threads=1", "progress=false"],
     "block": 4000,
+    "records": "curve_runs",
 }
 
 # (key, original code's value, previous platform value); the facts file's "Details read from the original code".
@@ -193,19 +194,22 @@ def sweep_file(rows: list[Row], episodes: int) -> str:
     return header + yaml.safe_dump({**body, "rows": sweep_rows}, sort_keys=False, width=200)
 
 
-def seed_runs(row: Row, seeds: list[int], common: list[str]) -> list[tuple[int, list[dict] | None, bool]]:
-    """(seed, evaluations or None if it cannot be composed here, finished) for each of the row's seeds."""
+def seed_runs(
+    row: Row, seeds: list[int], common: list[str], records: Path
+) -> list[tuple[int, list[dict] | None, bool]]:
+    """(seed, evaluations or None if it cannot be composed here, finished) for each of the row's seeds, from its
+    run directory or its record."""
     out = []
     for seed in [s for s in seeds if s < row.seeds]:
         try:
-            _, run_dir = planned([*common, *row.overrides, f"seed={seed}"])
+            key, run_dir = planned([*common, *row.overrides, f"seed={seed}"])
         except Exception:
             return [(seed, None, False) for seed in seeds if seed < row.seeds]
-        out.append((seed, evaluations(run_dir), is_finished(run_dir)))
+        out.append((seed, *run_record(records, key, run_dir)))
     return out
 
 
-def saturation_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
+def saturation_table(rows: list[Row], seeds: list[int], episodes: int, records: Path) -> str:
     common = common_overrides(SATURATION, episodes)
     checkpoints = [c for c in SATURATION["checkpoints"] if c < episodes] + [episodes]
     head = " | ".join(f"sat. @{c}" for c in checkpoints)
@@ -218,7 +222,7 @@ def saturation_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
         "|---|---|" + "---|" * len(checkpoints) + "---|---|---|",
     ]
     for row in rows:
-        runs = seed_runs(row, seeds, common)
+        runs = seed_runs(row, seeds, common, records)
         if runs and runs[0][1] is None:
             summary.append(
                 f"| {row.label} | 0 | " + " | " * len(checkpoints) + " | | not composable in this checkout |"
@@ -260,7 +264,7 @@ def saturation_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
             "",
             "Built by `.venv/bin/python bench/saturation_study.py --table-only` on "
             f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
-            f"from the finished runs (MLflow experiment `{SATURATION['experiment']}`); "
+            f"from the finished runs (their run directories, else their records in `{records.name}/`); "
             f"run overrides `{' '.join(common)}`.",
             f"Saturated: more than {SATURATED:.0%} of the greedy action components saturated at that evaluation "
             "(metric column: dead_tanh_fraction = float32 tanh exactly +-1, saturated_actions = |a| >= 0.99). "
@@ -278,7 +282,7 @@ def saturation_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
     )
 
 
-def curves_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
+def curves_table(rows: list[Row], seeds: list[int], episodes: int, records: Path) -> str:
     common = common_overrides(CURVES, episodes)
     block = CURVES["block"]
     edges = list(range(0, episodes, block))
@@ -297,7 +301,7 @@ def curves_table(rows: list[Row], seeds: list[int], episodes: int) -> str:
         "|---|---|" + "---|" * len(edges) + "---|---|",
     ]
     for row in rows:
-        runs = seed_runs(row, seeds, common)
+        runs = seed_runs(row, seeds, common, records)
         if runs and runs[0][1] is None:
             lines.append(
                 f"| {row.label} | not composable in this checkout | "
@@ -362,14 +366,15 @@ def main() -> None:
             seeds,
             common_overrides(study, episodes),
             ROOT / "bench" / "logs" / f"{study['experiment']}.log",
+            args.out / study["records"],
             dry_run=args.dry_run,
         )
     args.out.mkdir(parents=True, exist_ok=True)
     if args.study == "saturation":
-        text = saturation_table(rows, seeds, episodes)
+        text = saturation_table(rows, seeds, episodes, args.out / study["records"])
         (args.out / "table.md").write_text(text)
     else:
-        text = curves_table(rows, seeds, episodes)
+        text = curves_table(rows, seeds, episodes, args.out / study["records"])
         (args.out / "curves_20k.md").write_text(text)
     print(text)
 

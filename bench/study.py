@@ -3,10 +3,17 @@
 Used by bench/td3_bridge.py and bench/saturation_study.py. A run is `python -m platform <overrides> seed=<k>`
 (resume=auto: a finished run key is skipped, an interrupted one resumes from its checkpoint); tables are built
 from the run directories' metrics.jsonl, whatever has finished, without running anything.
+
+Run directories (`runs/`) are not in git and do not survive a fresh clone; each run's evaluations are therefore
+also kept as a record in the study's results folder (`<results>/runs/<run key>.json`, committed with the table),
+rewritten from its run directory whenever this checkout has one. A table reads the record when the run directory
+is gone, so a study's table can be rebuilt on any clone and its finished runs are never run twice for it.
 """
 
 from __future__ import annotations
 
+import json
+import os
 import subprocess
 import sys
 import time
@@ -90,6 +97,29 @@ def evaluations(run_dir: Path) -> list[dict]:
     return [by_step[step] for step in sorted(by_step)]
 
 
+def run_record(records: Path, key: str, run_dir: Path) -> tuple[list[dict], bool]:
+    """A run's evaluations and whether it finished: from its run directory when this checkout has one (and then
+    its record `records/<key>.json` is rewritten, atomically), else from that record; ([], False) if neither."""
+    path = records / f"{key}.json"
+    if run_dir.exists():
+        evals, finished = evaluations(run_dir), is_finished(run_dir)
+        if evals:
+            records.mkdir(parents=True, exist_ok=True)
+            temporary = path.with_suffix(".json.tmp")
+            temporary.write_text(json.dumps({"run_key": key, "finished": finished, "evaluations": evals}) + "\n")
+            os.replace(temporary, path)
+        return evals, finished
+    if not path.exists():
+        return [], False
+    try:
+        record = json.loads(path.read_text())
+        if record["run_key"] != key:
+            raise ValueError(f"holds run key {record['run_key']}")
+        return record["evaluations"], bool(record["finished"])
+    except (ValueError, KeyError, TypeError) as error:
+        raise SystemExit(f"damaged run record {path}: {error}") from None
+
+
 def saturation_metric(evals: list[dict]) -> str | None:
     """The saturation measure a run has: the dead-tanh fraction, else the |a| >= 0.99 fraction."""
     for metric in SATURATION_METRICS:
@@ -121,10 +151,13 @@ def fraction(flags: list[bool | None]) -> str:
     return f"{sum(known)}/{len(known)}" if known else "-"
 
 
-def run_rows(rows: list[Row], seeds: list[int], common: list[str], log: Path, dry_run: bool = False) -> None:
-    """Every (row, seed) run not finished yet, one after another; unfinished ones resume from their checkpoints.
-    A row that does not compose in this checkout (an option not in it) is reported and skipped; the others run,
-    then the call fails naming the skipped rows."""
+def run_rows(
+    rows: list[Row], seeds: list[int], common: list[str], log: Path, records: Path, dry_run: bool = False
+) -> None:
+    """Every (row, seed) run not finished yet (by its run directory or its record under `records`), one after
+    another; unfinished ones resume from their checkpoints, and each finished one's record is written. A row that
+    does not compose in this checkout (an option not in it) is reported and skipped; the others run, then the call
+    fails naming the skipped rows."""
     skipped = []
     for row in rows:
         for seed in [s for s in seeds if s < row.seeds]:
@@ -135,13 +168,14 @@ def run_rows(rows: list[Row], seeds: list[int], common: list[str], log: Path, dr
                 print(f"{row.id}: not composable here, skipped: {str(error).splitlines()[0]}", flush=True)
                 skipped.append(row.id)
                 break
-            if is_finished(run_dir):
+            if run_record(records, key, run_dir)[1]:
                 print(f"{row.id} seed {seed}: finished ({key})", flush=True)
                 continue
             if dry_run:
                 print(f"{row.id} seed {seed}: would run {key}: python -m platform {' '.join(overrides)}", flush=True)
                 continue
             wall = run_cli(overrides, log)
+            run_record(records, key, run_dir)
             print(f"{row.id} seed {seed}: {key} done in {wall:.0f} s", flush=True)
     if skipped and not dry_run:
         raise SystemExit(f"rows not composable in this checkout: {', '.join(skipped)}")

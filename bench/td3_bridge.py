@@ -35,11 +35,10 @@ from study import (  # noqa: E402
     ROOT,
     SATURATED,
     Row,
-    evaluations,
     fraction,
-    is_finished,
     planned,
     resolved,
+    run_record,
     run_rows,
     saturation_metric,
     seeds_from,
@@ -249,7 +248,7 @@ def table(worlds: list[str], seeds: list[int]) -> str:
         "",
         "Built by `.venv/bin/python bench/td3_bridge.py --table-only` on "
         f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
-        "from the finished runs (MLflow experiment `td3-bridge`, run dirs `runs/td3-bridge/<run key>/`).",
+        "from the finished runs (run dirs `runs/td3-bridge/<run key>/`, else their records in `runs/` here).",
         f"Saturated: more than {SATURATED:.0%} of the greedy policy's action components saturated at that evaluation, "
         "measured by the metric column (dead_tanh_fraction: float32 tanh exactly +-1; saturated_actions: |a| >= 0.99).",
         f"Final: eval return (cartpole) or eval success (arm) at {EPISODES} episodes, mean over the seeds.",
@@ -272,13 +271,14 @@ def table(worlds: list[str], seeds: list[int]) -> str:
                 evals = []
                 for seed in seeds:
                     try:
-                        _, run_dir = planned([*world_overrides(world), *row.overrides, f"seed={seed}"])
+                        key, run_dir = planned([*world_overrides(world), *row.overrides, f"seed={seed}"])
                     except Exception as error:
                         evals = None
                         note = f"not composable here: {str(error).splitlines()[0][:80]}"
                         break
-                    if is_finished(run_dir):
-                        evals.append(evaluations(run_dir))
+                    seed_evals, finished = run_record(RESULTS / "runs", key, run_dir)
+                    if finished:
+                        evals.append(seed_evals)
             if evals is None:
                 lines.append(f"| {row.label} | 0 | | | | | | {note} |")
                 continue
@@ -322,6 +322,7 @@ def main() -> None:
                 args.seeds,
                 world_overrides(world),
                 ROOT / "bench" / "logs" / f"td3_bridge_{world}.log",
+                RESULTS / "runs",
                 dry_run=args.dry_run,
             )
             if any(r.id == "alone:sb3_rounds" for r in rows) and not args.dry_run:

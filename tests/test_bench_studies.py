@@ -76,6 +76,45 @@ def test_saturation_bookkeeping(tmp_path):
     assert study.seeds_from("0-2,5") == [0, 1, 2, 5]
 
 
+def test_a_run_record_outlives_its_run_directory(tmp_path):
+    """A table reads a run's record once its run directory is gone (a fresh clone), and run_rows does not run a
+    run whose record says it finished."""
+    from platform.run import FINISHED
+
+    run_dir, records = tmp_path / "runs" / "k1", tmp_path / "records"
+    run_dir.mkdir(parents=True)
+    (run_dir / "metrics.jsonl").write_text(
+        json.dumps({"step": 0, "metrics": {"eval/success": 0.25, "eval/dead_tanh_fraction": 1.0}}) + "\n"
+    )
+    assert study.run_record(records, "k1", run_dir) == (
+        [{"episodes": 0, "success": 0.25, "dead_tanh_fraction": 1.0}],
+        False,
+    )
+    (run_dir / FINISHED).write_text("{}")
+    evals, finished = study.run_record(records, "k1", run_dir)
+    assert finished and json.loads((records / "k1.json").read_text())["finished"] is True
+    for path in sorted(run_dir.iterdir()):
+        path.unlink()
+    run_dir.rmdir()
+    assert study.run_record(records, "k1", run_dir) == (evals, True)
+    assert study.run_record(records, "k2", tmp_path / "runs" / "k2") == ([], False)  # neither: not started
+
+    (records / "k2.json").write_text((records / "k1.json").read_text())  # a record filed under another key
+    with pytest.raises(SystemExit, match=r"damaged run record .*k2.json: holds run key k1"):
+        study.run_record(records, "k2", tmp_path / "runs" / "k2")
+    (records / "k2.json").write_text('{"run_key": "k2", "finished"')
+    with pytest.raises(SystemExit, match=r"damaged run record .*k2.json"):
+        study.run_record(records, "k2", tmp_path / "runs" / "k2")
+
+    # run_rows skips a run finished by its record alone (else it would start a CLI run and fail on the log path)
+    common = [*saturation_study.common_overrides(saturation_study.SATURATION, 40), "seed=0"]
+    key, planned_dir = study.planned(common)
+    assert not planned_dir.exists()
+    (records / f"{key}.json").write_text(json.dumps({"run_key": key, "finished": True, "evaluations": evals}))
+    row = study.Row("r", "r", [], seeds=1)
+    study.run_rows([row], [0], common[:-1], Path("/nonexistent/log"), records)
+
+
 def test_bridge_rows_compose_as_intended():
     # network=mlp defaults to glorot-uniform, so alone it is pinned to the reference's init; with the glorot row it
     # is not
