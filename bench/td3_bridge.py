@@ -4,6 +4,7 @@ difference at a time: which of the thesis's choices make TD3's policy saturate, 
     .venv/bin/python bench/td3_bridge.py [--world cartpole|arm|both] [--rows r1,r2] [--seeds 0-7]
         [--mode alone|cumulative|both] [--dry-run]      # run what has not finished (resumable)
     .venv/bin/python bench/td3_bridge.py --table-only     # bench/results/td3_bridge/table.md from what finished
+    python -m platform sweep=td3_bridge launcher=slurm    # the platform's runs on a cluster (--write-sweep)
 
 Each difference (ROWS) is switched alone on top of `preset=reference`, and cumulatively (every row up to it),
 8 seeds each, to 400 episodes, evaluated after every round of 40 episodes. Worlds: dm_control cartpole-balance
@@ -29,6 +30,8 @@ import os
 import sys
 import time
 from pathlib import Path
+
+import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from study import (  # noqa: E402
@@ -152,6 +155,37 @@ def configurations(mode: str, selected: list[str] | None) -> list[Row]:
 
 def world_overrides(world: str) -> list[str]:
     return [*COMMON, *WORLDS[world]["overrides"]]
+
+
+SWEEP = ROOT / "sweeps" / "td3_bridge.yaml"
+
+
+def sweep_file(worlds: list[str], seeds: int) -> str:
+    """The bridge's platform runs as a sweep (every row but SB3's, in both worlds): the same run keys and run
+    directories, which `--table-only` reads. A sweep row varies one parameter; here it is the budget, at the
+    bridge's one value."""
+    rows = []
+    for world in worlds:
+        base = [o for o in world_overrides(world) if not o.startswith(("budget.episodes=", "tracking.experiment="))]
+        for row in configurations("both", None):
+            if row.id != "alone:sb3_rounds":
+                rows.append(
+                    {
+                        "label": f"{world}: {row.label}",
+                        "base": [*base, *row.overrides],
+                        "param": "budget.episodes",
+                        "values": [EPISODES],
+                    }
+                )
+    body = {"name": EXPERIMENT, "kind": "grid", "budget": "local", "seeds": seeds, "metric": "eval/success"}
+    header = (
+        "# The bridge from preset=reference to the thesis's TD3: bench/td3_bridge.py's platform runs as a sweep,\n"
+        "# for a cluster (written by `bench/td3_bridge.py --write-sweep`: edit the bench). SB3's row is not a\n"
+        "# platform run: `bench/td3_bridge.py --rows sb3_rounds` runs it.\n"
+        "#   python -m platform sweep=td3_bridge launcher=slurm seeds_per_process=8\n"
+        "#   .venv/bin/python bench/td3_bridge.py --table-only   # the bridge table\n"
+    )
+    return header + yaml.safe_dump({**body, "rows": rows}, sort_keys=False, width=200)
 
 
 # ------------------------------------------------------------------------------------- SB3 on the rounds
@@ -308,7 +342,12 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=RESULTS, help="where table.md, the SB3 curves and the logs go")
     parser.add_argument("--dry-run", action="store_true", help="print the runs that would start")
     parser.add_argument("--table-only", action="store_true")
+    parser.add_argument("--write-sweep", action="store_true", help=f"write {SWEEP.relative_to(ROOT)} and stop")
     args = parser.parse_args()
+    if args.write_sweep:
+        SWEEP.write_text(sweep_file(list(WORLDS), 8))
+        print(f"wrote {SWEEP}")
+        return
     os.chdir(ROOT)
     worlds = list(WORLDS) if args.world == "both" else [args.world]
     COMMON[COMMON.index(f"budget.episodes={EPISODES}")] = f"budget.episodes={args.episodes}"

@@ -156,6 +156,21 @@ def test_the_saturation_sweep_is_the_saturation_study():
     assert {run.key for run in expand(load_sweep("saturation_study"), ["seeds=2"])} == expected  # 2 seeds: seconds
 
 
+def test_the_bridge_sweep_is_the_bridge():
+    """sweeps/td3_bridge.yaml is what the bench writes, and it expands to the bench's platform runs in both worlds
+    (every row but SB3's): the same run keys, so a cluster's sweep fills what `--table-only` reads."""
+    from platform.sweep import expand, load_sweep
+
+    assert td3_bridge.SWEEP.read_text() == td3_bridge.sweep_file(list(td3_bridge.WORLDS), 8)
+    expected = {
+        study.planned([*td3_bridge.world_overrides(world), *row.overrides, "seed=0"])[0]
+        for world in td3_bridge.WORLDS
+        for row in td3_bridge.configurations("both", None)
+        if row.id != "alone:sb3_rounds"
+    }
+    assert {run.key for run in expand(load_sweep("td3_bridge"), ["seeds=1"])} == expected
+
+
 def test_first_actor_steps_sees_the_actor_start_in_round_1(one_thread):
     """The diagnostic runs the real training step: with the original code's schedule round 0 trains the critic
     only, round 1 trains the actor on every update; each actor step's view is a share, a norm and a move."""
