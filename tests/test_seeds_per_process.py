@@ -22,9 +22,12 @@ SHORT = ["budget.episodes=8", "budget.eval_every_rounds=1"]
 TOGETHER = ["seed=0", "seeds_per_process=2", "seed_updates=stacked"]
 # Stacked matmuls may round differently from single ones (about 1e-7 per update, tests/test_stacked.py); Adam moves
 # parameters with near-zero gradients by up to lr whatever the gradient's size, so after one round of updates the
-# stacked runs were within 5.3e-4 of the runs made alone (seed 1's evaluation return, the largest gap). The arm
-# world's contacts amplify that: after the second round the gap was 3e-2 (a round's mean critic loss).
-STACKED_RELATIVE = 1e-3
+# stacked runs were within 5.3e-4 of the runs made alone on an Intel CPU with AVX-512 (seed 1's evaluation return,
+# the largest gap) and within 2.4e-3 on an AMD EPYC (seed 1's eval/median_abs_pre_tanh): the gap depends on the
+# CPU's kernels. The arm world's contacts amplify it: after the second round the gap was 3e-2 (a round's mean
+# critic loss) on the first, 9e-2 on the second (its mean Q). A stack that mixed the learners' data or parameters
+# would be off by far more than this bound.
+STACKED_RELATIVE = 1e-2
 
 
 def records(run_dir: Path) -> list[tuple[int, dict]]:

@@ -225,12 +225,17 @@ def test_an_agent_checkpoint_written_before_the_torchrl_modules_loads_and_contin
     agent = built(*saved["overrides"], seed=1)
     agent.load_state_dict(saved["agent"])
     items = TensorDict.from_dict(saved["items"])
-    assert agent.update(items, train_actor=True) == saved["next_update"]
+    # To float32 rounding, not bitwise: the fixture was written on an Intel CPU with AVX-512, and on an AMD EPYC the
+    # summed actor loss comes out 1 ulp apart (8e-8 relative), its parameters after the step 1.5e-8 apart.
+    update = {name: float(value) for name, value in agent.update(items, train_actor=True).items()}
+    assert update == pytest.approx(saved["next_update"], rel=1e-6, abs=0)
     for module, expected in (
         (agent.policy, saved["policy_after"]),
         (agent.policy_target, saved["policy_target_after"]),
     ):
-        assert all(torch.equal(value, expected[key]) for key, value in module.state_dict().items())
+        state = module.state_dict()
+        assert state.keys() == expected.keys()
+        assert all(torch.allclose(value, expected[key], rtol=1e-6, atol=1e-7) for key, value in state.items())
 
 
 def test_the_exploring_policy_collects_with_torchrls_collector():
