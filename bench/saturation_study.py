@@ -163,14 +163,34 @@ def common_overrides(study: dict, episodes: int) -> list[str]:
     return [*study["common"], f"budget.episodes={episodes}", f"tracking.experiment={study['experiment']}"]
 
 
-SWEEP = ROOT / "sweeps" / "saturation_study.yaml"
+SWEEPS = {
+    "saturation": ROOT / "sweeps" / "saturation_study.yaml",
+    "curves": ROOT / "sweeps" / "curves_20k_original.yaml",
+}
+SWEEP_USE = {
+    "saturation": (
+        "# How often the thesis's default TD3 saturates, and whether it recovers: bench/saturation_study.py's\n"
+        "# runs as a sweep, for a cluster (written by `bench/saturation_study.py --write-sweep`: edit the bench).\n"
+        "#   python -m platform sweep=saturation_study launcher=slurm seeds_per_process=8\n"
+        "#   .venv/bin/python bench/saturation_study.py --direction both --table-only   # the saturation table\n"
+    ),
+    "curves": (
+        "# Learning curves to 20000 episodes in the original code's world: `bench/saturation_study.py --study\n"
+        "# curves` as a sweep, for a cluster whose run directories outlive a job (written by\n"
+        "# `bench/saturation_study.py --write-sweep`: edit the bench). Each run is hours on one core; a requeued\n"
+        "# job resumes it (resume=auto).\n"
+        "#   python -m platform sweep=curves_20k_original launcher=slurm\n"
+        "#   .venv/bin/python bench/saturation_study.py --study curves --table-only   # the curves table\n"
+    ),
+}
 
 
-def sweep_file(rows: list[Row], episodes: int) -> str:
-    """The saturation study as a sweep (`python -m platform sweep=saturation_study launcher=slurm ...`): the same
-    runs, so the same run keys and directories, which `--table-only` then reads. Each row is a cell at its
-    p_explore; the common overrides are every row's base."""
-    common = [o for o in SATURATION["common"] if not o.startswith("budget=")]
+def sweep_file(study: str) -> str:
+    """A study as a sweep (`python -m platform sweep=<name> launcher=slurm ...`): the same runs, so the same run
+    keys and directories, which `--table-only` then reads. Each row is a cell at its p_explore; the study's
+    common overrides are every row's base."""
+    config, rows = (SATURATION, saturation_rows("both")) if study == "saturation" else (CURVES, curve_rows())
+    common = [o for o in config["common"] if not o.startswith("budget=")]
     sweep_rows = []
     for row in rows:
         p_explore = [o for o in row.overrides if o.startswith("exploration.p_explore=")]
@@ -178,20 +198,15 @@ def sweep_file(rows: list[Row], episodes: int) -> str:
         sweep_rows.append(
             {
                 "label": row.label,
-                "base": [*common, f"budget.episodes={episodes}", *base],
+                "base": [*common, f"budget.episodes={config['episodes']}", *base],
                 "param": "exploration.p_explore",
                 "values": [float(p_explore[0].split("=")[1]) if p_explore else 0.1],
                 "seeds": row.seeds,
             }
         )
-    body = {"name": SATURATION["experiment"], "kind": "grid", "budget": "local", "seeds": 16, "metric": "eval/success"}
-    header = (
-        "# How often the thesis's default TD3 saturates, and whether it recovers: bench/saturation_study.py's runs\n"
-        "# as a sweep, for a cluster (written by `bench/saturation_study.py --write-sweep`: edit the bench).\n"
-        "#   python -m platform sweep=saturation_study launcher=slurm seeds_per_process=8\n"
-        "#   .venv/bin/python bench/saturation_study.py --direction both --table-only   # the saturation table\n"
-    )
-    return header + yaml.safe_dump({**body, "rows": sweep_rows}, sort_keys=False, width=200)
+    seeds = max(row.seeds for row in rows)
+    body = {"name": config["experiment"], "kind": "grid", "budget": "local", "seeds": seeds, "metric": "eval/success"}
+    return SWEEP_USE[study] + yaml.safe_dump({**body, "rows": sweep_rows}, sort_keys=False, width=200)
 
 
 def seed_runs(
@@ -347,11 +362,12 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=RESULTS)
     parser.add_argument("--dry-run", action="store_true")
     parser.add_argument("--table-only", action="store_true")
-    parser.add_argument("--write-sweep", action="store_true", help=f"write {SWEEP.relative_to(ROOT)} and stop")
+    parser.add_argument("--write-sweep", action="store_true", help="write both studies' sweeps/*.yaml and stop")
     args = parser.parse_args()
     if args.write_sweep:
-        SWEEP.write_text(sweep_file(saturation_rows("both"), SATURATION["episodes"]))
-        print(f"wrote {SWEEP}")
+        for name, path in SWEEPS.items():
+            path.write_text(sweep_file(name))
+            print(f"wrote {path}")
         return
     os.chdir(ROOT)
     study = SATURATION if args.study == "saturation" else CURVES

@@ -1,5 +1,5 @@
-# How often the thesis's default TD3 saturates, and whether it recovers: bench/saturation_study.py's runs
-# as a sweep, for a cluster (written by `bench/saturation_study.py --write-sweep`: edit the bench).
+# How often the thesis's default TD3 saturates, and whether it recovers: bench/saturation_study.py's
+# runs as a sweep, for a cluster (written by `bench/saturation_study.py --write-sweep`: edit the bench).
 #   python -m platform sweep=saturation_study launcher=slurm seeds_per_process=8
 #   .venv/bin/python bench/saturation_study.py --direction both --table-only   # the saturation table
 name: saturation-study

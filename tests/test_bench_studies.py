@@ -143,17 +143,23 @@ def test_saturation_study_rows():
     ]
 
 
-def test_the_saturation_sweep_is_the_saturation_study():
-    """sweeps/saturation_study.yaml is what the bench writes, and it expands to the bench's runs: the same run keys,
-    so a cluster's sweep fills the directories that `--table-only` reads."""
+@pytest.mark.parametrize(
+    "name, rows, config",
+    [
+        ("saturation", lambda: saturation_study.saturation_rows("both"), saturation_study.SATURATION),
+        ("curves", saturation_study.curve_rows, saturation_study.CURVES),
+    ],
+)
+def test_a_study_sweep_is_the_study(name, rows, config):
+    """sweeps/saturation_study.yaml and sweeps/curves_20k_original.yaml are what the bench writes, and each expands
+    to its study's runs: the same run keys, so a cluster's sweep fills the directories that `--table-only` reads."""
     from platform.sweep import expand, load_sweep
 
-    rows = saturation_study.saturation_rows("both")
-    written = saturation_study.sweep_file(rows, saturation_study.SATURATION["episodes"])
-    assert saturation_study.SWEEP.read_text() == written
-    common = saturation_study.common_overrides(saturation_study.SATURATION, saturation_study.SATURATION["episodes"])
-    expected = {study.planned([*common, *row.overrides, f"seed={seed}"])[0] for row in rows for seed in (0, 1)}
-    assert {run.key for run in expand(load_sweep("saturation_study"), ["seeds=2"])} == expected  # 2 seeds: seconds
+    path = saturation_study.SWEEPS[name]
+    assert path.read_text() == saturation_study.sweep_file(name)
+    common = saturation_study.common_overrides(config, config["episodes"])
+    expected = {study.planned([*common, *row.overrides, f"seed={seed}"])[0] for row in rows() for seed in (0, 1)}
+    assert {run.key for run in expand(load_sweep(path.stem), ["seeds=2"])} == expected  # 2 seeds: seconds
 
 
 def test_the_bridge_sweep_is_the_bridge():
