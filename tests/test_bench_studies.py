@@ -76,7 +76,7 @@ def test_saturation_bookkeeping(tmp_path):
     assert study.seeds_from("0-2,5") == [0, 1, 2, 5]
 
 
-def test_a_run_record_outlives_its_run_directory(tmp_path):
+def test_a_run_record_outlives_its_run_directory(tmp_path, monkeypatch):
     """A table reads a run's record once its run directory is gone (a fresh clone), and run_rows does not run a
     run whose record says it finished."""
     from platform.run import FINISHED
@@ -106,13 +106,18 @@ def test_a_run_record_outlives_its_run_directory(tmp_path):
     with pytest.raises(SystemExit, match=r"damaged run record .*k2.json"):
         study.run_record(records, "k2", tmp_path / "runs" / "k2")
 
-    # run_rows skips a run finished by its record alone (else it would start a CLI run and fail on the log path)
+    # run_rows skips a run finished by its record alone, and runs it when its record is not there
     common = [*saturation_study.common_overrides(saturation_study.SATURATION, 40), "seed=0"]
     key, planned_dir = study.planned(common)
     assert not planned_dir.exists()
-    (records / f"{key}.json").write_text(json.dumps({"run_key": key, "finished": True, "evaluations": evals}))
+    started = []
+    monkeypatch.setattr(study, "run_cli", lambda overrides, log: started.append(overrides) or 0.0)
     row = study.Row("r", "r", [], seeds=1)
-    study.run_rows([row], [0], common[:-1], Path("/nonexistent/log"), records)
+    study.run_rows([row], [0], common[:-1], tmp_path / "log", records)
+    assert started == [common]
+    (records / f"{key}.json").write_text(json.dumps({"run_key": key, "finished": True, "evaluations": evals}))
+    study.run_rows([row], [0], common[:-1], tmp_path / "log", records)
+    assert started == [common]
 
 
 def test_bridge_rows_compose_as_intended():

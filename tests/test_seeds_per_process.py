@@ -25,8 +25,8 @@ TOGETHER = ["seed=0", "seeds_per_process=2", "seed_updates=stacked"]
 # stacked runs were within 5.3e-4 of the runs made alone on an Intel CPU with AVX-512 (seed 1's evaluation return,
 # the largest gap) and within 2.4e-3 on an AMD EPYC (seed 1's eval/median_abs_pre_tanh): the gap depends on the
 # CPU's kernels. The arm world's contacts amplify it: after the second round the gap was 3e-2 (a round's mean
-# critic loss) on the first, 9e-2 on the second (its mean Q). A stack that mixed the learners' data or parameters
-# would be off by far more than this bound.
+# critic loss) on the first, 9e-2 on the second (its mean Q). Seeds 0 and 1 differ far more (their first-round
+# critic losses 0.019 and 0.110), so a stack that mixed up its learners still fails the bound.
 STACKED_RELATIVE = 1e-2
 
 
