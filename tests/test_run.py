@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import torch
 
-from conftest import ROOT, SMOKE
+from conftest import ROOT, SMOKE, platform_command
 
 pytestmark = pytest.mark.e2e  # every test here runs the real CLI in subprocesses
 
@@ -87,19 +87,27 @@ def test_smoke_run_logs_config_curves_and_artifacts(tmp_path, run_cli, run_dirs)
     assert len(client.search_runs([run.info.experiment_id])) == 1
 
 
-def test_same_seed_same_run_bit_for_bit(tmp_path, run_cli, run_dirs):
-    run_cli(*smoke(), store=tmp_path / "a")
+@pytest.fixture(scope="module")
+def whole_store(tmp_path_factory) -> Path:
+    """One uninterrupted smoke run (its store holds `runs/` and `mlflow.db`), the reference of the tests below that
+    run the same config again: made once for them all."""
+    store = tmp_path_factory.mktemp("whole")
+    out = subprocess.run(platform_command(*smoke(), store=store), cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return store
+
+
+def test_same_seed_same_run_bit_for_bit(tmp_path, whole_store, run_cli, run_dirs):
     run_cli(*smoke(), store=tmp_path / "b")
-    (a,), (b,) = run_dirs("test", store=tmp_path / "a"), run_dirs("test", store=tmp_path / "b")
+    (a,), (b,) = run_dirs("test", store=whole_store), run_dirs("test", store=tmp_path / "b")
     assert a.name == b.name  # same config and seed -> same run key
     assert deterministic_records(a) == deterministic_records(b)
     wa, wb = torch.load(a / "final_agent.pt"), torch.load(b / "final_agent.pt")
     assert all(torch.equal(wa["critic"][k], wb["critic"][k]) for k in wa["critic"])
 
 
-def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path, cli, run_cli, run_dirs):
-    run_cli(*smoke(), store=tmp_path / "whole")
-    (whole,) = run_dirs("test", store=tmp_path / "whole")
+def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path, whole_store, cli, run_cli, run_dirs):
+    (whole,) = run_dirs("test", store=whole_store)
 
     # Start the same run, SIGKILL it once its round-2 checkpoint exists, then run the same command again.
     broken = tmp_path / "broken"
@@ -125,7 +133,7 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path, cli, run_cli, 
     summary_resumed = json.loads((resumed / "finished.json").read_text())
     for key in ("eval/success", "eval/return", "train/critic_loss"):
         assert mlflow_history(broken, summary_resumed["mlflow_run_id"], key) == mlflow_history(
-            tmp_path / "whole", summary_whole["mlflow_run_id"], key
+            whole_store, summary_whole["mlflow_run_id"], key
         ), key
 
 
