@@ -36,6 +36,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 
+from platform.report import RESAMPLES, interval_estimates  # noqa: E402
 from platform.tracking import read_metrics  # noqa: E402
 
 import gymnasium as gym  # noqa: E402
@@ -445,30 +446,10 @@ def platform_side(args) -> None:
 
 
 # -------------------------------------------------------------------------------------------------- table
-def iqm(values) -> float:
-    """Interquartile mean: the mean of the middle 50% (rliable's definition, scipy.stats.trim_mean(x, 0.25))."""
-    from scipy.stats import trim_mean
-
-    return float(trim_mean(np.asarray(values, dtype=float), 0.25))
-
-
-def iqm_ci(values, reps: int = 5000, seed: int = 0) -> tuple[float, float, float, str]:
-    """IQM of one task's final scores and its 95% percentile-bootstrap CI over seeds (rliable's stratified
-    bootstrap when installed; with one task the strata are that task's runs, so both resample the seeds)."""
-    values = np.asarray(values, dtype=float)
-    try:
-        from rliable import library as rly
-        from rliable import metrics as rlm
-
-        point, ci = rly.get_interval_estimates(
-            {"x": values[:, None]}, lambda s: np.array([rlm.aggregate_iqm(s)]), reps=reps
-        )
-        return float(point["x"][0]), float(ci["x"][0, 0]), float(ci["x"][1, 0]), "rliable stratified bootstrap"
-    except ImportError:
-        rng = np.random.default_rng(seed)
-        draws = [iqm(values[rng.integers(0, len(values), len(values))]) for _ in range(reps)]
-        low, high = np.percentile(draws, [2.5, 97.5])
-        return iqm(values), float(low), float(high), "percentile bootstrap over seeds (rliable not installed)"
+def iqm_ci(values) -> tuple[float, float, float]:
+    """IQM of one task's final scores and its 95% stratified-bootstrap CI over seeds: the report's
+    `interval_estimates` (rliable, seeded, so a rebuilt table gives the same CI)."""
+    return interval_estimates(values)["iqm"]
 
 
 def load_side(side: str, task: str, finished_only: bool = True) -> list[dict]:
@@ -505,7 +486,6 @@ def table(args) -> None:
         "| wall-clock per run (s) | updates per run | target |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    methods = set()
     tasks = [t for t in TASKS if load_side("sb3", t) or load_side("platform", t)]
     fig, axes = plt.subplots(1, max(len(tasks), 1), figsize=(5 * max(len(tasks), 1), 3.6), squeeze=False)
     for ax, task in zip(axes[0], tasks):
@@ -516,8 +496,7 @@ def table(args) -> None:
                 lines.append(f"| {task} | | {side} | 0 | | | | | | |")
                 continue
             finals = [r["final_return"] for r in runs]
-            point, low, high, method = iqm_ci(finals)
-            methods.add(method)
+            point, low, high = iqm_ci(finals)
             estimates[side] = (point, low, high)
             target = ""
             if side == "platform" and "sb3" in estimates:
@@ -545,7 +524,8 @@ def table(args) -> None:
         ax.legend(fontsize=8)
     lines += [
         "",
-        f"CIs: {', '.join(sorted(methods))}. Target: the platform's IQM >= 0.9 x SB3's, or inside SB3's CI.",
+        f"CIs: rliable's stratified bootstrap ({RESAMPLES} resamples, seeded; `platform.report.interval_estimates`). "
+        "Target: the platform's IQM >= 0.9 x SB3's, or inside SB3's CI.",
         f"Dead actor: at least {DEAD:.0%} of the evaluated policy's outputs have float32 tanh exactly +-1, where the "
         "actor's gradient is exactly zero; ever = at some evaluation, at the end = at the last one.",
         "Plot: `curves.png` (mean over seeds, band = min to max).",

@@ -46,11 +46,12 @@ def test_platform_world_is_the_platform_env():
 
 def test_iqm_and_ci():
     pytest.importorskip("gymnasium")
-    from peer_td3 import final_score, iqm, iqm_ci
+    from peer_td3 import final_score, iqm_ci
 
-    assert iqm([1, 2, 3, 4, 100]) == pytest.approx(3.0)  # drops 1 and 100, mean of 2, 3, 4
-    assert iqm([4, 1, 3, 2]) == pytest.approx(2.5)  # middle two
-    point, low, high, _ = iqm_ci([10, 12, 11, 13, 12])
+    assert iqm_ci([1, 2, 3, 4, 100])[0] == pytest.approx(3.0)  # drops 1 and 100, mean of 2, 3, 4
+    assert iqm_ci([4, 1, 3, 2])[0] == pytest.approx(2.5)  # middle two
+    point, low, high = iqm_ci([10, 12, 11, 13, 12])
+    assert iqm_ci([10, 12, 11, 13, 12]) == (point, low, high)  # seeded: a rebuilt table is the same
     assert low <= point <= high and 10 <= low and high <= 13
     curve = [{"episodes": e, "return": r} for e, r in [(0, 0.0), (80, 5.0), (90, 7.0), (100, 9.0)]]
     assert final_score(curve, 100) == pytest.approx(8.0)  # evaluations at >= 90 episodes
