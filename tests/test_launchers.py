@@ -313,8 +313,12 @@ def test_preempted_slurm_job_is_requeued_and_resumes_from_its_checkpoint(tmp_pat
         sweep.join(timeout=600)
     assert codes == [0]
     log = (tmp_path / "runs" / "preemption" / "_submitit" / f"{job_id}_0_log.out").read_text()  # both attempts
-    assert "this job is preempted" in log and f"Requeued job {job_id}" in log
+    # submitit's own "Requeued job" line races the SIGTERM of the requeue it asked for, and can be lost; SLURM's
+    # restart count and the job's second start in the same log are the record
+    assert "this job is preempted" in log and "Calling checkpoint method" in log
     assert log.count("Starting with JobEnvironment") == 2 and log.count("Job completed successfully") == 1
+    job = subprocess.run(["scontrol", "show", "job", job_id], env=slurm, capture_output=True, text=True, check=True)
+    assert "Restarts=1 " in job.stdout, job.stdout
 
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
     runs = client.search_runs([client.get_experiment_by_name("preemption").experiment_id])
