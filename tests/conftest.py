@@ -20,15 +20,6 @@ ROOT = Path(__file__).resolve().parents[1]
 CONFIG_DIR = ROOT / "conf"
 # 4 worlds, 6 rounds, evaluation (and checkpoint) every 2 rounds.
 SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false"]
-# Filming a run's closing evaluation video takes seconds (rendering on the CPU); only the tests about the video
-# film one, by setting tracking.video_episodes themselves.
-NO_VIDEO = "tracking.video_episodes=0"
-
-
-def without_video(args) -> list[str]:
-    """`args`, with no evaluation video unless they set `tracking.video_episodes`."""
-    args = list(args)
-    return args if any(a.startswith("tracking.video_episodes=") for a in args) else [*args, NO_VIDEO]
 
 
 def compose_config(*overrides: str) -> DictConfig:
@@ -54,11 +45,10 @@ def composed():
 
 @pytest.fixture
 def cli(tmp_path):
-    """`cli(*args, store=tmp_path)`: the command line of `python -m platform ARGS` storing under `store`, with no
-    evaluation video unless ARGS ask for one."""
+    """`cli(*args, store=tmp_path)`: the command line of `python -m platform ARGS` storing under `store`."""
 
     def command(*args: str, store: Path = tmp_path) -> list[str]:
-        return platform_command(*without_video(args), store=store)
+        return platform_command(*args, store=store)
 
     return command
 

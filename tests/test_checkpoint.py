@@ -10,28 +10,26 @@ from platform.checkpoint import CHECKPOINT, DAMAGED_DIR, PREVIOUS
 import pytest
 import torch
 
-from conftest import without_video
-
 ROOT = Path(__file__).resolve().parents[1]
-# 4 worlds, 6 rounds, an evaluation and checkpoint every 2 rounds.
+# 4 worlds, 6 rounds, an evaluation and checkpoint every 2 rounds; no video (not what these tests are about).
 pytestmark = pytest.mark.e2e  # every test here runs the CLI end to end
 
 SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false", "threads=1"]
 
 
 def cli(root, *overrides):
-    return without_video(
-        [
-            sys.executable,
-            "-m",
-            "platform",
-            *SMOKE,
-            f"output_dir={root}/runs",
-            f"tracking.uri=sqlite:///{root}/mlflow.db",
-            "tracking.experiment=test",
-            *overrides,
-        ]
-    )
+    video = [] if any(o.startswith("tracking.video_episodes=") for o in overrides) else ["tracking.video_episodes=0"]
+    return [
+        sys.executable,
+        "-m",
+        "platform",
+        *SMOKE,
+        *video,
+        f"output_dir={root}/runs",
+        f"tracking.uri=sqlite:///{root}/mlflow.db",
+        "tracking.experiment=test",
+        *overrides,
+    ]
 
 
 def records_without_timing(run_dir):

@@ -29,7 +29,7 @@ import pytest
 import slurm_cluster
 from mlflow import MlflowClient
 
-from conftest import NO_VIDEO, ROOT, platform_command, without_video
+from conftest import ROOT, platform_command
 
 pytestmark = pytest.mark.e2e  # sweeps through the submitit launchers and a real SLURM cluster
 SLURM_RESOURCES = [
@@ -56,9 +56,9 @@ def slurm(tmp_path_factory):
 
 
 def sweep_command(tmp_path: Path, *overrides: str) -> list[str]:
-    """The smoke grid at 4 episodes a run, one thread each, no videos, storing under tmp_path."""
+    """The smoke grid at 4 episodes a run, one thread each, storing under tmp_path."""
     smoke = ["seeds=1", "budget.episodes=4", "progress=false", "threads=1", "env.num_threads=1"]
-    return platform_command(*without_video(["sweep=smoke_grid", *smoke, *overrides]), store=tmp_path)
+    return platform_command("sweep=smoke_grid", *smoke, *overrides, store=tmp_path)
 
 
 def assert_sweep_runs_once(tmp_path: Path, command: list[str], env: dict | None = None) -> str:
@@ -296,7 +296,6 @@ def test_preempted_slurm_job_is_requeued_and_resumes_from_its_checkpoint(tmp_pat
             "progress=false",
             "threads=1",
             "env.num_threads=1",
-            NO_VIDEO,
             f"output_dir={tmp_path}/runs",
             "tracking.experiment=preemption",
         ]

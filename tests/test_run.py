@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import torch
 
-from conftest import ROOT, SMOKE, platform_command, without_video
+from conftest import ROOT, SMOKE, platform_command
 
 pytestmark = pytest.mark.e2e  # every test here runs the real CLI in subprocesses
 
@@ -33,7 +33,7 @@ def mlflow_history(tmp_path, run_id, key):
 
 
 def test_smoke_run_logs_config_curves_and_artifacts(tmp_path, run_cli, run_dirs):
-    out = run_cli(*smoke("tracking.video_episodes=2"))  # the default, which the test fixtures turn off
+    out = run_cli(*smoke())
     (run_dir,) = run_dirs("test")
     summary = json.loads((run_dir / "finished.json").read_text())
     from mlflow import MlflowClient
@@ -92,9 +92,7 @@ def whole_store(tmp_path_factory) -> Path:
     """One uninterrupted smoke run (its store holds `runs/` and `mlflow.db`), the reference of the tests below that
     run the same config again: made once for them all."""
     store = tmp_path_factory.mktemp("whole")
-    out = subprocess.run(
-        platform_command(*without_video(smoke()), store=store), cwd=ROOT, capture_output=True, text=True
-    )
+    out = subprocess.run(platform_command(*smoke(), store=store), cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-3000:]
     return store
 
