@@ -2,6 +2,7 @@
 saturation bookkeeping read from metrics.jsonl, and how the bridge composes its rows."""
 
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -16,6 +17,8 @@ import first_actor_steps  # noqa: E402
 import saturation_study  # noqa: E402
 import study  # noqa: E402
 import td3_bridge  # noqa: E402
+
+from conftest import ROOT  # noqa: E402
 
 
 def test_platform_world_is_the_platform_env():
@@ -119,6 +122,28 @@ def test_a_run_record_outlives_its_run_directory(tmp_path, monkeypatch):
     (records / f"{key}.json").write_text(json.dumps({"run_key": key, "finished": True, "evaluations": evals}))
     study.run_rows([row], [0], common[:-1], tmp_path / "log", records)
     assert started == [common]
+
+
+@pytest.mark.parametrize(
+    "records",
+    [
+        td3_bridge.RESULTS / "runs",
+        saturation_study.RESULTS / saturation_study.SATURATION["records"],
+        saturation_study.RESULTS / saturation_study.CURVES["records"],
+    ],
+    ids=["bridge", "saturation", "curves"],
+)
+def test_run_records_can_be_committed(records):
+    """The records exist to be committed: git must not ignore them (a `runs/` pattern meant for the run
+    directories once did). The run directories themselves stay ignored."""
+    if not (ROOT / ".git").exists():
+        pytest.skip("not a git checkout")
+
+    def ignored(path: Path) -> bool:
+        return subprocess.run(["git", "-C", str(ROOT), "check-ignore", "-q", str(path)]).returncode == 0
+
+    assert not ignored(records / "0123456789abcdef.json")
+    assert ignored(ROOT / "runs" / "td3-bridge" / "0123456789abcdef" / "metrics.jsonl")
 
 
 def test_bridge_rows_compose_as_intended():
