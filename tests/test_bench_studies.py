@@ -18,8 +18,6 @@ import saturation_study  # noqa: E402
 import study  # noqa: E402
 import td3_bridge  # noqa: E402
 
-from conftest import ROOT  # noqa: E402
-
 
 def test_platform_world_is_the_platform_env():
     """SB3's env (PlatformWorld) steps exactly like DMCBatchEnv with one world: same observations and rewards
@@ -136,14 +134,14 @@ def test_a_run_record_outlives_its_run_directory(tmp_path, monkeypatch):
 def test_run_records_can_be_committed(records):
     """The records exist to be committed: git must not ignore them (a `runs/` pattern meant for the run
     directories once did). The run directories themselves stay ignored."""
-    if not (ROOT / ".git").exists():
+    if not (study.ROOT / ".git").exists():
         pytest.skip("not a git checkout")
 
     def ignored(path: Path) -> bool:
-        return subprocess.run(["git", "-C", str(ROOT), "check-ignore", "-q", str(path)]).returncode == 0
+        return subprocess.run(["git", "-C", str(study.ROOT), "check-ignore", "-q", str(path)]).returncode == 0
 
     assert not ignored(records / "0123456789abcdef.json")
-    assert ignored(ROOT / "runs" / "td3-bridge" / "0123456789abcdef" / "metrics.jsonl")
+    assert ignored(study.ROOT / "runs" / "td3-bridge" / "0123456789abcdef" / "metrics.jsonl")
 
 
 def test_bridge_rows_compose_as_intended():
