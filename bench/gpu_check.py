@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 import platform  # noqa: E402,F401
 from platform.build import build_agent, build_buffer  # noqa: E402
-from platform.train import RoundUpdates  # noqa: E402
+from platform.train import RoundUpdates, synthetic_episode  # noqa: E402
 
 import torch  # noqa: E402
 from hydra import compose, initialize_config_dir  # noqa: E402
@@ -60,25 +60,8 @@ def composed(*overrides: str):
 def episodes(num_envs: int, n: int, generator: torch.Generator, d_z: int) -> TensorDict:
     """Synthetic episodes [num_envs, EPISODE_STEPS] as `platform.train.run_episodes` records them: random states
     and rewards, every other movement exploring (on the actions)."""
-    movements = EPISODE_STEPS // n
-    steps = movements * n
-    states = torch.randn(num_envs, steps + 1, OBSERVATION, generator=generator)
-    explored = (torch.arange(movements) % 2 == 0).repeat(num_envs, 1).repeat_interleave(n, 1)
-    return TensorDict(
-        {
-            "observation": states[:, :-1],
-            "next_observation": states[:, 1:],
-            "action": torch.rand(num_envs, steps, ACTION, generator=generator) * 2 - 1,
-            "reward": torch.rand(num_envs, steps, generator=generator),
-            "toggles": torch.zeros(num_envs, steps),
-            "goal": torch.randint(0, 2, (num_envs, 1, GOAL), generator=generator).float().expand(-1, steps, -1),
-            "explored": explored,
-            "on_z": torch.zeros_like(explored),
-            "noise_norm": explored.float() * 0.5,
-            "z": (torch.rand(num_envs, movements, d_z, generator=generator) * 2 - 1).repeat_interleave(n, 1),
-        },
-        batch_size=[num_envs, steps],
-    )
+    explored = (torch.arange(EPISODE_STEPS // n) % 2 == 0).repeat(num_envs, 1)
+    return synthetic_episode(explored, n, (OBSERVATION, GOAL, ACTION), generator, d_z=d_z)
 
 
 def agent_and_buffer(overrides: list[str], device: str, seed: int = 0):

@@ -11,10 +11,10 @@ import subprocess
 import sys
 from pathlib import Path
 from platform.build import build_agent, build_buffer
+from platform.train import synthetic_episode
 
 import pytest
 import torch
-from tensordict import TensorDict
 
 from components.agents.htd3 import HTD3Agent
 from components.agents.td3 import TD3Agent
@@ -63,28 +63,15 @@ def built(*overrides, seed=0):
     return cfg, agent
 
 
-def hand_episode(n, explored, on_z, reward, d_z=5):
-    """One env, len(explored) movements of n steps: random states, the given per-movement noise flags."""
-    g = torch.Generator().manual_seed(42)
-    steps = n * len(explored)
-    states = torch.randn(1, steps + 1, OBS, generator=g)
-
-    def per_step(flags):
-        return torch.tensor(flags).repeat_interleave(n)[None]
-
-    return TensorDict(
-        {
-            "observation": states[:, :-1],
-            "next_observation": states[:, 1:],
-            "action": torch.rand(1, steps, ACTION, generator=g) * 2 - 1,
-            "reward": torch.tensor(reward, dtype=torch.float32)[None],
-            "goal": torch.ones(1, steps, GOAL),
-            "explored": per_step(explored),
-            "on_z": per_step(on_z),
-            "noise_norm": per_step(explored).float() * 0.5,
-            "z": torch.rand(1, len(explored), d_z, generator=g).repeat_interleave(n, 1) * 2 - 1,
-        },
-        batch_size=[1, steps],
+def hand_episode(n, explored, on_z, reward):
+    """One env, len(explored) movements of n steps: the given per-movement noise flags and per-step rewards."""
+    return synthetic_episode(
+        torch.tensor([explored]),
+        n,
+        (OBS, GOAL, ACTION),
+        torch.Generator().manual_seed(42),
+        on_z=torch.tensor([on_z]),
+        reward=torch.tensor([reward], dtype=torch.float32),
     )
 
 
@@ -184,7 +171,7 @@ def test_as_target_recursion_by_hand():
     # After step t: the next state s_{t+1}, the state its plan comes from, and its position in that plan.
     plan_state = s[[0, 0, 3, 3, 3, 6]]  # the movement's FIRST state; a boundary starts a new plan
     position = torch.tensor([1, 2, 0, 1, 2, 0])
-    q = agent.loss_module.bootstrap_values(s[1:][None], torch.ones(1, 6, GOAL), plan_state[None], position[None])[0]
+    q = agent.loss_module.bootstrap_values(s[1:][None], episode["goal"], plan_state[None], position[None])[0]
     gamma, r = agent.gamma, reward
     t5 = r[5] + gamma * q[5]  # episode end: always bootstrap
     t4 = r[4] + gamma * t5  # greedy movement: Monte-Carlo accumulation
@@ -197,7 +184,7 @@ def test_as_target_recursion_by_hand():
     assert torch.equal(items["observation"], episode["observation"].view(2, 3, OBS))
     # Planning from the intermediate state instead would give other values: the check above can fail.
     q_own_plan = agent.loss_module.bootstrap_values(
-        s[1:][None], torch.ones(1, 6, GOAL), s[1:][None], torch.zeros(1, 6, dtype=torch.long)
+        s[1:][None], episode["goal"], s[1:][None], torch.zeros(1, 6, dtype=torch.long)
     )[0]
     assert not torch.allclose(q_own_plan[:2], q[:2], atol=1e-4)
 
@@ -217,7 +204,7 @@ def test_htd3_high_level_discount_reward_and_alpha_by_hand():
         episode["next_observation"], episode["goal"], episode["observation"], torch.zeros(1, 9, dtype=torch.long)
     )
     after_movement = episode["next_observation"][:, [2, 5, 8]]  # s_3, s_6, s_9
-    q = agent.loss_module.bootstrap_values_high(after_movement, torch.ones(1, 3, GOAL))[0]
+    q = agent.loss_module.bootstrap_values_high(after_movement, episode["goal"][:, ::3])[0]
 
     gamma_h = 0.965**3
     r_h = [sum(reward[0:3]), sum(reward[3:6]), sum(reward[6:9])]  # undiscounted sums
@@ -226,7 +213,7 @@ def test_htd3_high_level_discount_reward_and_alpha_by_hand():
     t0 = r_h[0] + gamma_h * t1  # noise on the actions: greedy for the high level, accumulate
     assert torch.allclose(items["high", "target"], torch.stack([t0, t1, t2]), atol=1e-6)
     assert torch.equal(items["z"], episode["z"][0, ::3])
-    assert torch.equal(items["goal"], torch.ones(3, GOAL))
+    assert torch.equal(items["goal"], episode["goal"][0, ::3])
 
 
 def test_htd3_low_level_is_the_as_critic():

@@ -7,6 +7,7 @@ from pathlib import Path
 from platform.build import ConfigError, build_agent, build_buffer, resolve_device, validate
 from platform.run import run
 from platform.tracking import run_key
+from platform.train import synthetic_episode
 
 import pytest
 import torch
@@ -107,27 +108,9 @@ def test_fp32_runs_the_network_matmuls_in_float32():
 
 
 def compose_episode(n: int, g: torch.Generator, d_z: int = 200, movements: int = 4, envs: int = 2):
-    """Random episodes [envs, n * movements] with exploring and greedy movements, as `run_episodes` records them."""
-    from tensordict import TensorDict
-
-    steps = n * movements
-    states = torch.randn(envs, steps + 1, OBS, generator=g)
+    """Random episodes [envs, n * movements], every other movement exploring on z."""
     explored = (torch.arange(movements) % 2 == 0).repeat(envs, 1)
-    return TensorDict(
-        {
-            "observation": states[:, :-1],
-            "next_observation": states[:, 1:],
-            "action": torch.rand(envs, steps, ACTION, generator=g) * 2 - 1,
-            "reward": torch.rand(envs, steps, generator=g),
-            "toggles": torch.zeros(envs, steps),
-            "goal": torch.ones(envs, steps, GOAL),
-            "explored": explored.repeat_interleave(n, 1),
-            "on_z": explored.repeat_interleave(n, 1),
-            "noise_norm": explored.repeat_interleave(n, 1).float() * 0.5,
-            "z": (torch.rand(envs, movements, d_z, generator=g) * 2 - 1).repeat_interleave(n, 1),
-        },
-        batch_size=[envs, steps],
-    )
+    return synthetic_episode(explored, n, (OBS, GOAL, ACTION), g, on_z=explored, d_z=d_z)
 
 
 @pytest.mark.slow

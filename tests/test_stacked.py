@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from platform.build import build_agent, build_buffer
+from platform.train import synthetic_episode
 
 import pytest
 import torch
-from tensordict import TensorDict
 
 from components.agents.stacked import StackedLearners
 from conftest import compose_config
@@ -15,8 +15,8 @@ pytestmark = pytest.mark.usefixtures("one_thread")
 
 OBS, GOAL, ACTION = 6, 2, 3
 SEEDS = (0, 1)
-# relative tolerance of the stacked numbers: batched matmuls may sum in another order than single ones
-RELATIVE = 1e-5
+# relative tolerance of the stacked numbers in float64: batched matmuls may sum in another order than single ones
+RELATIVE = 1e-9
 CONFIGS = {
     "default (thesis)": ["preset=thesis"],
     "reference TD3 (sample-time targets, smoothing noise in the batch)": ["preset=reference"],
@@ -34,25 +34,10 @@ def learner(cfg, seed: int):
     return agent
 
 
-def episode(seed: int, n: int, movements: int = 6, worlds: int = 3) -> TensorDict:
+def episode(seed: int, n: int, movements: int = 6, worlds: int = 3):
     g = torch.Generator().manual_seed(100 + seed)
-    steps = n * movements
-    states = torch.randn(worlds, steps + 1, OBS, generator=g)
-    explored = (torch.rand(worlds, movements, generator=g) < 0.5).repeat_interleave(n, 1)
-    return TensorDict(
-        {
-            "observation": states[:, :-1],
-            "next_observation": states[:, 1:],
-            "action": torch.rand(worlds, steps, ACTION, generator=g) * 2 - 1,
-            "reward": torch.rand(worlds, steps, generator=g),
-            "goal": torch.randn(worlds, 1, GOAL, generator=g).expand(-1, steps, -1),
-            "explored": explored,
-            "on_z": torch.zeros(worlds, steps, dtype=torch.bool),
-            "noise_norm": explored.float() * torch.rand(worlds, steps, generator=g),
-            "z": torch.rand(worlds, movements, 5, generator=g).repeat_interleave(n, 1) * 2 - 1,
-        },
-        batch_size=[worlds, steps],
-    )
+    explored = torch.rand(worlds, movements, generator=g) < 0.5
+    return synthetic_episode(explored, n, (OBS, GOAL, ACTION), g)
 
 
 def buffers_of(cfg, agents, seeds=SEEDS):
@@ -80,6 +65,17 @@ def tensors(state, prefix=""):
             yield from tensors(value, f"{prefix}/{key}")
 
 
+@pytest.fixture
+def float64():
+    """In float32 the other summation order can flip a ReLU or a clip for one sample, which moves a gradient by
+    percents (2.6e-2 measured on BN's policy with other random data, against 0.0 in float64), so whether the
+    stacked update is the same update is checked in float64, where the largest gap measured was 3.5e-12."""
+    torch.set_default_dtype(torch.float64)
+    yield
+    torch.set_default_dtype(torch.float32)
+
+
+@pytest.mark.usefixtures("float64")
 @pytest.mark.parametrize("overrides", CONFIGS.values(), ids=CONFIGS.keys())
 def test_stacked_learners_update_as_the_same_learners_one_by_one(overrides):
     cfg = compose_config(*overrides, "agent.batch_size=16")
@@ -94,14 +90,15 @@ def test_stacked_learners_update_as_the_same_learners_one_by_one(overrides):
         for mine, theirs in zip(got, expected):
             assert mine.keys() == theirs.keys()
             for name in theirs:
-                assert mine[name].item() == pytest.approx(theirs[name].item(), rel=RELATIVE, abs=1e-6), (update, name)
+                assert mine[name].item() == pytest.approx(theirs[name].item(), rel=RELATIVE, abs=1e-12), (update, name)
     stacked.write_back()
     for mine, theirs in zip(together, alone):
         ours, reference = dict(tensors(mine.state_dict())), dict(tensors(theirs.state_dict()))
         assert ours.keys() == reference.keys()
+        assert {tensor.dtype for tensor in reference.values() if tensor.is_floating_point()} == {torch.float64}
         for path, tensor in reference.items():
             assert ours[path].shape == tensor.shape, path
-            assert relative_gap(ours[path].float(), tensor.float()) <= RELATIVE, path
+            assert relative_gap(ours[path].double(), tensor.double()) <= RELATIVE, path
             # a checkpoint holds this learner's numbers only, not the whole stack behind its views
             assert ours[path].untyped_storage().nbytes() == tensor.untyped_storage().nbytes(), path
 
