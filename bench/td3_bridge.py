@@ -366,7 +366,9 @@ def main() -> None:
             )
             if any(r.id == "alone:sb3_rounds" for r in rows) and not args.dry_run:
                 sb3_rounds(world, args.seeds)
-    text = table(worlds, args.seeds)
+    if args.dry_run:
+        return
+    text = table(list(WORLDS), args.seeds)  # both worlds, so a run of one world keeps the other's rows
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / "table.md").write_text(text + "\n")
     print(text)

@@ -156,6 +156,18 @@ def test_bridge_rows_compose_as_intended():
     assert [r.id for r in td3_bridge.configurations("alone", ["glorot"])] == ["alone:glorot"]
 
 
+def test_the_bridge_table_keeps_both_worlds_and_a_dry_run_writes_none(tmp_path):
+    def bridge(*args):
+        command = [sys.executable, str(study.ROOT / "bench" / "td3_bridge.py"), "--out", str(tmp_path), *args]
+        subprocess.run(command, cwd=study.ROOT, check=True, capture_output=True)
+
+    bridge("--world", "arm", "--rows", "glorot", "--dry-run")
+    assert not (tmp_path / "table.md").exists()
+    bridge("--world", "arm", "--seeds", "0", "--table-only")
+    table = (tmp_path / "table.md").read_text()
+    assert "## cartpole:" in table and "## arm:" in table
+
+
 def test_saturation_study_rows():
     rows = saturation_study.saturation_rows("from_new")
     assert [r.seeds for r in rows[:2]] == [16, 16] and rows[2].overrides == ["agent.actor_first_round=0"]
