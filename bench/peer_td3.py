@@ -31,6 +31,7 @@ import re
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -183,10 +184,12 @@ def run_sb3(
     eval_episodes: int = 1,
     model_overrides: dict | None = None,
     record: dict | None = None,
+    updates_due: Callable[[int, int], int] | None = None,
 ) -> dict:
     """Train SB3's TD3 for `episodes` episodes on `world`, with `eval_episodes` noiseless evaluation episodes
     (on `eval_world`, seeded apart) before training and every `eval_every` episodes; the curve is rewritten to
-    `path` at every evaluation."""
+    `path` at every evaluation. `updates_due(env steps, updates done)`, if given, sets the gradient steps after
+    each rollout (instead of a fixed `gradient_steps`)."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     model = sb3_model(world, seed, **(model_overrides or {}))
@@ -249,6 +252,10 @@ def run_sb3(
             if self.due:
                 log_evaluation(self.episodes)
                 self.due = False
+
+        def _on_rollout_end(self) -> None:  # SB3 trains right after this, on `gradient_steps`
+            if updates_due is not None:
+                model.gradient_steps = updates_due(model.num_timesteps, model._n_updates)
 
     callback = Evaluations()
     log_evaluation(0)

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
@@ -79,7 +80,12 @@ COMMON = [
 # "network=mlp" keeps the reference's init unless the glorot row is on too (compose() pins it).
 ROWS = [
     Row("rounds", "the round schedule (40 episodes, then all updates)", ["agent.schedule=rounds"]),
-    Row("sb3_rounds", "SB3 itself on that schedule", [], note="SB3 2.9.2 TD3, train_freq 40 episodes"),
+    Row(
+        "sb3_rounds",
+        "SB3 itself on that schedule",
+        [],
+        note="SB3 2.9.2 TD3, train_freq 40 episodes, the platform's update count",
+    ),
     Row("truncated_noise", "truncated exploration noise", ["exploration.noise=truncated_normal"]),
     Row("no_warmup", "no random warm-up", ["agent.random_warmup_steps=0"]),
     Row("actor_round1", "actor from round 1 (not round 0)", ["agent.actor_first_round=1"]),
@@ -198,9 +204,14 @@ def sb3_rounds(world: str, seeds: list[int]) -> None:
 
     cfg = OmegaConf.create(resolved([*world_overrides(world), "env.num_envs=1"]))
     uses, batch = cfg.agent.critic_uses_per_item, cfg.agent.batch_size
-    gradient_steps = round(ROUND_EPISODES * WORLDS[world]["episode_steps"] * uses / batch)
     # the reference's warm-up counts control steps of the 40-world batch; SB3 counts env steps
     learning_starts = cfg.agent.random_warmup_steps * ROUND_EPISODES
+
+    def updates_due(env_steps: int, updates_done: int) -> int:
+        """The platform's count (`updates_due` of `components.agents.common`, items after the warm-up), so SB3
+        makes the updates the platform's round schedule makes, round by round."""
+        return max(0, math.ceil(uses * max(0, env_steps - learning_starts) / batch) - updates_done)
+
     import torch
 
     torch.set_num_threads(1)
@@ -219,10 +230,11 @@ def sb3_rounds(world: str, seeds: list[int]) -> None:
             eval_episodes=ROUND_EPISODES,
             model_overrides={
                 "train_freq": (ROUND_EPISODES, "episode"),
-                "gradient_steps": gradient_steps,
+                "gradient_steps": 0,
                 "learning_starts": learning_starts,
             },
-            record={"world": world, "gradient_steps_per_round": gradient_steps},
+            record={"world": world, "critic_uses_per_item": uses},
+            updates_due=updates_due,
         )
         print(f"sb3_rounds {world} seed {seed}: {result['updates']} updates, {result['wall_s']:.0f} s", flush=True)
 
