@@ -25,8 +25,8 @@ is; its per-seed curves go to bench/results/td3_bridge/sb3/<world>/.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
-import math
 import os
 import sys
 import time
@@ -202,15 +202,17 @@ def sb3_rounds(world: str, seeds: list[int]) -> None:
     from omegaconf import OmegaConf
     from peer_td3 import PlatformWorld, run_sb3
 
+    from components.agents.common import UpdateSchedule
+
     cfg = OmegaConf.create(resolved([*world_overrides(world), "env.num_envs=1"]))
-    uses, batch = cfg.agent.critic_uses_per_item, cfg.agent.batch_size
+    schedule = UpdateSchedule(**{field.name: cfg.agent[field.name] for field in dataclasses.fields(UpdateSchedule)})
     # the reference's warm-up counts control steps of the 40-world batch; SB3 counts env steps
     learning_starts = cfg.agent.random_warmup_steps * ROUND_EPISODES
 
     def updates_due(env_steps: int, updates_done: int) -> int:
-        """The platform's count (`updates_due` of `components.agents.common`, items after the warm-up), so SB3
-        makes the updates the platform's round schedule makes, round by round."""
-        return max(0, math.ceil(uses * max(0, env_steps - learning_starts) / batch) - updates_done)
+        """The platform's count on the items after the warm-up (`RoundUpdates.update`), so SB3 makes the updates
+        the platform's round schedule makes, round by round."""
+        return schedule.updates_due(max(0, env_steps - learning_starts), updates_done)
 
     import torch
 
@@ -233,7 +235,7 @@ def sb3_rounds(world: str, seeds: list[int]) -> None:
                 "gradient_steps": 0,
                 "learning_starts": learning_starts,
             },
-            record={"world": world, "critic_uses_per_item": uses},
+            record={"world": world, "critic_uses_per_item": schedule.critic_uses_per_item},
             updates_due=updates_due,
         )
         print(f"sb3_rounds {world} seed {seed}: {result['updates']} updates, {result['wall_s']:.0f} s", flush=True)
