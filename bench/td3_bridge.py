@@ -58,12 +58,12 @@ EXPERIMENT = "td3-bridge"
 WORLDS = {
     "cartpole": {
         "overrides": ["env=dmc", "env.task=cartpole-balance", "env.action_repeat=4", "target=one_step"],
-        "score": "return",
+        "scores": ("return",),
         "episode_steps": 250,
     },
     "arm": {
         "overrides": ["env=arm_buttons", "agent=td3", "target=one_step", "env.num_threads=1"],
-        "score": "success",
+        "scores": ("return", "success"),
         "episode_steps": 150,
     },
 }
@@ -242,21 +242,27 @@ def sb3_rounds(world: str, seeds: list[int]) -> None:
 
 
 # ------------------------------------------------------------------------------------------------ table
-def summarize(evals_per_seed: list[list[dict]], score: str) -> dict:
+def formatted(score: str, mean: float) -> str:
+    if score == "success":
+        return f"{100 * mean:.1f}%"
+    return f"{mean:.1f}" if abs(mean) >= 10 else f"{mean:.2f}"
+
+
+def summarize(evals_per_seed: list[list[dict]], scores: tuple[str, ...]) -> dict:
     names = {saturation_metric(e) for e in evals_per_seed if e}
     name = "dead_tanh_fraction" if names == {"dead_tanh_fraction"} else "saturated_actions"
     cells = {}
     for episodes in CHECKPOINTS:
         values = [value_at(e, episodes, name) for e in evals_per_seed]
         cells[episodes] = fraction([None if v is None else v > SATURATED for v in values])
-    finals = [value_at(e, EPISODES, score) for e in evals_per_seed]
-    finals = [f for f in finals if f is not None]
-    final = (
-        (f"{sum(finals) / len(finals):.1f}" if score == "return" else f"{100 * sum(finals) / len(finals):.1f}%")
-        if finals
-        else "-"
-    )
-    return {"metric": name if names else "-", "saturated": cells, "final": final, "seeds": len(finals)}
+    parts = []
+    for score in scores:
+        finals = [f for f in (value_at(e, EPISODES, score) for e in evals_per_seed) if f is not None]
+        if finals:
+            parts.append(formatted(score, sum(finals) / len(finals)))
+    final = " / ".join(parts) if parts else "-"
+    seeds = sum(value_at(e, EPISODES, scores[0]) is not None for e in evals_per_seed)
+    return {"metric": name if names else "-", "saturated": cells, "final": final, "seeds": seeds}
 
 
 def sb3_evaluations(world: str) -> list[list[dict]]:
@@ -299,11 +305,14 @@ def table(worlds: list[str], seeds: list[int]) -> str:
         "from the finished runs (run dirs `runs/td3-bridge/<run key>/`, else their records in `runs/` here).",
         f"Saturated: more than {SATURATED:.0%} of the greedy policy's action components saturated at that evaluation, "
         "measured by the metric column (dead_tanh_fraction: float32 tanh exactly +-1; saturated_actions: |a| >= 0.99).",
-        f"Final: eval return (cartpole) or eval success (arm) at {EPISODES} episodes, mean over the seeds.",
+        f"Final: eval return (cartpole), eval return / eval success (arm) at {EPISODES} episodes, mean over the seeds.",
+        "Arm success counts an episode whose start already matches the goal (the random buttons equal the random "
+        "goal in about 1 of 16 starts), so at this budget it sits near that chance level; the arm return (Hamming "
+        "distance removed, less the effort cost; about -5.3 when every joint is saturated) separates the rows.",
         "",
     ]
     for world in worlds:
-        score = WORLDS[world]["score"]
+        scores = WORLDS[world]["scores"]
         lines += [
             f"## {world}: `{' '.join(WORLDS[world]['overrides'])}`",
             "",
@@ -330,7 +339,7 @@ def table(worlds: list[str], seeds: list[int]) -> str:
             if evals is None:
                 lines.append(f"| {row.label} | 0 | | | | | | {note} |")
                 continue
-            s = summarize(evals, score)
+            s = summarize(evals, scores)
             short = f"{s['seeds']} of {len(seeds)}" if s["seeds"] < len(seeds) else str(s["seeds"])
             lines.append(
                 f"| {row.label} | {short} | {s['saturated'][40]} | {s['saturated'][160]} | {s['saturated'][400]} | "
@@ -369,7 +378,8 @@ def main() -> None:
     EPISODES, RESULTS = args.episodes, args.out
     if not args.table_only:
         for world in worlds:
-            rows = configurations(args.mode, args.rows)
+            # every seed --seeds names runs, past the rows' 8 too (more seeds for one comparison: another --out)
+            rows = [dataclasses.replace(r, seeds=max(args.seeds) + 1) for r in configurations(args.mode, args.rows)]
             run_rows(
                 [r for r in rows if r.id != "alone:sb3_rounds"],
                 args.seeds,

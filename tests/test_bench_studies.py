@@ -168,6 +168,23 @@ def test_the_bridge_table_keeps_both_worlds_and_a_dry_run_writes_none(tmp_path):
     assert "## cartpole:" in table and "## arm:" in table
 
 
+def test_the_bridge_summary_puts_the_arm_return_beside_its_success():
+    """Arm success counts episodes that start at the goal (chance, about 1 in 16), so the arm rows show the return
+    too; saturated = more than half the action components dead at that evaluation."""
+    import td3_bridge
+
+    def run(final_return, final_success, dead_at_160):
+        return [
+            {"episodes": e, "return": final_return, "success": final_success, "dead_tanh_fraction": d}
+            for e, d in ((40, 0.0), (160, dead_at_160), (400, 0.0))
+        ]
+
+    summary = td3_bridge.summarize([run(-5.0, 0.0, 0.9), run(-1.0, 0.25, 0.5)], ("return", "success"))
+    assert summary["final"] == "-3.00 / 12.5%" and summary["seeds"] == 2
+    assert summary["saturated"] == {40: "0/2", 160: "1/2", 400: "0/2"}
+    assert td3_bridge.summarize([run(480.0, 0.0, 0.0)], ("return",))["final"] == "480.0"
+
+
 def test_saturation_study_rows():
     rows = saturation_study.saturation_rows("from_new")
     assert [r.seeds for r in rows[:2]] == [16, 16] and rows[2].overrides == ["agent.actor_first_round=0"]
