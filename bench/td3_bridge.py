@@ -14,9 +14,10 @@ The cumulative chain ends at the thesis preset itself (the table says whether it
 
 Per row: the fraction of seeds whose policy is saturated (more than half the greedy actions' components
 saturated) at 40, 160 and 400 episodes, measured by eval/dead_tanh_fraction (float32 tanh exactly +-1), or by
-eval/saturated_actions (|a| >= 0.99) for runs without it (the table says which), and the final return
-(cartpole) or success (arm). "SB3 itself on that schedule" is SB3's TD3 (bench/peer_td3.py's settings) with
-train_freq = 40 episodes, the gradient steps of the platform's round (40 x T x 8 / 256, rounded) and the
+eval/saturated_actions (|a| >= 0.99) for runs without it (the table says which), and the final return (cartpole)
+or return and success (arm: success counts episodes that start at the goal). "SB3 itself on that schedule" is
+SB3's TD3 (bench/peer_td3.py's settings) with train_freq = 40 episodes, the platform's round's updates
+(`UpdateSchedule.updates_due` on the items after the warm-up), and the
 reference's warm-up (agent.random_warmup_steps control steps of 40 worlds, as SB3's learning_starts), on the
 platform's world through bench/peer_td3.PlatformWorld, evaluated on 40 episodes after every round as the platform
 is; its per-seed curves go to bench/results/td3_bridge/sb3/<world>/.
@@ -303,6 +304,7 @@ def table(worlds: list[str], seeds: list[int]) -> str:
         "Built by `.venv/bin/python bench/td3_bridge.py --table-only` on "
         f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
         "from the finished runs (run dirs `runs/td3-bridge/<run key>/`, else their records in `runs/` here).",
+        f"Every run: `{' '.join(COMMON)}`, then its world's and its row's overrides.",
         f"Saturated: more than {SATURATED:.0%} of the greedy policy's action components saturated at that evaluation, "
         "measured by the metric column (dead_tanh_fraction: float32 tanh exactly +-1; saturated_actions: |a| >= 0.99).",
         f"Final: eval return (cartpole), eval return / eval success (arm) at {EPISODES} episodes, mean over the seeds.",
@@ -362,6 +364,13 @@ def main() -> None:
     parser.add_argument(
         "--base-preset", default="reference", help="the preset the rows start from (another: a smoke check)"
     )
+    parser.add_argument(
+        "--override",
+        action="append",
+        default=[],
+        help="a config override for every run, SB3's row included (before the rows' own: a variant of the bridge; "
+        "use another --out)",
+    )
     parser.add_argument("--out", type=Path, default=RESULTS, help="where table.md, the SB3 curves and the logs go")
     parser.add_argument("--dry-run", action="store_true", help="print the runs that would start")
     parser.add_argument("--table-only", action="store_true")
@@ -375,6 +384,7 @@ def main() -> None:
     worlds = list(WORLDS) if args.world == "both" else [args.world]
     COMMON[COMMON.index(f"budget.episodes={EPISODES}")] = f"budget.episodes={args.episodes}"
     COMMON[COMMON.index("preset=reference")] = f"preset={args.base_preset}"
+    COMMON.extend(args.override)
     EPISODES, RESULTS = args.episodes, args.out
     if not args.table_only:
         for world in worlds:
