@@ -38,6 +38,16 @@ def platform_command(*args: str, store: Path | None = None) -> list[str]:
 
 
 @pytest.fixture
+def float64():
+    """torch's default dtype float64 for one test, then back to what it was: equivalence tests compare two ways of
+    computing the same update, whose float32 rounding can grow past any tolerance that still tests something."""
+    previous = torch.get_default_dtype()
+    torch.set_default_dtype(torch.float64)
+    yield
+    torch.set_default_dtype(previous)
+
+
+@pytest.fixture
 def composed():
     """`composed(*overrides)`: the composed config."""
     return compose_config

@@ -141,17 +141,9 @@ def test_the_reference_preset_composes_td3():
             assert cfg[group][key] == standard[group][key], (group, key)
 
 
-@pytest.fixture
-def float64():
-    """In float32, Adam's first step lr * g / (|g| + eps) turns the last-bit differences of two ways of summing a
-    gradient into differences near 1e-5 wherever |g| is near eps; float64 keeps the comparison to what it tests."""
-    dtype = torch.get_default_dtype()
-    torch.set_default_dtype(torch.float64)
-    yield
-    torch.set_default_dtype(dtype)
-
-
 def test_reference_updates_equal_a_hand_written_td3(float64):
+    # in float32, Adam's first step lr * g / (|g| + eps) turns the last-bit differences of two ways of summing a
+    # gradient into differences near 1e-5 wherever |g| is near eps
     cfg = composed("preset=reference")
     torch.manual_seed(0)
     agent = build_agent(cfg, OBS, GOAL, ACTION)

@@ -65,17 +65,9 @@ def tensors(state, prefix=""):
             yield from tensors(value, f"{prefix}/{key}")
 
 
-@pytest.fixture
-def float64():
-    """In float32 the other summation order's rounding can grow within 6 updates (2.6e-2 measured on BN's policy
-    with other random data, against 0.0 in float64), so whether the stacked update is the same update is checked
-    in float64, where the largest gap measured was 3.5e-12."""
-    previous = torch.get_default_dtype()
-    torch.set_default_dtype(torch.float64)
-    yield
-    torch.set_default_dtype(previous)
-
-
+# In float32 the other summation order's rounding can grow within 6 updates (2.6e-2 measured on BN's policy with
+# other random data, against 0.0 in float64), so whether the stacked update is the same update is checked in
+# float64 (conftest.py's fixture), where the largest gap measured was 3.5e-12.
 @pytest.mark.usefixtures("float64")
 @pytest.mark.parametrize("overrides", CONFIGS.values(), ids=CONFIGS.keys())
 def test_stacked_learners_update_as_the_same_learners_one_by_one(overrides):

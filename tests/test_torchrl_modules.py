@@ -122,14 +122,6 @@ class OneCritic(nn.Module):
         return self.critic(torch.cat([observation, goal, action], -1))[0][..., None]
 
 
-@pytest.fixture
-def float64():
-    dtype = torch.get_default_dtype()
-    torch.set_default_dtype(torch.float64)
-    yield
-    torch.set_default_dtype(dtype)
-
-
 def test_reference_losses_and_gradients_equal_torchrls_td3loss(float64):
     """preset=reference with n = 1 is TD3 as TorchRL's TD3Loss computes it: losses and gradients to 1e-6."""
     agent = built("preset=reference", "network.policy_hidden=[16,16]", "network.critic_hidden=[32,32]")
