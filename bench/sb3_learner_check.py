@@ -41,20 +41,9 @@ def linear_layers(module: nn.Module) -> list[nn.Linear]:
     return [m for m in module.modules() if isinstance(m, nn.Linear)]
 
 
-@torch.no_grad()
-def copy_weights(agent, model) -> None:
-    """The platform's policy and critics (and targets) into SB3's actor and critics (and targets)."""
-    for ours, theirs in ((agent.policy, model.actor), (agent.policy_target, model.actor_target)):
-        for src, dst in zip(linear_layers(ours), linear_layers(theirs), strict=True):
-            dst.load_state_dict(src.state_dict())
-    for ours, theirs in ((agent.critic, model.critic), (agent.critic_target, model.critic_target)):
-        for j, q in enumerate(theirs.q_networks):
-            for src, dst in zip(ours.layers, linear_layers(q), strict=True):
-                dst.weight.copy_(src.weight[j].T)
-                dst.bias.copy_(src.bias[j, 0])
-
-
-def largest_difference(agent, model) -> float:
+def paired_parameters(agent, model) -> list[tuple[torch.Tensor, torch.Tensor]]:
+    """(platform tensor, SB3 parameter) for every weight and bias of the policy, the twin critics and their
+    targets; the platform's critic layers hold both members ([2, in, out] weights), SB3's one nn.Linear each."""
     pairs = [
         (p, q)
         for ours, theirs in ((agent.policy, model.actor), (agent.policy_target, model.actor_target))
@@ -65,7 +54,18 @@ def largest_difference(agent, model) -> float:
         for j, q in enumerate(theirs.q_networks):
             for src, dst in zip(ours.layers, linear_layers(q), strict=True):
                 pairs += [(src.weight[j].T, dst.weight), (src.bias[j, 0], dst.bias)]
-    return max((p - q).abs().max().item() for p, q in pairs)
+    return pairs
+
+
+@torch.no_grad()
+def copy_weights(agent, model) -> None:
+    """The platform's policy and critics (and targets) into SB3's actor and critics (and targets)."""
+    for ours, theirs in paired_parameters(agent, model):
+        theirs.copy_(ours)
+
+
+def largest_difference(agent, model) -> float:
+    return max((p - q).abs().max().item() for p, q in paired_parameters(agent, model))
 
 
 def main() -> None:
