@@ -3,7 +3,7 @@ difference at a time: which of the thesis's choices make TD3's policy saturate, 
 
     .venv/bin/python bench/td3_bridge.py [--world cartpole|arm|both] [--rows r1,r2] [--seeds 0-7]
         [--mode alone|cumulative|both] [--dry-run]      # run what has not finished (resumable)
-    .venv/bin/python bench/td3_bridge.py --table-only     # bench/results/td3_bridge/table.md from what finished
+    .venv/bin/python bench/td3_bridge.py --table-only     # bench/results/td3_bridge/{table.md,bridge.png}
     python -m platform sweep=td3_bridge launcher=slurm    # the platform's runs on a cluster (--write-sweep)
 
 Each difference (ROWS) is switched alone on top of `preset=reference`, and cumulatively (every row up to it),
@@ -250,20 +250,29 @@ def formatted(score: str, mean: float) -> str:
 
 
 def summarize(evals_per_seed: list[list[dict]], scores: tuple[str, ...]) -> dict:
+    """A row's cells: per checkpoint the seeds saturated ("k/n" and as a share), the seeds' mean final score(s)."""
     names = {saturation_metric(e) for e in evals_per_seed if e}
     name = "dead_tanh_fraction" if names == {"dead_tanh_fraction"} else "saturated_actions"
-    cells = {}
+    cells, shares = {}, {}
     for episodes in CHECKPOINTS:
-        values = [value_at(e, episodes, name) for e in evals_per_seed]
-        cells[episodes] = fraction([None if v is None else v > SATURATED for v in values])
-    parts = []
+        flags = [None if v is None else v > SATURATED for v in (value_at(e, episodes, name) for e in evals_per_seed)]
+        known = [f for f in flags if f is not None]
+        cells[episodes], shares[episodes] = fraction(flags), (sum(known) / len(known) if known else None)
+    means = {}
     for score in scores:
         finals = [f for f in (value_at(e, EPISODES, score) for e in evals_per_seed) if f is not None]
         if finals:
-            parts.append(formatted(score, sum(finals) / len(finals)))
-    final = " / ".join(parts) if parts else "-"
+            means[score] = sum(finals) / len(finals)
+    final = " / ".join(formatted(score, mean) for score, mean in means.items()) or "-"
     seeds = sum(value_at(e, EPISODES, scores[0]) is not None for e in evals_per_seed)
-    return {"metric": name if names else "-", "saturated": cells, "final": final, "seeds": seeds}
+    return {
+        "metric": name if names else "-",
+        "saturated": cells,
+        "saturated_share": shares,
+        "final": final,
+        "final_means": means,
+        "seeds": seeds,
+    }
 
 
 def sb3_evaluations(world: str) -> list[list[dict]]:
@@ -297,7 +306,31 @@ def chain_equals_thesis(world: str) -> str:
     )
 
 
-def table(worlds: list[str], seeds: list[int]) -> str:
+def collect(worlds: list[str], seeds: list[int]) -> dict[str, list[tuple[Row, dict | None, str]]]:
+    """Per world, every row with its summary over the finished seeds (None and a note if it does not compose)."""
+    collected = {}
+    for world in worlds:
+        collected[world] = []
+        for row in configurations("both", None):
+            if row.id == "alone:sb3_rounds":
+                evals, note = sb3_evaluations(world), row.note
+            else:
+                evals, note = [], row.note
+                for seed in seeds:
+                    try:
+                        key, run_dir = planned([*world_overrides(world), *row.overrides, f"seed={seed}"])
+                    except Exception as error:
+                        evals, note = None, f"not composable here: {str(error).splitlines()[0][:80]}"
+                        break
+                    seed_evals, finished = run_record(RESULTS / "runs", key, run_dir)
+                    if finished:
+                        evals.append(seed_evals)
+            summary = None if evals is None else summarize(evals, WORLDS[world]["scores"])
+            collected[world].append((row, summary, note))
+    return collected
+
+
+def table(collected: dict, seeds: list[int]) -> str:
     lines = [
         "# The bridge from preset=reference to the thesis's TD3",
         "",
@@ -311,10 +344,10 @@ def table(worlds: list[str], seeds: list[int]) -> str:
         "Arm success counts an episode whose start already matches the goal (the random buttons equal the random "
         "goal in about 1 of 16 starts), so at this budget it sits near that chance level; the arm return (Hamming "
         "distance removed, less the effort cost; about -5.3 when every joint is saturated) separates the rows.",
+        f"Plot: `{PLOT}` (the same cells).",
         "",
     ]
-    for world in worlds:
-        scores = WORLDS[world]["scores"]
+    for world, rows in collected.items():
         lines += [
             f"## {world}: `{' '.join(WORLDS[world]['overrides'])}`",
             "",
@@ -323,32 +356,57 @@ def table(worlds: list[str], seeds: list[int]) -> str:
             "| configuration | seeds | sat. @40 | sat. @160 | sat. @400 | final | metric | note |",
             "|---|---|---|---|---|---|---|---|",
         ]
-        for row in configurations("both", None):
-            if row.id == "alone:sb3_rounds":
-                evals = sb3_evaluations(world)
-            else:
-                evals = []
-                for seed in seeds:
-                    try:
-                        key, run_dir = planned([*world_overrides(world), *row.overrides, f"seed={seed}"])
-                    except Exception as error:
-                        evals = None
-                        note = f"not composable here: {str(error).splitlines()[0][:80]}"
-                        break
-                    seed_evals, finished = run_record(RESULTS / "runs", key, run_dir)
-                    if finished:
-                        evals.append(seed_evals)
-            if evals is None:
+        for row, s, note in rows:
+            if s is None:
                 lines.append(f"| {row.label} | 0 | | | | | | {note} |")
                 continue
-            s = summarize(evals, scores)
             short = f"{s['seeds']} of {len(seeds)}" if s["seeds"] < len(seeds) else str(s["seeds"])
             lines.append(
                 f"| {row.label} | {short} | {s['saturated'][40]} | {s['saturated'][160]} | {s['saturated'][400]} | "
-                f"{s['final']} | {s['metric']} | {row.note} |"
+                f"{s['final']} | {s['metric']} | {note} |"
             )
         lines.append("")
     return "\n".join(lines)
+
+
+PLOT = "bridge.png"
+
+
+def plot(collected: dict, path: Path) -> None:
+    """Per world: the share of seeds saturated at 160 episodes (bars) and at 400 (dots), and the final return, for
+    each difference alone on the reference and at its place in the cumulative chain."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    # policy LR 1e-4 last: its cumulative row is the whole chain + it
+    ordered = [*[r for r in ROWS if r.id != "policy_lr_1e-4"], *[r for r in ROWS if r.id == "policy_lr_1e-4"]]
+    differences = ["reference", *[r.id for r in ordered]]
+    labels = ["preset=reference", *[r.label for r in ordered]]
+    y = list(range(len(differences)))
+    fig, axes = plt.subplots(len(collected), 2, figsize=(14, 4.2 * len(collected)), squeeze=False)
+    for (world, rows), (left, right) in zip(collected.items(), axes):
+        by_id = {row.id: s for row, s, _ in rows}
+        for offset, mode, colour in ((-0.2, "alone", "tab:blue"), (0.2, "cumulative", "tab:orange")):
+            summaries = [by_id.get(d if d == "reference" else f"{mode}:{d}") for d in differences]
+            ys = [i + offset for i, s in enumerate(summaries) if s and s["seeds"]]
+            kept = [s for s in summaries if s and s["seeds"]]
+            label = "alone on the reference" if mode == "alone" else "cumulative (table.md's '+ ... +' rows)"
+            left.barh(ys, [s["saturated_share"][160] for s in kept], height=0.4, color=colour, label=label)
+            dots = left.plot([s["saturated_share"][400] for s in kept], ys, "k.", markersize=5)
+            right.barh(ys, [s["final_means"]["return"] for s in kept], height=0.4, color=colour, label=label)
+        left.set(xlim=(0, 1), title=f"{world}: seeds saturated at 160 episodes (bars), at 400 (dots)")
+        right.set(title=f"{world}: eval return at {EPISODES} episodes, mean over the seeds")
+        for ax in (left, right):
+            ax.set_yticks(y, labels if ax is left else [""] * len(y), fontsize=8)
+            ax.invert_yaxis()
+            ax.grid(axis="x", alpha=0.3)
+    handles, names = axes[0][0].get_legend_handles_labels()
+    fig.legend([*handles, dots[0]], [*names, "saturated at 400 episodes"], loc="lower center", ncol=3, fontsize=9)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def main() -> None:
@@ -402,9 +460,11 @@ def main() -> None:
                 sb3_rounds(world, args.seeds)
     if args.dry_run:
         return
-    text = table(list(WORLDS), args.seeds)  # both worlds, so a run of one world keeps the other's rows
+    collected = collect(list(WORLDS), args.seeds)  # both worlds, so a run of one world keeps the other's rows
+    text = table(collected, args.seeds)
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / "table.md").write_text(text + "\n")
+    plot(collected, RESULTS / PLOT)
     print(text)
 
 

@@ -166,6 +166,7 @@ def test_the_bridge_table_keeps_both_worlds_and_a_dry_run_writes_none(tmp_path):
     bridge("--world", "arm", "--seeds", "0", "--table-only")
     table = (tmp_path / "table.md").read_text()
     assert "## cartpole:" in table and "## arm:" in table
+    assert (tmp_path / td3_bridge.PLOT).stat().st_size > 0
 
 
 def test_the_bridge_summary_puts_the_arm_return_beside_its_success():
@@ -182,6 +183,8 @@ def test_the_bridge_summary_puts_the_arm_return_beside_its_success():
     summary = td3_bridge.summarize([run(-5.0, 0.0, 0.9), run(-1.0, 0.25, 0.5)], ("return", "success"))
     assert summary["final"] == "-3.00 / 12.5%" and summary["seeds"] == 2
     assert summary["saturated"] == {40: "0/2", 160: "1/2", 400: "0/2"}
+    assert summary["saturated_share"] == {40: 0.0, 160: 0.5, 400: 0.0}  # what the plot draws
+    assert summary["final_means"] == {"return": -3.0, "success": 0.125}
     assert td3_bridge.summarize([run(480.0, 0.0, 0.0)], ("return",))["final"] == "480.0"
 
 
