@@ -373,8 +373,8 @@ PLOT = "bridge.png"
 
 
 def plot(collected: dict, path: Path) -> None:
-    """Per world: the share of seeds saturated at 160 episodes (bars) and at 400 (dots), and the final return, for
-    each difference alone on the reference and at its place in the cumulative chain."""
+    """Per world: the share of seeds saturated at 160 episodes (bars), at 40 and 400 (markers), and the final
+    return, for each difference alone on the reference and at its place in the cumulative chain."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -393,17 +393,20 @@ def plot(collected: dict, path: Path) -> None:
             ys = [i + offset for i, s in enumerate(summaries) if s and s["seeds"]]
             kept = [s for s in summaries if s and s["seeds"]]
             label = "alone on the reference" if mode == "alone" else "cumulative (table.md's '+ ... +' rows)"
+            label += ": saturated at 160 episodes"
             left.barh(ys, [s["saturated_share"][160] for s in kept], height=0.4, color=colour, label=label)
+            crosses = left.plot([s["saturated_share"][40] for s in kept], ys, "rx", markersize=5)
             dots = left.plot([s["saturated_share"][400] for s in kept], ys, "k.", markersize=5)
             right.barh(ys, [s["final_means"]["return"] for s in kept], height=0.4, color=colour, label=label)
-        left.set(xlim=(0, 1), title=f"{world}: seeds saturated at 160 episodes (bars), at 400 (dots)")
-        right.set(title=f"{world}: eval return at {EPISODES} episodes, mean over the seeds")
+        left.set(xlim=(-0.02, 1.05), title=f"{world}: share of seeds saturated")
+        right.set(title=f"{world}: eval return at {EPISODES} episodes (mean over the seeds)")
         for ax in (left, right):
             ax.set_yticks(y, labels if ax is left else [""] * len(y), fontsize=8)
             ax.invert_yaxis()
             ax.grid(axis="x", alpha=0.3)
     handles, names = axes[0][0].get_legend_handles_labels()
-    fig.legend([*handles, dots[0]], [*names, "saturated at 400 episodes"], loc="lower center", ncol=3, fontsize=9)
+    markers = [crosses[0], dots[0]], ["at 40", "at 400"]
+    fig.legend([*handles, *markers[0]], [*names, *markers[1]], loc="lower center", ncol=4, fontsize=8)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
