@@ -669,8 +669,17 @@ def _finding_details(findings: Sequence[Mapping]) -> list[str]:
     return lines
 
 
+SATURATION_NOTE = (
+    "Finished runs of the main table whose greedy policy ends saturated (float32 tanh exactly +-1, so no actor "
+    "gradient: section 6.6); their cells' scores include them."
+)
+
+
 def _findings_markdown(
-    findings_by_preset: Mapping[str, Sequence[Mapping]], figures: Sequence[Path], out_dir: Path
+    findings_by_preset: Mapping[str, Sequence[Mapping]],
+    figures: Sequence[Path],
+    out_dir: Path,
+    saturated: Sequence[str] = (),
 ) -> str:
     lines = [
         "# Findings of Table 6.1",
@@ -688,6 +697,8 @@ def _findings_markdown(
     ]
     for preset, findings in findings_by_preset.items():
         lines += ["", f"## preset={preset}", "", *_finding_details(findings)]
+    lines += ["", "## Saturated policies", "", SATURATION_NOTE, ""]
+    lines += [f"- {line}" for line in saturated] or ["None of the finished runs."]
     if figures:
         lines += ["", "## Figures", ""]
         lines += [f"- [{Path(p).name}]({os.path.relpath(p, out_dir)})" for p in figures]
@@ -700,16 +711,18 @@ def write_report(
     findings_by_preset: Mapping[str, Sequence[Mapping]],
     figures: Sequence[Path] = (),
     other_tables: Mapping[str, Sequence[Mapping]] | None = None,
+    saturated: Sequence[str] = (),
 ) -> dict[str, Path]:
-    """table.md/.tex/.csv (the preset asked for), findings.md (a verdict column per preset, linking the
-    figures), and table_<preset>.md/.csv for each of `other_tables`; returns every file by name, figures too."""
+    """table.md/.tex/.csv (the preset asked for), findings.md (a verdict column per preset, the `saturated`
+    runs, links to the figures), and table_<preset>.md/.csv for each of `other_tables`; returns every file by
+    name, figures too."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     texts = {
         "table.md": to_markdown(table),
         "table.tex": to_latex(table),
         "table.csv": to_csv(table),
-        "findings.md": _findings_markdown(findings_by_preset, figures, out_dir),
+        "findings.md": _findings_markdown(findings_by_preset, figures, out_dir, saturated),
     }
     for preset, other in (other_tables or {}).items():
         texts[f"table_{preset}.md"], texts[f"table_{preset}.csv"] = to_markdown(other), to_csv(other)

@@ -248,7 +248,6 @@ def saturated_since(history: list[tuple[int, float]], threshold: float = SATURAT
 def status(name: str, overrides: list[str]) -> str:
     """Per row: finished, running, failed and missing runs; an ETA from the finished runs' durations; and which
     runs' policies are saturated. Only the sweep's own runs count, not its parent run."""
-    from mlflow import MlflowClient
 
     sweep = load_sweep(name)
     if families.of(sweep):
@@ -279,7 +278,15 @@ def status(name: str, overrides: list[str]) -> str:
         )
     else:
         lines.append(f"{remaining} of {len(runs)} runs left; no finished run yet to estimate an ETA")
+    return "\n".join([*lines, *saturated_runs(uri, by_key)])
+
+
+def saturated_runs(uri: str, by_key: dict) -> list[str]:
+    """One line per run (MLflow runs by run key) whose policy is saturated at its last evaluation, and since when."""
+    from mlflow import MlflowClient
+
     client = MlflowClient(uri)
+    lines = []
     for key, run in sorted(by_key.items(), key=lambda item: item[1].info.run_name or item[0]):
         history = [(m.step, m.value) for m in client.get_metric_history(run.info.run_id, "eval/dead_tanh_fraction")]
         since = saturated_since(history)
@@ -288,7 +295,7 @@ def status(name: str, overrides: list[str]) -> str:
                 f"{run.info.run_name} ({key}): saturated since episode {since} "
                 f"(eval/dead_tanh_fraction >= {SATURATED_FRACTION:g} at every evaluation since)"
             )
-    return "\n".join(lines)
+    return lines
 
 
 PRESETS = ("thesis", "standard")  # conf/preset/: critic targets at insertion (the thesis), at sampling (standard TD3)
@@ -334,7 +341,10 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
         *reporting.learning_curve_figures(sweep, collected[asked][1], out_dir),
         *reporting.performance_profile_figures(sweep, collected[asked][0], out_dir),
     ]
-    files = reporting.write_report(out_dir, tables[asked], findings, figures, other_tables)
+    planned = {run.key for run in runs[asked]}
+    finished = {k: r for k, r in tracking.latest_runs_by_key(uri, sweep["name"], "FINISHED").items() if k in planned}
+    saturated = saturated_runs(uri, finished)
+    files = reporting.write_report(out_dir, tables[asked], findings, figures, other_tables, saturated)
     parent = tracking.log_sweep_report(uri, sweep["name"], out_dir, files, {"sweep": sweep["name"], "kind": "sweep"})
     print(files["table.md"].read_text())
     print(files["findings.md"].read_text())

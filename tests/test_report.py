@@ -278,7 +278,9 @@ def test_write_report(tmp_path):
     nothing = report.write_report(
         tmp_path / "none", table, {"thesis": findings["thesis"], "standard": [pair("greater", [], [])]}
     )
-    assert nothing["findings.md"].read_text().split("## preset=standard")[1].strip() == "No finished runs."
+    standard_part, saturated_part = nothing["findings.md"].read_text().split("## preset=standard")[1].split("## Sat")
+    assert standard_part.strip() == "No finished runs."
+    assert saturated_part.strip().endswith("None of the finished runs.")  # no saturated run was passed
 
 
 # -- figures ---------------------------------------------------------------------------------------

@@ -374,7 +374,7 @@ def test_metric_override_picks_the_success_definition_for_the_whole_sweep():
         split_overrides(["metric=eval/return"])
 
 
-def test_status_counts_the_sweeps_own_runs_and_names_saturated_policies(tmp_path):
+def test_status_and_report_count_the_sweeps_own_runs_and_name_saturated_policies(tmp_path):
     """A real MLflow store: 3 of 6 runs finished in 1 h each, the parent run took 10 h (it must not count),
     and one run's greedy outputs sat at the tanh limits from episode 4 on (eval/dead_tanh_fraction)."""
     from platform.sweep import saturated_since, status
@@ -400,3 +400,5 @@ def test_status_counts_the_sweeps_own_runs_and_names_saturated_policies(tmp_path
         f"run0 ({runs[0].key}): saturated since episode 4 (eval/dead_tanh_fraction >= 0.9 at every evaluation since)"
     ]
     assert saturated_since([(0, 0.95), (4, 0.5), (8, 0.92), (12, 1.0)]) == 8 and saturated_since([]) is None
+    findings = report("smoke_grid", overrides)["findings.md"].read_text()  # the report names the same run
+    assert f"- {saturated[0]}" in findings.split("## Saturated policies")[1]
