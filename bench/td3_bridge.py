@@ -397,7 +397,7 @@ def plot(collected: dict, path: Path) -> None:
             left.barh(ys, [s["saturated_share"][160] for s in kept], height=0.4, color=colour, label=label)
             crosses = left.plot([s["saturated_share"][40] for s in kept], ys, "rx", markersize=5)
             dots = left.plot([s["saturated_share"][400] for s in kept], ys, "k.", markersize=5)
-            right.barh(ys, [s["final_means"]["return"] for s in kept], height=0.4, color=colour, label=label)
+            right.barh(ys, [s["final_means"]["return"] for s in kept], height=0.4, color=colour)
         left.set(xlim=(-0.02, 1.05), title=f"{world}: share of seeds saturated")
         right.set(title=f"{world}: eval return at {EPISODES} episodes (mean over the seeds)")
         for ax in (left, right):
