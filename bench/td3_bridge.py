@@ -312,10 +312,11 @@ def collect(worlds: list[str], seeds: list[int]) -> dict[str, list[tuple[Row, di
     for world in worlds:
         collected[world] = []
         for row in configurations("both", None):
+            note = row.note
             if row.id == "alone:sb3_rounds":
-                evals, note = sb3_evaluations(world), row.note
+                evals = sb3_evaluations(world)
             else:
-                evals, note = [], row.note
+                evals = []
                 for seed in seeds:
                     try:
                         key, run_dir = planned([*world_overrides(world), *row.overrides, f"seed={seed}"])

@@ -248,7 +248,6 @@ def saturated_since(history: list[tuple[int, float]], threshold: float = SATURAT
 def status(name: str, overrides: list[str]) -> str:
     """Per row: finished, running, failed and missing runs; an ETA from the finished runs' durations; and which
     runs' policies are saturated. Only the sweep's own runs count, not its parent run."""
-
     sweep = load_sweep(name)
     if families.of(sweep):
         return families.of(sweep).status(sweep, overrides)
