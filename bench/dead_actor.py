@@ -27,7 +27,7 @@ from platform.checkpoint import CHECKPOINT, load_checkpoint  # noqa: E402
 import torch  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
 
-from components.agents.common import inputs, per_step_goal  # noqa: E402
+from components.agents.losses import inputs, per_step_goal  # noqa: E402
 
 
 def diagnose(run_dir: Path) -> dict:

@@ -38,7 +38,7 @@ from hydra import compose, initialize_config_dir  # noqa: E402
 from saturation_study import SATURATION  # noqa: E402
 from study import seeds_from  # noqa: E402
 
-from components.agents.common import inputs, per_step_goal  # noqa: E402
+from components.agents.losses import inputs, per_step_goal  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results" / "first_actor_steps"
 DEAD = 9.0  # float32 tanh(x) == +-1 exactly for |x| > about 9.01

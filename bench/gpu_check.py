@@ -36,11 +36,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 import platform  # noqa: E402,F401
 from platform.build import build_agent, build_buffer  # noqa: E402
-from platform.train import RoundUpdates, synthetic_episode  # noqa: E402
+from platform.train import RoundUpdates  # noqa: E402
 
 import torch  # noqa: E402
 from hydra import compose, initialize_config_dir  # noqa: E402
 from tensordict import TensorDict  # noqa: E402
+
+sys.path.insert(0, str(ROOT / "tests"))
+from episodes import synthetic_episode  # noqa: E402
 
 from components.agents.stacked import StackedLearners  # noqa: E402
 

@@ -30,7 +30,7 @@ from platform.train import CHECKPOINT, run_episodes  # noqa: E402
 import torch  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
 
-from components.agents.common import inputs  # noqa: E402
+from components.agents.losses import inputs  # noqa: E402
 
 
 def load_agent(run_dir: Path, seed: int):

@@ -23,12 +23,13 @@ sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: thi
 
 from platform.build import build_agent, build_env  # noqa: E402
 from platform.sweep import compose_run  # noqa: E402
-from platform.train import synthetic_episode  # noqa: E402
 
 import torch  # noqa: E402
 from torch import nn  # noqa: E402
 
 sys.path.insert(0, str(ROOT / "bench"))
+sys.path.insert(0, str(ROOT / "tests"))
+from episodes import synthetic_episode  # noqa: E402
 from peer_td3 import PlatformWorld, sb3_model  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results" / "peer_td3"

@@ -203,7 +203,7 @@ def sb3_rounds(world: str, seeds: list[int]) -> None:
     from omegaconf import OmegaConf
     from peer_td3 import PlatformWorld, run_sb3
 
-    from components.agents.common import UpdateSchedule
+    from components.agents.config import UpdateSchedule
 
     cfg = OmegaConf.create(resolved([*world_overrides(world), "env.num_envs=1"]))
     schedule = UpdateSchedule(**{field.name: cfg.agent[field.name] for field in dataclasses.fields(UpdateSchedule)})

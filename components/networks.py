@@ -16,7 +16,9 @@ take the concatenated (s, g[, a]) and return tensors: that is the path the losse
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
+from collections.abc import Callable
 
 import torch
 from tensordict import TensorDictBase
@@ -269,8 +271,8 @@ def make_mlp_networks(
     policy_lr: float,
     critic_lr: float,
     init: str,
-) -> dict:
-    """The policy with its bottleneck z, the twin critics and their learning rates (see `networks`)."""
+) -> Networks:
+    """The policy with its bottleneck z, the twin critics and their learning rates."""
     policy = SequencePolicy(
         observation_dim + goal_dim,
         action_dim,
@@ -283,6 +285,29 @@ def make_mlp_networks(
     return networks(policy, observation_dim + goal_dim, action_dim, critic_hidden, init, policy_lr, critic_lr)
 
 
+@dataclasses.dataclass(frozen=True)
+class Networks:
+    """What agents take from a network choice: the policy, the twin critics on (state, goal, one action) and the
+    learning rates. `make_critic(d)` builds more twin critics of the same layout on (state, goal, d values), for
+    agents whose critics judge something other than one action: H-TD3's Q_H(s, g, z) (eq. 6.25)."""
+
+    policy: TanhPolicy
+    critic: TwinCritic
+    make_critic: Callable[[int], TwinCritic]
+    policy_lr: float
+    critic_lr: float
+
+    def to(self, device: torch.device) -> Networks:
+        """The same networks on `device`, and critics that `make_critic` builds there."""
+        make_critic = self.make_critic
+        return dataclasses.replace(
+            self,
+            policy=self.policy.to(device),
+            critic=self.critic.to(device),
+            make_critic=lambda judged_dim: make_critic(judged_dim).to(device),
+        )
+
+
 def networks(
     policy: TanhPolicy,
     observation_goal_dim: int,
@@ -291,23 +316,13 @@ def networks(
     init: str,
     policy_lr: float,
     critic_lr: float,
-) -> dict:
-    """What agents take from a network choice: the policy, the twin critics (on state, goal, one action) and the LRs.
-
-    `make_critic(d)` builds more twin critics of the same layout on (state, goal, d values), for agents whose
-    critics judge something other than one action: H-TD3's Q_H(s, g, z) (eq. 6.25).
-    """
+) -> Networks:
+    """`policy` with twin critics of the layout `critic_hidden` (section 6.5.3) and the learning rates."""
 
     def make_critic(judged_dim: int) -> TwinCritic:
         return TwinCritic(observation_goal_dim + judged_dim, list(critic_hidden), init)
 
-    return {
-        "policy": policy,
-        "critic": make_critic(action_dim),
-        "make_critic": make_critic,
-        "policy_lr": policy_lr,
-        "critic_lr": critic_lr,
-    }
+    return Networks(policy, make_critic(action_dim), make_critic, policy_lr, critic_lr)
 
 
 # The default and AS agents' d_z (facts file: "`default` and AS use the same network with d_z = 200"): a z as wide as
@@ -332,7 +347,7 @@ def make_plain_networks(
     policy_lr: float,
     critic_lr: float,
     init: str,
-) -> dict:
+) -> Networks:
     """`bottleneck` is the agent's d_z, which this network does not have: BN (d_z = 5) and H-TD3 need `mlp`."""
     if bottleneck != NO_BOTTLENECK:
         raise ValueError(

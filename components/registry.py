@@ -101,9 +101,3 @@ KIND_MODULES = {
 def load(kind: str) -> None:
     """Import the module that registers `kind`'s components."""
     importlib.import_module(KIND_MODULES[kind])
-
-
-def load_all() -> None:
-    """Import every module that registers components."""
-    for kind in KINDS:
-        load(kind)

@@ -20,7 +20,7 @@ the discounted rewards G up to the first bootstrapping step k(i) >= i, and one b
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from typing import ClassVar
 
 import torch
 from tensordict import TensorDict
@@ -120,6 +120,36 @@ def bootstrap_points(reward: torch.Tensor, lmbda: torch.Tensor, gamma: float):
     return index, partial_return, discount
 
 
+@dataclasses.dataclass
+class NextStates:
+    """Where the targets bootstrap: per step, what the target networks' value min_j Q'_j(s', g, a') is taken of.
+
+    `observation` is the state s' after the step and `goal` the episode's g. The target action a' there is the
+    target policy's (eqs. 6.13, 6.27): for action sequences, element `position` of the plan that pi' makes at
+    `plan_observation`, the movement's first state (eqs. 6.16-6.17; H-TD3's high level has neither). `noise` is
+    the target smoothing noise, drawn before the update's steps for sample-time targets, and drawn by the loss
+    when it is None. The loss modules' `bootstrap_values` take this; a replay item keeps it as "boot_<field>".
+    """
+
+    observation: torch.Tensor
+    goal: torch.Tensor
+    plan_observation: torch.Tensor | None = None
+    position: torch.Tensor | None = None
+    noise: torch.Tensor | None = None
+
+    STORED: ClassVar[tuple[str, ...]] = ("observation", "plan_observation", "position", "noise")  # goal: the item's
+
+    def at(self, rows: torch.Tensor, index: torch.Tensor) -> dict[str, torch.Tensor]:
+        """The fields an item keeps for sample time: each step's next states at its bootstrapping step k(i)."""
+        stored = ((name, getattr(self, name)) for name in self.STORED)
+        return {f"boot_{name}": value[rows, index] for name, value in stored if value is not None}
+
+    @classmethod
+    def of_item(cls, item, goal: torch.Tensor) -> NextStates:
+        """The next states that sampled items kept (`at`), with the goal [B, ...] they are judged under."""
+        return cls(goal=goal, **{name: item[f"boot_{name}"] for name in cls.STORED if f"boot_{name}" in item.keys()})
+
+
 @dataclasses.dataclass(frozen=True)
 class CriticTarget:
     """The configured target rule: which recursion, which alpha, whose flag decides, and when it is computed."""
@@ -144,52 +174,44 @@ class CriticTarget:
             raise ValueError("target.alpha: timing=sample recomputes ada-step targets exactly only for alpha=binary")
 
     def alphas(self, explored: torch.Tensor, noise_norm: torch.Tensor) -> torch.Tensor:
-        """Per-step alpha_i of eq. 6.20 under this rule's `alpha` option."""
+        """Per-step alpha_i of eq. 6.20 under this rule's `alpha` option (`exploration_alpha`)."""
         return exploration_alpha(explored, noise_norm, self.alpha, self.alpha_limit)
 
     def lambdas_from_alphas(self, alpha: torch.Tensor) -> torch.Tensor:
-        """lambda [episodes, steps] from alphas [episodes, steps] (H-TD3's high level has its own alphas)."""
+        """lambda [episodes, steps] from alphas [episodes, steps]: all zeros for 1-step TD (H-TD3's high level has
+        its own alphas)."""
         if self.name == "one_step":
             return torch.zeros(alpha.shape, dtype=torch.float32, device=alpha.device)
         return continuation(alpha, self.flag)
 
     def lambdas(self, explored: torch.Tensor, noise_norm: torch.Tensor) -> torch.Tensor:
-        """Per-step lambda [episodes, steps]: all zeros for 1-step TD."""
+        """Per-step lambda [episodes, steps] from the noise on each step."""
         return self.lambdas_from_alphas(self.alphas(explored, noise_norm))
 
     def targets(
         self, reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float
     ) -> torch.Tensor:
+        """The recursion over [episodes, steps]: eq. 6.13/6.16 (`one_step`) or eq. 6.20 (`ada_step`), from the
+        target networks' values Q'[i+1] at each step's next state."""
         if self.name == "one_step":
             return one_step_targets(reward, next_value, gamma)
         return ada_step_targets(reward, next_value, lmbda, gamma)
 
-    def item_fields(
-        self, reward, lmbda, gamma: float, bootstrap: Callable[..., torch.Tensor], goal, **after
+    def sample_time_fields(
+        self, reward: torch.Tensor, lmbda: torch.Tensor, gamma: float, next_states: NextStates
     ) -> dict[str, torch.Tensor]:
-        """What replay items keep of the recursion over [episodes, steps]: "target" (`insertion`), or the
-        bootstrap inputs at each step's bootstrapping point k(i) as "boot_<name>" with G and gamma^m (`sample`).
-
-        `after` holds the inputs of `bootstrap(goal=..., **after)` after every step, all [episodes, steps, ...].
-        """
-        if self.timing == "insertion":
-            return {"target": self.targets(reward, bootstrap(goal=goal, **after), lmbda, gamma)}
+        """What an item keeps under `timing=sample` instead of its target: per step i [episodes, steps], the next
+        states at its bootstrapping step k(i) ("boot_<field>"), G[i] ("boot_return") and gamma^m[i]
+        ("boot_discount"), so that `sampled_targets` rebuilds T[i] = G[i] + gamma^m[i] * Q'[k(i)+1]."""
         index, partial_return, discount = bootstrap_points(reward, lmbda, gamma)
         rows = torch.arange(reward.shape[0], device=reward.device)[:, None]
-        fields = {f"boot_{name}": value[rows, index] for name, value in after.items()}
-        return {**fields, "boot_return": partial_return, "boot_discount": discount}
+        return {**next_states.at(rows, index), "boot_return": partial_return, "boot_discount": discount}
 
-    def item_targets(self, item, bootstrap: Callable[..., torch.Tensor], goal) -> torch.Tensor:
-        """The targets of sampled items: stored (`insertion`) or G + gamma^m * Q' with today's target networks
-        (`sample`)."""
-        if self.timing == "insertion":
-            return item["target"]
-        after = {
-            key[len("boot_") :]: item[key]
-            for key in item.keys()
-            if key.startswith("boot_") and key not in ("boot_return", "boot_discount")
-        }
-        return item["boot_return"] + item["boot_discount"] * bootstrap(goal=goal, **after)
+    @staticmethod
+    def sampled_targets(item, next_value: torch.Tensor) -> torch.Tensor:
+        """Sample time: T = G + gamma^m * Q' with Q' the target networks' values today at the item's stored
+        next states (`NextStates.of_item`)."""
+        return item["boot_return"] + item["boot_discount"] * next_value
 
 
 @register("target", "one_step", "1-step TD target r + gamma min Q'(s', pi'(s')) (eqs. 6.12-6.13, 6.16)")

@@ -164,14 +164,7 @@ def build_agent(cfg: DictConfig, observation_dim: int, goal_dim: int, action_dim
         n_actions=agent_cfg["n"],
         bottleneck=bottleneck,
     )
-    device = resolve_device(cfg.get("device", "auto"))  # a run's config.yaml from before the key: auto
-    make_critic = networks["make_critic"]
-    networks = {
-        **networks,
-        "policy": networks["policy"].to(device),
-        "critic": networks["critic"].to(device),
-        "make_critic": lambda judged_dim: make_critic(judged_dim).to(device),
-    }
+    networks = networks.to(resolve_device(cfg.get("device", "auto")))  # a config.yaml from before the key: auto
     exploration = build("exploration", "exploration", cfg.exploration)
     target = build("target", "target", cfg.target)
     return build(

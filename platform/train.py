@@ -41,7 +41,7 @@ EVAL_METRICS = (
 # |a| at which an action counts as at its limit in `saturated_actions` (the tanh output, not yet exactly 1)
 NEAR_LIMIT = 0.99
 # The run's seed s initialises the networks and the env; the agent's streams take s + 1 (exploration) and s + 2
-# (target smoothing; `components.agents.common`), the replay buffer's s + 3, so no two streams draw alike.
+# (target smoothing; `components.agents.learner`), the replay buffer's s + 3, so no two streams draw alike.
 BUFFER_SEED_OFFSET = 3
 
 
@@ -112,40 +112,6 @@ class EpisodeRecord:
         episode["on_z"] = torch.stack([m["on_z"] for m in movements], 1).repeat_interleave(n, 1)
         episode["z"] = torch.stack([m["z"] for m in movements], 1).repeat_interleave(n, 1)
         return episode
-
-
-def synthetic_episode(
-    explored: torch.Tensor,
-    n: int,
-    dims: tuple[int, int, int],
-    generator: torch.Generator,
-    on_z: torch.Tensor | None = None,
-    reward: torch.Tensor | None = None,
-    d_z: int = 5,
-) -> TensorDict:
-    """Fixed data for tests and benchmarks in `EpisodeRecord.episode()`'s layout: N episodes of M movements of n
-    steps with random states, actions, binary goals and z. `explored` and `on_z` ([N, M] bool) say which movements
-    had noise and which had it on z (default: none); where there was noise its norm is 0.5. `dims` is the
-    (observation, goal, action) width; `reward` [N, n * M] defaults to uniform in [0, 1)."""
-    worlds, movements = explored.shape
-    steps = n * movements
-    obs_dim, goal_dim, action_dim = dims
-    states = torch.randn(worlds, steps + 1, obs_dim, generator=generator)
-    explored_steps = explored.repeat_interleave(n, 1)
-    return TensorDict(
-        {
-            "observation": states[:, :-1],
-            "next_observation": states[:, 1:],
-            "action": torch.rand(worlds, steps, action_dim, generator=generator) * 2 - 1,
-            "reward": torch.rand(worlds, steps, generator=generator) if reward is None else reward,
-            "goal": torch.randint(0, 2, (worlds, 1, goal_dim), generator=generator).to(states).expand(-1, steps, -1),
-            "explored": explored_steps,
-            "on_z": torch.zeros_like(explored_steps) if on_z is None else on_z.repeat_interleave(n, 1),
-            "noise_norm": explored_steps.to(states) * 0.5,
-            "z": (torch.rand(worlds, movements, d_z, generator=generator) * 2 - 1).repeat_interleave(n, 1),
-        },
-        batch_size=[worlds, steps],
-    )
 
 
 def uniform_random_plan(plan: dict[str, torch.Tensor], generator: torch.Generator) -> dict[str, torch.Tensor]:
@@ -282,10 +248,12 @@ class RoundUpdates:
             ):
                 train_actor = agent.trains_actor(round_index, counters["updates"])
                 batches = [buffer.sample(agent.batch_size) for buffer in self.buffers]
-                if self.stack is None:
-                    metrics = [a.update(batch, train_actor) for a, batch in zip(self.agents, batches)]
-                else:
+                if self.stack is not None:
                     metrics = self.stack.update(batches, train_actor)
+                else:  # a loop, not a comprehension, whose frame would stand between the loop and each step
+                    metrics = []
+                    for own_agent, batch in zip(self.agents, batches):
+                        metrics.append(own_agent.update(batch, train_actor))
                 for losses, values in zip(self.losses, metrics):
                     for key, value in values.items():
                         losses.setdefault(key, []).append(value)
@@ -465,23 +433,14 @@ def resume_lockstep(members: list[Member], resume: bool) -> dict:
     return dict(behind)
 
 
-def train(
-    cfg: DictConfig,
-    run_dir: Path,
-    tracker: RunTracker,
-    resume: bool,
-    should_stop: Callable[[int, dict[str, float]], bool] | None = None,
-) -> dict[str, float]:
-    """Rounds of training with an evaluation and a checkpoint every `budget.eval_every_rounds` rounds and at the end.
-    `should_stop(episodes, evaluation)` is asked after every evaluation (a hyper-parameter search's pruner)."""
-    return train_lockstep([Member(cfg, run_dir, tracker, should_stop)], resume)[0]
-
-
 def train_lockstep(members: list[Member], resume: bool) -> list[dict[str, float]]:
-    """`train` for K runs of one config with seeds s, s+1, ... in one process (`seeds_per_process=K`), each with
-    its own worlds, buffer, random streams, checkpoint, metrics and MLflow run. They collect in lock-step and
-    their updates run as one (`components.agents.stacked`, `seed_updates=stacked`) or one after another
-    (`one_by_one`: each run's numbers are then bitwise those it makes alone); for K = 1 the agent updates itself."""
+    """Rounds of training with an evaluation and a checkpoint every `budget.eval_every_rounds` rounds and at the end,
+    for K runs of one config with seeds s, s+1, ... in one process (`seeds_per_process=K`; K = 1 for a run alone),
+    each with its own worlds, buffer, random streams, checkpoint, metrics and MLflow run. A member's
+    `should_stop(episodes, evaluation)` is asked after every evaluation (a hyper-parameter search's pruner). They
+    collect in lock-step and their updates run as one (`components.agents.stacked`, `seed_updates=stacked`) or one
+    after another (`one_by_one`: each run's numbers are then bitwise those it makes alone); for K = 1 the agent
+    updates itself."""
     for member in members:
         member.build()
     counters = resume_lockstep(members, resume)

@@ -11,13 +11,15 @@ import subprocess
 import sys
 from pathlib import Path
 from platform.build import build_agent, build_buffer
-from platform.train import synthetic_episode
 
 import pytest
 import torch
+from episodes import synthetic_episode
 
 from components.agents.htd3 import HTD3Agent
+from components.agents.losses import smooth
 from components.agents.td3 import TD3Agent
+from components.targets import NextStates
 from conftest import compose_config
 
 pytestmark = pytest.mark.usefixtures("one_thread")
@@ -171,7 +173,9 @@ def test_as_target_recursion_by_hand():
     # After step t: the next state s_{t+1}, the state its plan comes from, and its position in that plan.
     plan_state = s[[0, 0, 3, 3, 3, 6]]  # the movement's FIRST state; a boundary starts a new plan
     position = torch.tensor([1, 2, 0, 1, 2, 0])
-    q = agent.loss_module.bootstrap_values(s[1:][None], episode["goal"], plan_state[None], position[None])[0]
+    q = agent.loss_module.bootstrap_values(NextStates(s[1:][None], episode["goal"], plan_state[None], position[None]))[
+        0
+    ]
     gamma, r = agent.gamma, reward
     t5 = r[5] + gamma * q[5]  # episode end: always bootstrap
     t4 = r[4] + gamma * t5  # greedy movement: Monte-Carlo accumulation
@@ -184,7 +188,7 @@ def test_as_target_recursion_by_hand():
     assert torch.equal(items["observation"], episode["observation"].view(2, 3, OBS))
     # Planning from the intermediate state instead would give other values: the check above can fail.
     q_own_plan = agent.loss_module.bootstrap_values(
-        s[1:][None], episode["goal"], s[1:][None], torch.zeros(1, 6, dtype=torch.long)
+        NextStates(s[1:][None], episode["goal"], s[1:][None], torch.zeros(1, 6, dtype=torch.long))
     )[0]
     assert not torch.allclose(q_own_plan[:2], q[:2], atol=1e-4)
 
@@ -201,10 +205,12 @@ def test_htd3_high_level_discount_reward_and_alpha_by_hand():
     agent.smoothing_generator.set_state(noise_state)
     # make_items draws the low level's smoothing noise (one [1, 9, A] draw) before the high level's.
     agent.loss_module.bootstrap_values(
-        episode["next_observation"], episode["goal"], episode["observation"], torch.zeros(1, 9, dtype=torch.long)
+        NextStates(
+            episode["next_observation"], episode["goal"], episode["observation"], torch.zeros(1, 9, dtype=torch.long)
+        )
     )
     after_movement = episode["next_observation"][:, [2, 5, 8]]  # s_3, s_6, s_9
-    q = agent.loss_module.bootstrap_values_high(after_movement, episode["goal"][:, ::3])[0]
+    q = agent.loss_module.bootstrap_values_high(NextStates(after_movement, episode["goal"][:, ::3]))[0]
 
     gamma_h = 0.965**3
     r_h = [sum(reward[0:3]), sum(reward[3:6]), sum(reward[6:9])]  # undiscounted sums
@@ -472,7 +478,8 @@ def test_actor_objective_on_q1_or_on_the_mean_of_both_critics():
 def test_critic_loss_mse_or_huber_by_hand():
     """q [2, B, n] against y [B, n]: MSE summed over the n steps, batch-averaged, summed over the two critics (TD3);
     Huber (delta 1) averaged over the batch and both critics (the thesis code)."""
-    from components.agents.common import TD3Options
+    from components.agents.config import TD3Options
+    from components.agents.losses import critic_objective
 
     q = torch.tensor([[[0.0, 2.0], [1.0, -1.0]], [[3.0, 0.5], [1.0, 1.0]]])  # critic, item, step
     y = torch.tensor([[1.0, 0.0], [0.5, 1.0]])
@@ -492,8 +499,8 @@ def test_critic_loss_mse_or_huber_by_hand():
         target_update="actor_steps",
         optimizer="torch_adam",
     )
-    assert TD3Options(critic_loss="mse", **options).critic_objective(q, y)[0].item() == pytest.approx(mse)
-    assert TD3Options(critic_loss="huber", **options).critic_objective(q, y)[0].item() == pytest.approx(huber)
+    assert critic_objective(TD3Options(critic_loss="mse", **options), q, y)[0].item() == pytest.approx(mse)
+    assert critic_objective(TD3Options(critic_loss="huber", **options), q, y)[0].item() == pytest.approx(huber)
     _, agent = built("agent.critic_loss=mse")
     assert agent.config.critic_loss == "mse"
 
@@ -511,7 +518,7 @@ def test_target_smoothing_noise_and_its_clip_by_hand(noise, clip_action):
     )
     action = torch.full((2000, 1, ACTION), 0.9)
     state = agent.smoothing_generator.get_state()
-    smoothed = agent.config.smooth(action, agent.config.smoothing_noise(action.shape, agent.smoothing_generator))
+    smoothed = smooth(agent.config, action, agent.loss_module.smoothing_noise(action.shape))
     replay = torch.Generator()
     replay.set_state(state)
     if noise == "truncated_normal":  # truncated at 2 std = 0.8

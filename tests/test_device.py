@@ -7,10 +7,10 @@ from pathlib import Path
 from platform.build import ConfigError, build_agent, build_buffer, resolve_device, validate
 from platform.run import run
 from platform.tracking import run_key
-from platform.train import synthetic_episode
 
 import pytest
 import torch
+from episodes import synthetic_episode
 from omegaconf import OmegaConf, open_dict
 
 from components.networks import EnsembleLinear

@@ -82,7 +82,7 @@ def composed_networks(network, **dims):
 
 def test_plain_network_is_td3s_400_300_without_a_bottleneck():
     cfg, networks = composed_networks("plain")
-    policy, critic = networks["policy"], networks["critic"]
+    policy, critic = networks.policy, networks.critic
     assert isinstance(policy, PlainPolicy) and policy.bottleneck is None
     assert layout(policy.high) == [("Linear", 400), ("ReLU", None), ("Linear", 300), ("ReLU", None)]
     assert layout(policy.low) == [("Linear", 7), ("Tanh", None)]  # the output layer, no z layer before it
@@ -94,7 +94,7 @@ def test_plain_network_is_td3s_400_300_without_a_bottleneck():
 
 def test_shallow_network_is_the_thesis_codes_200_relu_200_relu_tanh():
     cfg, networks = composed_networks("shallow")
-    policy, critic = networks["policy"], networks["critic"]
+    policy, critic = networks.policy, networks.critic
     assert layout(policy.high) == [("Linear", 200), ("ReLU", None), ("Linear", 200), ("ReLU", None)]
     assert layout(policy.low) == [("Linear", 7), ("Tanh", None)]
     assert [layer.weight.shape[2] for layer in critic.layers] == [500, 500, 500, 500, 1]
@@ -103,8 +103,8 @@ def test_shallow_network_is_the_thesis_codes_200_relu_200_relu_tanh():
     )
     # The platform's earlier shallow, with a tanh z layer, is still there under its own name.
     _, earlier = composed_networks("shallow_bottleneck")
-    assert layout(earlier["policy"].high) == [("Linear", 200), ("ReLU", None), ("Linear", 200), ("Tanh", None)]
-    assert layout(earlier["policy"].low) == [("Linear", 7), ("Tanh", None)]
+    assert layout(earlier.policy.high) == [("Linear", 200), ("ReLU", None), ("Linear", 200), ("Tanh", None)]
+    assert layout(earlier.policy.low) == [("Linear", 7), ("Tanh", None)]
 
 
 @pytest.mark.parametrize(

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from platform.build import build_agent, build_buffer
-from platform.train import synthetic_episode
 
 import pytest
 import torch
+from episodes import synthetic_episode
 
 from components.agents.stacked import StackedLearners
 from conftest import compose_config

@@ -8,7 +8,7 @@
 
 Exploration is BN's: noise on z (std 0.2) or on the actions (std 0.5), one level at a time (eqs. 6.23-6.24).
 Both levels learn from the same replay items (one per movement) in the same update steps, with the same TD3
-options (losses, smoothing, optimiser, target updates; `components.agents.common.HTD3Config`).
+options (losses, smoothing, optimiser, target updates; `components.agents.config.HTD3Config`).
 """
 
 from __future__ import annotations
@@ -16,19 +16,14 @@ from __future__ import annotations
 import torch
 from tensordict import TensorDict
 
-from components.agents.common import (
-    HTD3Config,
-    Learner,
-    Step,
-    TD3Config,
-    check_policy_fits,
-    sequence_items,
-)
+from components.agents.config import HTD3Config, TD3Config
+from components.agents.items import movement_items, target_fields
+from components.agents.learner import Learner, Step, check_policy_fits
 from components.agents.losses import FusedSoftUpdate, HTD3Loss
 from components.exploration import BernoulliGaussianNoise
-from components.networks import TanhPolicy, TwinCritic
+from components.networks import Networks, TanhPolicy, TwinCritic
 from components.registry import register
-from components.targets import CriticTarget
+from components.targets import CriticTarget, NextStates
 
 
 class HTD3Agent(Learner):
@@ -60,21 +55,21 @@ class HTD3Agent(Learner):
 
     def __init__(
         self,
-        networks: dict,
+        networks: Networks,
         exploration: BernoulliGaussianNoise,
         target_rule: CriticTarget,
         config: TD3Config,
         precision: str = "fp32",
     ):
-        super().__init__(exploration, target_rule, config, networks["policy"], precision)
-        self.policy: TanhPolicy = networks["policy"]  # .high is pi_theta_H, .low (via .decode) is pi_theta_L
+        super().__init__(exploration, target_rule, config, networks.policy, precision)
+        self.policy: TanhPolicy = networks.policy  # .high is pi_theta_H, .low (via .decode) is pi_theta_L
         if self.policy.bottleneck is None:
             raise ValueError(
                 "network.name: H-TD3 slices the policy at its bottleneck z, which this network does not have (use mlp)"
             )
         check_policy_fits(self.policy, exploration)
-        self.critic_low: TwinCritic = networks["critic"]
-        self.critic_high: TwinCritic = networks["make_critic"](self.policy.bottleneck)
+        self.critic_low: TwinCritic = networks.critic
+        self.critic_high: TwinCritic = networks.make_critic(self.policy.bottleneck)
         # pi_H then pi_L, one TorchRL module each, then the noise on z or on the actions (eqs. 6.23-6.24).
         self.actor = exploration.explorative(self.policy.halves(), self.policy.decode)
         self.loss_module = HTD3Loss(
@@ -85,10 +80,10 @@ class HTD3Agent(Learner):
         self.policy_target = self.loss_module.actor_target
         self.critic_low_target = self.loss_module.qvalue_target
         self.critic_high_target = self.loss_module.qvalue_high_target
-        self.policy_high_optimizer = config.make_optimizer(self.policy.high.parameters(), networks["policy_lr"])
-        self.policy_low_optimizer = config.make_optimizer(self.policy.low.parameters(), networks["policy_lr"])
-        self.critic_low_optimizer = config.make_optimizer(self.critic_low.parameters(), networks["critic_lr"])
-        self.critic_high_optimizer = config.make_optimizer(self.critic_high.parameters(), networks["critic_lr"])
+        self.policy_high_optimizer = config.make_optimizer(self.policy.high.parameters(), networks.policy_lr)
+        self.policy_low_optimizer = config.make_optimizer(self.policy.low.parameters(), networks.policy_lr)
+        self.critic_low_optimizer = config.make_optimizer(self.critic_low.parameters(), networks.critic_lr)
+        self.critic_high_optimizer = config.make_optimizer(self.critic_high.parameters(), networks.critic_lr)
         self.gamma_high = self.gamma**self.n_actions  # gamma_H = gamma^n: one high-level step lasts n low-level steps
 
     def high_level_steps(self, episode: TensorDict) -> tuple[torch.Tensor, torch.Tensor]:
@@ -111,16 +106,14 @@ class HTD3Agent(Learner):
         level's recursion (eq. 6.26 with the target rule's timing, flag and alpha) under "high"."""
         n = self.n_actions
         with self.autocast():
-            items = sequence_items(episode, n, self.target_rule, self.gamma, self.loss_module.bootstrap_values)
+            items = movement_items(episode, n, self.target_rule, self.gamma, self.loss_module)
             reward, alpha = self.high_level_steps(episode)
-            high = self.target_rule.item_fields(
-                reward,
-                self.target_rule.lambdas_from_alphas(alpha),
-                self.gamma_high,
-                self.loss_module.bootstrap_values_high,
-                episode["goal"][:, ::n],
-                observation=episode["next_observation"][:, n - 1 :: n],  # the state after each movement
-            )
+            # the state after each movement (eq. 6.26's s'), where z' = pi'_H(s', g) (eq. 6.27)
+            after = NextStates(observation=episode["next_observation"][:, n - 1 :: n], goal=episode["goal"][:, ::n])
+            insertion = self.target_rule.timing == "insertion"
+            next_value = self.loss_module.bootstrap_values_high(after) if insertion else None
+            lmbda = self.target_rule.lambdas_from_alphas(alpha)
+            high = target_fields(self.target_rule, reward, lmbda, self.gamma_high, after, next_value)
         items["z"] = episode["z"][:, ::n].flatten(0, 1)
         items["high"] = TensorDict(
             {key: value.flatten(0, 1) for key, value in high.items()}, batch_size=items.batch_size
@@ -134,7 +127,7 @@ class HTD3Agent(Learner):
     "H-TD3: the BN policy sliced at z into two chained TD3s, critics Q_H(s, g, z) and Q_L(s_i, g, v_i) (6.4.5)",
 )
 def make_htd3(
-    networks: dict,
+    networks: Networks,
     exploration: BernoulliGaussianNoise,
     target: CriticTarget,
     config: HTD3Config,

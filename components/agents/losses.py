@@ -22,10 +22,70 @@ import copy
 import torch
 from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictModuleBase, TensorDictParams
+from torch import nn
 from torchrl.objectives import LossModule, SoftUpdate
 
-from components.agents.common import TD3Config, inputs, per_step_goal, plan_element
-from components.targets import CriticTarget
+from components.agents.config import TD3Config, TD3Options
+from components.exploration import normal, truncated_normal
+from components.targets import CriticTarget, NextStates
+
+
+def inputs(observation: torch.Tensor, goal: torch.Tensor, *rest: torch.Tensor) -> torch.Tensor:
+    """The networks' input: (s, g[, action or z]) concatenated."""
+    return torch.cat([observation, goal, *rest], dim=-1)
+
+
+def per_step_goal(batch: TensorDictBase, n: int) -> torch.Tensor:
+    """The movement's goal [B, G] repeated over its n steps [B, n, G]."""
+    return batch["goal"][:, None].expand(-1, n, -1)
+
+
+def plan_element(plan: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
+    """Element `position` [...] of each planned sequence [..., n, A] -> [..., A].
+
+    The AS target action (eqs. 6.16-6.17, 6.29-6.31): at an intermediate state, the element of the
+    sequence that the target policy planned from the movement's first state.
+    """
+    return plan.gather(-2, position[..., None, None].expand(*position.shape, 1, plan.shape[-1])).squeeze(-2)
+
+
+def smoothing_noise(options: TD3Options, shape: torch.Size, generator: torch.Generator) -> torch.Tensor:
+    """TD3's target policy smoothing noise (eqs. 6.13, 6.16): truncated at 2 std (the thesis code's TensorFlow
+    truncated_normal) or N(0, std) clipped at +-`target_smoothing_clip` (TD3)."""
+    if options.target_smoothing_noise == "truncated_normal":
+        return truncated_normal(shape, options.target_smoothing_std, generator)
+    return normal(shape, options.target_smoothing_std, generator).clamp(
+        -options.target_smoothing_clip, options.target_smoothing_clip
+    )
+
+
+def smooth(options: TD3Options, action: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
+    """a' + noise, the sum clipped to [-1, 1] only with `clip_smoothed_action` (TD3 clips, the thesis code does
+    not)."""
+    action = action + noise
+    return action.clamp(-1.0, 1.0) if options.clip_smoothed_action else action
+
+
+def critic_objective(options: TD3Options, q: torch.Tensor, target: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Eqs. 6.15, 6.25, 6.28 for q [2, B, n] against targets [B, n], summed over the n steps of a movement.
+
+    `huber` (the thesis code): Huber with `huber_delta`, averaged over the batch and the two critics.
+    `mse` (Fujimoto et al. 2018, SB3): squared error averaged over the batch, summed over the two critics.
+    Also returns mean Q for the logs."""
+    if options.critic_loss == "huber":
+        loss = (
+            nn.functional.huber_loss(q, target.expand_as(q), reduction="none", delta=options.huber_delta).sum(-1).mean()
+        )
+    else:
+        loss = (q - target).square().sum(-1).mean(-1).sum(0)
+    return loss, q.detach().mean()
+
+
+def actor_objective(options: TD3Options, q: torch.Tensor) -> torch.Tensor:
+    """Minus eqs. 6.11, 6.18, 6.32, 6.34 for q [2, B, n]: the mean of both critics (the thesis) or Q1 only (TD3),
+    summed over the n planned steps, then averaged (TD3) or summed (the thesis code) over the batch."""
+    value = (q.mean(0) if options.actor_critics == "mean" else q[0]).sum(-1)
+    return -(value.mean() if options.actor_loss_reduction == "mean" else value.sum())
 
 
 def target_module(network: torch.nn.Module, target_params: TensorDictParams) -> torch.nn.Module:
@@ -93,7 +153,7 @@ class SequenceTD3Loss(LossModule):
         self.smoothing_generator = smoothing_generator
 
     def smoothing_noise(self, shape: torch.Size) -> torch.Tensor:
-        return self.config.smoothing_noise(shape, self.smoothing_generator)
+        return smoothing_noise(self.config, shape, self.smoothing_generator)
 
     def with_smoothing_noise(self, batch: TensorDictBase) -> TensorDictBase:
         """The sampled batch with the target smoothing noise of its sample-time targets as "boot_noise", drawn
@@ -104,31 +164,36 @@ class SequenceTD3Loss(LossModule):
         return batch
 
     @torch.no_grad()
-    def bootstrap_values(self, observation, goal, plan_observation, position, noise=None) -> torch.Tensor:
-        """min_j Q'_j(s, g, v') with v' = element `position` of pi'(plan_observation, g), smoothed (eqs. 6.16-6.17)
-        by `noise` (drawn here when not given).
+    def bootstrap_values(self, next_states: NextStates) -> torch.Tensor:
+        """Eqs. 6.16-6.17: min_j Q'_j(s', g, v') with v' = element `position` of pi'(plan_observation, g), smoothed
+        by the next states' `noise` (drawn here when they have none).
 
         For AS, the target action at an intermediate state is the element of the sequence that the target policy
-        plans from the movement's first state; for n = 1 this is pi'(s, g)."""
-        action = plan_element(self.actor_target(inputs(plan_observation, goal)), position)
-        noise = self.smoothing_noise(action.shape) if noise is None else noise
-        return twin_min(self.qvalue_target, inputs(observation, goal, self.config.smooth(action, noise)))
+        plans from the movement's first state; for n = 1 this is pi'(s', g) (eq. 6.13)."""
+        s, g = next_states.observation, next_states.goal
+        action = plan_element(self.actor_target(inputs(next_states.plan_observation, g)), next_states.position)
+        noise = self.smoothing_noise(action.shape) if next_states.noise is None else next_states.noise
+        return twin_min(self.qvalue_target, inputs(s, g, smooth(self.config, action, noise)))
 
     def critic_targets(self, batch: TensorDictBase) -> torch.Tensor:
-        """[B, n] targets: stored at insertion, or eq. 6.20 re-evaluated with today's target networks."""
-        return self.target_rule.item_targets(batch, self.bootstrap_values, per_step_goal(batch, self.n_actions))
+        """[B, n] targets: the stored "target" (`timing=insertion`), or eq. 6.20 re-evaluated from the items' next
+        states with today's target networks (`sample`)."""
+        if self.target_rule.timing == "insertion":
+            return batch["target"]
+        next_states = NextStates.of_item(batch, per_step_goal(batch, self.n_actions))
+        return self.target_rule.sampled_targets(batch, self.bootstrap_values(next_states))
 
     def value_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Eq. 6.15 (Huber or MSE, `agent.critic_loss`) summed over the n steps of a movement; and mean Q."""
         q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"]))
-        loss, mean_q = self.config.critic_objective(q, self.critic_targets(batch))  # q: [2, B, n]
+        loss, mean_q = critic_objective(self.config, q, self.critic_targets(batch))  # q: [2, B, n]
         return loss, {"mean_q": mean_q}
 
     def actor_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Minus eq. 6.18: the critics' value (both or Q1) of the n planned steps at the real states."""
         plan = self.actor_network(inputs(batch["observation"][:, 0], batch["goal"]))  # [B, n, A]
         q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
-        return self.config.actor_objective(q), {}
+        return actor_objective(self.config, q), {}
 
     def forward(self, batch: TensorDictBase) -> TensorDict:
         """Both losses on one batch, as TorchRL losses return them (the training step takes them one at a time:
@@ -171,34 +236,40 @@ class HTD3Loss(SequenceTD3Loss):
         return batch
 
     @torch.no_grad()
-    def bootstrap_values_high(self, observation, goal, noise=None) -> torch.Tensor:
+    def bootstrap_values_high(self, next_states: NextStates) -> torch.Tensor:
         """High level, eqs. 6.26-6.27: min_j Q'_H,j(s', g, z') with z' = pi'_H(s', g) plus target smoothing."""
-        z = self.actor_target.high(inputs(observation, goal))
-        noise = self.smoothing_noise(z.shape) if noise is None else noise
-        return twin_min(self.qvalue_high_target, inputs(observation, goal, self.config.smooth(z, noise)))
+        s, g = next_states.observation, next_states.goal
+        z = self.actor_target.high(inputs(s, g))
+        noise = self.smoothing_noise(z.shape) if next_states.noise is None else next_states.noise
+        return twin_min(self.qvalue_high_target, inputs(s, g, smooth(self.config, z, noise)))
 
     def critic_targets_high(self, batch: TensorDictBase) -> torch.Tensor:
-        """High level [B]: stored at insertion, or eq. 6.26 re-evaluated with today's target networks."""
-        return self.target_rule.item_targets(batch["high"], self.bootstrap_values_high, batch["goal"])
+        """High level [B]: the stored "high" "target", or eq. 6.26 re-evaluated with today's target networks."""
+        high = batch["high"]
+        if self.target_rule.timing == "insertion":
+            return high["target"]
+        return self.target_rule.sampled_targets(
+            high, self.bootstrap_values_high(NextStates.of_item(high, batch["goal"]))
+        )
 
     def value_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """High level, eq. 6.25 (Huber or MSE): Q_H(s_0, g, z) with the executed z."""
         q = self.qvalue_high_network(inputs(batch["observation"][:, 0], batch["goal"], batch["z"]))  # [2, B]
-        loss, mean_q = self.config.critic_objective(q[..., None], self.critic_targets_high(batch)[..., None])
+        loss, mean_q = critic_objective(self.config, q[..., None], self.critic_targets_high(batch)[..., None])
         return loss, {"mean_q": mean_q}
 
     def actor_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Minus eq. 6.32 with z = pi_H(s_0, g) (eq. 6.33); only theta_H is stepped with it."""
         observation, goal = batch["observation"][:, 0], batch["goal"]
         z = self.actor_network.high(inputs(observation, goal))
-        return self.config.actor_objective(self.qvalue_high_network(inputs(observation, goal, z))[..., None]), {}
+        return actor_objective(self.config, self.qvalue_high_network(inputs(observation, goal, z))[..., None]), {}
 
     def actor_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Low level: minus eq. 6.34 with v = pi_L(z) (eq. 6.35) for the stored z, at the real intermediate states
         s_i (as eq. 6.18 for AS); z is data here, so the gradient reaches theta_L only."""
         plan = self.actor_network.decode(batch["z"])  # [B, n, A]
         q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
-        return self.config.actor_objective(q), {}
+        return actor_objective(self.config, q), {}
 
     def forward(self, batch: TensorDictBase) -> TensorDict:
         losses = super().forward(batch)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import torch
 from tensordict import TensorDict
 
-from components.agents.common import Learner, optimize, with_aliases
+from components.agents.learner import Learner, own_parameters, with_aliases
 
 
 def stacked_tensors(modules: list[torch.nn.Module], trainable: bool) -> tuple[TensorDict, list[TensorDict]]:
@@ -117,7 +117,10 @@ class StackedLearners:
         for step in self.template.steps(train_actor):
             with self.template.autocast():
                 loss, metadata = self.losses[step.loss](self.params, batch)  # [K] losses
-            optimize(self.optimizers[step.optimizer], loss.sum())  # the sum's gradient on slice k is loss k's
+            optimizer = self.optimizers[step.optimizer]
+            optimizer.zero_grad(set_to_none=True)
+            loss.sum().backward(inputs=own_parameters(optimizer))  # the sum's gradient on slice k is loss k's
+            optimizer.step()
             metrics[step.metric] = loss.detach()
             if step.mean_q_metric:
                 metrics[step.mean_q_metric] = metadata["mean_q"]

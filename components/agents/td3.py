@@ -2,24 +2,21 @@
 
 The pieces it is composed of live elsewhere, all TorchRL objects but the config: the networks
 (`components.networks`), the exploration noise (`components.exploration`), the critic-target rule and its value
-estimator (`components.targets`), the losses with their target parameters (`components.agents.losses`), and the
-config and episode-to-items bookkeeping that H-TD3 shares (`components.agents.common`).
+estimator (`components.targets`), the losses with their target parameters (`components.agents.losses`); and, shared
+with H-TD3, the config (`components.agents.config`), the replay items (`components.agents.items`) and the learner
+base (`components.agents.learner`).
 """
 
 from __future__ import annotations
 
 from tensordict import TensorDict
 
-from components.agents.common import (
-    Learner,
-    Step,
-    TD3Config,
-    check_policy_fits,
-    sequence_items,
-)
+from components.agents.config import TD3Config
+from components.agents.items import movement_items
+from components.agents.learner import Learner, Step, check_policy_fits
 from components.agents.losses import FusedSoftUpdate, SequenceTD3Loss
 from components.exploration import BernoulliGaussianNoise
-from components.networks import TanhPolicy, TwinCritic
+from components.networks import Networks, TanhPolicy, TwinCritic
 from components.registry import register
 from components.targets import CriticTarget
 
@@ -39,22 +36,22 @@ class TD3Agent(Learner):
 
     def __init__(
         self,
-        networks: dict,
+        networks: Networks,
         exploration: BernoulliGaussianNoise,
         target_rule: CriticTarget,
         config: TD3Config,
         precision: str = "fp32",
     ):
-        super().__init__(exploration, target_rule, config, networks["policy"], precision)
-        self.policy: TanhPolicy = networks["policy"]
+        super().__init__(exploration, target_rule, config, networks.policy, precision)
+        self.policy: TanhPolicy = networks.policy
         check_policy_fits(self.policy, exploration)
-        self.critic: TwinCritic = networks["critic"]
+        self.critic: TwinCritic = networks.critic
         self.actor = exploration.explorative(self.policy, self.policy.decode)
         self.loss_module = SequenceTD3Loss(self.policy, self.critic, config, target_rule, self.smoothing_generator)
         self.target_updater = FusedSoftUpdate(self.loss_module, tau=config.tau)  # eqs. 6.8-6.10
         self.policy_target, self.critic_target = self.loss_module.actor_target, self.loss_module.qvalue_target
-        self.policy_optimizer = config.make_optimizer(self.policy.parameters(), networks["policy_lr"])
-        self.critic_optimizer = config.make_optimizer(self.critic.parameters(), networks["critic_lr"])
+        self.policy_optimizer = config.make_optimizer(self.policy.parameters(), networks.policy_lr)
+        self.critic_optimizer = config.make_optimizer(self.critic.parameters(), networks.critic_lr)
 
     def make_items(self, episode: TensorDict) -> TensorDict:
         """Turn collected episodes [N, T] into replay items, one per movement ([N * T/n] items of n steps).
@@ -64,16 +61,14 @@ class TD3Agent(Learner):
         recursion bootstraps, and the target is recomputed at every update.
         """
         with self.autocast():
-            return sequence_items(
-                episode, self.n_actions, self.target_rule, self.gamma, self.loss_module.bootstrap_values
-            )
+            return movement_items(episode, self.n_actions, self.target_rule, self.gamma, self.loss_module)
 
 
 @register(
     "agent", "td3", "TD3 family of Chapter 6: default (n=1), AS (n>1), BN (small bottleneck, noise on z or actions)"
 )
 def make_td3(
-    networks: dict,
+    networks: Networks,
     exploration: BernoulliGaussianNoise,
     target: CriticTarget,
     config: TD3Config,
