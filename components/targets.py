@@ -34,17 +34,6 @@ FLAGS = ("current", "next")
 TIMINGS = ("insertion", "sample")
 
 
-def exploration_alpha(explored: torch.Tensor, noise_norm: torch.Tensor, kind: str, limit: float) -> torch.Tensor:
-    """alpha_i of eq. 6.20 from the noise on step i: 1 on exploring steps, 0 on greedy ones.
-
-    `binary` is the Bernoulli flag of eq. 6.19; `soft` is the thesis code's 1 - exp(-||noise_i|| / limit),
-    which is practically binary for the limit 0.01 of the ada-step runs.
-    """
-    if kind == "binary":
-        return explored.to(torch.float32)
-    return 1.0 - torch.exp(-noise_norm / limit)
-
-
 def continuation(alpha: torch.Tensor, flag: str) -> torch.Tensor:
     """lambda_i = 1 - alpha_i (`current`, the thesis) or 1 - alpha_{i+1} (`next`, on-policy truncation).
 
@@ -89,15 +78,6 @@ class AdaStepEstimator(ValueEstimatorBase):
 
     def forward(self, tensordict, *, params=None, target_params=None):
         return tensordict.set("value_target", self.value_estimate(tensordict))
-
-
-def ada_step_targets(reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float) -> torch.Tensor:
-    """Eq. 6.20 by `AdaStepEstimator`. Tensors are [episodes, steps]."""
-    episodes = TensorDict(
-        {"lmbda": lmbda[..., None], "next": {"reward": reward[..., None], "state_action_value": next_value[..., None]}},
-        batch_size=reward.shape,
-    )
-    return AdaStepEstimator(gamma)(episodes)["value_target"].squeeze(-1)
 
 
 def bootstrap_points(reward: torch.Tensor, lmbda: torch.Tensor, gamma: float):
@@ -174,28 +154,37 @@ class CriticTarget:
             raise ValueError("target.alpha: timing=sample recomputes ada-step targets exactly only for alpha=binary")
 
     def alphas(self, explored: torch.Tensor, noise_norm: torch.Tensor) -> torch.Tensor:
-        """Per-step alpha_i of eq. 6.20 under this rule's `alpha` option (`exploration_alpha`)."""
-        return exploration_alpha(explored, noise_norm, self.alpha, self.alpha_limit)
+        """alpha_i of eq. 6.20 from the noise on step i [episodes, steps]: 1 on exploring steps, 0 on greedy ones.
 
-    def lambdas_from_alphas(self, alpha: torch.Tensor) -> torch.Tensor:
-        """lambda [episodes, steps] from alphas [episodes, steps]: all zeros for 1-step TD (H-TD3's high level has
-        its own alphas)."""
+        `binary` is the Bernoulli flag of eq. 6.19; `soft` is the thesis code's 1 - exp(-||noise_i|| / limit),
+        which is practically binary for the limit 0.01 of the ada-step runs.
+        """
+        if self.alpha == "binary":
+            return explored.to(torch.float32)
+        return 1.0 - torch.exp(-noise_norm / self.alpha_limit)
+
+    def lambdas(self, alpha: torch.Tensor) -> torch.Tensor:
+        """Per-step lambda [episodes, steps] from the alphas (`alphas`; H-TD3's high level has its own): all zeros
+        for 1-step TD, else `continuation`."""
         if self.name == "one_step":
             return torch.zeros(alpha.shape, dtype=torch.float32, device=alpha.device)
         return continuation(alpha, self.flag)
 
-    def lambdas(self, explored: torch.Tensor, noise_norm: torch.Tensor) -> torch.Tensor:
-        """Per-step lambda [episodes, steps] from the noise on each step."""
-        return self.lambdas_from_alphas(self.alphas(explored, noise_norm))
-
     def targets(
         self, reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float
     ) -> torch.Tensor:
-        """The recursion over [episodes, steps]: eq. 6.13/6.16 (`one_step`) or eq. 6.20 (`ada_step`), from the
-        target networks' values Q'[i+1] at each step's next state."""
+        """The recursion over [episodes, steps]: eq. 6.13/6.16 (`one_step`) or eq. 6.20 (`ada_step`, by
+        `AdaStepEstimator`), from the target networks' values Q'[i+1] at each step's next state."""
         if self.name == "one_step":
             return one_step_targets(reward, next_value, gamma)
-        return ada_step_targets(reward, next_value, lmbda, gamma)
+        episodes = TensorDict(
+            {
+                "lmbda": lmbda[..., None],
+                "next": {"reward": reward[..., None], "state_action_value": next_value[..., None]},
+            },
+            batch_size=reward.shape,
+        )
+        return AdaStepEstimator(gamma).value_estimate(episodes).squeeze(-1)
 
     def sample_time_fields(
         self, reward: torch.Tensor, lmbda: torch.Tensor, gamma: float, next_states: NextStates

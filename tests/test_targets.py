@@ -23,7 +23,7 @@ def rule(name, **kw):
 
 def targets_of(target: CriticTarget, explored=EXPLORED, noise_norm=None):
     noise_norm = torch.zeros(explored.shape) if noise_norm is None else noise_norm
-    return target.targets(REWARD, NEXT_VALUE, target.lambdas(explored, noise_norm), GAMMA)
+    return target.targets(REWARD, NEXT_VALUE, target.lambdas(target.alphas(explored, noise_norm)), GAMMA)
 
 
 def test_one_step_by_hand():
@@ -57,7 +57,7 @@ def test_ada_step_equals_one_step_when_every_step_explores(flag):
     all_explore = torch.ones(3, 150, dtype=torch.bool)
     reward, value = torch.randn(3, 150), torch.randn(3, 150)
     ada = rule("ada_step", alpha="binary", flag=flag)
-    got = ada.targets(reward, value, ada.lambdas(all_explore, torch.ones(3, 150)), 0.965)
+    got = ada.targets(reward, value, ada.lambdas(ada.alphas(all_explore, torch.ones(3, 150))), 0.965)
     assert torch.equal(got, one_step_targets(reward, value, 0.965))
 
 
@@ -67,7 +67,8 @@ def test_last_step_always_bootstraps():
 
 
 def test_bootstrap_points_by_hand():
-    lmbda = rule("ada_step", alpha="binary").lambdas(EXPLORED, torch.zeros(1, 4))  # [0, 1, 1, 0]
+    binary = rule("ada_step", alpha="binary")
+    lmbda = binary.lambdas(binary.alphas(EXPLORED, torch.zeros(1, 4)))  # [0, 1, 1, 0]
     index, partial_return, discount = bootstrap_points(REWARD, lmbda, GAMMA)
     assert index.tolist() == [[0, 3, 3, 3]]
     assert partial_return.tolist() == [[1.0, 2 + 0.5 * 3 + 0.25 * 4, 3 + 0.5 * 4, 4.0]]
@@ -80,7 +81,7 @@ def test_sample_time_form_equals_recursion_for_binary_alpha():
     reward, value = torch.randn(5, 150), torch.randn(5, 150)
     for flag in ("current", "next"):
         ada = rule("ada_step", alpha="binary", flag=flag)
-        lmbda = ada.lambdas(explored, torch.zeros(5, 150))
+        lmbda = ada.lambdas(ada.alphas(explored, torch.zeros(5, 150)))
         index, partial_return, discount = bootstrap_points(reward, lmbda, 0.965)
         rebuilt = partial_return + discount * value.gather(1, index)
         assert torch.allclose(rebuilt, ada.targets(reward, value, lmbda, 0.965), atol=1e-5)

@@ -112,7 +112,7 @@ class HTD3Agent(Learner):
             after = NextStates(observation=episode["next_observation"][:, n - 1 :: n], goal=episode["goal"][:, ::n])
             insertion = self.target_rule.timing == "insertion"
             next_value = self.loss_module.bootstrap_values_high(after) if insertion else None
-            lmbda = self.target_rule.lambdas_from_alphas(alpha)
+            lmbda = self.target_rule.lambdas(alpha)
             high = target_fields(self.target_rule, reward, lmbda, self.gamma_high, after, next_value)
         items["z"] = episode["z"][:, ::n].flatten(0, 1)
         items["high"] = TensorDict(

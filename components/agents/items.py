@@ -57,7 +57,7 @@ def movement_items(
     items of n steps. The recursion runs over the flattened episode (the sequences laid end to end), from the
     loss module's target networks' values at the next states (`SequenceTD3Loss.bootstrap_values`)."""
     after = next_states(episode, n)
-    lmbda = target_rule.lambdas(episode["explored"], episode["noise_norm"])
+    lmbda = target_rule.lambdas(target_rule.alphas(episode["explored"], episode["noise_norm"]))
     next_value = loss_module.bootstrap_values(after) if target_rule.timing == "insertion" else None
     fields = target_fields(target_rule, episode["reward"], lmbda, gamma, after, next_value)
     per_step = TensorDict(

@@ -1,4 +1,5 @@
-"""The critic and actor losses of Chapter 6 as TorchRL `LossModule`s, with TorchRL's target parameters.
+"""The critic and actor losses of Chapter 6 as TorchRL `LossModule`s, with TorchRL's target parameters, and their
+maths: target smoothing, the critic and actor objectives (the options of `components.agents.config.TD3Options`).
 
 `SequenceTD3Loss` is TD3 for a policy that plans n actions per movement (default n = 1, AS, BN; eqs. 6.13-6.18);
 `HTD3Loss` adds H-TD3's high-level critics on z (eqs. 6.25-6.35). Each network goes through
@@ -47,16 +48,6 @@ def plan_element(plan: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
     sequence that the target policy planned from the movement's first state.
     """
     return plan.gather(-2, position[..., None, None].expand(*position.shape, 1, plan.shape[-1])).squeeze(-2)
-
-
-def smoothing_noise(options: TD3Options, shape: torch.Size, generator: torch.Generator) -> torch.Tensor:
-    """TD3's target policy smoothing noise (eqs. 6.13, 6.16): truncated at 2 std (the thesis code's TensorFlow
-    truncated_normal) or N(0, std) clipped at +-`target_smoothing_clip` (TD3)."""
-    if options.target_smoothing_noise == "truncated_normal":
-        return truncated_normal(shape, options.target_smoothing_std, generator)
-    return normal(shape, options.target_smoothing_std, generator).clamp(
-        -options.target_smoothing_clip, options.target_smoothing_clip
-    )
 
 
 def smooth(options: TD3Options, action: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
@@ -153,7 +144,14 @@ class SequenceTD3Loss(LossModule):
         self.smoothing_generator = smoothing_generator
 
     def smoothing_noise(self, shape: torch.Size) -> torch.Tensor:
-        return smoothing_noise(self.config, shape, self.smoothing_generator)
+        """TD3's target policy smoothing noise (eqs. 6.13, 6.16) from this learner's generator: truncated at 2 std
+        (the thesis code's TensorFlow truncated_normal) or N(0, std) clipped at +-`target_smoothing_clip` (TD3)."""
+        options, generator = self.config, self.smoothing_generator
+        if options.target_smoothing_noise == "truncated_normal":
+            return truncated_normal(shape, options.target_smoothing_std, generator)
+        return normal(shape, options.target_smoothing_std, generator).clamp(
+            -options.target_smoothing_clip, options.target_smoothing_clip
+        )
 
     def with_smoothing_noise(self, batch: TensorDictBase) -> TensorDictBase:
         """The sampled batch with the target smoothing noise of its sample-time targets as "boot_noise", drawn
