@@ -15,6 +15,10 @@ again at every update from the current target networks (`timing=sample`, standar
 time, each step stores where its recursion ends: with binary alpha the target is exactly
     T[i] = G[i] + gamma^m[i] * Q'[k(i)+1],
 the discounted rewards G up to the first bootstrapping step k(i) >= i, and one bootstrap value.
+
+Where the values Q' are taken is one typed structure, `NextStates`, on its way from the replay items
+(`components.agents.items`) to the loss modules' `bootstrap_values` and `critic_targets`
+(`components.agents.losses`): computed there at insertion, or stored in the items for sample time.
 """
 
 from __future__ import annotations
