@@ -1,7 +1,8 @@
 """Sweeps: an ablation grid as data (`sweeps/<name>.yaml`), expanded into runs and launched.
 
-A sweep file has a name, rows (label, base composition, one varied parameter and its values), seeds, a
-budget and the metric its table reports. Each (row, value) is a cell; each cell and seed is a run,
+A sweep file has a name, rows (a label with a base composition, one varied parameter and its values; or a
+label with any overrides), seeds, a budget and the metric its table reports. Each (row, value) is a cell (a
+row of overrides is one cell); each cell and seed is a run,
 identified by its run key (a hash of the resolved config and seed). Cells that resolve to the same config,
 like AS n = 1 and `default`, share their runs, so each run happens once.
 
@@ -18,7 +19,8 @@ from pathlib import Path
 from platform import families, tracking
 from platform.build import ConfigError, validate
 from platform.paths import CONFIG_DIR, SWEEPS_DIR
-from platform.sweep_schema import check_sweep
+from platform.saturation import SATURATED_FRACTION, saturated_since
+from platform.sweep_schema import check_sweep, row_cells
 
 import yaml
 from hydra import compose, initialize_config_dir
@@ -89,21 +91,16 @@ def expand(sweep: dict, overrides: list[str]) -> list[PlannedRun]:
     seeds = sweep_level.get("seeds", sweep["seeds"])
     runs: dict[str, PlannedRun] = {}
     for row in sweep["rows"]:
-        for value in row["values"]:
-            cell = Cell(row["label"], row["param"], value)
+        for param, value, cell_overrides in row_cells(row):
+            cell = Cell(row["label"], param, value)
             cfg = compose_run(
-                [
-                    f"budget={sweep['budget']}",
-                    *row["base"],
-                    f"{row['param']}={value}",
-                    *per_run,
-                    f"tracking.experiment={sweep['name']}",
-                ]
+                [f"budget={sweep['budget']}", *cell_overrides, *per_run, f"tracking.experiment={sweep['name']}"]
             )
             try:
                 validate(cfg)
             except ConfigError as error:
-                raise ConfigError(f"{error} (sweep row {row['label']!r}, {row['param']}={value})") from None
+                where = f"{param}={value}" if param else " ".join(cell_overrides)
+                raise ConfigError(f"{error} (sweep row {row['label']!r}, {where})") from None
             for seed in range(sweep_level.get("seeds", row.get("seeds", seeds))):
                 seeded = cfg.copy()
                 with open_dict(seeded):
@@ -233,18 +230,6 @@ def follow_up(name: str, overrides: list[str]) -> str:
     )
 
 
-SATURATED_FRACTION = 0.9  # eval/dead_tanh_fraction at or above this: the policy's outputs sit at the tanh limits
-
-
-def saturated_since(history: list[tuple[int, float]], threshold: float = SATURATED_FRACTION) -> int | None:
-    """The episode from which every evaluation so far had at least `threshold` of its greedy policy outputs at
-    exactly +-1 (a saturated policy has no actor gradient: section 6.6); None if the last one was below."""
-    since = None
-    for step, fraction in sorted(history):
-        since = (step if since is None else since) if fraction >= threshold else None
-    return since
-
-
 def status(name: str, overrides: list[str]) -> str:
     """Per row: finished, running, failed and missing runs; an ETA from the finished runs' durations; and which
     runs' policies are saturated. Only the sweep's own runs count, not its parent run."""
@@ -292,7 +277,7 @@ def saturated_runs(uri: str, by_key: dict) -> list[str]:
         if since is not None:
             lines.append(
                 f"{run.info.run_name} ({key}): saturated since episode {since} "
-                f"(eval/dead_tanh_fraction >= {SATURATED_FRACTION:g} at every evaluation since)"
+                f"(eval/dead_tanh_fraction > {SATURATED_FRACTION:g} at every evaluation since)"
             )
     return lines
 
@@ -307,6 +292,18 @@ def split_preset(overrides: list[str]) -> tuple[str, list[str]]:
     return (asked[-1] if asked else PRESETS[0]), [o for o in overrides if o.partition("=")[0] != "preset"]
 
 
+def rows_preset(sweep: dict) -> str | None:
+    """The preset the rows' own overrides name (a comma-joined list if they differ), None if none names one."""
+    named = {
+        o.partition("=")[2]
+        for row in sweep["rows"]
+        for *_, cell in row_cells(row)
+        for o in cell
+        if o.startswith("preset=")
+    }
+    return ",".join(sorted(named)) or None
+
+
 def report(name: str, overrides: list[str]) -> dict[str, Path]:
     """Table 6.1 for the preset asked for (ours beside the thesis's), each finding's verdict under every preset
     (does it still hold with standard TD3's targets?) and Figs. 6.6-6.10, from MLflow."""
@@ -317,13 +314,17 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
         return families.of(sweep).report(sweep, overrides)
     sweep["metric"] = split_overrides(overrides)[0].get("metric", sweep["metric"])
     asked, rest = split_preset(overrides)
-    presets = [asked, *(p for p in PRESETS if p != asked)]
-    runs = {preset: expand(sweep, [*rest, f"preset={preset}"]) for preset in presets}
+    if rows_preset(sweep):  # its rows choose their preset (the bridge starts from preset=reference)
+        asked, presets, runs = rows_preset(sweep), [rows_preset(sweep)], {rows_preset(sweep): expand(sweep, rest)}
+    else:
+        presets = [asked, *(p for p in PRESETS if p != asked)]
+        runs = {preset: expand(sweep, [*rest, f"preset={preset}"]) for preset in presets}
     first = runs[asked][0].cfg
     uri = tracking_uri_of(first)
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
+    records = reporting.read_records(sweep.get("records", []))
     collected = {
-        preset: reporting.collect(uri, sweep["name"], keys_by_cell(runs[preset]), metric=sweep["metric"])
+        preset: reporting.collect(uri, sweep["name"], keys_by_cell(runs[preset]), sweep["metric"], records)
         for preset in presets
     }
     thesis_csv = SWEEPS_DIR / sweep.get("thesis_table", "table_6_1.csv")
@@ -343,7 +344,8 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
     planned = {run.key for run in runs[asked]}
     finished = {k: r for k, r in tracking.latest_runs_by_key(uri, sweep["name"], "FINISHED").items() if k in planned}
     saturated = saturated_runs(uri, finished)
-    files = reporting.write_report(out_dir, tables[asked], findings, figures, other_tables, saturated)
+    extra = reporting.extra_tables(sweep, uri, keys_by_cell(runs[asked]), records)
+    files = reporting.write_report(out_dir, tables[asked], findings, figures, other_tables, saturated, extra)
     parent = tracking.log_sweep_report(uri, sweep["name"], out_dir, files, {"sweep": sweep["name"], "kind": "sweep"})
     print(files["table.md"].read_text())
     print(files["findings.md"].read_text())

@@ -45,6 +45,23 @@ def list_of(items, *, required: bool = False) -> Field:
 STRINGS = Field(str)
 CELL = Record({"row": required(str), "value": required(SCALAR)})  # one cell of a grid: its row's label and value
 
+# A row is a label with either one varied parameter (`base`, `param`, `values`: a cell per value) or any
+# `overrides` (one cell). The form decides the row's cells and their overrides (`row_cells`).
+ROW = Record(
+    {
+        "label": required(str),
+        "base": list_of(STRINGS),
+        "param": Field(str),
+        "values": list_of(Field(SCALAR)),
+        "overrides": list_of(STRINGS),
+        "seeds": Field(int),  # this row's seeds, instead of the sweep's (a `seeds=` override sets all)
+        "comparable": Field(bool),  # false: shown in the table with a * and left out of the figures
+        "figure": Field(str),
+        "note": Field(str),  # shown beside the row in the report's tables
+    }
+)
+VARIED = ("base", "param", "values")
+
 GRID = Record(
     {
         "name": required(str),
@@ -53,19 +70,29 @@ GRID = Record(
         "seeds": required(int),
         "metric": required(str, choices=("eval/success", "eval/success_final")),
         "thesis_table": Field(str),
-        "rows": list_of(
-            Record(
+        "records": list_of(STRINGS),  # folders of committed run records (`<run key>.json`) the report also reads
+        "rows": list_of(ROW, required=True),
+        "tables": list_of(
+            Record(  # the keys of the table kinds of platform/report/tables.py
                 {
-                    "label": required(str),
-                    "base": list_of(STRINGS, required=True),
-                    "param": required(str),
-                    "values": list_of(Field(SCALAR), required=True),
-                    "seeds": Field(int),  # this row's seeds, instead of the sweep's (a `seeds=` override sets all)
-                    "comparable": Field(bool),  # false: shown in the table with a * and left out of the figures
-                    "figure": Field(str),
+                    "kind": required(str, choices=("saturation", "iqm", "peers")),
+                    "title": Field(str),
+                    "rows": list_of(STRINGS),  # the rows (by label, or label prefix ending in ": ") it shows
+                    "episodes": list_of(Field(int)),
+                    "final": list_of(STRINGS),  # eval metrics, without `eval/`, averaged at the last episode
+                    "metric": Field(str),
+                    "peers": list_of(
+                        Record(
+                            {
+                                "label": required(str),
+                                "after": Field(str),  # the row it is shown after (default: at the end)
+                                "curves": required(str),  # a folder of per-seed curves: seed<k>.json
+                                "note": Field(str),
+                            }
+                        )
+                    ),
                 }
-            ),
-            required=True,
+            )
         ),
         "findings": list_of(
             Record(
@@ -196,11 +223,36 @@ def check_record(values: dict, record: Record, prefix: str = "") -> None:
             raise ConfigError(f"{dotted}{key}: missing")
 
 
+def check_row_form(row: dict, key: str) -> None:
+    """A row has `overrides` or all of `base`, `param` and `values`, not both forms."""
+    varied = [name for name in VARIED if name in row]
+    if "overrides" in row and varied:
+        raise ConfigError(f"{key}: has overrides and {', '.join(varied)}: give a row one form or the other")
+    if "overrides" not in row and len(varied) < len(VARIED):
+        missing = ", ".join(name for name in VARIED if name not in row)
+        raise ConfigError(f"{key}: {missing} missing (or give the row `overrides` instead)")
+
+
 def check_sweep(sweep, path: Path) -> None:
     """Raise one ConfigError line `<file>: <key>: ...` if `sweep` (a parsed sweep file) breaks its schema."""
     if not isinstance(sweep, dict):
         raise ConfigError(f"{path}: expected a mapping of sweep keys, got {type(sweep).__name__}")
     try:
-        check_record(sweep, schema_of(sweep))
+        schema = schema_of(sweep)
+        check_record(sweep, schema)
+        if schema is GRID:
+            for index, row in enumerate(sweep["rows"]):
+                check_row_form(row, f"rows[{index}]")
     except ConfigError as error:
         raise ConfigError(f"{path}: {error}") from None
+
+
+NO_VALUE = ""  # the param and value of a row given as overrides: it varies nothing
+
+
+def row_cells(row: dict) -> list[tuple[str, object, list[str]]]:
+    """A row's cells as (param, value, the overrides that make the cell): one per value of its varied parameter
+    (`base` then `param=value`), or its `overrides` as its one cell, with NO_VALUE as param and value."""
+    if "overrides" in row:
+        return [(NO_VALUE, NO_VALUE, list(row["overrides"]))]
+    return [(row["param"], value, [*row["base"], f"{row['param']}={value}"]) for value in row["values"]]

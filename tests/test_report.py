@@ -306,7 +306,7 @@ FULL_SWEEP = {
 
 def test_figure_rows_come_from_the_figure_key_or_the_label_prefix():
     chosen = {
-        spec.number: [r["label"] for r in FULL_SWEEP["rows"] if report._in_figure(r, spec)] for spec in report.FIGURES
+        spec.number: [r["label"] for r in FULL_SWEEP["rows"] if report.in_figure(r, spec)] for spec in report.FIGURES
     }
     assert chosen == {
         "6.6": ["default (1-step TD)", "default (ada-step TD)"],
@@ -472,3 +472,23 @@ def test_the_table_says_not_learned_and_shows_the_iqm():
     row = next(line for line in report.to_markdown(table).splitlines() if line.startswith("| default (ada-step TD) |"))
     assert "(n=4, not learned 2)" in row and "failed" not in row
     assert f"| {table[0]['iqm']:.1f} [" in row and table[0]["iqm"] == pytest.approx(22.5)  # (5 + 40) / 2
+
+
+def test_saturation_table_counts_seeds_over_half_dead_at_each_episode_count():
+    from platform.report.tables.saturation import summary
+
+    def run(fractions, final_return):
+        return [{"episodes": e, "dead_tanh_fraction": f, "return": final_return} for e, f in zip((40, 80), fractions)]
+
+    s = summary([run([0.6, 0.5], -5.0), run([0.2, 0.9], -1.0), run([0.0, 0.0], 12.0)], [40, 80], ["return"])
+    assert s["saturated"] == {40: "1/3", 80: "1/3"}  # 0.5 is not more than half
+    assert s["final"] == "2.00" and s["seeds"] == 3 and s["metric"] == "dead_tanh_fraction"
+
+
+def test_a_damaged_run_record_is_one_line_naming_it(tmp_path):
+    from platform.build import ConfigError
+    from platform.report.runs import read_records
+
+    (tmp_path / "0123456789abcdef.json").write_text('{"run_key": "0123456789abcdef", "finished": true}')
+    with pytest.raises(ConfigError, match=r"0123456789abcdef.json: damaged run record: 'evaluations'$"):
+        read_records([str(tmp_path)])

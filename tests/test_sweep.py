@@ -51,6 +51,35 @@ def test_bad_sweep_input_is_one_line_naming_the_key():
         expand(load_sweep("smoke_grid"), ["seeds=two"])
 
 
+def test_a_row_of_overrides_is_one_cell_with_the_runs_of_the_same_varied_row():
+    """The two row forms compose the same runs: `base` + `param=value`, or the same overrides given whole."""
+    varied = {"name": "forms", "budget": "smoke", "seeds": 2, "metric": "eval/success"}
+    varied["rows"] = [{"label": "AS", "base": ["agent=as"], "param": "agent.n", "values": [5, 3]}]
+    given = {**varied, "rows": [{"label": "AS n=5", "overrides": ["agent=as", "agent.n=5"], "seeds": 1}]}
+    by_value = keys_by_cell(expand(varied, []))
+    assert keys_by_cell(expand(given, [])) == {("AS n=5", ""): by_value[("AS", 5)][:1]}
+
+
+def test_a_row_has_one_form_or_the_other(tmp_path):
+    from platform.sweep_schema import check_sweep
+
+    sweep = {"name": "forms", "budget": "smoke", "seeds": 2, "metric": "eval/success"}
+    both = {"label": "AS", "base": [], "param": "agent.n", "values": [5], "overrides": ["agent=as"]}
+    with pytest.raises(ConfigError, match=r"^f.yaml: rows\[0\]: has overrides and base, param, values: give"):
+        check_sweep({**sweep, "rows": [both]}, Path("f.yaml"))
+    with pytest.raises(ConfigError, match=r"^f.yaml: rows\[1\]: values missing \(or give the row `overrides`"):
+        check_sweep(
+            {**sweep, "rows": [{"label": "a", "overrides": []}, {"label": "b", "base": [], "param": "x"}]},
+            Path("f.yaml"),
+        )
+
+
+def test_studies_are_sweeps_and_the_bridge_keeps_the_run_keys_of_its_committed_records():
+    runs = expand(load_sweep("studies/td3_bridge"), [])
+    records = {path.stem for path in (ROOT / "bench/results/td3_bridge/runs").glob("*.json")}
+    assert len(runs) == 384 and {run.key for run in runs} == records
+
+
 @pytest.mark.slow
 @pytest.mark.e2e
 def test_smoke_grid_runs_once_and_rerun_skips_finished(tmp_path, cli):
@@ -377,7 +406,8 @@ def test_metric_override_picks_the_success_definition_for_the_whole_sweep():
 def test_status_and_report_count_the_sweeps_own_runs_and_name_saturated_policies(tmp_path):
     """A real MLflow store: 3 of 6 runs finished in 1 h each, the parent run took 10 h (it must not count),
     and one run's greedy outputs sat at the tanh limits from episode 4 on (eval/dead_tanh_fraction)."""
-    from platform.sweep import saturated_since, status
+    from platform.saturation import saturated_since
+    from platform.sweep import status
 
     overrides = ["seeds=2", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
@@ -397,7 +427,7 @@ def test_status_and_report_count_the_sweeps_own_runs_and_name_saturated_policies
     assert "3 of 6 runs left; ETA 3.0 h one at a time (mean duration of 3 finished runs)" in text
     saturated = [line for line in text.splitlines() if "saturated since" in line]
     assert saturated == [
-        f"run0 ({runs[0].key}): saturated since episode 4 (eval/dead_tanh_fraction >= 0.9 at every evaluation since)"
+        f"run0 ({runs[0].key}): saturated since episode 4 (eval/dead_tanh_fraction > 0.5 at every evaluation since)"
     ]
     assert saturated_since([(0, 0.95), (4, 0.5), (8, 0.92), (12, 1.0)]) == 8 and saturated_since([]) is None
     findings = report("smoke_grid", overrides)["findings.md"].read_text()  # the report names the same run

@@ -1,16 +1,55 @@
-# The bridge from preset=reference to the thesis's TD3: bench/td3_bridge.py's platform runs as a sweep,
-# for a cluster (written by `bench/td3_bridge.py --write-sweep`: edit the bench). SB3's row is not a
-# platform run: `bench/td3_bridge.py --rows sb3_rounds` runs it.
-#   python -m platform sweep=td3_bridge launcher=slurm seeds_per_process=8
-#   .venv/bin/python bench/td3_bridge.py --table-only   # the bridge table
+# The bridge from preset=reference (TD3 as Fujimoto et al. 2018 and SB3 ship it) to the thesis's TD3, one
+# difference at a time, in dm_control cartpole-balance and the arm-and-buttons world (agent=td3 target=one_step):
+# each difference alone on the reference ("+ X") and cumulatively ("+ ... + X", every difference up to X), 8 seeds,
+# 400 episodes, evaluated every 40. The cumulative chain ends at exactly preset=thesis's config. SB3's row (its TD3
+# on the platform's round schedule) is a peer: bench/peers/sb3_rounds.py runs it into bench/results/td3_bridge/sb3/.
+# The 384 finished runs' evaluations are committed as records (bench/results/td3_bridge/runs/), which the report
+# reads where MLflow has no such run. docs/validation.md reads the results.
+#   python -m platform plan sweep=studies/td3_bridge
+#   python -m platform sweep=studies/td3_bridge launcher=slurm seeds_per_process=8
+#   python -m platform report sweep=studies/td3_bridge      # tables.md: saturation at 40, 160, 400 episodes
 name: td3-bridge
 kind: grid
 budget: local
 seeds: 8
 metric: eval/success
+records:
+- bench/results/td3_bridge/runs
+tables:
+- kind: peers
+  title: 'cartpole: `env=dmc env.task=cartpole-balance env.action_repeat=4 target=one_step`'
+  rows:
+  - 'cartpole: '
+  episodes:
+  - 40
+  - 160
+  - 400
+  final:
+  - return
+  peers:
+  - label: + SB3 itself on that schedule
+    after: 'cartpole: + the round schedule (40 episodes, then all updates)'
+    curves: bench/results/td3_bridge/sb3/cartpole
+    note: SB3 2.9.2 TD3, train_freq 40 episodes, the platform's update count
+- kind: peers
+  title: 'arm: `env=arm_buttons agent=td3 target=one_step env.num_threads=1`'
+  rows:
+  - 'arm: '
+  episodes:
+  - 40
+  - 160
+  - 400
+  final:
+  - return
+  - success
+  peers:
+  - label: + SB3 itself on that schedule
+    after: 'arm: + the round schedule (40 episodes, then all updates)'
+    curves: bench/results/td3_bridge/sb3/arm
+    note: SB3 2.9.2 TD3, train_freq 40 episodes, the platform's update count
 rows:
 - label: 'cartpole: preset=reference'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -19,11 +58,9 @@ rows:
   - env.task=cartpole-balance
   - env.action_repeat=4
   - target=one_step
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + the round schedule (40 episodes, then all updates)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -33,11 +70,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - agent.schedule=rounds
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + truncated exploration noise'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -47,11 +82,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - exploration.noise=truncated_normal
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + no random warm-up'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -61,11 +94,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - agent.random_warmup_steps=0
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + actor from round 1 (not round 0)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -75,11 +106,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - agent.actor_first_round=1
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + glorot-uniform init'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -89,11 +118,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - network.init=glorot_uniform
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + bottleneck policy, 4x500 critics (network=mlp)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -104,11 +131,9 @@ rows:
   - target=one_step
   - network=mlp
   - network.init=torch_default
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + Huber critic loss'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -118,11 +143,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - agent.critic_loss=huber
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + thesis gamma 0.965, tau 0.01, smoothing truncated N(0, 0.01)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -135,11 +158,9 @@ rows:
   - agent.tau=0.01
   - agent.target_smoothing_std=0.01
   - agent.target_smoothing_noise=truncated_normal
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + actor loss on the mean of both critics'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -149,11 +170,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - agent.actor_critics=mean
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + target updates after every critic step'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -163,11 +182,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - agent.target_update=every_step
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + policy LR 1e-4 (vs 1e-3)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -177,11 +194,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - network.policy_lr=0.0001
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + the rest of the thesis preset'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -200,11 +215,10 @@ rows:
   - agent.actor_loss_reduction=sum
   - agent.optimizer=keras_adam
   - agent.clip_smoothed_action=false
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
+  note: cycling buffer, targets at insertion, p_explore 0.1, std 0.5, actor every other round, summed actor loss, Keras Adam, unclipped smoothed action
 - label: 'cartpole: + ... + the round schedule (40 episodes, then all updates)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -214,11 +228,9 @@ rows:
   - env.action_repeat=4
   - target=one_step
   - agent.schedule=rounds
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + truncated exploration noise'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -229,11 +241,9 @@ rows:
   - target=one_step
   - agent.schedule=rounds
   - exploration.noise=truncated_normal
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + no random warm-up'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -245,11 +255,9 @@ rows:
   - agent.schedule=rounds
   - exploration.noise=truncated_normal
   - agent.random_warmup_steps=0
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + actor from round 1 (not round 0)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -262,11 +270,9 @@ rows:
   - exploration.noise=truncated_normal
   - agent.random_warmup_steps=0
   - agent.actor_first_round=1
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + glorot-uniform init'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -280,11 +286,9 @@ rows:
   - agent.random_warmup_steps=0
   - agent.actor_first_round=1
   - network.init=glorot_uniform
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + bottleneck policy, 4x500 critics (network=mlp)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -299,11 +303,9 @@ rows:
   - agent.actor_first_round=1
   - network.init=glorot_uniform
   - network=mlp
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + Huber critic loss'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -319,11 +321,9 @@ rows:
   - network.init=glorot_uniform
   - network=mlp
   - agent.critic_loss=huber
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + thesis gamma 0.965, tau 0.01, smoothing truncated N(0, 0.01)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -343,11 +343,9 @@ rows:
   - agent.tau=0.01
   - agent.target_smoothing_std=0.01
   - agent.target_smoothing_noise=truncated_normal
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + actor loss on the mean of both critics'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -368,11 +366,9 @@ rows:
   - agent.target_smoothing_std=0.01
   - agent.target_smoothing_noise=truncated_normal
   - agent.actor_critics=mean
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + target updates after every critic step'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -394,11 +390,9 @@ rows:
   - agent.target_smoothing_noise=truncated_normal
   - agent.actor_critics=mean
   - agent.target_update=every_step
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'cartpole: + ... + the rest of the thesis preset'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -430,11 +424,10 @@ rows:
   - agent.actor_loss_reduction=sum
   - agent.optimizer=keras_adam
   - agent.clip_smoothed_action=false
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
+  note: cycling buffer, targets at insertion, p_explore 0.1, std 0.5, actor every other round, summed actor loss, Keras Adam, unclipped smoothed action
 - label: 'cartpole: the whole chain + policy LR 1e-4'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -467,11 +460,9 @@ rows:
   - agent.actor_loss_reduction=sum
   - agent.optimizer=keras_adam
   - agent.clip_smoothed_action=false
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: preset=reference'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -480,11 +471,9 @@ rows:
   - agent=td3
   - target=one_step
   - env.num_threads=1
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + the round schedule (40 episodes, then all updates)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -494,11 +483,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - agent.schedule=rounds
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + truncated exploration noise'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -508,11 +495,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - exploration.noise=truncated_normal
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + no random warm-up'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -522,11 +507,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - agent.random_warmup_steps=0
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + actor from round 1 (not round 0)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -536,11 +519,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - agent.actor_first_round=1
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + glorot-uniform init'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -550,11 +531,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - network.init=glorot_uniform
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + bottleneck policy, 4x500 critics (network=mlp)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -565,11 +544,9 @@ rows:
   - env.num_threads=1
   - network=mlp
   - network.init=torch_default
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + Huber critic loss'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -579,11 +556,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - agent.critic_loss=huber
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + thesis gamma 0.965, tau 0.01, smoothing truncated N(0, 0.01)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -596,11 +571,9 @@ rows:
   - agent.tau=0.01
   - agent.target_smoothing_std=0.01
   - agent.target_smoothing_noise=truncated_normal
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + actor loss on the mean of both critics'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -610,11 +583,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - agent.actor_critics=mean
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + target updates after every critic step'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -624,11 +595,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - agent.target_update=every_step
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + policy LR 1e-4 (vs 1e-3)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -638,11 +607,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - network.policy_lr=0.0001
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + the rest of the thesis preset'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -661,11 +628,10 @@ rows:
   - agent.actor_loss_reduction=sum
   - agent.optimizer=keras_adam
   - agent.clip_smoothed_action=false
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
+  note: cycling buffer, targets at insertion, p_explore 0.1, std 0.5, actor every other round, summed actor loss, Keras Adam, unclipped smoothed action
 - label: 'arm: + ... + the round schedule (40 episodes, then all updates)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -675,11 +641,9 @@ rows:
   - target=one_step
   - env.num_threads=1
   - agent.schedule=rounds
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + truncated exploration noise'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -690,11 +654,9 @@ rows:
   - env.num_threads=1
   - agent.schedule=rounds
   - exploration.noise=truncated_normal
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + no random warm-up'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -706,11 +668,9 @@ rows:
   - agent.schedule=rounds
   - exploration.noise=truncated_normal
   - agent.random_warmup_steps=0
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + actor from round 1 (not round 0)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -723,11 +683,9 @@ rows:
   - exploration.noise=truncated_normal
   - agent.random_warmup_steps=0
   - agent.actor_first_round=1
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + glorot-uniform init'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -741,11 +699,9 @@ rows:
   - agent.random_warmup_steps=0
   - agent.actor_first_round=1
   - network.init=glorot_uniform
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + bottleneck policy, 4x500 critics (network=mlp)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -760,11 +716,9 @@ rows:
   - agent.actor_first_round=1
   - network.init=glorot_uniform
   - network=mlp
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + Huber critic loss'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -780,11 +734,9 @@ rows:
   - network.init=glorot_uniform
   - network=mlp
   - agent.critic_loss=huber
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + thesis gamma 0.965, tau 0.01, smoothing truncated N(0, 0.01)'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -804,11 +756,9 @@ rows:
   - agent.tau=0.01
   - agent.target_smoothing_std=0.01
   - agent.target_smoothing_noise=truncated_normal
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + actor loss on the mean of both critics'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -829,11 +779,9 @@ rows:
   - agent.target_smoothing_std=0.01
   - agent.target_smoothing_noise=truncated_normal
   - agent.actor_critics=mean
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + target updates after every critic step'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -855,11 +803,9 @@ rows:
   - agent.target_smoothing_noise=truncated_normal
   - agent.actor_critics=mean
   - agent.target_update=every_step
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
 - label: 'arm: + ... + the rest of the thesis preset'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -891,11 +837,10 @@ rows:
   - agent.actor_loss_reduction=sum
   - agent.optimizer=keras_adam
   - agent.clip_smoothed_action=false
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
+  note: cycling buffer, targets at insertion, p_explore 0.1, std 0.5, actor every other round, summed actor loss, Keras Adam, unclipped smoothed action
 - label: 'arm: the whole chain + policy LR 1e-4'
-  base:
+  overrides:
   - preset=reference
   - budget.eval_every_rounds=1
   - threads=1
@@ -928,6 +873,4 @@ rows:
   - agent.actor_loss_reduction=sum
   - agent.optimizer=keras_adam
   - agent.clip_smoothed_action=false
-  param: budget.episodes
-  values:
-  - 400
+  - budget.episodes=400
