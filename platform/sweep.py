@@ -293,15 +293,16 @@ def split_preset(overrides: list[str]) -> tuple[str, list[str]]:
 
 
 def rows_preset(sweep: dict) -> str | None:
-    """The preset the rows' own overrides name (a comma-joined list if they differ), None if none names one."""
-    named = {
-        o.partition("=")[2]
-        for row in sweep["rows"]
-        for *_, cell in row_cells(row)
-        for o in cell
-        if o.startswith("preset=")
-    }
-    return ",".join(sorted(named)) or None
+    """None if no row names its preset; else the presets its rows run under, comma-joined (a row that names
+    none runs under conf/config.yaml's): such a sweep is reported as its rows set them."""
+    named = [
+        [o.partition("=")[2] for o in cell if o.startswith("preset=")]
+        for r in sweep["rows"]
+        for *_, cell in row_cells(r)
+    ]
+    if not any(named):
+        return None
+    return ",".join(sorted({presets[-1] if presets else PRESETS[0] for presets in named}))
 
 
 def report(name: str, overrides: list[str]) -> dict[str, Path]:

@@ -1,27 +1,48 @@
 """The report's input: each cell's finished runs, from MLflow, else from the sweep's committed run records.
 
 A run record (`<records folder>/<run key>.json`: {"run_key", "finished", "evaluations": [{"episodes", and each
-eval/* metric without its prefix}]}) keeps a finished run's evaluations in git, so a study's tables can be
-rebuilt on a clone whose MLflow store never saw its runs. Record folders are relative to the repository root.
+eval/* metric without its prefix}]}) keeps a finished run's evaluations in git, as does a committed finished run
+directory, so a study's tables can be rebuilt on a clone whose MLflow store never saw its runs. Record folders
+are relative to the repository root.
 """
 
 from __future__ import annotations
 
 import json
 from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
 from platform.build import ConfigError
 from platform.paths import ROOT
 from platform.report.stats import History, run_score
 from platform.report.verdicts import Cell
-from platform.tracking import latest_runs_by_key
+from platform.run import FINISHED
+from platform.tracking import latest_runs_by_key, read_metrics
 
 Evaluations = list[dict]  # a run's evaluations in order: {"episodes": n, "<metric>": value, ...}
 
 
+def run_dir_evaluations(run_dir: Path) -> Evaluations:
+    """A run directory's evaluations from its metrics.jsonl: {"episodes", each eval/* metric without its prefix}."""
+    by_step: dict[int, dict] = {}
+    for row in read_metrics(run_dir):
+        evals = {k.removeprefix("eval/"): v for k, v in row["metrics"].items() if k.startswith("eval/")}
+        if evals:
+            by_step.setdefault(row["step"], {"episodes": row["step"]}).update(evals)
+    return [by_step[step] for step in sorted(by_step)]
+
+
 def read_records(folders: Iterable[str]) -> dict[str, Evaluations]:
-    """The evaluations of every finished run recorded in `folders`, by run key; a damaged record is one line."""
+    """The evaluations of every finished run recorded in `folders`, by run key: a folder of run records, or a
+    committed finished run directory (its finished.json names its run key); a damaged record is one line."""
     records = {}
     for folder in folders:
+        if (ROOT / folder / FINISHED).exists():
+            finished = ROOT / folder / FINISHED
+            try:
+                records[json.loads(finished.read_text())["run_key"]] = run_dir_evaluations(ROOT / folder)
+            except (ValueError, KeyError, TypeError) as error:
+                raise ConfigError(f"{finished}: damaged run record: {error}") from None
+            continue
         for path in sorted((ROOT / folder).glob("*.json")):
             try:
                 record = json.loads(path.read_text())

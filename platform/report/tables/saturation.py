@@ -48,7 +48,7 @@ def summary(runs: Sequence[Sequence[Mapping]], episodes: Sequence[int], final: S
             means[score] = sum(values) / len(values)
     reached = sum(_value_at(e, last, final[0]) is not None for e in runs) if final else len(runs)
     return {
-        "metric": name if names else "-",
+        "metric": name if any(share is not None for share in shares.values()) else "-",
         "saturated": saturated,
         "saturated_share": shares,
         "final": " / ".join(_formatted(score, mean) for score, mean in means.items()) or "-",

@@ -1,15 +1,31 @@
-# How often the thesis's default TD3 saturates, and whether it recovers: bench/saturation_study.py's
-# runs as a sweep, for a cluster (written by `bench/saturation_study.py --write-sweep`: edit the bench).
-#   python -m platform sweep=saturation_study launcher=slurm seeds_per_process=8
-#   .venv/bin/python bench/saturation_study.py --direction both --table-only   # the saturation table
+# How often the thesis's `default` TD3 (agent=td3 target=ada_step, p_explore 0.1) saturates in the arm-and-buttons
+# world, and whether it recovers: 16 seeds of the default (the original code's world and learner) and of
+# experiment=previous_defaults, 8 seeds of each world or learner difference switched back alone, p_explore 1.0,
+# bf16 and policy LR 1e-4; 2000 episodes, evaluated every 80. The 16 runs finished by 2026-12-15 left no run
+# records; what they measured is bench/results/saturation_study/table_2026-12-15.md.
+#   python -m platform plan sweep=studies/saturation
+#   python -m platform sweep=studies/saturation launcher=slurm seeds_per_process=8
+#   python -m platform report sweep=studies/saturation   # tables.md: saturation at 160, 400, 800, 2000 episodes
 name: saturation-study
 kind: grid
 budget: local
 seeds: 16
 metric: eval/success
+tables:
+- kind: saturation
+  title: Saturation and recovery over seeds
+  episodes:
+  - 160
+  - 400
+  - 800
+  - 2000
+  final:
+  - success
+- kind: iqm
+  title: Mean evaluation success per run
 rows:
 - label: new default (original code's world and learner)
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -18,12 +34,10 @@ rows:
   - threads=1
   - progress=false
   - budget.episodes=2000
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 16
 - label: previous world and agent (experiment=previous_defaults)
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -33,12 +47,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - experiment=previous_defaults
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 16
 - label: new default, agent.actor_first_round=0
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -48,12 +60,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - agent.actor_first_round=0
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, env.buttons=mechanical
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -63,12 +73,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - env.buttons=mechanical
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, env.base_z=0.0
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -78,12 +86,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - env.base_z=0.0
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, env.home=[0,-20,0,110,0,90,0]
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -93,12 +99,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - env.home=[0,-20,0,110,0,90,0]
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, env.velocity_limit=[85,85,100,75,130,135,135]
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -108,12 +112,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - env.velocity_limit=[85,85,100,75,130,135,135]
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, env.torque_limit=[320,320,176,176,110,40,40]
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -123,12 +125,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - env.torque_limit=[320,320,176,176,110,40,40]
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, env.state_scales=limits
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -138,12 +138,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - env.state_scales=limits
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, agent.actor_loss_reduction=mean
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -153,12 +151,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - agent.actor_loss_reduction=mean
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, agent.optimizer=torch_adam
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -168,12 +164,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - agent.optimizer=torch_adam
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, agent.clip_smoothed_action=true
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -183,12 +177,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - agent.clip_smoothed_action=true
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, exploration.noise_norm=before_clip
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -198,12 +190,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - exploration.noise_norm=before_clip
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, agent.actor_first_round=1
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -214,12 +204,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - agent.actor_first_round=1
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, env.buttons=sensor
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -230,12 +218,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - env.buttons=sensor
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, env.base_z=-0.079
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -246,12 +232,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - env.base_z=-0.079
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, env.home=[0,0,0,0,0,0,0]
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -262,12 +246,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - env.home=[0,0,0,0,0,0,0]
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, env.velocity_limit=[110,110,128,128,204,184,184]
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -278,12 +260,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - env.velocity_limit=[110,110,128,128,204,184,184]
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, env.torque_limit=[176,176,100,100,100,38,38]
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -294,12 +274,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - env.torque_limit=[176,176,100,100,100,38,38]
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, env.gravity_compensation=false
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -310,12 +288,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - env.gravity_compensation=false
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, env.state_scales=original
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -326,12 +302,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - env.state_scales=original
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, agent.actor_loss_reduction=sum
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -342,12 +316,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - agent.actor_loss_reduction=sum
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, agent.optimizer=keras_adam
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -358,12 +330,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - agent.optimizer=keras_adam
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, agent.clip_smoothed_action=false
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -374,12 +344,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - agent.clip_smoothed_action=false
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: previous defaults, exploration.noise_norm=after_clip
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -390,12 +358,10 @@ rows:
   - budget.episodes=2000
   - experiment=previous_defaults
   - exploration.noise_norm=after_clip
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 8
 - label: new default, p_explore 1.0
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -404,12 +370,10 @@ rows:
   - threads=1
   - progress=false
   - budget.episodes=2000
-  param: exploration.p_explore
-  values:
-  - 1.0
+  - exploration.p_explore=1.0
   seeds: 8
 - label: new default, precision=bf16
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -419,12 +383,10 @@ rows:
   - progress=false
   - budget.episodes=2000
   - precision=bf16
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 4
 - label: new default, network=low_lr (policy LR 1e-4)
-  base:
+  overrides:
   - agent=td3
   - target=ada_step
   - env=arm_buttons
@@ -434,7 +396,5 @@ rows:
   - progress=false
   - budget.episodes=2000
   - network=low_lr
-  param: exploration.p_explore
-  values:
-  - 0.1
+  - exploration.p_explore=0.1
   seeds: 4
