@@ -11,9 +11,9 @@ from omegaconf import OmegaConf
 from tensordict import TensorDict
 from torchrl.envs.utils import check_env_specs
 
-from bench.difficulty import band_poses, drive, reach_seed, solve_ik
 from components import registry
 from components.envs.arm_buttons import ArmButtonsEnv, WorldSpec, make_arm_buttons
+from components.envs.arm_buttons.difficulty import band_poses, drive, reach_seed, solve_ik
 from components.envs.arm_buttons.model import ARM_STATE_VALUES, JOINTS, build_model
 from components.envs.arm_buttons.physics import Latches
 

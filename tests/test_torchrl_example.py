@@ -1,4 +1,4 @@
-"""bench/torchrl_example.py: the thesis agent's TorchRL parts train in a plain TorchRL loop, without the platform."""
+"""docs/torchrl_example.py: the thesis agent's TorchRL parts train in a plain TorchRL loop, without the platform."""
 
 import importlib.util
 import math
@@ -6,7 +6,7 @@ from pathlib import Path
 
 import torch
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "bench" / "torchrl_example.py"
+EXAMPLE = Path(__file__).resolve().parents[1] / "docs" / "torchrl_example.py"
 
 
 def test_the_torchrl_example_trains_the_thesis_agent_without_the_platform():

@@ -16,8 +16,8 @@ from pathlib import Path
 import pytest
 from omegaconf import OmegaConf
 
-from bench.difficulty import buttons_reached, episode_statistics
 from components.envs.arm_buttons import make_arm_buttons
+from components.envs.arm_buttons.difficulty import buttons_reached, episode_statistics
 
 # the world measured before the Chapter 6 code's details: the env block of experiment=previous_defaults
 PREVIOUS_WORLD = OmegaConf.to_container(

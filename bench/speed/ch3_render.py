@@ -1,6 +1,6 @@
 """Rendering cost per frame of the two-arm dataset (32 x 64 RGB, MUJOCO_GL=egl), measured while generating it.
 
-nice -n 19 .venv/bin/python bench/ch3_render.py [--frames 100] [--out bench/results/ch3_two_arms/render.json]
+nice -n 19 .venv/bin/python bench/speed/ch3_render.py [--frames 100] [--out bench/results/ch3_two_arms/render.json]
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """Difficulty statistics of the arm-and-buttons world: do-nothing and random-policy toggles and success, and
 whether the arm reaches every (sensor) button.
 
-    nice -n 19 .venv/bin/python bench/world_difficulty.py [--world original|previous] [--rounds 4] [--out FILE]
-                                                          [KEY=VALUE ...]
+    nice -n 19 .venv/bin/python bench/diagnostics/world_difficulty.py [--world original|previous] [--rounds 4]
+        [--out FILE] [KEY=VALUE ...]
 
 --world original: conf/env/arm_buttons.yaml (the Chapter 6 code's world, the default); previous: with the env
 block of conf/experiment/previous_defaults.yaml (mechanical buttons; its reach is tests/test_arm_buttons.py's).
@@ -19,12 +19,11 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from difficulty import buttons_reached, episode_statistics  # noqa: E402
-
 from components.envs.arm_buttons import make_arm_buttons  # noqa: E402
+from components.envs.arm_buttons.difficulty import buttons_reached, episode_statistics  # noqa: E402
 
 
 def world_config(world: str, overrides: list[str]) -> dict:

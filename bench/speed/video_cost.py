@@ -1,6 +1,6 @@
 """What the end-of-run evaluation video costs, against the duration of a local-budget run.
 
-    python bench/video_cost.py <run dir> [episodes] [repeats]
+    python bench/speed/video_cost.py <run dir> [episodes] [repeats]
 
 Films `episodes` worlds (default: tracking.video_episodes of conf/config.yaml) of the run's final agent and
 writes the MP4, exactly as platform/run.py does at the end of every run, `repeats` times in this process; the
@@ -17,7 +17,7 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("MUJOCO_GL", "egl")
 

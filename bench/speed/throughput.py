@@ -2,7 +2,7 @@
 (+ actor) updates/s of the thesis networks, and what the replay buffers between them cost (items stored/s,
 batches sampled/s).  Run on demand, not in CI:
 
-    .venv/bin/python bench/speed.py [--threads 2] [--out bench/results/speed.json]
+    .venv/bin/python bench/speed/throughput.py [--threads 2] [--out bench/results/speed.json]
 
 A thesis run is 2500 rounds of 40 x 150 env steps plus ~187 critic steps per round (`default`), so these
 two numbers give its duration: rounds * (6000 / env_steps_per_s + 187.5 / updates_per_s), plus storing its
@@ -18,14 +18,14 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 import platform  # noqa: E402
 from platform.build import build_agent  # noqa: E402
+from platform.sweep import compose_run  # noqa: E402
 from platform.train import run_episodes  # noqa: E402
 
 import torch  # noqa: E402
-from hydra import compose, initialize_config_dir  # noqa: E402
 from tensordict import TensorDict  # noqa: E402
 
 from components.envs.arm_buttons.model import ARM_STATE_VALUES, DEFAULT_ACTUATORS, JOINTS  # noqa: E402
@@ -54,8 +54,7 @@ def composed_agent(
     overrides: tuple[str, ...] = (),
 ):
     """The thesis's default agent (n = 1) or AS (n > 1), built from the config as a run builds it."""
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("config", overrides=["agent=td3", f"agent.n={n_actions}", *overrides])
+    cfg = compose_run(["agent=td3", f"agent.n={n_actions}", *overrides])
     torch.manual_seed(0)
     agent = build_agent(cfg, observation_dim, goal_dim, action_dim)
     agent.seed(0)

@@ -5,7 +5,7 @@ in lock-step on the process's one MuJoCo pool against one pool per run (A/B inte
 of one update (its FLOPs from `torch.utils.flop_counter` over this CPU's measured GEMM rate, in that precision, at
 the critic's layer size). Run on demand:
 
-    .venv/bin/python bench/stacked_speed.py [--k 1,2,4,10] [--threads 1,2] [--precision fp32,bf16] [--pairs 3]
+    .venv/bin/python bench/speed/stacked_speed.py [--k 1,2,4,10] [--threads 1,2] [--precision fp32,bf16] [--pairs 3]
 
 Half the updates train the actor (the thesis's rate: every other round).
 """
@@ -18,14 +18,14 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 import platform  # noqa: E402
 from platform.train import run_lockstep_episodes  # noqa: E402
 
 import mujoco.rollout  # noqa: E402
 import torch  # noqa: E402
-from speed import BUTTONS, OBSERVATION, composed_agent, thesis_items  # noqa: E402
+from throughput import BUTTONS, OBSERVATION, composed_agent, thesis_items  # noqa: E402
 from torch.utils.flop_counter import FlopCounterMode  # noqa: E402
 
 from components.agents.stacked import StackedLearners  # noqa: E402
@@ -151,7 +151,7 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=ROOT / "bench" / "results" / "stacked_speed.json")
     args = parser.parse_args()
     results = {
-        "command": "python bench/stacked_speed.py " + " ".join(sys.argv[1:]),
+        "command": "python bench/speed/stacked_speed.py " + " ".join(sys.argv[1:]),
         "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
         "cpu": platform.processor() or platform.machine(),
         "torch": torch.__version__,

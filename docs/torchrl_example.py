@@ -1,5 +1,5 @@
 """The thesis's default agent with ada-step targets, from its TorchRL parts, trained by a plain TorchRL loop (no
-platform): python bench/torchrl_example.py"""
+platform): python docs/torchrl_example.py"""
 
 import sys
 from pathlib import Path

@@ -1,7 +1,7 @@
 """What one Chapter 3 training costs, and whether training a job's (seed, d_z) networks as one group is faster
 than one at a time (components/encoders/grouped.py). Both ways give the same numbers (tests/test_encoders.py).
 
-    nice -n 19 .venv/bin/python bench/ch3_speed.py [--batches 40] [--arch A] [--d-e 4] \
+    nice -n 19 .venv/bin/python bench/speed/ch3_speed.py [--batches 40] [--arch A] [--d-e 4] \
         [--out bench/results/ch3_speed/speed.json]
 
 Times the whole job (data, predictors, autoencoder, readouts) both ways in one process, one thread, grouped

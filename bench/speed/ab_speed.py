@@ -1,6 +1,6 @@
 """A/B speed of this tree against a baseline commit, interleaved, as ratios (this machine is noisy).
 
-    .venv/bin/python bench/ab_speed.py --baseline e60455c [--pairs 4] [--reps 20]
+    .venv/bin/python bench/speed/ab_speed.py --baseline e60455c [--pairs 4] [--reps 20]
         [--out bench/results/ab_speed.json]
 
 Checks the baseline out into a temporary git worktree (with this tree's .venv), then alternates one timing process
@@ -20,7 +20,7 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 # Runs inside each tree (its own code on sys.path), through the API both trees share.
 TIMER = r"""
@@ -110,7 +110,7 @@ def main() -> None:
             subprocess.run(["git", "worktree", "remove", "--force", str(baseline)], cwd=ROOT, check=True)
     fastest = {side: {op: min(r[op] for r in rs) for op in rs[0]} for side, rs in runs.items()}
     result = {
-        "command": f"bench/ab_speed.py --baseline {args.baseline} --pairs {args.pairs} --reps {args.reps}",
+        "command": f"bench/speed/ab_speed.py --baseline {args.baseline} --pairs {args.pairs} --reps {args.reps}",
         "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
         "baseline": args.baseline,
         "new": head.strip(),

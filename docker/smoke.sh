@@ -2,8 +2,8 @@
 # Builds docker/Dockerfile with a daemonless builder (podman) and runs `budget=smoke` in the image, with the
 # README's command; checks that every output (runs/, mlflow.db, mlartifacts/) is in the mounted directory and
 # that the image's default command prints the platform's usage.
-#   bench/container_smoke.sh
-#   TORCH_WHEELS=/dir/with/torch/wheel bench/container_smoke.sh   # no PyTorch CPU index here: the CPU wheel from disk
+#   docker/smoke.sh
+#   TORCH_WHEELS=/dir/with/torch/wheel docker/smoke.sh   # no PyTorch CPU index here: the CPU wheel from disk
 # PIP_CERT (pip's CA bundle, when set) is mounted into the build for pip there.
 # Without a reachable image registry the base image is made from Debian's packages (debootstrap) and imported
 # under the name the Dockerfile expects. Where the OCI runtime cannot start containers (inside another

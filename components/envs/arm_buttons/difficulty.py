@@ -1,6 +1,6 @@
 """What sets the arm-and-buttons world's difficulty: how often a policy that does nothing, or a uniformly random
 one, toggles buttons and succeeds; and whether the arm can reach every button (scripted by inverse kinematics).
-Used by bench/world_difficulty.py and pinned by tests/test_world_pinned.py."""
+Used by bench/diagnostics/world_difficulty.py and pinned by tests/test_world_pinned.py."""
 
 from __future__ import annotations
 

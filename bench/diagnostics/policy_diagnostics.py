@@ -1,6 +1,6 @@
 """Why a trained arm_buttons agent does or does not press: its greedy behaviour and its critic's view of presses.
 
-    .venv/bin/python bench/policy_diagnostics.py runs/local-budget/<run key> [...] [--rounds 2]
+    .venv/bin/python bench/diagnostics/policy_diagnostics.py runs/local-budget/<run key> [...] [--rounds 2]
         [--out bench/results/policy_diagnostics.json]
 
 For each run directory (its final agent, or its last checkpoint if it has not finished):
@@ -21,7 +21,7 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 
 from platform.build import build_agent, build_env  # noqa: E402

@@ -1,6 +1,7 @@
 """Whether a saturated policy can still recover: its actor gradient over everything it can train on.
 
-    .venv/bin/python bench/dead_actor.py runs/<experiment>/<run key> [...] [--out bench/results/dead_actor.json]
+    .venv/bin/python bench/diagnostics/dead_actor.py runs/<experiment>/<run key> [...]
+        [--out bench/results/dead_actor.json]
 
 For each run directory, from its last checkpoint (its agent and its replay buffer):
 - the share of the buffer's states whose greedy plan has float32 tanh exactly +-1 in every component, and the
@@ -18,7 +19,7 @@ import json
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 
 from platform.build import build_agent, build_buffer, build_env  # noqa: E402

@@ -1,6 +1,6 @@
 """SB3's TD3 learner and the platform's `preset=reference` learner, update by update, for many updates.
 
-    .venv/bin/python bench/sb3_learner_check.py [--updates 250] [--dtype float64|float32] [override ...]
+    .venv/bin/python bench/peers/sb3_learner_check.py [--updates 250] [--dtype float64|float32] [override ...]
 
 From the same weights, on the same batches (drawn from one fixed set of items) and the same target smoothing
 noise, it makes the platform's `agent.update` and SB3 2.9.2's `TD3.train(1)` side by side, with the arm world's
@@ -18,7 +18,7 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 
 from platform.build import build_agent, build_env  # noqa: E402
@@ -28,8 +28,8 @@ from platform.train import synthetic_episode  # noqa: E402
 import torch  # noqa: E402
 from torch import nn  # noqa: E402
 
-sys.path.insert(0, str(ROOT / "bench"))
-from peer_td3 import PlatformWorld, sb3_model  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from sb3 import PlatformWorld, sb3_model  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results" / "peer_td3"
 WORLD = ["preset=reference", "env=arm_buttons", "agent=td3", "target=one_step", "env.num_envs=1"]
@@ -124,7 +124,7 @@ def main() -> None:
     lines = [
         f"# SB3's TD3 learner beside `preset=reference`'s, update by update ({args.dtype})",
         "",
-        "Built by `.venv/bin/python bench/sb3_learner_check.py "
+        "Built by `.venv/bin/python bench/peers/sb3_learner_check.py "
         f"{' '.join(['--updates', str(args.updates), '--dtype', args.dtype, *args.overrides])}` on "
         f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} ({wall:.0f} s): the arm world's dimensions "
         f"(observation {dims[0]}, goal {dims[1]}, action {dims[2]}), {WORLDS * STEPS} fixed random items, batches "

@@ -1,9 +1,9 @@
 """Why the new default saturates: the first rounds of a run, seen from its actor steps.
 
-    .venv/bin/python bench/first_actor_steps.py [--seeds 0-3] [--rounds 10] [-- overrides...]
+    .venv/bin/python bench/diagnostics/first_actor_steps.py [--seeds 0-3] [--rounds 10] [-- overrides...]
 
 Runs the training step itself (`platform.train.train_round`, the run's components from `build_run`) for the
-first `--rounds` rounds of the saturation study's new default (`bench/saturation_study.py`: thesis preset,
+first `--rounds` rounds of the saturation study's new default (sweeps/studies/saturation.yaml: thesis preset,
 `default`, ada-step, arm_buttons) and records, at every actor step, on that step's batch:
 
 - the critic's action-gradient: d(actor objective)/d(action) at a = pi(s), the direction the step pushes each
@@ -28,15 +28,12 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
-sys.path.insert(0, str(ROOT / "bench"))
+from platform.sweep import compose_run, load_sweep  # noqa: E402
 from platform.train import RoundUpdates, build_run, train_round  # noqa: E402
 
 import torch  # noqa: E402
-from hydra import compose, initialize_config_dir  # noqa: E402
-from saturation_study import SATURATION  # noqa: E402
-from study import seeds_from  # noqa: E402
 
 from components.agents.common import inputs, per_step_goal  # noqa: E402
 
@@ -45,8 +42,10 @@ DEAD = 9.0  # float32 tanh(x) == +-1 exactly for |x| > about 9.01
 
 
 def composed(seed: int, overrides: list[str]):
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        return compose("config", overrides=[*SATURATION["common"], f"seed={seed}", *overrides])
+    """The saturation study's new default (its first row), at this seed."""
+    study = load_sweep("studies/saturation")
+    default = [f"budget={study['budget']}", *study["rows"][0]["overrides"]]
+    return compose_run([*default, f"seed={seed}", *overrides])
 
 
 def pre_activations(agent, batch) -> torch.Tensor:
@@ -137,8 +136,9 @@ def table(per_round: list[dict], command: str) -> str:
     lines = [
         "# The first actor steps of the new default (why it saturates)",
         "",
-        f"`{command}` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} (`bench/first_actor_steps.py` says "
-        "what each column is). Per seed and round: the exploring episodes' toggles and return, and over the round's "
+        f"`{command}` on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
+        "(`bench/diagnostics/first_actor_steps.py` says what each column is). Per seed and round: the exploring "
+        "episodes' toggles and return, and over the round's "
         "actor steps the mean sign agreement of the critic's action-gradient, its mean norm, the mean move of the "
         "pre-activations along it per step, the median |pre-tanh| before the round's first actor step and after "
         f"its last, and the share beyond {DEAD:g} after its last.",
@@ -165,9 +165,10 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=RESULTS)
     parser.add_argument("overrides", nargs="*", help="after --: overrides on top of the new default")
     args = parser.parse_args()
-    command = "python bench/first_actor_steps.py " + " ".join(sys.argv[1:])
+    command = "python bench/diagnostics/first_actor_steps.py " + " ".join(sys.argv[1:])
     steps, per_round = [], []
-    for seed in seeds_from(args.seeds):
+    first, _, last = args.seeds.partition("-")
+    for seed in range(int(first), int(last or first) + 1):
         seed_steps, seed_rounds = run_seed(seed, args.rounds, args.overrides)
         steps += seed_steps
         per_round += seed_rounds

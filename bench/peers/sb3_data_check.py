@@ -1,6 +1,6 @@
 """Is it the data? One learner, trained on what the platform collects and on what SB3 collects, arm world.
 
-    .venv/bin/python bench/sb3_data_check.py [--seeds 0-7] [--updates 188]
+    .venv/bin/python bench/peers/sb3_data_check.py [--seeds 0-7] [--updates 188]
 
 Per seed, from the same initial weights (the platform's `preset=reference` agent; SB3's actor gets a copy): the
 platform collects 3 rounds of 40 worlds (2 rounds of uniform-random warm-up, `agent.random_warmup_steps=300`, then
@@ -9,7 +9,7 @@ one with the initial policy and N(0, 0.1) noise), and SB3 collects its 120 one-w
 first round's updates on each side's 18000 items with the same batch indices and smoothing noise, and the greedy
 policy's dead-tanh fraction (float32 tanh exactly +-1) is measured on both sides' third-round states together and
 in 40 greedy episodes (the platform's eval measure, the same starts for both).
-The learners are the same (bench/sb3_learner_check.py), so a difference here is the data's.
+The learners are the same (bench/peers/sb3_learner_check.py), so a difference here is the data's.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import statistics
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 
 from platform.build import build_agent, build_env  # noqa: E402
@@ -29,8 +29,8 @@ from platform.train import run_episodes  # noqa: E402
 import torch  # noqa: E402
 from tensordict import TensorDict, cat  # noqa: E402
 
-sys.path.insert(0, str(ROOT / "bench"))
-from peer_td3 import PlatformWorld, sb3_model, seeds_from  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from sb3 import PlatformWorld, sb3_model, seeds_from  # noqa: E402
 from sb3_learner_check import copy_weights  # noqa: E402
 
 CONFIG = ["preset=reference", "env=arm_buttons", "agent=td3", "target=one_step", "agent.schedule=rounds"]

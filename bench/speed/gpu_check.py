@@ -16,7 +16,7 @@ dm_control or MLflow, so it runs on a machine that has only torch (bench/gpu_whe
 
 `--k` lists the numbers of seeds trained in one process (`seeds_per_process`: K learners stacked into one update,
 components/agents/stacked.py); the speed table has a row per K. `--cpu` runs everything that does not need CUDA on
-the CPU with small counts, to check the script. Results: OUT/gpu_check.json (bench/gpu_check.sh).
+the CPU with small counts, to check the script. Results: OUT/gpu_check.json (bench/speed/gpu_check.sh).
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ import time
 import warnings
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 import platform  # noqa: E402,F401
 from platform.build import build_agent, build_buffer  # noqa: E402
