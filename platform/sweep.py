@@ -277,7 +277,7 @@ def saturated_runs(uri: str, by_key: dict) -> list[str]:
         if since is not None:
             lines.append(
                 f"{run.info.run_name} ({key}): saturated since episode {since} "
-                f"(eval/dead_tanh_fraction > {SATURATED_FRACTION:g} at every evaluation since)"
+                f"(eval/dead_tanh_fraction >= {SATURATED_FRACTION:g} at every evaluation since)"
             )
     return lines
 

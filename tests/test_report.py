@@ -480,8 +480,8 @@ def test_saturation_table_counts_seeds_over_half_dead_at_each_episode_count():
     def run(fractions, final_return):
         return [{"episodes": e, "dead_tanh_fraction": f, "return": final_return} for e, f in zip((40, 80), fractions)]
 
-    s = summary([run([0.6, 0.5], -5.0), run([0.2, 0.9], -1.0), run([0.0, 0.0], 12.0)], [40, 80], ["return"])
-    assert s["saturated"] == {40: "1/3", 80: "1/3"}  # 0.5 is not more than half
+    s = summary([run([0.5, 0.49], -5.0), run([0.2, 0.9], -1.0), run([0.0, 0.0], 12.0)], [40, 80], ["return"])
+    assert s["saturated"] == {40: "1/3", 80: "1/3"}  # half is saturated, 0.49 is not
     assert s["final"] == "2.00" and s["seeds"] == 3 and s["metric"] == "dead_tanh_fraction"
 
 

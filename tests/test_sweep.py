@@ -427,8 +427,8 @@ def test_status_and_report_count_the_sweeps_own_runs_and_name_saturated_policies
     assert "3 of 6 runs left; ETA 3.0 h one at a time (mean duration of 3 finished runs)" in text
     saturated = [line for line in text.splitlines() if "saturated since" in line]
     assert saturated == [
-        f"run0 ({runs[0].key}): saturated since episode 4 (eval/dead_tanh_fraction > 0.5 at every evaluation since)"
+        f"run0 ({runs[0].key}): saturated since episode 4 (eval/dead_tanh_fraction >= 0.5 at every evaluation since)"
     ]
-    assert saturated_since([(0, 0.95), (4, 0.5), (8, 0.92), (12, 1.0)]) == 8 and saturated_since([]) is None
+    assert saturated_since([(0, 0.95), (4, 0.45), (8, 0.5), (12, 1.0)]) == 8 and saturated_since([]) is None
     findings = report("smoke_grid", overrides)["findings.md"].read_text()  # the report names the same run
     assert f"- {saturated[0]}" in findings.split("## Saturated policies")[1]

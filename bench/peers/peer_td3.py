@@ -233,7 +233,7 @@ def table(args) -> None:
         "",
         f"CIs: rliable's stratified bootstrap ({RESAMPLES} resamples, seeded; `platform.report.interval_estimates`). "
         "Target: the platform's IQM >= 0.9 x SB3's, or inside SB3's CI.",
-        f"Dead actor: more than {SATURATED_FRACTION:.0%} of the evaluated policy's outputs have float32 tanh exactly "
+        f"Dead actor: at least {SATURATED_FRACTION:.0%} of the evaluated policy's outputs have float32 tanh exactly "
         "+-1, where the actor's gradient is exactly zero; ever = at some evaluation, at the end = at the last one.",
         "Plot: `curves.png` (mean over seeds, band = min to max).",
     ]

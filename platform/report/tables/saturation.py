@@ -11,7 +11,7 @@ from platform.report.text import md_row
 from platform.saturation import SATURATED_FRACTION, is_saturated, saturation_metric
 
 NOTE = (
-    f"Saturated: more than {SATURATED_FRACTION:.0%} of the greedy policy's action components saturated at that "
+    f"Saturated: at least {SATURATED_FRACTION:.0%} of the greedy policy's action components saturated at that "
     "evaluation, measured by the metric column (dead_tanh_fraction: float32 tanh exactly +-1; saturated_actions: "
     "|a| >= 0.99, for runs from before the first existed). Final: the mean over the seeds at the last episodes."
 )
