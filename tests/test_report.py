@@ -2,6 +2,7 @@
 
 import csv
 import io
+import json
 import math
 from pathlib import Path
 from platform import report
@@ -492,3 +493,22 @@ def test_a_damaged_run_record_is_one_line_naming_it(tmp_path):
     (tmp_path / "0123456789abcdef.json").write_text('{"run_key": "0123456789abcdef", "finished": true}')
     with pytest.raises(ConfigError, match=r"0123456789abcdef.json: damaged run record: 'evaluations'$"):
         read_records([str(tmp_path)])
+
+
+def test_a_peer_row_sits_after_the_row_it_names_with_the_same_columns(tmp_path):
+    from platform.report.tables.saturation import peers_table
+
+    curve = [{"episodes": 40, "dead_tanh_fraction": 0.0, "return": 3.0}]
+    (tmp_path / "seed0.json").write_text(json.dumps({"finished": True, "curve": curve}))
+    (tmp_path / "seed1.json").write_text(json.dumps({"finished": False, "curve": curve}))
+    sweep = {"rows": [{"label": "w: a"}, {"label": "w: b", "note": "why"}, {"label": "other"}]}
+    spec = {"rows": ["w: "], "episodes": [40], "final": ["return"]}
+    spec["peers"] = [{"label": "peer", "after": "w: a", "curves": str(tmp_path)}]
+    runs = {("w: a", ""): [[{"episodes": 40, "dead_tanh_fraction": 1.0, "return": -1.0}]], ("w: b", ""): []}
+    runs[("other", "")] = []
+    lines = peers_table(sweep, spec, runs, {("w: a", ""): 1, ("w: b", ""): 2, ("other", ""): 1})
+    assert lines[2:] == [
+        "| a | 1 | 1/1 | -1.00 | dead_tanh_fraction |  |",
+        "| peer | 1 of 2 | 0/1 | 3.00 | dead_tanh_fraction |  |",  # seed1 has not finished
+        "| b | 0 of 2 | - | - | - | why |",
+    ]
