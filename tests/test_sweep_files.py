@@ -31,7 +31,7 @@ def test_figure_sweep_rows_are_htd3_grid_rows(name):
     assert all(len(keys) == 10 for keys in keys_by_cell(runs).values())
 
 
-@pytest.mark.parametrize("path", sorted(SWEEPS_DIR.glob("*.yaml")), ids=lambda path: path.stem)
+@pytest.mark.parametrize("path", sorted(SWEEPS_DIR.rglob("*.yaml")), ids=lambda path: str(path.relative_to(SWEEPS_DIR)))
 def test_every_sweep_file_meets_its_schema(path):
     check_sweep(yaml.safe_load(path.read_text()), path)
 
@@ -101,4 +101,4 @@ def test_the_cli_refuses_a_bad_sweep_file_before_any_run(tmp_path, cli):
     assert not (tmp_path / "runs").exists()
 
 
-KNOWN = "name, kind, budget, seeds, metric, thesis_table, rows, findings"
+KNOWN = "name, kind, budget, seeds, metric, thesis_table, records, rows, tables, findings"
