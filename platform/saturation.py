@@ -12,7 +12,7 @@ every committed table that can be rebuilt (the bridge's, the peer comparison's) 
 from __future__ import annotations
 
 SATURATED_FRACTION = 0.5
-# The dead-gradient measure; runs made before it existed logged only the share of |a| >= 0.99.
+# The dead-gradient measure, then the one runs made before it existed logged instead: the share of |a| >= 0.99.
 SATURATION_METRICS = ("dead_tanh_fraction", "saturated_actions")
 
 
@@ -27,11 +27,3 @@ def saturated_since(history: list[tuple[int, float]]) -> int | None:
     for step, fraction in sorted(history):
         since = (step if since is None else since) if is_saturated(fraction) else None
     return since
-
-
-def saturation_metric(evaluations: list[dict]) -> str | None:
-    """The saturation measure every one of a run's evaluations has (SATURATION_METRICS in order), or None."""
-    for name in SATURATION_METRICS:
-        if evaluations and all(name in e for e in evaluations):
-            return name
-    return None

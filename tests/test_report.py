@@ -512,3 +512,25 @@ def test_a_peer_row_sits_after_the_row_it_names_with_the_same_columns(tmp_path):
         "| peer | 1 of 2 | 0/1 | 3.00 | dead_tanh_fraction |  |",  # seed1 has not finished
         "| b | 0 of 2 | - | - | - | why |",
     ]
+
+
+def test_a_studys_tables_read_mlflow_first_then_its_committed_records(tmp_path):
+    """A real MLflow store holds one finished run (k0) and a failed one (k1); k1's and k2's committed records
+    fill in: k1's record says finished, k2's that it did not."""
+    uri = default_tracking_uri(tmp_path)
+    client = MlflowClient(uri)
+    run = client.create_run(client.create_experiment("study"), tags={"run_key": "k0"})
+    for step, dead in ((40, 1.0), (80, 0.0)):
+        client.log_metric(run.info.run_id, "eval/dead_tanh_fraction", dead, step=step)
+        client.log_metric(run.info.run_id, "eval/return", 2.0, step=step)
+    client.set_terminated(run.info.run_id, "FINISHED")
+    failed = client.create_run(client.get_experiment_by_name("study").experiment_id, tags={"run_key": "k1"})
+    client.set_terminated(failed.info.run_id, "FAILED")
+    for key, finished in (("k1", True), ("k2", False)):
+        evaluations = [{"episodes": 40, "dead_tanh_fraction": 0.0, "return": 4.0}, {"episodes": 80, "return": 6.0}]
+        record = {"run_key": key, "finished": finished, "evaluations": evaluations}
+        (tmp_path / f"{key}.json").write_text(json.dumps(record))
+    sweep = {"name": "study", "metric": "eval/success", "rows": [{"label": "r", "overrides": []}]}
+    sweep["tables"] = [{"kind": "saturation", "title": "T", "episodes": [40, 80], "final": ["return"]}]
+    text = report.extra_tables(sweep, uri, {("r", ""): ["k0", "k1", "k2"]}, report.read_records([str(tmp_path)]))
+    assert "| r | 2 of 3 | 1/2 | 0/1 | 4.00 | dead_tanh_fraction |  |" in text.splitlines()

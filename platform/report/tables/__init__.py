@@ -13,7 +13,16 @@ TABLE_KINDS = {
     "peers": (saturation.peers_table, saturation.NOTE),
     "iqm": (iqm.iqm_table, iqm.NOTE),
 }
-METRICS = ("success", "return", "dead_tanh_fraction", "saturated_actions")  # what the kinds read from MLflow
+SATURATION_METRICS = ("dead_tanh_fraction", "saturated_actions")
+
+
+def metrics_read(sweep: Mapping) -> list[str]:
+    """The eval metrics (without `eval/`) the sweep's tables read: the saturation measures, each table's `final`
+    metrics and its `metric`, and the sweep's metric."""
+    names = [*SATURATION_METRICS, sweep["metric"].removeprefix("eval/")]
+    for spec in sweep.get("tables", []):
+        names += [*spec.get("final", []), spec.get("metric", sweep["metric"]).removeprefix("eval/")]
+    return list(dict.fromkeys(names))
 
 
 def to_markdown(sweep: Mapping, runs_by_cell: Mapping, planned_by_cell: Mapping) -> str:
@@ -34,6 +43,6 @@ def extra_tables(sweep: Mapping, tracking_uri: str, keys_by_cell: Mapping, recor
     if not sweep.get("tables"):
         return None
     keys = {key for cell_keys in keys_by_cell.values() for key in cell_keys}
-    found = finished_evaluations(tracking_uri, sweep["name"], keys, METRICS, records)
+    found = finished_evaluations(tracking_uri, sweep["name"], keys, metrics_read(sweep), records)
     runs_by_cell = {cell: [found[k] for k in cell_keys if k in found] for cell, cell_keys in keys_by_cell.items()}
     return to_markdown(sweep, runs_by_cell, {cell: len(cell_keys) for cell, cell_keys in keys_by_cell.items()})

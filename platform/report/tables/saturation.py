@@ -8,7 +8,7 @@ import json
 from collections.abc import Mapping, Sequence
 from platform.paths import ROOT
 from platform.report.text import md_row
-from platform.saturation import SATURATED_FRACTION, is_saturated, saturation_metric
+from platform.saturation import SATURATED_FRACTION, SATURATION_METRICS, is_saturated
 
 NOTE = (
     f"Saturated: at least {SATURATED_FRACTION:.0%} of the greedy policy's action components saturated at that "
@@ -31,14 +31,23 @@ def _formatted(name: str, mean: float) -> str:
     return f"{mean:.1f}" if abs(mean) >= 10 else f"{mean:.2f}"
 
 
+def _saturation_at(evaluations: Sequence[Mapping], episodes: int) -> tuple[str, float] | None:
+    """The run's saturation measure at that evaluation: the dead-tanh fraction, else (runs from before it) the
+    |a| >= 0.99 fraction, with its name; None if it has neither there."""
+    return next(
+        ((name, value) for name in SATURATION_METRICS if (value := _value_at(evaluations, episodes, name)) is not None),
+        None,
+    )
+
+
 def summary(runs: Sequence[Sequence[Mapping]], episodes: Sequence[int], final: Sequence[str]) -> dict:
     """One row's cells from its finished runs' evaluations: per episode count the seeds saturated ("k/n", and
     as a share), the mean of each `final` metric at the last of `episodes`, and the seeds that reached it."""
-    names = {saturation_metric(list(e)) for e in runs if e}
-    name = "dead_tanh_fraction" if names == {"dead_tanh_fraction"} else "saturated_actions"
-    saturated, shares = {}, {}
+    saturated, shares, used = {}, {}, set()
     for at in episodes:
-        flags = [is_saturated(v) for v in (_value_at(e, at, name) for e in runs) if v is not None]
+        measured = [m for m in (_saturation_at(e, at) for e in runs) if m is not None]
+        used |= {name for name, _ in measured}
+        flags = [is_saturated(value) for _, value in measured]
         saturated[at], shares[at] = _fraction(flags), (sum(flags) / len(flags) if flags else None)
     last = episodes[-1]
     means = {}
@@ -48,7 +57,7 @@ def summary(runs: Sequence[Sequence[Mapping]], episodes: Sequence[int], final: S
             means[score] = sum(values) / len(values)
     reached = sum(_value_at(e, last, final[0]) is not None for e in runs) if final else len(runs)
     return {
-        "metric": name if any(share is not None for share in shares.values()) else "-",
+        "metric": " / ".join(name for name in SATURATION_METRICS if name in used) or "-",
         "saturated": saturated,
         "saturated_share": shares,
         "final": " / ".join(_formatted(score, mean) for score, mean in means.items()) or "-",
