@@ -2,6 +2,7 @@
 
 import csv
 import io
+import json
 import math
 from pathlib import Path
 from platform import report
@@ -306,7 +307,7 @@ FULL_SWEEP = {
 
 def test_figure_rows_come_from_the_figure_key_or_the_label_prefix():
     chosen = {
-        spec.number: [r["label"] for r in FULL_SWEEP["rows"] if report._in_figure(r, spec)] for spec in report.FIGURES
+        spec.number: [r["label"] for r in FULL_SWEEP["rows"] if report.in_figure(r, spec)] for spec in report.FIGURES
     }
     assert chosen == {
         "6.6": ["default (1-step TD)", "default (ada-step TD)"],
@@ -472,3 +473,64 @@ def test_the_table_says_not_learned_and_shows_the_iqm():
     row = next(line for line in report.to_markdown(table).splitlines() if line.startswith("| default (ada-step TD) |"))
     assert "(n=4, not learned 2)" in row and "failed" not in row
     assert f"| {table[0]['iqm']:.1f} [" in row and table[0]["iqm"] == pytest.approx(22.5)  # (5 + 40) / 2
+
+
+def test_saturation_table_counts_seeds_over_half_dead_at_each_episode_count():
+    from platform.report.tables.saturation import summary
+
+    def run(fractions, final_return):
+        return [{"episodes": e, "dead_tanh_fraction": f, "return": final_return} for e, f in zip((40, 80), fractions)]
+
+    s = summary([run([0.5, 0.49], -5.0), run([0.2, 0.9], -1.0), run([0.0, 0.0], 12.0)], [40, 80], ["return"])
+    assert s["saturated"] == {40: "1/3", 80: "1/3"}  # half is saturated, 0.49 is not
+    assert s["final"] == "2.00" and s["seeds"] == 3 and s["metric"] == "dead_tanh_fraction"
+
+
+def test_a_damaged_run_record_is_one_line_naming_it(tmp_path):
+    from platform.build import ConfigError
+    from platform.report.runs import read_records
+
+    (tmp_path / "0123456789abcdef.json").write_text('{"run_key": "0123456789abcdef", "finished": true}')
+    with pytest.raises(ConfigError, match=r"0123456789abcdef.json: damaged run record: 'evaluations'$"):
+        read_records([str(tmp_path)])
+
+
+def test_a_peer_row_sits_after_the_row_it_names_with_the_same_columns(tmp_path):
+    from platform.report.tables.saturation import peers_table
+
+    curve = [{"episodes": 40, "dead_tanh_fraction": 0.0, "return": 3.0}]
+    (tmp_path / "seed0.json").write_text(json.dumps({"finished": True, "curve": curve}))
+    (tmp_path / "seed1.json").write_text(json.dumps({"finished": False, "curve": curve}))
+    sweep = {"rows": [{"label": "w: a"}, {"label": "w: b", "note": "why"}, {"label": "other"}]}
+    spec = {"rows": ["w: "], "episodes": [40], "final": ["return"]}
+    spec["peers"] = [{"label": "peer", "after": "w: a", "curves": str(tmp_path)}]
+    runs = {("w: a", ""): [[{"episodes": 40, "dead_tanh_fraction": 1.0, "return": -1.0}]], ("w: b", ""): []}
+    runs[("other", "")] = []
+    lines = peers_table(sweep, spec, runs, {("w: a", ""): 1, ("w: b", ""): 2, ("other", ""): 1})
+    assert lines[2:] == [
+        "| a | 1 | 1/1 | -1.00 | dead_tanh_fraction |  |",
+        "| peer | 1 of 2 | 0/1 | 3.00 | dead_tanh_fraction |  |",  # seed1 has not finished
+        "| b | 0 of 2 | - | - | - | why |",
+    ]
+
+
+def test_a_studys_tables_read_mlflow_first_then_its_committed_records(tmp_path):
+    """A real MLflow store holds one finished run (k0) and a failed one (k1); k1's and k2's committed records
+    fill in: k1's record says finished, k2's that it did not."""
+    uri = default_tracking_uri(tmp_path)
+    client = MlflowClient(uri)
+    run = client.create_run(client.create_experiment("study"), tags={"run_key": "k0"})
+    for step, dead in ((40, 1.0), (80, 0.0)):
+        client.log_metric(run.info.run_id, "eval/dead_tanh_fraction", dead, step=step)
+        client.log_metric(run.info.run_id, "eval/return", 2.0, step=step)
+    client.set_terminated(run.info.run_id, "FINISHED")
+    failed = client.create_run(client.get_experiment_by_name("study").experiment_id, tags={"run_key": "k1"})
+    client.set_terminated(failed.info.run_id, "FAILED")
+    for key, finished in (("k1", True), ("k2", False)):
+        evaluations = [{"episodes": 40, "dead_tanh_fraction": 0.0, "return": 4.0}, {"episodes": 80, "return": 6.0}]
+        record = {"run_key": key, "finished": finished, "evaluations": evaluations}
+        (tmp_path / f"{key}.json").write_text(json.dumps(record))
+    sweep = {"name": "study", "metric": "eval/success", "rows": [{"label": "r", "overrides": []}]}
+    sweep["tables"] = [{"kind": "saturation", "title": "T", "episodes": [40, 80], "final": ["return"]}]
+    text = report.extra_tables(sweep, uri, {("r", ""): ["k0", "k1", "k2"]}, report.read_records([str(tmp_path)]))
+    assert "| r | 2 of 3 | 1/2 | 0/1 | 4.00 | dead_tanh_fraction |  |" in text.splitlines()
