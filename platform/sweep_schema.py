@@ -255,4 +255,5 @@ def row_cells(row: dict) -> list[tuple[str, object, list[str]]]:
     (`base` then `param=value`), or its `overrides` as its one cell, with NO_VALUE as param and value."""
     if "overrides" in row:
         return [(NO_VALUE, NO_VALUE, list(row["overrides"]))]
-    return [(row["param"], value, [*row["base"], f"{row['param']}={value}"]) for value in row["values"]]
+    base = row.get("base", [])  # a checked sweep has one; a table built for given scores needs none
+    return [(row["param"], value, [*base, f"{row['param']}={value}"]) for value in row["values"]]
