@@ -7,18 +7,19 @@ of the wrong type or out of range all become one `ConfigError` line that names t
 from __future__ import annotations
 
 import dataclasses
+import functools
 import inspect
+import re
 import typing
+from pathlib import Path
+from platform.config import ConfigError, config_groups, did_you_mean
 
+import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from components import registry
 
 DEVICES = ("auto", "cpu", "cuda")
-
-
-class ConfigError(ValueError):
-    """A bad config value; its message is one line that starts with the dotted config key."""
 
 
 def _check_type(key: str, value, annotation) -> None:
@@ -110,14 +111,14 @@ def build(kind: str, group: str, cfg, **provided):
         raise
     except ValueError as error:
         message = str(error).splitlines()[0]
-        raise ConfigError(
-            message if message.startswith(f"{group}.") or "." in message.split(":")[0] else f"{group}: {message}"
-        ) from None
+        keyed = re.match(r"[\w.\[\]]+\.[\w\[\]]+: ", message)  # `env.task: ...`, a message naming its key
+        raise ConfigError(message if keyed else f"{group}: {message}") from None
 
 
 def resolve_device(device: str):
     """The run's `device` as a torch.device: `auto` is cuda where torch sees a CUDA device, else cpu; `cuda`
     without one is a ConfigError. (torch is imported here: the command line starts without it.)"""
+    # torch only once a config is checked: the command line parses and composes without it
     import torch
 
     if device not in DEVICES:
@@ -190,28 +191,74 @@ def build_buffer(cfg: DictConfig):
     return build("buffer", "buffer", cfg.buffer, device=resolve_device(cfg.get("device", "auto")))
 
 
+def _at_least(low: int):
+    return lambda value: value >= low
+
+
+RUN_KEYS = {  # conf/config.yaml's run-level keys: the types they take, their range and how to say it
+    "seed": ((int,), _at_least(0), "an int >= 0"),
+    "threads": ((int,), _at_least(1), "an int >= 1"),
+    "seeds_per_process": ((int,), _at_least(1), "an int >= 1"),
+    "resume": ((str, bool), lambda value: value in ("auto", True, False), "auto, true or false"),
+    "extend_from": ((str, type(None)), bool, "a run directory or null"),
+    "seed_updates": ((str,), lambda value: value in SEED_UPDATES, f"one of {', '.join(SEED_UPDATES)}"),
+    "device": ((str,), lambda value: value in DEVICES, f"one of {', '.join(DEVICES)}"),
+    "precision": ((str,), bool, "a precision"),
+    "progress": ((bool,), lambda value: True, "true or false"),
+    "output_dir": ((str,), bool, "a directory"),
+    "tracking.uri": ((str, type(None)), bool, "an MLflow tracking URI or null"),
+    "tracking.experiment": ((str,), bool, "an experiment name"),
+    "tracking.video_episodes": ((int,), _at_least(0), "an int >= 0"),
+    "tracking.video_every": ((int,), _at_least(0), "an int >= 0"),
+}
+
+
+def check_run_keys(cfg: DictConfig) -> None:
+    """The run-level keys' types and ranges, the paths they name and no unknown top-level key: what a single run's
+    command line checks at once, before torch is imported."""
+    known = {*config_groups(), *(key.split(".")[0] for key in RUN_KEYS)}
+    for key in cfg:
+        if key not in known:
+            guess = did_you_mean(key, sorted(known)).strip() or f"known: {', '.join(sorted(known))}"
+            raise ConfigError(f"{key}: not a config group or key ({guess})")
+    for key, (types, in_range, expected) in RUN_KEYS.items():
+        value = OmegaConf.select(cfg, key)
+        wrong_type = not isinstance(value, types) or (isinstance(value, bool) and bool not in types)
+        if wrong_type or (value is not None and not in_range(value)):
+            raise ConfigError(f"{key}: expected {expected}, got {value!r}")
+    if Path(cfg.output_dir).exists() and not Path(cfg.output_dir).is_dir():
+        raise ConfigError(f"output_dir: {cfg.output_dir} is a file, not a directory")
+    store = cfg.tracking.uri and cfg.tracking.uri.startswith("sqlite:///") and Path(cfg.tracking.uri[10:]).parent
+    if store and not store.is_dir():
+        raise ConfigError(f"tracking.uri: no directory {store} for the SQLite store")
+    if cfg.extend_from and not Path(cfg.extend_from).is_dir():
+        raise ConfigError(f"extend_from: no run directory {cfg.extend_from}")
+
+
+@functools.lru_cache(maxsize=64)
+def _check_env(env_yaml: str, seed: int) -> None:
+    """Build one world of the env config and close it: a task name or an option only the simulator can check
+    (`env.task=cheetah-rnu`) fails here, before any run directory exists. Cached: a sweep's cells share worlds."""
+    build("env", "env", {**yaml.safe_load(env_yaml), "num_envs": 1}, seed=seed).close()
+
+
 def validate(cfg: DictConfig) -> None:
-    """Check a composed config completely without starting the simulator: names, keys, types and ranges."""
+    """Check a composed config completely without training: run-level keys, names, keys, types and ranges of every
+    component, and one world of the env."""
+    # the networks module imports torch: only when validating
     from components.networks import PRECISIONS
 
+    check_run_keys(cfg)
     resolve_device(cfg.device)
     if cfg.precision not in PRECISIONS:
         raise ConfigError(f"precision: {cfg.precision!r} is not one of {', '.join(PRECISIONS)}")
-    entry, _ = component_kwargs("env", "env", cfg.env, seed=cfg.seed)
-    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in inspect.signature(entry.factory).parameters.values()):
-        build("env", "env", {**OmegaConf.to_container(cfg.env, resolve=True), "num_envs": 1}, seed=cfg.seed).close()
+    component_kwargs("env", "env", cfg.env, seed=cfg.seed)
+    _check_env(OmegaConf.to_yaml(cfg.env, resolve=True), cfg.seed)
     build_agent(cfg, observation_dim=4, goal_dim=1, action_dim=2)  # tiny dims: only the config is being checked
     build_buffer(cfg)
     budget = cfg.budget
     for key in ("episodes", "eval_every_rounds"):
         if not isinstance(budget[key], int) or budget[key] <= 0:
             raise ConfigError(f"budget.{key}: expected a positive int, got {budget[key]!r}")
-    if cfg.resume not in ("auto", True, False):
-        raise ConfigError(f"resume: expected auto, true or false, got {cfg.resume!r}")
-    seeds_per_process = cfg.get("seeds_per_process", 1)
-    if not isinstance(seeds_per_process, int) or isinstance(seeds_per_process, bool) or seeds_per_process < 1:
-        raise ConfigError(f"seeds_per_process: expected a positive int, got {seeds_per_process!r}")
-    if cfg.get("seed_updates", "auto") not in SEED_UPDATES:
-        raise ConfigError(f"seed_updates: {cfg.seed_updates!r} is not one of {', '.join(SEED_UPDATES)}")
-    if seeds_per_process > 1 and cfg.get("extend_from"):
+    if cfg.seeds_per_process > 1 and cfg.get("extend_from"):
         raise ConfigError("extend_from: continues one run; with seeds_per_process > 1 run each seed's extension alone")

@@ -487,6 +487,7 @@ def launch_local(groups: list[list[tuple]], workers: int, tracking_uri: str) -> 
     """`groups` are jobs of runs (run key, cfg, tags). Exit codes in job order (0 for in-process runs, which raise
     instead)."""
     if workers <= 1:
+        # torch and the trainer: only when runs run in this process
         from platform.run import run_lockstep
 
         for group in groups:
@@ -513,6 +514,7 @@ def submitit_executor(launcher: DictConfig, job_name: str):
 
     Jobs start in the repository root (`sbatch --chdir`, a `cd` before a local job): their `python -m
     submitit.core._submit` then imports this repository's `platform`, which keeps the stdlib's API."""
+    # submitit only for the submitit launchers
     import submitit
 
     cluster = SUBMITIT_CLUSTERS[launcher.name]
@@ -607,6 +609,7 @@ def launch_submitit(groups: list[list[tuple]], launcher: DictConfig, tracking_ur
     executor starts every job it is given at once, so there `workers` threads each submit a job and wait."""
     if not groups:
         return []
+    # the job code imports torch and the trainer: only when submitting
     from platform.worker import SweepJob
 
     first = groups[0][0][1]

@@ -58,6 +58,7 @@ def load_agent_state(run_dir: Path, checkpoint: str) -> dict:
 
 
 def _font(size: int):
+    # Pillow only when captions are drawn
     from PIL import ImageFont
 
     return ImageFont.load_default(size=size)
@@ -73,6 +74,7 @@ CAPTION_HEIGHT = 40  # px under each world's picture (a multiple of 8, as H.264 
 def annotate(frame: np.ndarray, lines: list[str], goal: np.ndarray | None = None) -> np.ndarray:
     """The picture with a caption strip under it: up to two text lines, and the goal as coloured squares
     (ON green, OFF red, in button order) at the right of the first line."""
+    # Pillow and the world's colours only when captions are drawn
     from PIL import Image, ImageDraw
 
     from components.envs.arm_buttons.model import OFF_RGBA, ON_RGBA
@@ -171,6 +173,7 @@ def _episode(env, agent, size, max_steps) -> Film:
 
     shoot(0)
     observation, step = td["observation"], 0
+    # tensordict with torch: only when filming
     from tensordict import TensorDict
 
     while step < steps:
@@ -191,6 +194,7 @@ def _episode(env, agent, size, max_steps) -> Film:
 
 def write_video(frames: list[np.ndarray], path: Path, fps: float) -> Path:
     """An H.264 MP4 at `path`; a GIF beside it (same name, .gif) if imageio's ffmpeg is not installed."""
+    # imageio and its ffmpeg only when a video is written
     import imageio.v2 as imageio
 
     path.parent.mkdir(parents=True, exist_ok=True)

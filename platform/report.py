@@ -502,6 +502,7 @@ def figure_panels(sweep: Mapping, curves_by_cell: Mapping[Cell, Sequence[History
 
 
 def _draw(spec: FigureSpec, panels: Sequence[Panel], path: Path) -> None:
+    # matplotlib only when a figure is drawn
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -565,6 +566,7 @@ def performance_profile_figures(
     sweep: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], out_dir: str | Path
 ) -> list[Path]:
     """profile_<ID>.png per finding with a finished run: one line (with its CI band) per cell of the finding."""
+    # matplotlib only when a figure is drawn
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 

@@ -11,6 +11,7 @@ from pathlib import Path
 from platform import tracking
 from platform.build import ConfigError, resolve_device, resolve_seed_updates
 from platform.checkpoint import CHECKPOINT, check_resumable
+from platform.config import tracking_uri
 from platform.train import Member, train_lockstep
 
 import torch
@@ -80,6 +81,7 @@ def log_video(
     cfg: DictConfig, agent_state: dict, tracker: tracking.RunTracker, path: Path, artifact_path: str | None = None
 ) -> Path | None:
     """A short evaluation video (platform/render.py; `tracking.video_episodes` worlds) beside the curves in MLflow."""
+    # MuJoCo rendering only when a video is filmed
     from platform import render
 
     filmed = render.film(cfg, agent_state, episodes=cfg.tracking.video_episodes)
@@ -138,7 +140,7 @@ def start_tracking(cfg: DictConfig, key: str, run_dir: Path, extra_tags: dict[st
     """The run's MLflow run (resumed by run key) with its tags and params; its resolved config.yaml beside it."""
     resolved = OmegaConf.to_container(cfg, resolve=True)
     tracker = tracking.RunTracker(
-        tracking_uri=cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()),
+        tracking_uri=tracking_uri(cfg),
         experiment=cfg.tracking.experiment,
         run_dir=run_dir,
         run_key=key,

@@ -1,10 +1,11 @@
-"""Sweeps: an ablation grid as data (`sweeps/<name>.yaml`), expanded into runs and launched.
+"""Grid sweeps: an ablation grid as data (`sweeps/<name>.yaml`), expanded into runs, planned and launched.
 
 A sweep file has a name, rows (label, base composition, one varied parameter and its values), seeds, a
 budget and the metric its table reports. Each (row, value) is a cell; each cell and seed is a run,
 identified by its run key (a hash of the resolved config and seed). Cells that resolve to the same config,
 like AS n = 1 and `default`, share their runs, so each run happens once.
 
+    python -m platform plan sweep=smoke_grid
     python -m platform sweep=smoke_grid [seeds=2] [budget=local] [any.hydra=override ...]
     python -m platform status sweep=smoke_grid
     python -m platform report sweep=smoke_grid
@@ -14,21 +15,27 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import sys
 from pathlib import Path
-from platform import families, tracking
-from platform.build import ConfigError, validate
-from platform.paths import CONFIG_DIR, SWEEPS_DIR
+from platform import tracking
+from platform.build import validate
+from platform.config import (
+    ConfigError,
+    compose_run,
+    did_you_mean,
+    no_store,
+    require_store,
+    split_overrides,
+    store_exists,
+    tracking_uri,
+)
+from platform.launch import detached_tracking_server, in_flight, launch, local_tracking_server, validate_launcher
+from platform.paths import SWEEPS_DIR
+from platform.sweep_kinds import Plan, measured_cost, speed_benchmark_cost
 from platform.sweep_schema import check_sweep
 
 import yaml
-from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf, open_dict
-
-SWEEP_KEYS = ("seeds", "n_trials", "metric")  # command-line keys that change the sweep itself rather than every run
-METRICS = (
-    "eval/success",
-    "eval/success_final",
-)  # the thesis code's success (any observation) and the text's (last step)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,41 +53,25 @@ class PlannedRun:
     cells: list[Cell]
 
 
+def sweep_names() -> list[str]:
+    """Every sweep file, as `sweep=` names it: its path under sweeps/ without .yaml (studies/failure_rate)."""
+    return sorted(path.relative_to(SWEEPS_DIR).with_suffix("").as_posix() for path in SWEEPS_DIR.rglob("*.yaml"))
+
+
 def load_sweep(name: str) -> dict:
-    path = SWEEPS_DIR / f"{name}.yaml"
-    if not path.exists():
-        available = ", ".join(sorted(p.stem for p in SWEEPS_DIR.glob("*.yaml")))
-        raise ConfigError(f"sweep: no sweep named {name!r} in {SWEEPS_DIR} (available: {available})")
+    """sweeps/<name>.yaml (`name` may name a subfolder: studies/failure_rate), checked against its schema, with
+    `file`: the name as the command line gives it."""
+    path = (SWEEPS_DIR / f"{name}.yaml").resolve()
+    if not path.is_file() or SWEEPS_DIR.resolve() not in path.parents:
+        names = sweep_names()
+        guess = did_you_mean(name, names)
+        raise ConfigError(f"sweep: no sweep named {name!r} in {SWEEPS_DIR}/ ({guess}sweeps: {', '.join(names)})")
     try:
         sweep = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as error:
+    except (yaml.YAMLError, UnicodeDecodeError) as error:
         raise ConfigError(f"{path}: not YAML: {' '.join(str(error).split())}") from None
     check_sweep(sweep, path)
-    return sweep
-
-
-def split_overrides(overrides: list[str]) -> tuple[dict, list[str]]:
-    """`seeds=3`, `n_trials=8` and `metric=eval/success_final` (the table's success definition) change the
-    sweep; every other override applies to each run."""
-    sweep_level, per_run = {}, []
-    for override in overrides:
-        key, _, value = override.partition("=")
-        if key == "metric":
-            if value not in METRICS:
-                raise ConfigError(f"metric: expected one of {', '.join(METRICS)}, got {value!r}")
-            sweep_level[key] = value
-        elif key in SWEEP_KEYS:
-            if not value.isdigit() or int(value) <= 0:
-                raise ConfigError(f"{key}: expected a positive int, got {value!r}")
-            sweep_level[key] = int(value)
-        else:
-            per_run.append(override)
-    return sweep_level, per_run
-
-
-def compose_run(overrides: list[str]) -> DictConfig:
-    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
-        return compose("config", overrides=overrides)
+    return {**sweep, "file": name}
 
 
 def expand(sweep: dict, overrides: list[str]) -> list[PlannedRun]:
@@ -121,32 +112,81 @@ def keys_by_cell(runs: list[PlannedRun]) -> dict[tuple[str, object], list[str]]:
     return table
 
 
-def tracking_uri_of(cfg: DictConfig) -> str:
-    return cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
+_expanded: dict[tuple[str, tuple[str, ...]], list[PlannedRun]] = {}
 
 
-def run_sweep(name: str, overrides: list[str]) -> list[int]:
+def planned_runs(sweep: dict, overrides: list[str]) -> list[PlannedRun]:
+    """`expand`, once per sweep and overrides in a process: `plan` and `run_sweep` of one command share it (composing
+    and validating Table 6.1's 34 cells takes half a minute), and the launcher is checked with them."""
+    key = (yaml.safe_dump(sweep, sort_keys=True), tuple(overrides))
+    if key not in _expanded:
+        runs = expand(sweep, overrides)
+        validate_launcher(runs[0].cfg.launcher)
+        _expanded[key] = runs
+    return _expanded[key]
+
+
+def runs_in_store(uri: str, experiment: str, keys: set[str], status: str | None = None) -> dict:
+    """The latest MLflow run of each of `keys` (of `status`, if given), {} where there is no store: only reading,
+    never creating one."""
+    if not store_exists(uri):
+        return {}
+    return {key: run for key, run in tracking.latest_runs_by_key(uri, experiment, status).items() if key in keys}
+
+
+def store_line(uri: str) -> str:
+    return f"MLflow {uri}" if store_exists(uri) else no_store(uri)
+
+
+def core_seconds(run) -> float:
+    """A finished MLflow run's wall time times its torch threads."""
+    return (run.info.end_time - run.info.start_time) / 1000 * int(run.data.tags.get("threads", "1"))
+
+
+def plan(sweep: dict, overrides: list[str]) -> Plan:
+    """The grid's cells, runs per cell and in all, the budget, what has finished and the episodes left."""
+    runs = planned_runs(sweep, overrides)
+    first = runs[0].cfg
+    uri = tracking_uri(first)
+    finished = runs_in_store(uri, sweep["name"], {run.key for run in runs}, "FINISHED")
+    by_key = {run.key: run for run in runs}
+    cells = [f"{'row':<34} {'value':>8} {'runs':>5} {'finished':>8} {'episodes/run':>12}"]
+    for (row, value), keys in keys_by_cell(runs).items():
+        episodes = by_key[keys[0]].cfg.budget.episodes
+        done = sum(key in finished for key in keys)
+        cells.append(f"{row:<34} {value!s:>8} {len(keys):>5} {done:>8} {episodes:>12}")
+    shared = sum(len(keys) for keys in keys_by_cell(runs).values()) - len(runs)
+    cells.append(
+        f"{len(keys_by_cell(runs))} cells, {len(runs)} runs"
+        + (f" ({shared} cell runs are another cell's: the same config)" if shared else "")
+    )
+    budgets = sorted({(run.cfg.budget.episodes, run.cfg.budget.eval_every_rounds) for run in runs})
+    budget = f"{first.budget.name}: " + "; ".join(f"{e} episodes, evaluated every {r} rounds" for e, r in budgets)
+    durations = [(core_seconds(run), float(by_key[key].cfg.budget.episodes)) for key, run in finished.items()]
+    return Plan(
+        title=f"sweep {sweep['file']} (sweeps/{sweep['file']}.yaml, grid {sweep['name']!r})",
+        cells=cells,
+        runs=len(runs),
+        finished=len(finished),
+        budget=budget,
+        work_left=sum(run.cfg.budget.episodes for run in runs if run.key not in finished),
+        unit="episode",
+        cost=measured_cost(durations, "episode") or speed_benchmark_cost(),
+        launcher=first.launcher.name,
+        store=store_line(uri),
+    )
+
+
+def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
     """Launch every run neither finished nor in flight under a parent MLflow run, then write the report;
     with launcher.detach, submit them and return (see platform/launch.py:detached_tracking_server)."""
-    from platform.launch import detached_tracking_server, in_flight, launch, local_tracking_server, validate_launcher
-
-    sweep = load_sweep(name)
-    if families.of(sweep):
-        return families.of(sweep).run_sweep(sweep, overrides)
-    if sweep.get("kind") == "optuna":
-        from platform.optimize import optimize
-
-        optimize(sweep, overrides)
-        return []
-    runs = expand(sweep, overrides)
+    runs = planned_runs(sweep, overrides)
     first = runs[0].cfg
     launcher = first.launcher
-    validate_launcher(launcher)
-    uri = tracking_uri_of(first)
+    uri = tracking_uri(first)
+    name = sweep["file"]
     sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
-    finished = {
-        key for key, r in tracking.latest_runs_by_key(uri, sweep["name"]).items() if r.info.status == "FINISHED"
-    }
+    finished = set(runs_in_store(uri, sweep["name"], {run.key for run in runs}, "FINISHED"))
     # Runs of an earlier detached submission that are still queued or running are not submitted twice.
     running = (
         {key: job for key, job in in_flight(sweep_dir / "_server").items() if key not in finished}
@@ -216,7 +256,7 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
             f"{len(failed)} run(s) failed: {', '.join(failed)} (logs in {sweep_dir / '_launch'}); "
             "re-run the sweep to retry them"
         )
-    report(name, overrides)
+    report(sweep, overrides)
     return codes
 
 
@@ -245,16 +285,13 @@ def saturated_since(history: list[tuple[int, float]], threshold: float = SATURAT
     return since
 
 
-def status(name: str, overrides: list[str]) -> str:
+def status(sweep: dict, overrides: list[str]) -> str:
     """Per row: finished, running, failed and missing runs; an ETA from the finished runs' durations; and which
     runs' policies are saturated. Only the sweep's own runs count, not its parent run."""
-    sweep = load_sweep(name)
-    if families.of(sweep):
-        return families.of(sweep).status(sweep, overrides)
-    runs = expand(sweep, overrides)
-    uri = tracking_uri_of(runs[0].cfg)
+    runs = planned_runs(sweep, overrides)
+    uri = tracking_uri(runs[0].cfg)
     planned = {planned.key for planned in runs}
-    by_key = {key: run for key, run in tracking.latest_runs_by_key(uri, sweep["name"]).items() if key in planned}
+    by_key = runs_in_store(uri, sweep["name"], planned)
     durations = [
         (r.info.end_time - r.info.start_time) / 1000
         for r in by_key.values()
@@ -277,11 +314,14 @@ def status(name: str, overrides: list[str]) -> str:
         )
     else:
         lines.append(f"{remaining} of {len(runs)} runs left; no finished run yet to estimate an ETA")
+    if not store_exists(uri):
+        return "\n".join([*lines, f"{no_store(uri)}: nothing has run here"])
     return "\n".join([*lines, *saturated_runs(uri, by_key)])
 
 
 def saturated_runs(uri: str, by_key: dict) -> list[str]:
     """One line per run (MLflow runs by run key) whose policy is saturated at its last evaluation, and since when."""
+    # seconds to import: only when reading runs
     from mlflow import MlflowClient
 
     client = MlflowClient(uri)
@@ -307,20 +347,18 @@ def split_preset(overrides: list[str]) -> tuple[str, list[str]]:
     return (asked[-1] if asked else PRESETS[0]), [o for o in overrides if o.partition("=")[0] != "preset"]
 
 
-def report(name: str, overrides: list[str]) -> dict[str, Path]:
+def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     """Table 6.1 for the preset asked for (ours beside the thesis's), each finding's verdict under every preset
     (does it still hold with standard TD3's targets?) and Figs. 6.6-6.10, from MLflow."""
-    from platform import report as reporting
+    from platform import report as reporting  # rliable and matplotlib: seconds to import, for this command only
 
-    sweep = load_sweep(name)
-    if families.of(sweep):
-        return families.of(sweep).report(sweep, overrides)
     sweep["metric"] = split_overrides(overrides)[0].get("metric", sweep["metric"])
     asked, rest = split_preset(overrides)
     presets = [asked, *(p for p in PRESETS if p != asked)]
     runs = {preset: expand(sweep, [*rest, f"preset={preset}"]) for preset in presets}
     first = runs[asked][0].cfg
-    uri = tracking_uri_of(first)
+    uri = tracking_uri(first)
+    require_store(uri, sweep["file"])
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
     collected = {
         preset: reporting.collect(uri, sweep["name"], keys_by_cell(runs[preset]), metric=sweep["metric"])
@@ -353,8 +391,6 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
 
 def where_to_look(out_dir: Path, files: dict[str, Path], tracking_uri: str, experiment_id: str) -> str:
     """The lines a sweep or report ends with: the report's files, and how to open the runs in MLflow."""
-    import sys
-
     mlflow = Path(sys.executable).parent / "mlflow"
     if tracking_uri.startswith("sqlite:"):
         ui = (

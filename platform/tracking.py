@@ -139,6 +139,7 @@ def git_info(repo_dir: str | Path) -> dict[str, str]:
 def environment_tags() -> dict[str, str]:
     """What a run's floating-point results depend on besides its config: runs are identical only on the same
     CPU model with the same library versions and thread count (README, "What deterministic means")."""
+    # package versions only when a run starts
     from importlib import metadata
 
     def version(package: str) -> str:
@@ -259,6 +260,7 @@ def _sqlite_creation_lock(tracking_uri: str):
 
 
 def _import_mlflow():
+    # seconds to import: only when a run is tracked
     import mlflow
 
     # mlflow configures its loggers at import; quiet them (and alembic's migration chatter) afterwards.
@@ -273,6 +275,7 @@ def _import_mlflow():
 def _transient_errors() -> tuple[type[BaseException], ...]:
     """Errors worth a retry. requests' ConnectionError is an OSError; sqlite "database is locked"
     reaches us as sqlite3's or SQLAlchemy's OperationalError, or wrapped in an MlflowException."""
+    # mlflow is imported only when a run is tracked
     from mlflow.exceptions import MlflowException
     from sqlalchemy.exc import OperationalError
 
@@ -368,6 +371,7 @@ class RunTracker:
         return self.run_id
 
     def _experiment_id(self) -> str:
+        # mlflow is imported only when a run is tracked
         from mlflow.exceptions import MlflowException
 
         experiment = self._client.get_experiment_by_name(self.experiment)
@@ -399,6 +403,7 @@ class RunTracker:
         return runs[0] if runs else None
 
     def _log_batch(self, params: Mapping[str, str] | None = None, tags: Mapping[str, str] | None = None) -> None:
+        # mlflow is imported only when a run is tracked
         from mlflow.entities import Param, RunTag
 
         for chunk in _chunks([Param(k, str(v)) for k, v in (params or {}).items()], MAX_PARAMS_PER_BATCH):
@@ -480,6 +485,7 @@ class RunTracker:
         return [r for r in self.metrics_history() if r["step"] in self._pending]
 
     def _send(self, records: Sequence[dict]) -> None:
+        # mlflow is imported only when a run is tracked
         from mlflow.entities import Metric
 
         metrics = [
@@ -544,6 +550,7 @@ class RunTracker:
 
         `panels`: one key, or one entry per stacked panel, each a key or the keys that share that panel's axes.
         """
+        # matplotlib only when a figure is drawn
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 

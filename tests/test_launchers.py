@@ -22,7 +22,7 @@ from platform.launch import (
     wait_for_slurm,
 )
 from platform.run import run_identity
-from platform.sweep import compose_run, run_sweep
+from platform.sweep import compose_run, load_sweep, run_sweep
 
 import cloudpickle
 import pytest
@@ -109,7 +109,7 @@ def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
         with pytest.raises(ConfigError, match=f"^{message}"):
             validate_launcher(compose_run(overrides.split()).launcher)
     with pytest.raises(ConfigError, match="^launcher.workers: expected a positive int"):
-        run_sweep("smoke_grid", ["launcher=slurm", "launcher.workers=-1", *where])
+        run_sweep(load_sweep("smoke_grid"), ["launcher=slurm", "launcher.workers=-1", *where])
     assert not (tmp_path / "mlflow.db").exists()  # the sweep checked before it started anything
     out = subprocess.run(
         platform_command("sweep=smoke_grid", "launcher=pbs", store=tmp_path),

@@ -1,6 +1,7 @@
 """Sweeps as data: expansion of Table 6.1's grid, duplicates run once, re-running skips finished runs."""
 
 import csv
+import dataclasses
 import json
 import os
 import re
@@ -122,7 +123,7 @@ def test_report_gives_each_finding_a_verdict_per_preset(tmp_path):
         thesis_runs,
         {"default (1-step TD)": [0.2, 0.3], "default (ada-step TD)": [0.6, 0.7], "AS (ada-step TD)": [0.5, 0.5]},
     )
-    files = report("smoke_grid", overrides)
+    files = report(load_sweep("smoke_grid"), overrides)
     assert f"{F1_ROW} holds | no runs |" in files["findings.md"].read_text()
     assert "table_standard.csv" not in files
     thesis_means = {
@@ -142,14 +143,14 @@ def test_report_gives_each_finding_a_verdict_per_preset(tmp_path):
         ("AS (ada-step TD)", "1"): pytest.approx(25.0),
         ("AS (ada-step TD)", "3"): None,
     }
-    files = report("smoke_grid", overrides)
+    files = report(load_sweep("smoke_grid"), overrides)
     findings = files["findings.md"].read_text()
     assert "| ID | Claim | Kind | Verdict (preset=thesis) | Verdict (preset=standard) |" in findings
     assert f"{F1_ROW} holds | contradicted |" in findings
     assert table_means(files["table.csv"]) == thesis_means and "preset=thesis" in files["table.md"].read_text()
     assert table_means(files["table_standard.csv"]) == standard_means
 
-    files = report("smoke_grid", [*overrides, "preset=standard"])
+    files = report(load_sweep("smoke_grid"), [*overrides, "preset=standard"])
     findings = files["findings.md"].read_text()
     assert f"{F1_ROW} contradicted | holds |" in findings  # the preset asked for comes first
     assert table_means(files["table.csv"]) == standard_means and "preset=standard" in files["table.md"].read_text()
@@ -364,7 +365,7 @@ def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path, cli)
 
 
 def test_metric_override_picks_the_success_definition_for_the_whole_sweep():
-    from platform.sweep import split_overrides
+    from platform.config import split_overrides
 
     assert split_overrides(["metric=eval/success_final", "seeds=3", "budget=quick"]) == (
         {"metric": "eval/success_final", "seeds": 3},
@@ -393,12 +394,51 @@ def test_status_and_report_count_the_sweeps_own_runs_and_name_saturated_policies
         for step, fraction in zip((0, 4, 8), dead_tanh[index]):
             client.log_metric(run.info.run_id, "eval/dead_tanh_fraction", fraction, step=step)
         client.set_terminated(run.info.run_id, "FINISHED", end_time=3_600_001)
-    text = status("smoke_grid", overrides)
+    text = status(load_sweep("smoke_grid"), overrides)
     assert "3 of 6 runs left; ETA 3.0 h one at a time (mean duration of 3 finished runs)" in text
     saturated = [line for line in text.splitlines() if "saturated since" in line]
     assert saturated == [
         f"run0 ({runs[0].key}): saturated since episode 4 (eval/dead_tanh_fraction >= 0.9 at every evaluation since)"
     ]
     assert saturated_since([(0, 0.95), (4, 0.5), (8, 0.92), (12, 1.0)]) == 8 and saturated_since([]) is None
-    findings = report("smoke_grid", overrides)["findings.md"].read_text()  # the report names the same run
+    findings = report(load_sweep("smoke_grid"), overrides)["findings.md"].read_text()  # the report names the same run
     assert f"- {saturated[0]}" in findings.split("## Saturated policies")[1]
+
+
+def test_plan_estimates_the_runs_left_from_the_finished_runs_durations(tmp_path):
+    """3 of smoke_grid's 6 runs finished in 1 h each at the default threads=2 (12 episodes each): 600 core-s per
+    episode, so the 3 runs left (36 episodes) take 6 core-hours; the local launcher starts that (under a day)."""
+    from platform.sweep import plan
+    from platform.sweep_kinds import format_plan, too_long
+
+    overrides = ["seeds=2", f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+    sweep = load_sweep("smoke_grid")
+    before = plan(sweep, overrides)
+    assert (before.runs, before.finished, before.work_left) == (6, 0, 72)
+    assert "no MLflow store at" in before.store and not (tmp_path / "mlflow.db").exists()
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    experiment_id = client.create_experiment("smoke_grid", artifact_location=(tmp_path / "artifacts").as_uri())
+    for planned in expand(sweep, overrides)[:3]:
+        run = client.create_run(experiment_id, start_time=1, tags={"run_key": planned.key, "threads": "2"})
+        client.set_terminated(run.info.run_id, "FINISHED", end_time=3_600_001)
+    after = plan(sweep, overrides)
+    assert (after.finished, after.work_left, after.cost.core_seconds) == (3, 36, 600.0)
+    assert after.core_hours == pytest.approx(6.0) and too_long(after, allowed=False) is None
+    text = format_plan(after)
+    assert "finished: 3 of 6 runs" in text and "= 6.0 core-hours" in text
+    assert "mean of this sweep's 3 finished runs" in text
+
+
+def test_a_local_sweep_over_a_day_refuses_in_one_line_naming_the_alternatives():
+    """htd3_grid at the thesis budget is 290 runs of 100000 episodes: weeks here at the speed benchmark's cost."""
+    from platform.sweep_kinds import Cost, Plan, too_long
+
+    def days(core_seconds: float) -> Plan:
+        return Plan("t", [], 290, 0, "b", 290 * 100_000, "episode", Cost(core_seconds, "speed"), "local", "")
+
+    line = too_long(days(0.305), allowed=False)
+    assert "launcher=slurm" in line and "budget=local" in line and "allow_long=true" in line and "\n" not in line
+    assert too_long(days(0.305), allowed=True) is None
+    assert too_long(dataclasses.replace(days(0.305), launcher="slurm"), allowed=False) is None
+    short = 0.9 * 24 * 3600 * os.cpu_count() / (290 * 100_000)  # 0.9 days of this machine
+    assert too_long(days(short), allowed=False) is None

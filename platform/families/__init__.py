@@ -13,14 +13,13 @@ Adding a family is one module and one line here.
 from __future__ import annotations
 
 import importlib
+from platform.config import ConfigError
 from types import ModuleType
 
 FAMILIES = {"encoders": "platform.families.encoders"}  # Chapter 3: lossy compression of multimodal input
 
 
 def get(name: str) -> ModuleType:
-    from platform.build import ConfigError
-
     if name not in FAMILIES:
         raise ConfigError(f"sweep.family: unknown family {name!r} (families: {', '.join(sorted(FAMILIES))})")
     return importlib.import_module(FAMILIES[name])

@@ -22,14 +22,13 @@ import sys
 import time
 from pathlib import Path
 from platform import tracking
-from platform.build import ConfigError, build
-from platform.paths import CONFIG_DIR
+from platform.build import build
+from platform.config import ConfigError, compose_run, config_errors, no_store, require_store, store_exists, tracking_uri
+from platform.sweep_kinds import Plan, measured_cost
 
 import numpy as np
 import torch
-from hydra import compose, initialize_config_dir
-from hydra.errors import ConfigCompositionException
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig, ListConfig, OmegaConf
 
 CONFIG_NAME = "encoders"
 FINISHED = "finished.json"
@@ -40,17 +39,28 @@ SWEEP_KEYS = ("family", "name", "architectures", "panels", "d_z", "repetitions",
 # -- one run -----------------------------------------------------------------------------------------
 
 
+GROUPS = {  # this family's config groups and the registry kind each builds
+    "encoders_data": "encoder_data",
+    "encoders_arch": "encoder_arch",
+    "encoders_training": "encoder_training",
+}
+USAGE = """\
+usage: python -m platform encoders [GROUP=CHOICE ...] [key=value ...]: one job of Chapter 3's encoders
+  one architecture on one data configuration, for every d_z and repetition, tracked in MLflow
+  e.g. python -m platform encoders encoders_arch=C encoders_data.d_e=10 d_z=[1,4,8] repetitions=3
+  groups: encoders_data, encoders_arch, encoders_training (python -m platform list shows their choices)
+  keys: d_z (a list), repetitions, threads, output_dir, tracking.uri, tracking.experiment
+"""
+
+
 def compose_job(overrides: list[str]) -> DictConfig:
-    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
-        return compose(CONFIG_NAME, overrides=overrides)
+    return compose_run(overrides, CONFIG_NAME)
 
 
 def components(cfg: DictConfig):
     """Data spec, architecture and schedule from their groups; every bad key is one ConfigError line."""
-    spec = build("encoder_data", "encoders_data", cfg.encoders_data)
-    architecture = build("encoder_arch", "encoders_arch", cfg.encoders_arch)
-    schedule = build("encoder_training", "encoders_training", cfg.encoders_training)
-    d_zs = OmegaConf.to_container(cfg.d_z, resolve=True) if not isinstance(cfg.d_z, int) else [cfg.d_z]
+    spec, architecture, schedule = (build(kind, group, cfg[group]) for group, kind in GROUPS.items())
+    d_zs = OmegaConf.to_container(cfg.d_z, resolve=True) if isinstance(cfg.d_z, ListConfig) else [cfg.d_z]
     if not d_zs or not all(isinstance(d, int) and not isinstance(d, bool) and d >= 1 for d in d_zs):
         raise ConfigError(f"d_z: expected a list of ints >= 1, got {d_zs!r}")
     if not isinstance(cfg.repetitions, int) or cfg.repetitions < 1:
@@ -60,12 +70,13 @@ def components(cfg: DictConfig):
 
 def trainer(spec):
     """The training of a data kind: synthetic (components/encoders/training.py) or two arms (realistic_training.py)."""
+    # Each data kind's trainer imports its own simulator and data code: only the one a job uses.
     from components.encoders.realistic import RealisticSpec
 
     if isinstance(spec, RealisticSpec):
-        from components.encoders.realistic_training import train_and_read_out
+        from components.encoders.realistic_training import train_and_read_out  # MuJoCo's two arms
     else:
-        from components.encoders.training import train_and_read_out
+        from components.encoders.training import train_and_read_out  # synthetic sources
     return train_and_read_out
 
 
@@ -86,7 +97,7 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     data = cfg.encoders_data
     label = f"n{data.n}-dm{data.d_m}-de{data.d_e}" if data.name == "synthetic" else data.name
     tracker = tracking.RunTracker(
-        tracking_uri=cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd()),
+        tracking_uri=tracking_uri(cfg),
         experiment=cfg.tracking.experiment,
         run_dir=run_dir,
         run_key=key,
@@ -126,17 +137,12 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
 
 def main(args: list[str]) -> None:
     """`python -m platform encoders [overrides]`: one job."""
-    try:
+    if any(arg in ("--help", "-h", "help") for arg in args):
+        print(USAGE, end="")
+        return
+    with config_errors(args, CONFIG_NAME):
         cfg = compose_job(args)
         components(cfg)
-    except ConfigError as error:
-        print(f"config error: {error}", file=sys.stderr)
-        sys.exit(2)
-    except ConfigCompositionException as error:
-        from platform.cli import composition_error
-
-        print(f"config error: {composition_error(error)}", file=sys.stderr)
-        sys.exit(2)
     run_job(cfg)
 
 
@@ -183,7 +189,9 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
 
 def _finished_runs(jobs: list[Job]) -> dict[str, object]:
     cfg = jobs[0].cfg
-    uri = cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())
+    uri = tracking_uri(cfg)
+    if not store_exists(uri):
+        return {}
     runs = tracking.latest_runs_by_key(uri, cfg.tracking.experiment)
     return {key: run for key, run in runs.items() if run.info.status == "FINISHED"}
 
@@ -195,7 +203,7 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
     todo = [job for job in jobs if job.key not in finished]
     print(f"sweep {sweep['name']}: {len(jobs)} runs, {len(jobs) - len(todo)} finished, {len(todo)} to run")
     first = jobs[0].cfg
-    uri = first.tracking.uri or tracking.default_tracking_uri(Path.cwd())
+    uri = tracking_uri(first)
     sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
     parent = tracking.RunTracker(
         uri,
@@ -233,7 +241,41 @@ def status(sweep: dict, overrides: list[str]) -> str:
         for job in jobs
     ]
     lines.append(f"{sum(job.key not in finished for job in jobs)} of {len(jobs)} runs left")
+    if not store_exists(tracking_uri(jobs[0].cfg)):
+        lines.append(f"{no_store(tracking_uri(jobs[0].cfg))}: nothing has run here")
     return "\n".join(lines)
+
+
+def plan(sweep: dict, overrides: list[str]) -> Plan:
+    """The sweep's jobs (panel x architecture), those finished, and their cost from the finished jobs' wall times."""
+    jobs = expand(sweep, overrides)
+    finished = _finished_runs(jobs)
+    cells = [f"{'panel':<16} {'architectures':<24} {'jobs':>5} {'finished':>8}"]
+    for panel in sweep["panels"]:
+        mine = [job for job in jobs if job.panel == panel["label"]]
+        done = sum(job.key in finished for job in mine)
+        cells.append(f"{panel['label']:<16} {', '.join(job.arch for job in mine):<24} {len(mine):>5} {done:>8}")
+    first = jobs[0].cfg
+    schedule = first.encoders_training
+    timed = [
+        (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags
+    ]
+    uri = tracking_uri(first)
+    return Plan(
+        title=f"sweep {sweep['file']} (sweeps/{sweep['file']}.yaml, family encoders {sweep['name']!r})",
+        cells=cells,
+        runs=len(jobs),
+        finished=len(finished),
+        budget=(
+            f"{sweep['budget']}: {schedule.batches} batches of {schedule.batch_size} per network, "
+            f"d_z in {list(sweep['d_z'])}, {first.repetitions} repetitions"
+        ),
+        work_left=sum(job.key not in finished for job in jobs),
+        unit="job",
+        cost=measured_cost(timed, "job"),
+        launcher="local",
+        store=f"MLflow {uri}" if store_exists(uri) else no_store(uri),
+    )
 
 
 # -- report ------------------------------------------------------------------------------------------
@@ -244,10 +286,11 @@ Curves = dict[str, np.ndarray]  # "d_z": (D,), "r_m", "r_e": (repetitions, D)
 
 def collect(jobs: list[Job]) -> dict[tuple[str, str], Curves]:
     """(architecture, panel) -> its curves, from the finished MLflow runs."""
+    # seconds to import: only when reading runs
     from mlflow import MlflowClient
 
     finished = _finished_runs(jobs) if jobs else {}
-    client = MlflowClient(jobs[0].cfg.tracking.uri or tracking.default_tracking_uri(Path.cwd())) if jobs else None
+    client = MlflowClient(tracking_uri(jobs[0].cfg)) if jobs else None
     curves = {}
     for job in jobs:
         if job.key not in finished:
@@ -269,6 +312,7 @@ def collect(jobs: list[Job]) -> dict[tuple[str, str], Curves]:
 def figure(sweep: dict, curves: dict[tuple[str, str], Curves], path: Path) -> Path:
     """Figs. 3.4/3.5: r_m red, r_e blue against d_z, mean ± std over repetitions, the point (0, 1) prepended,
     and the d_min = d_m + n d_e line dotted; one row per architecture, one column per panel."""
+    # matplotlib only when a figure is drawn
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -425,6 +469,7 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     """The figure, a table of r_m, r_e per d_z (mean ± std) and each finding's verdict beside the thesis's words."""
     jobs = expand(sweep, overrides)
     first = jobs[0].cfg
+    require_store(tracking_uri(first), sweep["file"])
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
     if first.encoders_data.name == "two_arms":
         files = two_arms_report(sweep, jobs, out_dir)
@@ -460,7 +505,7 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
 
 
 def _log_report(sweep: dict, first: DictConfig, files: dict[str, Path], out_dir: Path) -> None:
-    uri = first.tracking.uri or tracking.default_tracking_uri(Path.cwd())
+    uri = tracking_uri(first)
     tracking.log_sweep_report(
         uri, sweep["name"], out_dir, files, {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"}
     )
@@ -495,6 +540,7 @@ def _finished_results(jobs: list[Job]) -> dict[str, dict]:
 def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Path]:
     """Figs. 3.6 (readouts), 3.8 (left / right half frame error), 3.10 (error maps) for option 1, and the control:
     the left arm's velocity, in neither modality, must read out at chance (1.0) at every d_z."""
+    # matplotlib only when a figure is drawn
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
