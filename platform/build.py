@@ -196,9 +196,9 @@ def _at_least(low: int):
 
 
 RUN_KEYS = {  # conf/config.yaml's run-level keys: the types they take, their range and how to say it
-    "seed": ((int,), _at_least(0), "an int >= 0"),
-    "threads": ((int,), _at_least(1), "an int >= 1"),
-    "seeds_per_process": ((int,), _at_least(1), "an int >= 1"),
+    "seed": ((int,), _at_least(0), "a non-negative int"),
+    "threads": ((int,), _at_least(1), "a positive int"),
+    "seeds_per_process": ((int,), _at_least(1), "a positive int"),
     "resume": ((str, bool), lambda value: value in ("auto", True, False), "auto, true or false"),
     "extend_from": ((str, type(None)), bool, "a run directory or null"),
     "seed_updates": ((str,), lambda value: value in SEED_UPDATES, f"one of {', '.join(SEED_UPDATES)}"),
@@ -208,8 +208,8 @@ RUN_KEYS = {  # conf/config.yaml's run-level keys: the types they take, their ra
     "output_dir": ((str,), bool, "a directory"),
     "tracking.uri": ((str, type(None)), bool, "an MLflow tracking URI or null"),
     "tracking.experiment": ((str,), bool, "an experiment name"),
-    "tracking.video_episodes": ((int,), _at_least(0), "an int >= 0"),
-    "tracking.video_every": ((int,), _at_least(0), "an int >= 0"),
+    "tracking.video_episodes": ((int,), _at_least(0), "a non-negative int"),
+    "tracking.video_every": ((int,), _at_least(0), "a non-negative int"),
 }
 
 

@@ -31,17 +31,17 @@ import yaml  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
 COMMANDS = {  # every command, its usage and what it does: `help` and `--help` print these
-    "run": ("[GROUP=CHOICE ...] [key=value ...]", "one run, e.g. agent=htd3 seed=3 budget=smoke (seconds)"),
-    "multirun": ("-m seed=0,1,2 [key=value ...]", "Hydra multirun: several runs, one after another here"),
-    "plan": ("plan sweep=NAME [key=value ...]", "a sweep's cells, runs, budget, finished runs and core-hours"),
-    "sweep": ("sweep=NAME [key=value ...]", "every run of sweeps/NAME.yaml not finished yet (see: help sweep)"),
-    "status": ("status sweep=NAME [key=value ...]", "per cell: finished, running, failed, missing runs; an ETA"),
-    "report": ("report sweep=NAME [key=value ...]", "the sweep's table beside the thesis's, findings, figures"),
-    "render": ("render run=RUN_DIR [episodes=4] ...", "evaluation episodes of a saved agent as a video"),
-    "encoders": ("encoders [GROUP=CHOICE ...] [key=value]", "one job of Chapter 3's encoders (encoders --help)"),
-    "list": ("list", "every config group, each choice, and the component it builds"),
-    "cfg": ("--cfg job [key=value ...]", "the composed config of a run; with sweep=NAME, the sweep's plan"),
-    "help": ("help [COMMAND]", "this text, or one command's; --help adds the groups, choices and sweeps"),
+    "run": ("python -m platform [GROUP=CHOICE ...] [k=v ...]", "one run, e.g. agent=htd3 seed=3 budget=smoke"),
+    "multirun": ("python -m platform -m seed=0,1,2 [k=v ...]", "Hydra multirun: runs one after another here"),
+    "plan": ("python -m platform plan sweep=NAME [k=v ...]", "a sweep's cells, runs, budget, done, core-hours"),
+    "sweep": ("python -m platform sweep=NAME [k=v ...]", "every run of sweeps/NAME.yaml not finished yet"),
+    "status": ("python -m platform status sweep=NAME [k=v ...]", "per cell: finished, running, failed, missing; ETA"),
+    "report": ("python -m platform report sweep=NAME [k=v ...]", "the sweep's table beside the thesis's; figures"),
+    "render": ("python -m platform render run=RUN_DIR [k=v ...]", "evaluation episodes of a saved agent as a video"),
+    "encoders": ("python -m platform encoders [k=v ...]", "one job of Chapter 3's encoders"),
+    "list": ("python -m platform list", "every config group, its choices, what each builds"),
+    "cfg": ("python -m platform --cfg job [k=v ...]", "a run's composed config (with sweep=NAME: its plan)"),
+    "help": ("python -m platform help [COMMAND]", "this, or one command's options (also: COMMAND --help)"),
 }
 
 COMMAND_HELP = {  # more than the one line, for `help COMMAND` and `COMMAND --help`
@@ -87,7 +87,7 @@ CFG_PARTS = ("job", "hydra", "all")
 
 def usage() -> str:
     width = max(len(form) for form, _ in COMMANDS.values()) + 2
-    lines = ["usage: python -m platform COMMAND (from the repository root; hrl-platform COMMAND from anywhere)", ""]
+    lines = ["usage (from the repository root; hrl-platform COMMAND runs from anywhere):", ""]
     lines += [f"  {form:<{width}} {what}" for form, what in COMMANDS.values()]
     lines += [
         "",
@@ -161,7 +161,7 @@ def full_help() -> str:
 def command_help(command: str) -> str:
     form, what = COMMANDS[command]
     more = COMMAND_HELP.get(command)
-    return f"usage: python -m platform {form}\n  {what}\n" + (f"\n{more}\n" if more else "")
+    return f"usage: {form}\n  {what}\n" + (f"\n{more}\n" if more else "")
 
 
 @hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="config")

@@ -13,7 +13,7 @@ from pathlib import Path
 from platform.build import validate
 from platform.config import ConfigError, compose_run, split_overrides
 from platform.run import run, run_identity
-from platform.sweep_kinds import Plan, speed_benchmark_cost
+from platform.sweep_kinds import Plan, speed_benchmark_cost, title
 from platform.tracking import read_metrics
 
 import optuna
@@ -116,7 +116,7 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
     done = min(n_trials, sum(t.state in DONE for t in existing_trials(sweep, study_dir)))
     path = storage_file(sweep, study_dir)
     return Plan(
-        title=f"sweep {sweep['file']} (sweeps/{sweep['file']}.yaml, Optuna search {sweep['name']!r})",
+        title=title(sweep, "Optuna search"),
         cells=[f"search space: {key} {spec}" for key, spec in sweep["space"].items()]
         + [f"{n_trials} trials of python -m platform {' '.join(sweep['base'])}, one after another in this process"],
         runs=n_trials,

@@ -31,7 +31,7 @@ from platform.config import (
 )
 from platform.launch import detached_tracking_server, in_flight, launch, local_tracking_server, validate_launcher
 from platform.paths import SWEEPS_DIR
-from platform.sweep_kinds import Plan, measured_cost, speed_benchmark_cost
+from platform.sweep_kinds import Plan, measured_cost, speed_benchmark_cost, sweep_path, title
 from platform.sweep_schema import check_sweep
 
 import yaml
@@ -59,13 +59,15 @@ def sweep_names() -> list[str]:
 
 
 def load_sweep(name: str) -> dict:
-    """sweeps/<name>.yaml (`name` may name a subfolder: studies/failure_rate), checked against its schema, with
-    `file`: the name as the command line gives it."""
-    path = (SWEEPS_DIR / f"{name}.yaml").resolve()
-    if not path.is_file() or SWEEPS_DIR.resolve() not in path.parents:
+    """sweeps/<name>.yaml (`name` may name a subfolder: studies/failure_rate), or a sweep file anywhere given by its
+    path (`sweep=my/sweeps/study.yaml`), checked against its schema, with `file`: the name as the command line
+    gives it."""
+    path = sweep_path(name)
+    inside = name.endswith(".yaml") or SWEEPS_DIR.resolve() in path.parents
+    if not path.is_file() or not inside:
         names = sweep_names()
         guess = did_you_mean(name, names)
-        raise ConfigError(f"sweep: no sweep named {name!r} in {SWEEPS_DIR}/ ({guess}sweeps: {', '.join(names)})")
+        raise ConfigError(f"sweep: no sweep named {name!r} in {SWEEPS_DIR} ({guess}available: {', '.join(names)})")
     try:
         sweep = yaml.safe_load(path.read_text())
     except (yaml.YAMLError, UnicodeDecodeError) as error:
@@ -164,7 +166,7 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
     budget = f"{first.budget.name}: " + "; ".join(f"{e} episodes, evaluated every {r} rounds" for e, r in budgets)
     durations = [(core_seconds(run), float(by_key[key].cfg.budget.episodes)) for key, run in finished.items()]
     return Plan(
-        title=f"sweep {sweep['file']} (sweeps/{sweep['file']}.yaml, grid {sweep['name']!r})",
+        title=title(sweep, "grid"),
         cells=cells,
         runs=len(runs),
         finished=len(finished),
@@ -231,7 +233,7 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
             f"sweep:{sweep['name']}",
             sweep["name"],
             {"sweep": sweep["name"], "kind": "sweep"},
-            {"sweep.file": str(SWEEPS_DIR / f"{name}.yaml"), "sweep.overrides": " ".join(overrides)},
+            {"sweep.file": str(sweep_path(name)), "sweep.overrides": " ".join(overrides)},
         )
         with parent:
             parent_id = parent.start()

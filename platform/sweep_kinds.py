@@ -19,9 +19,10 @@ import dataclasses
 import importlib
 import json
 import os
+from pathlib import Path
 from platform import families
 from platform.config import ConfigError
-from platform.paths import ROOT
+from platform.paths import ROOT, SWEEPS_DIR
 from types import ModuleType
 
 KINDS = {
@@ -41,6 +42,18 @@ SPEED_RUN_EPISODES = 100_000
 # a smaller budget is usually what was meant.
 LOCAL_DAYS_LIMIT = 1.0
 LOCAL_LAUNCHERS = ("local", "submitit_local")
+
+
+def sweep_path(name: str) -> Path:
+    """The file `sweep=NAME` names: sweeps/NAME.yaml (NAME may hold a subfolder), or NAME itself if it ends in .yaml."""
+    return Path(name).resolve() if name.endswith(".yaml") else (SWEEPS_DIR / f"{name}.yaml").resolve()
+
+
+def title(sweep: dict, what: str) -> str:
+    """A plan's first line: the sweep as named, its file and what kind of sweep it is."""
+    path = sweep_path(sweep["file"])
+    shown = path.relative_to(ROOT) if ROOT in path.parents else path
+    return f"sweep {sweep['file']} ({shown}, {what} {sweep['name']!r})"
 
 
 def kind_of(sweep: dict) -> str:

@@ -187,7 +187,12 @@ def test_cli_reports_config_error_before_anything_runs(tmp_path, cli):
             "launcher=nope",
             "config error: launcher: no 'nope' in conf/launcher/ (available: local, slurm, submitit_local)",
         ),
-        ("budget.nope=3", "config error: budget.nope: not a key of the config (+budget.nope=... would add it)"),
+        (
+            "budget.nope=3",
+            "config error: budget.nope: not a key of budget "
+            "(budget has name, episodes, eval_every_rounds; +budget.nope=... would add it)",
+        ),
+        ("agnet=td3", "config error: agnet: not a config group or key (did you mean agent?)"),
     ],
 )
 def test_cli_reports_a_composition_error_of_a_single_run_in_one_line(tmp_path, override, line, cli):
@@ -198,23 +203,21 @@ def test_cli_reports_a_composition_error_of_a_single_run_in_one_line(tmp_path, o
 
 
 @pytest.mark.e2e
-def test_cli_list_names_every_kind():
+def test_cli_list_shows_every_group_and_choice():
+    """Every config group of a run and of the encoders family with every choice (the YAML files in conf/), and for
+    component groups the registered component each choice builds."""
     out = subprocess.run(platform_command("list"), cwd=ROOT, capture_output=True, text=True, check=True)
-    kinds = {line.split()[0] for line in out.stdout.splitlines()}
-    assert kinds == {
-        "env",
-        "agent",
-        "network",
-        "buffer",
-        "exploration",
-        "target",
-        "encoder_data",
-        "encoder_arch",
-        "encoder_training",
-    }
-    assert any(line.split()[:2] == ["target", "ada_step"] for line in out.stdout.splitlines())
+    listed = {tuple(line.split()[:2]) for line in out.stdout.splitlines() if not line.startswith("#")}
+    on_disk = {(path.parent.name, path.stem) for path in (ROOT / "conf").glob("*/*.yaml")}
+    assert listed == on_disk
+    assert {group for group, _ in listed} >= {"encoders_data", "encoders_arch", "encoders_training", "network"}
+    networks = [line for line in out.stdout.splitlines() if line.startswith("network ")]
+    assert len(networks) == len(list((ROOT / "conf" / "network").glob("*.yaml"))) == 5
+    assert any(
+        line.split()[:2] == ["target", "ada_step"] and "[target ada_step" in line for line in out.stdout.splitlines()
+    )
     buffers = [line for line in out.stdout.splitlines() if line.split()[0] == "buffer"]
-    assert len(buffers) == 2 and all(line.endswith("[SeededReplayBuffer: torchrl ReplayBuffer]") for line in buffers)
+    assert len(buffers) == 2 and all(line.endswith("SeededReplayBuffer: torchrl ReplayBuffer]") for line in buffers)
 
 
 def test_registry_names_the_torchrl_class_of_what_a_factory_builds():

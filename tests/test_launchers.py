@@ -129,7 +129,7 @@ def test_bad_launcher_config_is_one_line_naming_the_key(tmp_path):
     )
     assert mistyped.returncode == 2
     assert mistyped.stderr.strip().splitlines() == [
-        "config error: launcher.acount: not a key of the config (+launcher.acount=... would add it)"
+        "config error: launcher.acount: not a key of launcher (did you mean account?)"
     ]
 
 

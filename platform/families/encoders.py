@@ -24,7 +24,7 @@ from pathlib import Path
 from platform import tracking
 from platform.build import build
 from platform.config import ConfigError, compose_run, config_errors, no_store, require_store, store_exists, tracking_uri
-from platform.sweep_kinds import Plan, measured_cost
+from platform.sweep_kinds import Plan, measured_cost, title
 
 import numpy as np
 import torch
@@ -262,7 +262,7 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
     ]
     uri = tracking_uri(first)
     return Plan(
-        title=f"sweep {sweep['file']} (sweeps/{sweep['file']}.yaml, family encoders {sweep['name']!r})",
+        title=title(sweep, "family encoders"),
         cells=cells,
         runs=len(jobs),
         finished=len(finished),
