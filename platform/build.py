@@ -245,10 +245,9 @@ def _check_env(env_yaml: str, seed: int) -> None:
 def validate(cfg: DictConfig) -> None:
     """Check a composed config completely without training: run-level keys, names, keys, types and ranges of every
     component, and one world of the env."""
-    # the networks module imports torch: only when validating
-    from components.networks import PRECISIONS
+    check_run_keys(cfg)  # before torch is imported: the command line's quick checks first
+    from components.networks import PRECISIONS  # the networks module imports torch: only when validating
 
-    check_run_keys(cfg)
     resolve_device(cfg.device)
     if cfg.precision not in PRECISIONS:
         raise ConfigError(f"precision: {cfg.precision!r} is not one of {', '.join(PRECISIONS)}")

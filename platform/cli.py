@@ -197,19 +197,32 @@ def split_hydra_flags(args: list[str]) -> tuple[list[str], list[str]]:
 
 def check_single_run(args: list[str]) -> None:
     """Compose and check a single run's overrides before Hydra's app does, so that an unknown group, choice or key
-    and a wrong run-level type are one `config error:` line. A multirun's overrides (`-m seed=0,1`) are sweep
-    syntax that composes only per job: Hydra's app checks each job."""
+    and a wrong run-level type are one `config error:` line. A multirun's jobs (`-m seed=0,1`) are each composed
+    and validated in full first: Hydra writes multirun/ and starts job 0 before the app sees job 1."""
     flags, overrides = split_hydra_flags(args)
-    if "-m" in flags or "--multirun" in flags:
-        return
     with config_errors(overrides):
+        if not any(flag in HYDRA_INFO_FLAGS for flag in flags):
+            check_single_run_launcher(overrides)
+        if "-m" in flags or "--multirun" in flags:
+            for job in multirun_jobs(overrides):
+                validate(config.compose_run(job))
+            return
         if "--cfg" in flags or "-c" in flags:
             part = flags[flags.index("--cfg" if "--cfg" in flags else "-c") + 1 :][:1]
             if part[0:1] == [] or part[0] not in CFG_PARTS:
                 raise ConfigError(f"--cfg: expected one of {', '.join(CFG_PARTS)}, got {' '.join(part) or 'nothing'}")
-        else:
-            check_single_run_launcher(overrides)
         check_run_keys(config.compose_run(overrides))
+
+
+def multirun_jobs(overrides: list[str]) -> list[list[str]]:
+    """The overrides of each job of a Hydra multirun (`seed=0,1 agent=td3,as`: four jobs), as Hydra's basic
+    sweeper splits them."""
+    # Hydra's own splitting, so that the jobs checked are the jobs it launches.
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    parsed = OverridesParser.create().parse_overrides(overrides)
+    return [job for batch in BasicSweeper.split_arguments(parsed, None) for job in batch]
 
 
 def check_single_run_launcher(overrides: list[str]) -> None:

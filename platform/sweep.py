@@ -145,6 +145,19 @@ def core_seconds(run) -> float:
     return (run.info.end_time - run.info.start_time) / 1000 * int(run.data.tags.get("threads", "1"))
 
 
+def cells_in_file_order(sweep: dict, by_cell: dict) -> list:
+    """`keys_by_cell`'s items in the sweep file's order of rows and values (a shared run lists its cells early)."""
+    rows = {row["label"]: row for row in sweep["rows"]}
+    order = list(rows)
+
+    def position(item):
+        (label, value), _ = item
+        values = rows[label].get("values", [])
+        return order.index(label), values.index(value) if value in values else 0
+
+    return sorted(by_cell.items(), key=position)
+
+
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The grid's cells, runs per cell and in all, the budget, what has finished and the episodes left."""
     runs = planned_runs(sweep, overrides)
@@ -153,14 +166,14 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
     finished = runs_in_store(uri, sweep["name"], {run.key for run in runs}, "FINISHED")
     by_key = {run.key: run for run in runs}
     cells = [f"{'row':<34} {'value':>8} {'runs':>5} {'finished':>8} {'episodes/run':>12}"]
-    for (row, value), keys in keys_by_cell(runs).items():
+    for (row, value), keys in cells_in_file_order(sweep, keys_by_cell(runs)):
         episodes = by_key[keys[0]].cfg.budget.episodes
         done = sum(key in finished for key in keys)
         cells.append(f"{row:<34} {value!s:>8} {len(keys):>5} {done:>8} {episodes:>12}")
     shared = sum(len(keys) for keys in keys_by_cell(runs).values()) - len(runs)
     cells.append(
         f"{len(keys_by_cell(runs))} cells, {len(runs)} runs"
-        + (f" ({shared} cell runs are another cell's: the same config)" if shared else "")
+        + (f" ({shared} of the cells' runs are another cell's too: the same config, run once)" if shared else "")
     )
     budgets = sorted({(run.cfg.budget.episodes, run.cfg.budget.eval_every_rounds) for run in runs})
     budget = f"{first.budget.name}: " + "; ".join(f"{e} episodes, evaluated every {r} rounds" for e, r in budgets)

@@ -22,8 +22,10 @@ import os
 from pathlib import Path
 from platform import families
 from platform.config import ConfigError
-from platform.paths import ROOT, SWEEPS_DIR
+from platform.paths import CONFIG_DIR, ROOT, SWEEPS_DIR
 from types import ModuleType
+
+import yaml
 
 KINDS = {
     "grid": "platform.sweep",
@@ -42,6 +44,10 @@ SPEED_RUN_EPISODES = 100_000
 # a smaller budget is usually what was meant.
 LOCAL_DAYS_LIMIT = 1.0
 LOCAL_LAUNCHERS = ("local", "submitit_local")
+SMALLER_BUDGETS = {  # what the refusal offers instead: conf/budget/'s choices below the thesis's, with their episodes
+    name: yaml.safe_load((Path(CONFIG_DIR) / "budget" / f"{name}.yaml").read_text())["episodes"]
+    for name in ("local", "quick")
+}
 
 
 def sweep_path(name: str) -> Path:
@@ -110,8 +116,8 @@ def speed_benchmark_cost() -> Cost | None:
     wall_s = measured["thesis_run_hours_default_estimate"] * 3600 / SPEED_RUN_EPISODES
     return Cost(
         wall_s * measured["torch_threads"],
-        f"the speed benchmark's default agent ({SPEED_RESULTS.relative_to(ROOT)}, {measured['when'][:10]}; "
-        "throughput only: evaluations, checkpoints and AS's n actions make runs slower)",
+        f"the speed benchmark's default agent, {SPEED_RESULTS.relative_to(ROOT)} ({measured['when'][:10]}): "
+        "a lower bound, without evaluations, checkpoints or AS's n actions",
     )
 
 
@@ -128,10 +134,11 @@ def too_long(plan: Plan, allowed: bool) -> str | None:
     days = plan.machine_days
     if allowed or plan.launcher not in LOCAL_LAUNCHERS or days is None or days <= LOCAL_DAYS_LIMIT:
         return None
+    smaller = ", ".join(f"budget={name}: {episodes} episodes" for name, episodes in SMALLER_BUDGETS.items())
     return (
         f"launcher: {plan.runs - plan.finished} runs left, about {plan.core_hours:,.0f} core-hours: {days:,.1f} days "
         f"of this {os.cpu_count()}-core machine with launcher={plan.launcher}; run it on a cluster (launcher=slurm), "
-        "at a smaller budget (budget=local, budget=quick) or with fewer seeds (seeds=2), or pass allow_long=true"
+        f"at a smaller budget ({smaller}) or with fewer seeds (seeds=2), or pass allow_long=true"
     )
 
 
@@ -157,11 +164,15 @@ def format_plan(plan: Plan) -> str:
     else:
         lines.append(
             f"estimate: {left} runs, {plan.work_left:,.0f} {plan.unit}s x {plan.cost.core_seconds:.3g} core-s = "
-            f"{plan.core_hours:,.{1 if plan.core_hours >= 1 else 3}f} core-hours: "
+            f"{plan.core_hours:,.{0 if plan.core_hours >= 100 else 1 if plan.core_hours >= 1 else 3}f} core-hours: "
             f"{duration(plan.machine_days * 24)} of this {os.cpu_count()}-core machine"
         )
         lines.append(f"  cost per {plan.unit}: {plan.cost.source}")
-    refusal = too_long(plan, allowed=False)
-    if refusal:
-        lines.append(f"launcher={plan.launcher}: the sweep will not start: {refusal.removeprefix('launcher: ')}")
+    if too_long(plan, allowed=False):
+        smaller = ", ".join(f"budget={name} ({episodes} episodes)" for name, episodes in SMALLER_BUDGETS.items())
+        lines += [
+            f"over {LOCAL_DAYS_LIMIT:g} day of this machine with launcher={plan.launcher}: the sweep refuses to start "
+            "without allow_long=true;",
+            f"  launcher=slurm runs it on a cluster; {smaller} or seeds=2 make it smaller",
+        ]
     return "\n".join(lines)

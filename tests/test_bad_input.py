@@ -50,6 +50,7 @@ CASES = [
     (["seed=1,2"], "seed: '1,2' is several values", True),
     (["agent=["], "agent=[: not a Hydra override", True),
     (["launcher=slurm"], "launcher: 'launcher=slurm' applies to sweeps only", True),
+    (["-m", "seed=abc,1"], "seed: expected a non-negative int, got 'abc'", True),  # before Hydra writes multirun/
     (["--cfg"], "--cfg: expected one of job, hydra, all, got nothing", False),
     # paths
     ([f"output_dir={ROOT / 'README.md'}"], "output_dir: ", False),
@@ -90,6 +91,9 @@ CASES = [
     pytest.param(["render", "run=x", "episodes=zero"], "episodes: expected a positive int", False, marks=SLOW),
     pytest.param(["env=dmc", "env.task=cheetah-rnu"], "env: unknown dm_control task 'cheetah-rnu'", True, marks=SLOW),
     pytest.param(["exploration.p_explore=1.5"], "exploration.p_explore: a probability must be in", True, marks=SLOW),
+    pytest.param(
+        ["-m", "seed=0,1", "exploration.p_explore=0.5,1.5"], "exploration.p_explore: a probability", True, marks=SLOW
+    ),
     pytest.param(["precision=fp8"], "precision: 'fp8' is not one of", True, marks=SLOW),
 ]
 

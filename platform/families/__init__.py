@@ -3,11 +3,12 @@ and sweep files (`family: <name>` in the file). A family is a module with
 
     CONFIG_NAME                                  its conf/<CONFIG_NAME>.yaml
     main(args)                                   `python -m platform <family> [overrides]`: one run
+    plan(sweep, overrides) -> Plan               `python -m platform plan sweep=NAME` (platform/sweep_kinds.py)
     run_sweep(sweep, overrides) -> list[int]     `python -m platform sweep=NAME`: exit codes of its runs
     status(sweep, overrides) -> str              `python -m platform status sweep=NAME`
     report(sweep, overrides) -> dict[str, Path]  `python -m platform report sweep=NAME`
 
-Adding a family is one module and one line here.
+Adding a family is one module and one line here; platform/sweep_kinds.py dispatches its sweeps with the others.
 """
 
 from __future__ import annotations
