@@ -19,6 +19,7 @@ import dataclasses
 import importlib
 import json
 import os
+import textwrap
 from pathlib import Path
 from platform import families
 from platform.config import ConfigError
@@ -167,7 +168,11 @@ def format_plan(plan: Plan) -> str:
             f"{plan.core_hours:,.{0 if plan.core_hours >= 100 else 1 if plan.core_hours >= 1 else 3}f} core-hours: "
             f"{duration(plan.machine_days * 24)} of this {os.cpu_count()}-core machine"
         )
-        lines.append(f"  cost per {plan.unit}: {plan.cost.source}")
+        lines.append(
+            textwrap.fill(
+                f"cost per {plan.unit}: {plan.cost.source}", 116, initial_indent="  ", subsequent_indent="    "
+            )
+        )
     if too_long(plan, allowed=False):
         smaller = ", ".join(f"budget={name} ({episodes} episodes)" for name, episodes in SMALLER_BUDGETS.items())
         lines += [
