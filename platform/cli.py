@@ -201,17 +201,20 @@ def check_single_run(args: list[str]) -> None:
     and validated in full first: Hydra writes multirun/ and starts job 0 before the app sees job 1."""
     flags, overrides = split_hydra_flags(args)
     with config_errors(overrides):
-        if not any(flag in HYDRA_INFO_FLAGS for flag in flags):
-            check_single_run_launcher(overrides)
-        if "-m" in flags or "--multirun" in flags:
-            for job in multirun_jobs(overrides):
-                validate(config.compose_run(job))
-            return
         if "--cfg" in flags or "-c" in flags:
             part = flags[flags.index("--cfg" if "--cfg" in flags else "-c") + 1 :][:1]
             if part[0:1] == [] or part[0] not in CFG_PARTS:
                 raise ConfigError(f"--cfg: expected one of {', '.join(CFG_PARTS)}, got {' '.join(part) or 'nothing'}")
-        check_run_keys(config.compose_run(overrides))
+        multirun = "-m" in flags or "--multirun" in flags
+        jobs = multirun_jobs(overrides) if multirun else [overrides]
+        composed = [config.compose_run(job) for job in jobs]  # an unknown group, choice or key first
+        if not any(flag in HYDRA_INFO_FLAGS for flag in flags):
+            check_single_run_launcher(overrides)
+        for cfg in composed:
+            if multirun:
+                validate(cfg)  # every job in full: Hydra has written multirun/ before the app sees the second
+            else:
+                check_run_keys(cfg)  # the app validates the rest before the run directory exists
 
 
 def multirun_jobs(overrides: list[str]) -> list[list[str]]:
