@@ -18,6 +18,8 @@ from platform.report.verdicts import Cell, cell_name, finding_cells
 from platform.sweep_schema import row_cells
 
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -69,9 +71,6 @@ def figure_panels(sweep: Mapping, curves_by_cell: Mapping[Cell, Sequence[History
 
 
 def _draw(spec: FigureSpec, panels: Sequence[Panel], path: Path) -> None:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
     figure = Figure(figsize=(5 * len(panels), 4), layout="constrained")
     FigureCanvasAgg(figure)  # Agg without pyplot: no global backend, no GUI
     for index, (row, lines) in enumerate(panels):
@@ -114,9 +113,6 @@ def performance_profile_figures(
     sweep: Mapping, scores_by_cell: Mapping[Cell, Sequence[float]], out_dir: str | Path
 ) -> list[Path]:
     """profile_<ID>.png per finding with a finished run: one line (with its CI band) per cell of the finding."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
