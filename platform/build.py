@@ -206,8 +206,8 @@ def validate(cfg: DictConfig) -> None:
     for key in ("episodes", "eval_every_rounds"):
         if not isinstance(budget[key], int) or budget[key] <= 0:
             raise ConfigError(f"budget.{key}: expected a positive int, got {budget[key]!r}")
-    if cfg.resume not in ("auto", True, False):
-        raise ConfigError(f"resume: expected auto, true or false, got {cfg.resume!r}")
+    if cfg.resume not in ("auto", True, False, "force"):
+        raise ConfigError(f"resume: expected auto, true, false or force, got {cfg.resume!r}")
     seeds_per_process = cfg.get("seeds_per_process", 1)
     if not isinstance(seeds_per_process, int) or isinstance(seeds_per_process, bool) or seeds_per_process < 1:
         raise ConfigError(f"seeds_per_process: expected a positive int, got {seeds_per_process!r}")

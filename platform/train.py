@@ -16,7 +16,14 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 from platform.build import ConfigError, build_agent, build_buffer, build_env, resolve_seed_updates
-from platform.checkpoint import CHECKPOINT, load_checkpoint, previous_of, save_checkpoint
+from platform.checkpoint import (
+    CHECKPOINT,
+    computation,
+    load_checkpoint,
+    loadable_checkpoint,
+    previous_of,
+    save_checkpoint,
+)
 from platform.tracking import RunTracker
 from typing import Protocol, runtime_checkable
 
@@ -384,10 +391,11 @@ def build_run(cfg: DictConfig) -> tuple[Env, Agent, object]:
 def resume_or_start(checkpoint: Path, resume: bool, agent: Agent, buffer, env: Env, tracker: RunTracker) -> dict:
     """The counters to go on from: the checkpoint's (agent, buffer and env randomness restored) or a fresh start's."""
     if resume and checkpoint.exists():
-        counters = load_checkpoint(checkpoint, agent, buffer, env)
+        source = loadable_checkpoint(checkpoint)  # checkpoint.pt, or the previous one where the latest is damaged
+        counters = load_checkpoint(source, agent, buffer, env)
         tracker.truncate_history(counters["episodes"])
         # Where it picked up, in the log and in MLflow: a resumed run must be told apart from one restarted.
-        print(f"resumed from {checkpoint} at {counters['episodes']} episodes (round {counters['round']})", flush=True)
+        print(f"resumed from {source} at {counters['episodes']} episodes (round {counters['round']})", flush=True)
         tracker.set_tags({"resumed_from_episodes": counters["episodes"]})
         return counters
     tracker.truncate_history(-1)  # a fresh start, or a run killed before its first checkpoint: what it logged is redone
@@ -395,14 +403,22 @@ def resume_or_start(checkpoint: Path, resume: bool, agent: Agent, buffer, env: E
 
 
 def evaluate_and_checkpoint(
-    env: Env, agent: Agent, buffer, tracker: RunTracker, checkpoint: Path, counters: dict, round_index: int
+    env: Env,
+    agent: Agent,
+    buffer,
+    tracker: RunTracker,
+    checkpoint: Path,
+    counters: dict,
+    round_index: int,
+    computed: dict | None = None,
 ) -> dict[str, float]:
-    """Noiseless episodes, their metrics and the running score logged, then a checkpoint of the run so far."""
+    """Noiseless episodes, their metrics and the running score logged, then a checkpoint of the run so far
+    (recording its `computation`, `computed`)."""
     _, evaluation = run_episodes(env, agent, explore=False)
     tracker.log_metrics({f"eval/{k}": evaluation[k] for k in EVAL_METRICS}, step=counters["episodes"])
     tracker.log_running_score(counters["episodes"])
     counters.update(round=round_index, evaluated_round=round_index)
-    save_checkpoint(checkpoint, agent, buffer, env, counters)
+    save_checkpoint(checkpoint, agent, buffer, env, counters, computed)
     return evaluation
 
 
@@ -505,7 +521,9 @@ def train_lockstep(members: list[Member], resume: bool) -> list[dict[str, float]
             if stack is not None:
                 stack.write_back()  # the optimiser states each checkpoint holds
             evaluations = [
-                evaluate_and_checkpoint(m.env, m.agent, m.buffer, m.tracker, m.checkpoint, counters, round_index)
+                evaluate_and_checkpoint(
+                    m.env, m.agent, m.buffer, m.tracker, m.checkpoint, counters, round_index, computation(m.cfg)
+                )
                 for m in members
             ]
             show_progress(progress, evaluations[0], speed)

@@ -87,6 +87,7 @@ def test_a_truncated_checkpoint_resumes_from_the_previous_one_to_the_same_result
         resumed.stderr
     )
     assert "Traceback" not in resumed.stderr
+    assert f"resumed from {run_dir / PREVIOUS} at 16 episodes (round 4)" in resumed.stdout  # the file it loaded
     # Resumed from round 4 (16 episodes): rounds 4-5 are trained again, exactly as the first time.
     assert records_without_timing(run_dir) == records_without_timing(root / "runs" / "test" / key)
 
