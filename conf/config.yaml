@@ -16,7 +16,8 @@ defaults:
 
 seed: 0
 # auto: continue from this run key's last checkpoint when there is one (a finished run is not rerun);
-# false: start over, in a new MLflow run.
+# false: start over, in a new MLflow run. A checkpoint or finished run made at another `threads` is refused
+# (the numbers depend on it); force: resume it, or take the finished run, anyway.
 resume: auto
 # A finished run of this same config at a smaller budget (its run directory): this run starts from that
 # run's last checkpoint instead of from scratch. The result is the run a fresh start would give, because
@@ -41,7 +42,8 @@ progress: true      # tqdm progress bar
 output_dir: runs    # run directories (checkpoint, metrics.jsonl, config.yaml), one per run key
 tracking:
   uri: null         # null: a SQLite file mlflow.db in the working directory
-  experiment: default
+  experiment: hrl-platform   # a sweep's runs go to an experiment named after the sweep
+  ui_port: 5000       # the port of the `mlflow ui` command that a run's closing lines print
   video_episodes: 2   # worlds filmed in the evaluation video logged at the end of a run (evaluation.mp4); 0: none
   video_every: 0      # also film every k-th evaluation (artifacts videos/); 0: only at the end
 

@@ -231,7 +231,7 @@ def main(args: list[str]) -> None:
     if unknown:
         raise ConfigError(f"{unknown[0]}: not an option of render (run=, episodes=, checkpoint=, out=, steps=)")
     if not options.get("run"):
-        raise ConfigError("run: name a run directory, e.g. render run=runs/default/<run key>")
+        raise ConfigError("run: name a run directory, e.g. render run=runs/hrl-platform/<run key>")
     numbers = {}
     for key, default in (("episodes", "4"), ("steps", "0")):
         text = options.get(key, default)

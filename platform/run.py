@@ -3,20 +3,89 @@
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import json
+import os
 import shutil
 import signal
-import sys
+import socket
 from pathlib import Path
 from platform import tracking
 from platform.build import ConfigError, resolve_device, resolve_seed_updates
-from platform.checkpoint import CHECKPOINT, check_resumable
+from platform.checkpoint import CHECKPOINT, check_computation, check_resumable, computation, computation_text
 from platform.train import Member, train_lockstep
 
 import torch
 from omegaconf import DictConfig, OmegaConf
 
 FINISHED = "finished.json"
+CLAIM = "run.lock"  # in the run directory: flock-ed by the process that trains the run, for as long as it lives
+
+
+class RunClaimed(ConfigError):
+    """Another live process trains this run now (it holds the run directory's claim)."""
+
+
+def claim(run_dir: Path, key: str):
+    """Claim `run_dir` for this process: an exclusive flock on its run.lock, which the OS releases when the
+    process ends however it ends (a kill, a preemption), and which works across the nodes of an NFS share.
+    Returns the open lock file (closing it releases the claim); raises RunClaimed in one line, naming the
+    holder, if another process holds it."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    handle = open(run_dir / CLAIM, "a+")
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        handle.seek(0)
+        holder = handle.read().strip() or "another process"
+        handle.close()
+        raise RunClaimed(
+            f"run {key}: {holder} trains it now (it holds {run_dir / CLAIM}), so this launch leaves it to that one"
+        ) from None
+    handle.seek(0)
+    handle.truncate()
+    handle.write(f"process {os.getpid()} on {socket.gethostname()}\n")
+    handle.flush()
+    return handle
+
+
+def clear_run_dir(run_dir: Path) -> None:
+    """`resume=false`: everything the run wrote goes, but the claim this process holds on it."""
+    for entry in run_dir.iterdir():
+        if entry.name == CLAIM:
+            continue
+        if entry.is_dir():
+            shutil.rmtree(entry)
+        else:
+            entry.unlink()
+
+
+def recorded_computation(run_dir: Path, summary: dict) -> dict | None:
+    """The computation a finished run ran under: finished.json's, or for a run finished before that record,
+    the one its config.yaml holds; None where neither tells."""
+    if "computation" in summary:
+        return summary["computation"]
+    if (run_dir / "config.yaml").exists():
+        return computation(OmegaConf.load(run_dir / "config.yaml"))
+    return None
+
+
+def check_finished(cfg: DictConfig, key: str, run_dir: Path) -> dict:
+    """A finished run's summary, which this config takes instead of training it again, if the run ran under
+    this config's computation (`platform.checkpoint.computation`), or `resume=force` takes it as it is;
+    otherwise one ConfigError line that says what differs."""
+    summary = json.loads((run_dir / FINISHED).read_text())
+    recorded, wanted = recorded_computation(run_dir, summary), computation(cfg)
+    forced = check_computation(
+        recorded,
+        wanted,
+        f"run {key} ({run_dir}) finished",
+        cfg.resume == "force",
+        "{recorded} takes the finished run, resume=force takes it as it is, resume=false trains it again",
+    )
+    if forced:
+        print(f"{forced}; resume=force: taking the finished run as it is")
+    return summary
 
 
 def run_identity(cfg: DictConfig) -> tuple[str, Path]:
@@ -169,15 +238,23 @@ def start_tracking(cfg: DictConfig, key: str, run_dir: Path, extra_tags: dict[st
     return tracker
 
 
-def finish_run(cfg: DictConfig, key: str, run_dir: Path, tracker: tracking.RunTracker, summary: dict) -> dict:
-    """A trained run's learning curve, final agent and video in MLflow, then its summary in finished.json."""
+def has_success_rate(cfg: DictConfig) -> bool:
+    """Whether the run's env has goals to reach: the arm-and-buttons world does; a dm_control task has a return
+    only (its "success" is always false)."""
+    return cfg.env.name == "arm_buttons"
+
+
+def finish_run(cfg: DictConfig, key: str, run_dir: Path, member: Member, summary: dict, forced: str | None) -> dict:
+    """A trained run's learning curve, final agent (a file, and the policy as an MLflow model) and video in
+    MLflow, then its summary in finished.json, with the computation it ran under (`forced`: how a
+    `resume=force` changed it)."""
+    tracker = member.tracker
+    success = [["eval/success", "eval/success_final"]] if has_success_rate(cfg) else []
     tracker.log_figure_learning_curve(
-        "step",
-        [["eval/success", "eval/success_final"], "eval/return"],
-        run_dir / "learning_curve.png",
-        x_label="training episodes",
+        "step", [*success, "eval/return"], run_dir / "learning_curve.png", x_label="training episodes"
     )
     tracker.log_artifact(run_dir / "final_agent.pt")
+    model_uri = tracker.log_policy(member.agent.policy, member.env.obs_dim + member.env.goal_dim)
     if cfg.tracking.video_episodes:
         log_video(
             cfg,
@@ -193,52 +270,68 @@ def finish_run(cfg: DictConfig, key: str, run_dir: Path, tracker: tracking.RunTr
         tracker.run_id,
         tracker.experiment_id,
     )
+    summary["mlflow_model_uri"], summary["computation"] = model_uri, computation(cfg)
+    if forced:
+        summary["computation_forced"] = forced
     (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
     return summary
 
 
 def run_lockstep(cfgs: list[DictConfig], extra_tags: list[dict[str, str] | None], should_stop=None) -> list[dict]:
     """`run` for K configs that differ only in their seeds, trained in one process (`seeds_per_process=K`). Each
-    is a run of its own (run key, directory, checkpoint, MLflow run); those finished already are skipped, and
-    the others resume together from their checkpoints."""
+    is a run of its own (run key, directory, checkpoint, MLflow run), claimed by this process first (`claim`:
+    RunClaimed if another process trains one of them); those finished already are skipped, and the others
+    resume together from their checkpoints."""
     summaries: dict[int, dict] = {}
     pending = []
-    for i, (cfg, tags) in enumerate(zip(cfgs, extra_tags)):
-        key, run_dir = run_identity(cfg)
-        if cfg.resume is False and run_dir.exists():
-            shutil.rmtree(run_dir)
-        elif (run_dir / FINISHED).exists():
-            print(f"run {key} already finished ({run_dir}); resume=false starts it over")
-            summaries[i] = json.loads((run_dir / FINISHED).read_text())
-            continue
-        if cfg.resume is not False:
-            check_resumable(run_dir / CHECKPOINT, key, resolve_device(cfg.device))
-        tags = dict(tags or {})
-        if cfg.extend_from and not (run_dir / CHECKPOINT).exists():
-            tags["extended_from"] = start_from_shorter_run(cfg, run_dir)
-        pending.append((i, cfg, key, run_dir, tags))
-    if not pending:
-        return [summaries[i] for i in range(len(cfgs))]
+    with contextlib.ExitStack() as claimed:
+        for i, (cfg, tags) in enumerate(zip(cfgs, extra_tags)):
+            key, run_dir = run_identity(cfg)
+            claimed.enter_context(claim(run_dir, key))
+            if cfg.resume is False:
+                clear_run_dir(run_dir)
+            elif (run_dir / FINISHED).exists():
+                summaries[i] = check_finished(cfg, key, run_dir)
+                print(f"run {key} already finished ({run_dir}); resume=false starts it over")
+                continue
+            forced = None
+            if cfg.resume is not False:
+                forced = check_resumable(
+                    run_dir / CHECKPOINT, key, resolve_device(cfg.device), computation(cfg), cfg.resume == "force"
+                )
+                if forced:
+                    print(f"{forced}; resume=force: going on with {computation_text(computation(cfg))}")
+            tags = dict(tags or {})
+            if forced:
+                tags["computation_forced"] = forced
+            if cfg.extend_from and not (run_dir / CHECKPOINT).exists():
+                tags["extended_from"] = start_from_shorter_run(cfg, run_dir)
+            pending.append((i, cfg, key, run_dir, tags, forced))
+        if pending:
+            train_pending(pending, should_stop, summaries)
+    return [summaries[i] for i in range(len(cfgs))]
 
+
+def train_pending(pending: list[tuple], should_stop, summaries: dict[int, dict]) -> None:
+    """Train the claimed runs that are not finished, together, and finish each (`finish_run`)."""
     # SLURM preemption and `kill` send SIGTERM: exit through Python so MLflow marks the runs KILLED; the
     # checkpoints and metrics.jsonl are already on disk, and re-running the command resumes them.
     signal.signal(signal.SIGTERM, _exit_on_sigterm)
     with contextlib.ExitStack() as tracked:
         members = []
-        for _, cfg, key, run_dir, tags in pending:
+        for _, cfg, key, run_dir, tags, _ in pending:
             tracker = tracked.enter_context(start_tracking(cfg, key, run_dir, tags))
             stop = _every_kth_evaluation_video(cfg, run_dir, tracker, should_stop)
             members.append(Member(cfg, run_dir, tracker, stop))
-        trained = train_lockstep(members, resume=cfgs[0].resume is not False)
-        for (i, cfg, key, run_dir, _), member, summary in zip(pending, members, trained):
-            summaries[i] = finish_run(cfg, key, run_dir, member.tracker, summary)
-    return [summaries[i] for i in range(len(cfgs))]
+        trained = train_lockstep(members, resume=pending[0][1].resume is not False)
+        for (i, cfg, key, run_dir, _, forced), member, summary in zip(pending, members, trained):
+            summaries[i] = finish_run(cfg, key, run_dir, member, summary, forced)
 
 
 def closing_lines(cfg: DictConfig, summary: dict, run_dir: Path, tracking_uri: str) -> str:
     """The three lines a run ends with: its score, where its files are, and how to open it in MLflow."""
     nan = float("nan")
-    if cfg.env.name == "arm_buttons":
+    if has_success_rate(cfg):
         score = (
             f"score: {summary.get('score/success_mean', nan):.1f} % mean success over all evaluations (Table 6.1's "
             f"metric), {summary.get('score/success_final_mean', nan):.1f} % at the last step"
@@ -247,13 +340,7 @@ def closing_lines(cfg: DictConfig, summary: dict, run_dir: Path, tracking_uri: s
         final_return = summary.get("final_eval/return", nan)
         score = f"score: final evaluation return {final_return:.1f} ({cfg.env.name} has no success rate)"
     video = ", evaluation.mp4" if (run_dir / "evaluation.mp4").exists() else ""
-    mlflow = Path(sys.executable).parent / "mlflow"
-    experiment = summary.get("mlflow_experiment_id", "0")
-    if tracking_uri.startswith("sqlite:"):
-        ui = (
-            f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, "
-            f"then {tracking.ui_address(experiment)}"
-        )
-    else:
-        ui = tracking.ui_address(experiment, tracking_uri.rstrip("/"))
+    ui = tracking.how_to_open(
+        tracking_uri, summary.get("mlflow_experiment_id", "0"), cfg.tracking.get("ui_port", tracking.UI_PORT)
+    )
     return "\n".join([score, f"files: {run_dir}/ (learning_curve.png{video})", f"MLflow: {ui}"])

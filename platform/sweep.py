@@ -153,6 +153,11 @@ def run_sweep(name: str, overrides: list[str]) -> list[int]:
         if launcher.name == "slurm"
         else {}
     )
+    from platform.run import FINISHED, check_finished, run_identity  # torch and the components: to run a sweep
+
+    for planned in runs:  # a finished run counts only if it ran under this command's threads (or resume=force)
+        if planned.key in finished and (run_identity(planned.cfg)[1] / FINISHED).exists():
+            check_finished(planned.cfg, planned.key, run_identity(planned.cfg)[1])
     todo = [planned for planned in runs if planned.key not in finished and planned.key not in running]
     workers = launcher.workers
     print(
@@ -347,22 +352,15 @@ def report(name: str, overrides: list[str]) -> dict[str, Path]:
     parent = tracking.log_sweep_report(uri, sweep["name"], out_dir, files, {"sweep": sweep["name"], "kind": "sweep"})
     print(files["table.md"].read_text())
     print(files["findings.md"].read_text())
-    print(where_to_look(out_dir, files, uri, parent.experiment_id))
+    print(where_to_look(out_dir, files, uri, parent.experiment_id, first.tracking.get("ui_port", tracking.UI_PORT)))
     return files
 
 
-def where_to_look(out_dir: Path, files: dict[str, Path], tracking_uri: str, experiment_id: str) -> str:
+def where_to_look(
+    out_dir: Path, files: dict[str, Path], tracking_uri: str, experiment_id: str, ui_port: int = tracking.UI_PORT
+) -> str:
     """The lines a sweep or report ends with: the report's files, and how to open the runs in MLflow."""
-    import sys
-
-    mlflow = Path(sys.executable).parent / "mlflow"
-    if tracking_uri.startswith("sqlite:"):
-        ui = (
-            f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}, "
-            f"then {tracking.ui_address(experiment_id)}"
-        )
-    else:
-        ui = tracking.ui_address(experiment_id, tracking_uri.rstrip("/"))
+    ui = tracking.how_to_open(tracking_uri, experiment_id, ui_port)
     return "\n".join(
         [f"report: {out_dir}/ ({', '.join(sorted(files))})", f'MLflow: {ui} (README, "Comparing runs in MLflow")']
     )

@@ -8,6 +8,7 @@ MLflow is imported lazily: the CLI imports this module at start-up and `import m
 from __future__ import annotations
 
 import contextlib
+import copy
 import fcntl
 import functools
 import hashlib
@@ -20,10 +21,12 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from importlib import metadata
 from pathlib import Path
 from platform.paths import ROOT
 from typing import Any
 
+import numpy as np
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
 MAX_PARAM_VALUE_LENGTH = 6000  # mlflow.utils.validation.MAX_PARAM_VAL_LENGTH
@@ -139,7 +142,6 @@ def git_info(repo_dir: str | Path) -> dict[str, str]:
 def environment_tags() -> dict[str, str]:
     """What a run's floating-point results depend on besides its config: runs are identical only on the same
     CPU model with the same library versions and thread count (README, "What deterministic means")."""
-    from importlib import metadata
 
     def version(package: str) -> str:
         try:
@@ -169,10 +171,26 @@ def environment_tags() -> dict[str, str]:
 EXPERIMENT_KIND_TAG = ("mlflow.experimentKind", "custom_model_development")
 
 
-def ui_address(experiment_id: str, base: str = "http://127.0.0.1:5000") -> str:
+UI_PORT = 5000  # `mlflow ui`'s own default; `tracking.ui_port` chooses another
+
+
+def ui_address(experiment_id: str, base: str = f"http://127.0.0.1:{UI_PORT}") -> str:
     """The MLflow 3 UI page of an experiment's runs table in its "Model training" view. Without `workflowType`
     the UI opens in the view last chosen in that browser, at first the GenAI one ("Send your first trace")."""
     return f"{base}/#/experiments/{experiment_id}/runs?workflowType=machine_learning"
+
+
+def how_to_open(tracking_uri: str, experiment_id: str, ui_port: int = UI_PORT) -> str:
+    """How to see an experiment's runs: the `mlflow ui` command over a SQLite store on `ui_port`, then its page;
+    a tracking server's page directly."""
+    if not tracking_uri.startswith("sqlite:"):
+        return ui_address(experiment_id, tracking_uri.rstrip("/"))
+    mlflow = Path(sys.executable).parent / "mlflow"
+    port = "" if ui_port == UI_PORT else f" --port {ui_port}"
+    return (
+        f"{mlflow if mlflow.exists() else 'mlflow'} ui --backend-store-uri {tracking_uri}{port}, "
+        f"then {ui_address(experiment_id, f'http://127.0.0.1:{ui_port}')}"
+    )
 
 
 def running_scores(history: Iterable[Mapping], step: int) -> dict[str, float]:
@@ -209,9 +227,7 @@ def latest_runs_by_key(tracking_uri: str, experiment: str, status: str | None = 
     `status`: with FINISHED, a run restarted from scratch that has not finished yet does not hide the finished
     result of the same config and seed. Read page by page, so no sweep is too large; {} if the experiment does
     not exist yet."""
-    from mlflow import MlflowClient  # seconds to import: only when reading runs
-
-    client = MlflowClient(tracking_uri)
+    client = open_store(tracking_uri)
     found = client.get_experiment_by_name(experiment)
     if found is None:
         return {}
@@ -243,8 +259,9 @@ def _artifact_location(tracking_uri: str, experiment: str) -> str | None:
 
 @contextlib.contextmanager
 def _sqlite_creation_lock(tracking_uri: str):
-    """Serialise the first use of a SQLite store across processes: two processes creating the same new
-    database race in MLflow's schema migration ("Online migration expected to match one row")."""
+    """Serialise the first use of a SQLite store across processes (a lock file beside it, `mlflow.db.lock`):
+    two processes creating the same new database race in MLflow's schema migration ("Online migration
+    expected to match one row", "No such index: 'index_jobs_function_status_creation_time'")."""
     if not tracking_uri.startswith("sqlite:///"):
         yield
         return
@@ -256,6 +273,16 @@ def _sqlite_creation_lock(tracking_uri: str):
             yield
         finally:
             fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def open_store(tracking_uri: str):
+    """An MlflowClient of `tracking_uri`. Making one creates a SQLite store that does not exist yet, migrations
+    and all, so that happens under the store's creation lock: a second process opening it meanwhile waits."""
+    _import_mlflow()  # seconds to import: only when runs are read or written
+    from mlflow import MlflowClient
+
+    with _sqlite_creation_lock(tracking_uri):
+        return MlflowClient(tracking_uri)
 
 
 def _import_mlflow():
@@ -536,6 +563,29 @@ class RunTracker:
             _warn(f"could not log artifact {path}", exc)
             return False
         return True
+
+    def log_policy(self, policy, input_width: int, name: str = "final_agent") -> str | None:
+        """The trained policy as an MLflow model (`mlflow.pytorch.load_model(uri)` opens it): a module from the
+        observation and goal, concatenated, [B, input_width], to the plan of actions [B, n, A], exported with
+        torch.export (no pickled code) and its signature taken from an input example. Returns the model's URI,
+        or None (after a warning) if it could not be logged: the policy is in final_agent.pt anyway."""
+        mlflow = _import_mlflow()
+        example = np.zeros((2, input_width), dtype=np.float32)  # two rows: the batch dimension stays free
+        try:
+            mlflow.set_experiment(experiment_id=self.experiment_id)  # where the logged model is listed
+            info = mlflow.pytorch.log_model(
+                copy.deepcopy(policy).cpu().float().eval(),
+                name=name,
+                input_example=example,
+                run_id=self.run_id,
+                serialization_format="pt2",
+                # what MLflow would infer in a subprocess, seconds per run
+                pip_requirements=[f"torch=={metadata.version('torch')}"],
+            )
+        except Exception as exc:  # logging never costs a trained run; final_agent.pt holds the policy
+            _warn(f"could not log the policy as an MLflow model {name}", exc)
+            return None
+        return info.model_uri
 
     def log_figure_learning_curve(
         self, x_key: str, panels: str | Sequence[str | Sequence[str]], path: str | Path, x_label: str | None = None

@@ -8,7 +8,7 @@ composing it again. It runs from the repository root, where `platform` is this p
 import json
 import sys
 from pathlib import Path
-from platform.run import run_lockstep
+from platform.run import RunClaimed, run_lockstep
 
 import submitit
 from omegaconf import OmegaConf
@@ -16,9 +16,15 @@ from omegaconf import OmegaConf
 
 def run_files(*files: str) -> list[dict]:
     """The runs of config files written by the launcher (config, tags, config, tags, ...), tagged with the sweep's
-    tags, trained together; their summaries."""
+    tags, trained together; their summaries, none if another process trains them now (said in one line)."""
     configs, tags = files[0::2], files[1::2]
-    return run_lockstep([OmegaConf.load(config) for config in configs], [json.loads(Path(t).read_text()) for t in tags])
+    try:
+        return run_lockstep(
+            [OmegaConf.load(config) for config in configs], [json.loads(Path(t).read_text()) for t in tags]
+        )
+    except RunClaimed as claimed:  # another launch of the sweep trains them: this job has nothing to do
+        print(claimed, flush=True)
+        return []
 
 
 class SweepJob(submitit.helpers.Checkpointable):

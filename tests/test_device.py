@@ -124,7 +124,7 @@ def test_a_bf16_run_completes_and_is_tagged_with_its_device_and_precision(tmp_pa
     summary = run(cfg)
     fp32 = compose_config("budget=smoke", "budget.episodes=8", "progress=false", "threads=1")
     assert summary["run_key"] != run_key(OmegaConf.to_container(fp32, resolve=True), 0)
-    finished = json.loads((tmp_path / "runs" / "default" / summary["run_key"] / "finished.json").read_text())
+    finished = json.loads((tmp_path / "runs" / "hrl-platform" / summary["run_key"] / "finished.json").read_text())
     assert finished["updates"] > 0 and finished["episodes"] == 8
     tags = mlflow.MlflowClient(cfg.tracking.uri).get_run(summary["mlflow_run_id"]).data.tags
     assert (tags["device"], tags["precision"]) == ("cpu", "bf16")

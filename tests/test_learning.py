@@ -57,7 +57,7 @@ def test_td3_default_learns_point_mass(tmp_path, cli):
         text=True,
     )
     assert out.returncode == 0, out.stderr[-3000:]
-    (run_dir,) = (tmp_path / "runs" / "default").iterdir()
+    (run_dir,) = (tmp_path / "runs" / "hrl-platform").iterdir()
     returns = [
         r["metrics"]["eval/return"]
         for r in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())

@@ -24,10 +24,13 @@ def launch_local(groups: list[list[tuple]], workers: int, tracking_uri: str) -> 
     instead)."""
     if workers <= 1:
         # torch and the components load only for in-process runs (the detached server imports this package too)
-        from platform.run import run_lockstep
+        from platform.run import RunClaimed, run_lockstep
 
         for group in groups:
-            run_lockstep([cfg for _, cfg, _ in group], [tags for _, _, tags in group])
+            try:
+                run_lockstep([cfg for _, cfg, _ in group], [tags for _, _, tags in group])
+            except RunClaimed as claimed:  # another launch of the sweep trains it: not a failure of this one
+                print(claimed, flush=True)
         return [0] * len(groups)
     with ThreadPoolExecutor(workers) as pool:
         return list(pool.map(lambda group: run_in_worker(group, tracking_uri), groups))
