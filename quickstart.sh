@@ -2,7 +2,7 @@
 # Sets everything up on a fresh machine (virtual env, the pinned CPU build of torch first, the project),
 # then either runs the main job or the test suite:
 #   ./quickstart.sh run [hydra overrides...]    e.g. ./quickstart.sh run budget=smoke
-#   ./quickstart.sh test [pytest args...]
+#   ./quickstart.sh test [pytest args...]      no args: the whole suite as CI runs it, on every core
 set -euo pipefail
 cd "$(dirname "$0")"
 mode=${1:?usage: ./quickstart.sh run|test [args...]}
@@ -34,6 +34,10 @@ case "$mode" in
       $sudo apt-get update -qq
       $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurmctld slurmd slurm-client munge >/dev/null
     fi
+    # Without arguments, the suite as CI runs it (.ci/run): one worker per core, one test file at a time each
+    # (--dist loadfile), so that a file's module fixtures (the SLURM cluster, the finished runs its tests resume)
+    # are made once, in one worker, as in a serial run.
+    [ $# -gt 0 ] || set -- -q -ra --durations=15 --numprocesses=auto --dist=loadfile
     exec .venv/bin/python -m pytest "$@" ;;
   *) echo "usage: ./quickstart.sh run|test [args...]" >&2; exit 2 ;;
 esac
