@@ -1,4 +1,4 @@
-"""The life of one run: its key and directory, MLflow, resume or skip, training, artifacts."""
+"""The life of one run: its key, directory and claim on it, MLflow, resume or skip, training, artifacts."""
 
 from __future__ import annotations
 
