@@ -192,7 +192,7 @@ RUN_KEYS = {  # conf/config.yaml's run-level keys: the types they take, their ra
     "seed": ((int,), _at_least(0), "a non-negative int"),
     "threads": ((int,), _at_least(1), "a positive int"),
     "seeds_per_process": ((int,), _at_least(1), "a positive int"),
-    "resume": ((str, bool), lambda value: value in ("auto", True, False), "auto, true or false"),
+    "resume": ((str, bool), lambda value: value in ("auto", True, False, "force"), "auto, true, false or force"),
     "extend_from": ((str, type(None)), bool, "a run directory or null"),
     "seed_updates": ((str,), lambda value: value in SEED_UPDATES, f"one of {', '.join(SEED_UPDATES)}"),
     "device": ((str,), lambda value: value in DEVICES, f"one of {', '.join(DEVICES)}"),
