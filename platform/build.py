@@ -203,6 +203,7 @@ RUN_KEYS = {  # conf/config.yaml's run-level keys: the types they take, their ra
     "tracking.experiment": ((str,), bool, "an experiment name"),
     "tracking.video_episodes": ((int,), _at_least(0), "a non-negative int"),
     "tracking.video_every": ((int,), _at_least(0), "a non-negative int"),
+    "tracking.ui_port": ((int,), lambda value: 1 <= value <= 65535, "a port from 1 to 65535"),
 }
 
 
