@@ -23,6 +23,7 @@ KINDS = (
     "buffer",
     "exploration",
     "target",
+    "intrinsic",  # Chapter 4's prediction-error rewards
     "encoder_data",
     "encoder_arch",
     "encoder_training",
@@ -92,6 +93,7 @@ KIND_MODULES = {
     "buffer": "components.buffers",
     "exploration": "components.exploration",
     "target": "components.targets",
+    "intrinsic": "components.intrinsic",
     "encoder_data": "components.encoders",
     "encoder_arch": "components.encoders",
     "encoder_training": "components.encoders",

@@ -208,6 +208,7 @@ def test_cli_list_names_every_kind():
         "buffer",
         "exploration",
         "target",
+        "intrinsic",
         "encoder_data",
         "encoder_arch",
         "encoder_training",
