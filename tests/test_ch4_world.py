@@ -182,3 +182,24 @@ def test_a_bad_world_value_is_one_line_naming_the_key(override, key):
     with pytest.raises(ConfigError) as error:
         build("env", "env", {"name": "two_arms_cubes", "num_threads": 1, **override}, seed=0)
     assert str(error.value).startswith(f"{key}:") and "\n" not in str(error.value)
+
+
+def coloured_pixels(frame: np.ndarray) -> tuple[int, int]:
+    """Pixels drawn in the contact colours: (red, blue)."""
+    r, g, b = (frame[..., i].astype(int) for i in range(3))
+    return int(((r > 170) & (g < 80) & (b < 80)).sum()), int(((b > 170) & (r < 80) & (g < 110)).sum())
+
+
+def test_a_frame_marks_a_link_touching_a_cube_red_and_the_other_arm_blue(env):
+    place(env, [0.0, 0.0, np.pi, 0.0], [(0.05, 0.049, 0.0), *FAR_CUBES[:2]])
+    still_step(env)
+    red, blue = coloured_pixels(env.render(0, width=320, height=210))
+    assert red > 50 and blue == 0
+    alpha = np.arccos((0.25 + 0.0195) / 0.4)
+    place(env, [alpha, 0.0, -alpha, 0.0], FAR_CUBES)
+    still_step(env)
+    red, blue = coloured_pixels(env.render(0, width=320, height=210))
+    assert blue > 50 and red == 0
+    place(env, [np.pi, 0.0, np.pi, 0.0], [(0.0, 0.3, 0.0), (0.0, -0.3, 0.0), (0.0, 0.0, 0.3)])
+    still_step(env)
+    assert coloured_pixels(env.render(0, width=320, height=210)) == (0, 0)

@@ -19,9 +19,14 @@ Reset: shoulders uniform in [-pi, pi), elbows uniform within their range, cubes 
 (`ArenaSpec.cube_reach`) with a random yaw, all at rest; a draw in which any two bodies overlap is drawn again.
 The draws come from the env's seeded generator and MuJoCo is deterministic: the same seed and actions give the
 same trajectories.
+
+`render` draws a world from above with each link coloured by its contact in the last step, as Fig. 4.1 (b-e)
+colours its curves: arm-cube red, arm-arm blue.
 """
 
 from __future__ import annotations
+
+import copy
 
 import mujoco
 import numpy as np
@@ -36,6 +41,8 @@ from components.envs.two_arms_cubes.model import ARMS, CLASSES, CUBES, JOINTS, L
 CUBE_SPEED = 1.0  # m/s, the cube velocities' observation scale: about a hard push's peak
 CUBE_SPIN = 10.0  # rad/s, the cube spin's observation scale: about a glancing push's peak
 OBSERVATION_DIM = 3 * JOINTS + 7 * CUBES + ARMS * LINKS
+# render colours of a link by its contact during the step, as in Fig. 4.1 (b-e): arm-cube red, arm-arm blue
+CONTACT_RGBA = {"cube": (0.9, 0.1, 0.1, 1.0), "arm": (0.1, 0.2, 0.95, 1.0)}
 
 
 class TwoArmsCubesEnv(EnvBase):
@@ -55,6 +62,7 @@ class TwoArmsCubesEnv(EnvBase):
         self._scratch = mujoco.MjData(self.model)  # overlap checks of reset draws
         self.contacts = np.zeros((num_envs, ARMS * LINKS, len(CLASSES)), dtype=bool)
         self._t = 0
+        self._renderer = None
         self._make_specs()
         self.set_seed(seed)
 
@@ -172,3 +180,34 @@ class TwoArmsCubesEnv(EnvBase):
             **flags,
             batch_size=self.batch_size,
         )
+
+    # --- rendering ---
+
+    def render(self, index: int = 0, width: int = 640, height: int = 420) -> np.ndarray:
+        """RGB frame (uint8 H x W x 3) of world `index` from above; a link that touched a cube during the last step
+        is red, one that touched the other arm blue (both: blue)."""
+        if self._renderer is None or (self._renderer.width, self._renderer.height) != (width, height):
+            if self._renderer is not None:
+                self._renderer.close()
+            self._render_model = copy.copy(self.model)  # own copy: link colours are set per frame
+            self._render_model.vis.quality.offsamples = 0  # software OpenGL: multisampling costs most of a frame
+            self._link_rgba = self._render_model.geom_rgba[self.layout.link_geoms].copy()
+            self._render_data = mujoco.MjData(self._render_model)
+            self._renderer = mujoco.Renderer(self._render_model, height, width)
+        for link, geom in enumerate(self.layout.link_geoms):
+            rgba = self._link_rgba[link]
+            for kind in CLASSES:
+                if self.contacts[index, link, CLASSES.index(kind)]:
+                    rgba = CONTACT_RGBA[kind]
+            self._render_model.geom_rgba[geom] = rgba
+        self._render_data.qpos[:] = self.worlds.qpos[index]
+        mujoco.mj_kinematics(self._render_model, self._render_data)
+        mujoco.mj_camlight(self._render_model, self._render_data)  # the camera's pose: kinematics leaves it unset
+        self._renderer.update_scene(self._render_data, camera="top")
+        return self._renderer.render()
+
+    def close(self, *, raise_if_closed: bool = True) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        super().close(raise_if_closed=raise_if_closed)

@@ -133,7 +133,7 @@ def _arm_xml(arm: int, spec: ArenaSpec) -> str:
     elbow = np.radians(spec.elbow_range)
     # arm 0 points right (+x) at zero angles, arm 1 left (-x): both face the middle of the arena
     yaw = 0.0 if arm == 0 else np.pi
-    rgba = ("0.85 0.55 0.2 1", "0.2 0.55 0.85 1")[arm]
+    rgba = ("0.75 0.75 0.7 1", "0.55 0.55 0.5 1")[arm]  # greys: red and blue mark the links' contacts in videos
     links = ""
     for link in reversed(range(LINKS)):
         joint_range = "" if link == 0 else f'limited="true" range="{-elbow} {elbow}"'
@@ -166,7 +166,7 @@ def _cube_xml(index: int, spec: ArenaSpec) -> str:
         f'<body name="cube{index}" pos="0 0 0">{slides}'
         f'<joint name="cube{index}_yaw" type="hinge" axis="0 0 1" frictionloss="{twist_friction}"/>'
         f'<geom name="cube{index}" type="box" size="{half} {half} {half}" mass="{spec.cube_mass}"'
-        f' rgba="0.8 0.15 0.15 1"/></body>'
+        f' rgba="0.8 0.6 0.3 1"/></body>'
     )
 
 
@@ -214,7 +214,7 @@ def build_xml(spec: ArenaSpec) -> str:
   <default><geom friction="{spec.contact_friction} 0.005 0.0001" condim="3"/></default>
   <worldbody>
     <light pos="0 0 3" dir="0 0 -1" directional="true"/>
-    <camera name="top" pos="0 0 2.2" xyaxes="1 0 0 0 1 0"/>
+    <camera name="top" pos="0 0 1.4" xyaxes="1 0 0 0 1 0"/>
     <geom name="floor" type="plane" size="{hx + 0.1} {hy + 0.1} 0.01" rgba="0.9 0.9 0.85 1"
           contype="0" conaffinity="0"/>
     {_walls_xml(spec)}
