@@ -11,6 +11,9 @@ observation and the action (what a forward model T(s, a) -> s' can learn exactly
 Contacts, every step, as "contacts" [N, links, 2] (per link: arm-cube, arm-arm), "cube_contact" and "self_contact"
 [N, 1] (any link): during the control step, i.e. at any of its physics substeps, so a brief knock counts.
 
+The platform's training-loop keys, as components/envs/dmc.py has them: "goal" is zero-width (no goals), "success"
+is always False and "toggles" zero (no task, no switches).
+
 Action: 4 torques in [-1, 1] (arm 0 shoulder, elbow, arm 1 shoulder, elbow), times `ArenaSpec.torque_limit`.
 Reward: 0. The world has no task; the learner's reward is intrinsic (components/intrinsic.py). Episodes of
 `ArenaSpec.episode_steps` steps, ended by time limit only; all N worlds reset together.
@@ -70,7 +73,9 @@ class TwoArmsCubesEnv(EnvBase):
         n, flag = self.num_envs, dict(n=2, dtype=torch.bool)
         self.observation_spec = Composite(
             observation=Unbounded((n, self.obs_dim), dtype=torch.float32),
-            goal=Unbounded((n, 0), dtype=torch.float32),  # no goals: the agents' (observation, goal) input
+            goal=Unbounded((n, 0), dtype=torch.float32),
+            success=Categorical(shape=(n, 1), **flag),
+            toggles=Unbounded((n, 1), dtype=torch.float32),
             contacts=Categorical(shape=(n, ARMS * LINKS, len(CLASSES)), **flag),
             cube_contact=Categorical(shape=(n, 1), **flag),
             self_contact=Categorical(shape=(n, 1), **flag),
@@ -174,6 +179,8 @@ class TwoArmsCubesEnv(EnvBase):
         return TensorDict(
             observation=torch.from_numpy(self.observation()),
             goal=torch.zeros((self.num_envs, 0)),
+            success=torch.zeros((self.num_envs, 1), dtype=torch.bool),
+            toggles=torch.zeros((self.num_envs, 1)),
             contacts=contacts,
             cube_contact=contacts[..., CLASSES.index("cube")].any(dim=1, keepdim=True),
             self_contact=contacts[..., CLASSES.index("arm")].any(dim=1, keepdim=True),
@@ -183,9 +190,10 @@ class TwoArmsCubesEnv(EnvBase):
 
     # --- rendering ---
 
-    def render(self, index: int = 0, width: int = 640, height: int = 420) -> np.ndarray:
-        """RGB frame (uint8 H x W x 3) of world `index` from above; a link that touched a cube during the last step
-        is red, one that touched the other arm blue (both: blue)."""
+    def render(self, index: int = 0, width: int = 640, height: int = 420, camera_id: int = 0) -> np.ndarray:
+        """RGB frame (uint8 H x W x 3) of world `index` from the model's camera `camera_id` (0: its only one, from
+        above); a link that touched a cube during the last step is red, one that touched the other arm blue (both:
+        blue)."""
         if self._renderer is None or (self._renderer.width, self._renderer.height) != (width, height):
             if self._renderer is not None:
                 self._renderer.close()
@@ -203,7 +211,7 @@ class TwoArmsCubesEnv(EnvBase):
         self._render_data.qpos[:] = self.worlds.qpos[index]
         mujoco.mj_kinematics(self._render_model, self._render_data)
         mujoco.mj_camlight(self._render_model, self._render_data)  # the camera's pose: kinematics leaves it unset
-        self._renderer.update_scene(self._render_data, camera="top")
+        self._renderer.update_scene(self._render_data, camera=camera_id)
         return self._renderer.render()
 
     def close(self, *, raise_if_closed: bool = True) -> None:
