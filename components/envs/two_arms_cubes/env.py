@@ -41,8 +41,10 @@ from torchrl.envs import EnvBase
 from components.envs.arm_buttons.physics import BatchedWorlds
 from components.envs.two_arms_cubes.model import ARMS, CLASSES, CUBES, JOINTS, LINKS, ArenaSpec, build_model
 
-CUBE_SPEED = 1.0  # m/s, the cube velocities' observation scale: about a hard push's peak
-CUBE_SPIN = 10.0  # rad/s, the cube spin's observation scale: about a glancing push's peak
+# the cube velocities' observation scales: under uniform random torques (8 worlds, one episode) pushed cubes peaked
+# at 0.46 m/s and 11 rad/s
+CUBE_SPEED = 1.0  # m/s
+CUBE_SPIN = 10.0  # rad/s
 OBSERVATION_DIM = 3 * JOINTS + 7 * CUBES + ARMS * LINKS
 # render colours of a link by its contact during the step, as in Fig. 4.1 (b-e): arm-cube red, arm-arm blue
 CONTACT_RGBA = {"cube": (0.9, 0.1, 0.1, 1.0), "arm": (0.1, 0.2, 0.95, 1.0)}

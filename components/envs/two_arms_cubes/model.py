@@ -4,10 +4,10 @@ The thesis gives the world's content only (2 arms of 2 joints, skin, 3 pushable 
 deterministic); every size, mass, friction, limit and gain is a choice made here and kept in `ArenaSpec`, each with
 its reason. Units: m, kg, s, rad (angles in the spec: degrees), N m.
 
-Planar: every joint turns about or slides along the vertical axis' plane, and gravity is off. The world is a table
-seen from above, so the arms hover at cube height and never touch a floor; the floor's dry friction under a cube is
-`frictionloss` on the cube's two slide joints (mu m g each: a square friction limit, close to Coulomb's circle) and
-its twist friction on the hinge. No contact then pushes along z, so nothing leaves the plane.
+Planar: the hinges turn about the vertical, the cubes' slides move along x and y, and no joint moves along z, so
+nothing leaves the plane; gravity is off. The world is a table seen from above: the arms hover at cube height and
+never touch a floor, and the floor's dry friction under a cube is `frictionloss` on the cube's two slide joints
+(mu m g each: a square friction limit, close to Coulomb's circle) and its twist friction on the hinge.
 
 Skin: MuJoCo contact sensors ("found") per arm link and per class, arm-cube (the link against any cube) and arm-arm
 (the link against any body of the other arm). The class comes from the sensors' body subtrees, not from geom names.
