@@ -94,7 +94,7 @@ def test_a_contact_in_any_substep_counts(env):
     env.worlds.set(env.worlds.qpos.copy(), qvel)
     out = env.step(TensorDict(action=torch.tensor([[1.0, 0.0, 0.0, 0.0]] * env.num_envs), batch_size=[2]))["next"]
     assert out["contacts"][:, LINK["arm0 fore"], CUBE].all()
-    assert not env.worlds.sensordata[:, env.layout.skin].any()  # no contact at the step's last instant
+    assert not env.worlds.sensordata[:, env.layout.skin].any()  # none in the step's last substep
 
 
 def test_zero_torque_at_rest_holds_every_body_still(env):

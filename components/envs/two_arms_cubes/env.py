@@ -9,7 +9,9 @@ observation and the action (what a forward model T(s, a) -> s' can learn exactly
 - skin (4): per arm link, 1 if it touched anything (a cube or the other arm) during the control step, else 0.
 
 Contacts, every step, as "contacts" [N, links, 2] (per link: arm-cube, arm-arm), "cube_contact" and "self_contact"
-[N, 1] (any link): during the control step, i.e. at any of its physics substeps, so a brief knock counts.
+[N, 1] (any link): during the control step, i.e. in any of its physics substeps (MuJoCo's sensors read a substep's
+starting state, so a step covers the instants from its start to just before its end, and each instant counts in
+exactly one step), so a brief knock counts.
 
 The platform's training-loop keys, as components/envs/dmc.py has them: "goal" is zero-width (no goals), "success"
 is always False and "toggles" zero (no task, no switches).
