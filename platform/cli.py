@@ -124,9 +124,21 @@ def list_components() -> None:
     """Every config group of a run and of each family, every choice, and the registered component it builds."""
     from components.registry import get  # importing the components imports torch: only here
 
-    for config_name, title in (("config", "a run"), *((f.CONFIG_NAME, f"{name}") for name, f in family_modules())):
-        print(f"# groups of {title} (python -m platform {'' if config_name == 'config' else title + ' '}GROUP=CHOICE)")
-        for group in config.config_groups(config_name):
+    sections = [("config", "a run"), *((f.CONFIG_NAME, f"{name}") for name, f in family_modules())]
+    composed = {group for config_name, _ in sections for group in config.config_groups(config_name)}
+    # A component's group on disk that no command composes yet (Chapter 4's intrinsic rewards) is listed too.
+    not_composed = sorted({path.name for path in Path(CONFIG_DIR).iterdir() if path.is_dir()} - composed)
+    for config_name, title in [*sections, (None, None)]:
+        groups = config.config_groups(config_name) if config_name else not_composed
+        if not groups:
+            continue
+        heading = "GROUP=CHOICE" if config_name in (None, "config") else f"{title} GROUP=CHOICE"
+        print(
+            f"# groups of {title} (python -m platform {heading})"
+            if config_name
+            else "# groups that no command composes yet (their components build from Python)"
+        )
+        for group in groups:
             kind = group_kind(group)
             for choice in config.group_choices(group):
                 path = Path(CONFIG_DIR) / group / f"{choice}.yaml"
