@@ -61,15 +61,15 @@ in_image python -m platform budget=smoke progress=false threads=1 env.num_thread
   || { tail -30 "$results/smoke_run.log"; exit 1; }
 echo "budget=smoke in the image: $(( $(date +%s) - start )) s" | tee -a "$results/summary.txt"
 (cd "$data" && find . -maxdepth 3 | sort) > "$results/mounted_dir.txt"
-for expected in mlflow.db mlartifacts runs/default; do
+for expected in mlflow.db mlartifacts runs/hrl-platform; do
   [ -e "$data/$expected" ] || { echo "missing in the mounted directory: $expected" >&2; exit 1; }
 done
-ls "$data"/runs/default/*/finished.json > /dev/null
+ls "$data"/runs/hrl-platform/*/finished.json > /dev/null
 .venv/bin/python - "$data/mlflow.db" "$commit" <<'PY' | tee -a "$results/summary.txt"
 import sys
 from mlflow import MlflowClient
 client = MlflowClient(f"sqlite:///{sys.argv[1]}")
-run = client.search_runs([client.get_experiment_by_name("default").experiment_id])[0]
+run = client.search_runs([client.get_experiment_by_name("hrl-platform").experiment_id])[0]
 assert run.info.status == "FINISHED" and run.data.tags["git_commit"] == sys.argv[2], (run.info.status, run.data.tags)
 print(f"MLflow run {run.info.run_id} FINISHED in the mounted store, git_commit={run.data.tags['git_commit']}")
 PY
