@@ -325,6 +325,8 @@ def status(sweep: dict, overrides: list[str]) -> str:
 
 def saturated_runs(uri: str, by_key: dict) -> list[str]:
     """One line per run (MLflow runs by run key) whose policy is saturated at its last evaluation, and since when."""
+    if not by_key:
+        return []
     # seconds to import: only when reading runs
     from mlflow import MlflowClient
 
@@ -378,7 +380,9 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
         runs = {preset: expand(sweep, [*rest, f"preset={preset}"]) for preset in presets}
     first = runs[asked][0].cfg
     uri = tracking_uri(first)
-    require_store(uri, sweep["file"])
+    store = store_exists(uri)
+    if not sweep.get("records"):  # a study with committed records reports from them where no store is
+        require_store(uri, sweep["file"])
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
     records = reporting.read_records(sweep.get("records", []))
     collected = {
@@ -400,13 +404,16 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
         *reporting.performance_profile_figures(sweep, collected[asked][0], out_dir),
     ]
     planned = {run.key for run in runs[asked]}
-    finished = {k: r for k, r in tracking.latest_runs_by_key(uri, sweep["name"], "FINISHED").items() if k in planned}
-    saturated = saturated_runs(uri, finished)
+    in_store = tracking.latest_runs_by_key(uri, sweep["name"], "FINISHED") if store else {}
+    saturated = saturated_runs(uri, {k: r for k, r in in_store.items() if k in planned})
     extra = reporting.extra_tables(sweep, uri, keys_by_cell(runs[asked]), records)
     files = reporting.write_report(out_dir, tables[asked], findings, figures, other_tables, saturated, extra)
-    parent = tracking.log_sweep_report(uri, sweep["name"], out_dir, files, {"sweep": sweep["name"], "kind": "sweep"})
     print(files["table.md"].read_text())
     print(files["findings.md"].read_text())
+    if not store:
+        print(f"report: {out_dir}/ ({', '.join(sorted(files))}), from the committed records ({no_store(uri)})")
+        return files
+    parent = tracking.log_sweep_report(uri, sweep["name"], out_dir, files, {"sweep": sweep["name"], "kind": "sweep"})
     print(where_to_look(out_dir, files, uri, parent.experiment_id, first.tracking.get("ui_port", tracking.UI_PORT)))
     return files
 

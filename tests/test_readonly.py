@@ -37,3 +37,13 @@ def test_a_read_only_command_creates_nothing(args, code, text, tmp_path):
     assert "Traceback" not in out.stderr
     assert text.replace("{cwd}", str(tmp_path)) in out.stdout + out.stderr
     assert every_file(tmp_path) == []
+
+
+def test_a_study_reports_from_its_committed_records_and_makes_no_store(tmp_path):
+    """A study whose finished runs are committed as records (`records:`) reports from them on a clone without
+    MLflow history: its report is written, and no store is created to read from."""
+    out = platform_in(tmp_path, "report", "sweep=studies/failure_rate")
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert f"from the committed records ({NO_STORE.format(cwd=tmp_path)})" in out.stdout
+    assert "| default (ada-step TD) |" in (tmp_path / "runs" / "failure-rate" / "_report" / "tables.md").read_text()
+    assert not (tmp_path / "mlflow.db").exists()

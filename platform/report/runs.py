@@ -12,6 +12,7 @@ import json
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from platform.build import ConfigError
+from platform.config import store_exists
 from platform.paths import ROOT
 from platform.report.stats import History, run_score
 from platform.report.verdicts import Cell
@@ -61,7 +62,19 @@ def _history(client, run_id: str, metric: str) -> History:
     return sorted(by_step.items())
 
 
+def _store_client(tracking_uri: str, records: Mapping):
+    """The store's MlflowClient; None for a study read from its committed records alone where no store is (a
+    client of a SQLite store that is not there creates it)."""
+    if records and not store_exists(tracking_uri):
+        return None
+    from mlflow import MlflowClient  # seconds to import: only when reading runs
+
+    return MlflowClient(tracking_uri)
+
+
 def _finished_run_ids(client, tracking_uri: str, experiment: str, records: Mapping) -> dict[str, str]:
+    if client is None:
+        return {}
     if client.get_experiment_by_name(experiment) is None:
         if records:
             return {}
@@ -78,10 +91,8 @@ def finished_evaluations(
 ) -> dict[str, Evaluations]:
     """Each finished run's evaluations of `metrics` (names without `eval/`), by run key: from its MLflow run,
     else from its record."""
-    from mlflow import MlflowClient  # seconds to import: only when reading runs
-
     records = records or {}
-    client = MlflowClient(tracking_uri)
+    client = _store_client(tracking_uri, records)
     run_ids = _finished_run_ids(client, tracking_uri, experiment, records)
     found = {}
     for key in keys:
@@ -105,10 +116,8 @@ def collect(
 ) -> tuple[dict[Cell, list[float]], dict[Cell, list[History]]]:
     """Scores and curves of each cell's FINISHED runs, found by their `run_key` tag (else in `records`). A key
     without a finished run (running, failed, killed, absent) or without evaluations is not a finished seed."""
-    from mlflow import MlflowClient  # seconds to import: only when reading runs
-
     records = records or {}
-    client = MlflowClient(tracking_uri)
+    client = _store_client(tracking_uri, records)
     run_ids = _finished_run_ids(client, tracking_uri, experiment, records)
     name = metric.removeprefix("eval/")
     histories = {}

@@ -25,3 +25,13 @@ rows:
     param: agent.bottleneck
     values: [20]
     seeds: 8
+# The finished runs' evaluations, committed as they come (bench/results/failure_rate/runs/): the report reads them.
+records: [bench/results/failure_rate/runs]
+tables:
+  - kind: saturation
+    title: Saturated at 400, 960 and 2000 episodes (original world, policy LR 1e-3)
+    rows: [default (ada-step TD), AS (ada-step TD), BN (bottleneck size)]
+    episodes: [400, 960, 2000]
+    final: [success, return]
+  - kind: iqm
+    title: Mean evaluation success per run
