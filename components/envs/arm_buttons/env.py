@@ -21,6 +21,7 @@ from torchrl.envs import EnvBase
 
 from components.envs.arm_buttons.model import ARM_STATE_VALUES, JOINTS, OFF_RGBA, ON_RGBA, WorldSpec, build_model
 from components.envs.arm_buttons.physics import BatchedWorlds, Latches
+from components.envs.specs import set_control_specs
 
 CONTROL_PERIOD = 0.2  # s per action (Chapter 6)
 EPISODE_STEPS = 150  # 30 s episodes, truncated by time limit only
@@ -63,14 +64,7 @@ class ArmButtonsEnv(EnvBase):
             toggles=Unbounded((n, 1), dtype=torch.float32),
             shape=(n,),
         )
-        self.action_spec = Bounded(-1.0, 1.0, (n, self.action_dim), dtype=torch.float32)
-        self.reward_spec = Unbounded((n, 1), dtype=torch.float32)
-        self.done_spec = Composite(
-            done=Categorical(shape=(n, 1), **flag),
-            terminated=Categorical(shape=(n, 1), **flag),
-            truncated=Categorical(shape=(n, 1), **flag),
-            shape=(n,),
-        )
+        set_control_specs(self, n, self.action_dim)
 
     def _set_seed(self, seed: int | None) -> None:
         self.rng = np.random.default_rng(seed)

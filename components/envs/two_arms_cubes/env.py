@@ -37,10 +37,11 @@ import mujoco
 import numpy as np
 import torch
 from tensordict import TensorDict, TensorDictBase
-from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.data import Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from components.envs.arm_buttons.physics import BatchedWorlds
+from components.envs.specs import set_control_specs
 from components.envs.two_arms_cubes.model import ARMS, CLASSES, CUBES, JOINTS, LINKS, ArenaSpec, build_model
 
 # the cube velocities' observation scales: under uniform random torques (8 worlds, one episode) pushed cubes peaked
@@ -85,14 +86,7 @@ class TwoArmsCubesEnv(EnvBase):
             self_contact=Categorical(shape=(n, 1), **flag),
             shape=(n,),
         )
-        self.action_spec = Bounded(-1.0, 1.0, (n, self.action_dim), dtype=torch.float32)
-        self.reward_spec = Unbounded((n, 1), dtype=torch.float32)
-        self.done_spec = Composite(
-            done=Categorical(shape=(n, 1), **flag),
-            terminated=Categorical(shape=(n, 1), **flag),
-            truncated=Categorical(shape=(n, 1), **flag),
-            shape=(n,),
-        )
+        set_control_specs(self, n, self.action_dim)
 
     def _set_seed(self, seed: int | None) -> None:
         self.rng = np.random.default_rng(seed)
