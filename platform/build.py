@@ -223,8 +223,8 @@ def check_run_keys(cfg: DictConfig) -> None:
     if Path(cfg.output_dir).exists() and not Path(cfg.output_dir).is_dir():
         raise ConfigError(f"output_dir: {cfg.output_dir} is a file, not a directory")
     store = cfg.tracking.uri and cfg.tracking.uri.startswith("sqlite:///") and Path(cfg.tracking.uri[10:]).parent
-    if store and not store.is_dir():
-        raise ConfigError(f"tracking.uri: no directory {store} for the SQLite store")
+    if store and store.exists() and not store.is_dir():  # a missing one is made with the store
+        raise ConfigError(f"tracking.uri: {store} is a file, not a directory for the SQLite store")
     if cfg.extend_from and not Path(cfg.extend_from).is_dir():
         raise ConfigError(f"extend_from: no run directory {cfg.extend_from}")
 
