@@ -220,13 +220,19 @@ def check_run_keys(cfg: DictConfig) -> None:
         wrong_type = not isinstance(value, types) or (isinstance(value, bool) and bool not in types)
         if wrong_type or (value is not None and not in_range(value)):
             raise ConfigError(f"{key}: expected {expected}, got {value!r}")
-    if Path(cfg.output_dir).exists() and not Path(cfg.output_dir).is_dir():
-        raise ConfigError(f"output_dir: {cfg.output_dir} is a file, not a directory")
+    if file := file_in_the_way(Path(cfg.output_dir)):
+        raise ConfigError(f"output_dir: {file} is a file, not a directory")
     store = cfg.tracking.uri and cfg.tracking.uri.startswith("sqlite:///") and Path(cfg.tracking.uri[10:]).parent
-    if store and store.exists() and not store.is_dir():  # a missing one is made with the store
-        raise ConfigError(f"tracking.uri: {store} is a file, not a directory for the SQLite store")
+    if store and (file := file_in_the_way(store)):  # missing directories are made with the store
+        raise ConfigError(f"tracking.uri: {file} is a file, not a directory for the SQLite store")
     if cfg.extend_from and not Path(cfg.extend_from).is_dir():
         raise ConfigError(f"extend_from: no run directory {cfg.extend_from}")
+
+
+def file_in_the_way(folder: Path) -> Path | None:
+    """The nearest existing path at or above `folder` if it is not a directory (making `folder` would fail)."""
+    existing = next(path for path in (folder, *folder.parents) if path.exists())
+    return None if existing.is_dir() else existing
 
 
 @functools.lru_cache(maxsize=64)

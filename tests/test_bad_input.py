@@ -55,7 +55,8 @@ CASES = [
     (["--cfg"], "--cfg: expected one of job, hydra, all, got nothing", False),
     # paths
     ([f"output_dir={ROOT / 'README.md'}"], "output_dir: ", False),
-    (["tracking.uri=sqlite:////nonexistent/dir/mlflow.db"], "tracking.uri: no directory /nonexistent/dir", False),
+    (["tracking.uri=sqlite:///{damaged}/empty.yaml/db/mlflow.db"], "empty.yaml is a file, not a directory", False),
+    (["output_dir={damaged}/empty.yaml/runs"], "output_dir: ", False),
     (["extend_from=/nonexistent/run"], "extend_from: no run directory /nonexistent/run", True),
     # sweeps: unknown, misspelt, several, --cfg and -m with a sweep, sweep-level keys
     (["sweep=nope"], "sweep: no sweep named 'nope'", True),

@@ -41,4 +41,5 @@ def test_stdlib_platform_api_survives_with_torch_numpy_mlflow_optuna_imported():
 def test_python_dash_m_platform_is_the_cli():
     out = subprocess.run(platform_command("--help"), cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-    assert "agent" in out.stdout and "Powered by Hydra" in out.stdout
+    assert out.stdout.startswith("usage") and "python -m platform plan sweep=NAME" in out.stdout
+    assert "run groups (GROUP=CHOICE):" in out.stdout and "agent " in out.stdout  # --help adds the groups
