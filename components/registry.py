@@ -24,6 +24,7 @@ KINDS = (
     "exploration",
     "target",
     "intrinsic",  # Chapter 4's prediction-error rewards
+    "learner",  # Chapter 4's goal-free learners (SAC, TD3 from TorchRL's losses)
     "encoder_data",
     "encoder_arch",
     "encoder_training",
@@ -94,6 +95,7 @@ KIND_MODULES = {
     "exploration": "components.exploration",
     "target": "components.targets",
     "intrinsic": "components.intrinsic",
+    "learner": "components.agents",
     "encoder_data": "components.encoders",
     "encoder_arch": "components.encoders",
     "encoder_training": "components.encoders",

@@ -176,9 +176,57 @@ ENCODERS = Record(
 )
 
 
+CURIOSITY = Record(
+    {
+        "name": required(str),
+        "family": required(str, choices=("curiosity",)),
+        "title": Field(str),
+        "seeds": required(int),
+        "learners": list_of(STRINGS, required=True),
+        "workers": Field(int),
+        "overrides": list_of(STRINGS),
+        "episode_steps": Field(int),
+        "rows": list_of(
+            Record({"label": required(str), "panel": Field(str), "overrides": list_of(STRINGS, required=True)}),
+            required=True,
+        ),
+        "records": list_of(STRINGS),
+        "findings": list_of(
+            Record(  # the keys of the finding kinds of platform/families/curiosity_report.py
+                {
+                    "id": required(str),
+                    "claim": required(str),
+                    "kind": required(
+                        str,
+                        choices=(
+                            "increases",
+                            "decreases",
+                            "not_reduced",
+                            "decreases_not_vanishing",
+                            "fast_high_entropy",
+                            "less_stable",
+                        ),
+                    ),
+                    "row": Field(str),
+                    "rows": list_of(STRINGS),
+                    "learner": Field(str),
+                    "metric": Field(str),
+                    "tolerance": Field(NUMBER),
+                    "floor": Field(NUMBER),
+                    "action_dim": Field(int),
+                }
+            )
+        ),
+    }
+)
+FAMILY_SCHEMAS = {"encoders": ENCODERS, "curiosity": CURIOSITY}
+
+
 def schema_of(sweep: dict) -> Record:
     if "family" in sweep:
-        return ENCODERS
+        if sweep["family"] not in FAMILY_SCHEMAS:
+            raise ConfigError(f"family: expected one of {', '.join(FAMILY_SCHEMAS)}, got {sweep['family']!r}")
+        return FAMILY_SCHEMAS[sweep["family"]]
     return OPTUNA if sweep.get("kind") == "optuna" else GRID
 
 

@@ -17,7 +17,10 @@ import importlib
 from platform.config import ConfigError
 from types import ModuleType
 
-FAMILIES = {"encoders": "platform.families.encoders"}  # Chapter 3: lossy compression of multimodal input
+FAMILIES = {
+    "encoders": "platform.families.encoders",  # Chapter 3: lossy compression of multimodal input
+    "curiosity": "platform.families.curiosity",  # Chapter 4: prediction-based intrinsic motivation
+}
 
 
 def get(name: str) -> ModuleType:

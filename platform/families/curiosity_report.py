@@ -1,0 +1,227 @@
+"""The report of a curiosity sweep: Fig. 4.1 (b-e) for each learner and the verdicts of the sweep's findings.
+
+Fig. 4.1 (b-e) is "a cumulative plot showing the per-iteration probability of a contact between the 2 arms and a
+cube (red) or between themselves (blue), as a function of training time": read here as stacked areas, per
+episode (200 iterations of the N worlds), the fraction of control steps with an arm-cube contact (red, bottom)
+and with an arm-arm contact (blue, stacked on it), mean over seeds. The thesis shows the stochastic learner's.
+
+Each run's curves come from its run directory's metrics.jsonl, else from the sweep's committed run records
+(`records:`, a folder of <run key>.json: {"run_key", "label", "episodes": [per-episode metrics]}).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from platform import tracking
+from platform.paths import ROOT
+
+import numpy as np
+
+HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
+CURVES = (
+    "cube_contact",
+    "self_contact",
+    "prediction_error",
+    "prediction_error_std",
+    "reward",
+    "arm_speed",
+    "entropy",
+    "alpha",
+)
+# the share of a run's episodes that make its start and its end (the first also holds the random warm-up)
+WINDOW = 0.2
+
+
+def run_curves(job, records: dict[str, dict]) -> dict[str, np.ndarray] | None:
+    """Per-episode metrics of a finished run (a platform.families.curiosity.Job), from its run directory, else its
+    committed record."""
+    run_dir = job.run_dir
+    if (run_dir / "finished.json").exists():
+        episodes = [record["metrics"] for record in tracking.read_metrics(run_dir)]
+    elif job.key in records:
+        episodes = records[job.key]["episodes"]
+    else:
+        return None
+    return {name: np.array([e.get(name, np.nan) for e in episodes]) for name in CURVES}
+
+
+def read_records(folders: list[str]) -> dict[str, dict]:
+    records = {}
+    for folder in folders:
+        for path in sorted((ROOT / folder).glob("*.json")):
+            records[path.stem] = json.loads(path.read_text())
+    return records
+
+
+def write_records(jobs: list, folder: Path) -> int:
+    """Each finished run's per-episode metrics as a small committed record; the number written."""
+    folder.mkdir(parents=True, exist_ok=True)
+    written = 0
+    for job in jobs:
+        if (job.run_dir / "finished.json").exists():
+            episodes = [record["metrics"] for record in tracking.read_metrics(job.run_dir)]
+            record = {"run_key": job.key, "label": f"{job.row} {job.learner} seed {job.seed}", "episodes": episodes}
+            (folder / f"{job.key}.json").write_text(json.dumps(record, separators=(",", ":")) + "\n")
+            written += 1
+    return written
+
+
+def ends(curve: np.ndarray) -> tuple[float, float]:
+    """Mean over the first and over the last WINDOW of a run's episodes."""
+    width = max(1, int(round(len(curve) * WINDOW)))
+    return float(np.nanmean(curve[:width])), float(np.nanmean(curve[-width:]))
+
+
+def change(runs: list[dict], name: str) -> list[tuple[float, float]]:
+    return [ends(run[name]) for run in runs]
+
+
+def verdict_of(changes: list[float], want: str) -> str:
+    """`want` 'up' or 'down': holds if every seed moves that way, contradicted if every seed moves the other."""
+    if not changes:
+        return NO_RUNS
+    up = all(c > 0 for c in changes)
+    down = all(c < 0 for c in changes)
+    if (want == "up" and up) or (want == "down" and down):
+        return HOLDS
+    if (want == "up" and down) or (want == "down" and up):
+        return CONTRADICTED
+    return INCONCLUSIVE
+
+
+def contacts(run: dict) -> np.ndarray:
+    return run["cube_contact"] + run["self_contact"]
+
+
+def finding(spec: dict, curves: dict) -> dict:
+    """One finding's verdict and the numbers behind it (`kind`: the rule; see sweeps/ch4_fig_4_1.yaml)."""
+    runs = curves.get((spec.get("row"), spec.get("learner", "sac")), [])
+    kind = spec["kind"]
+    if kind in ("increases", "decreases"):
+        series = [contacts(r) if spec["metric"] == "contacts" else r[spec["metric"]] for r in runs]
+        pairs = [ends(s) for s in series]
+        verdict = verdict_of([b - a for a, b in pairs], "up" if kind == "increases" else "down")
+        numbers = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
+        return {"verdict": verdict, "evidence": f"{spec['metric']} first -> last {WINDOW:.0%} per seed: {numbers}"}
+    if kind == "not_reduced":  # the end stays within `tolerance` (relative) of the start, or above it
+        pairs = change(runs, spec["metric"])
+        kept = [b >= a * (1 - spec["tolerance"]) for a, b in pairs]
+        verdict = NO_RUNS if not pairs else HOLDS if all(kept) else CONTRADICTED if not any(kept) else INCONCLUSIVE
+        numbers = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
+        return {"verdict": verdict, "evidence": f"{spec['metric']} first -> last {WINDOW:.0%} per seed: {numbers}"}
+    if kind == "decreases_not_vanishing":  # down, but the end keeps more than `floor` of the start
+        pairs = [ends(contacts(r)) for r in runs]
+        down = verdict_of([b - a for a, b in pairs], "down")
+        kept = all(b > spec["floor"] * a for a, b in pairs)
+        verdict = down if down != HOLDS or kept else INCONCLUSIVE
+        numbers = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
+        return {"verdict": verdict, "evidence": f"contacts first -> last {WINDOW:.0%} per seed: {numbers}"}
+    if kind == "fast_high_entropy":  # SAC's end arm speed above the random warm-up's, and its entropy above -|A|
+        pairs = change(runs, "arm_speed")
+        entropy = [ends(r["entropy"])[1] for r in runs]
+        fast = [b > a for a, b in pairs]
+        wide = [h > -spec["action_dim"] for h in entropy]
+        both = [f and w for f, w in zip(fast, wide)]
+        verdict = NO_RUNS if not runs else HOLDS if all(both) else CONTRADICTED if not any(both) else INCONCLUSIVE
+        speeds = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
+        return {
+            "verdict": verdict,
+            "evidence": f"arm speed (|q'| / top speed) first -> last per seed: {speeds}; end entropy "
+            f"{', '.join(f'{h:.2f}' for h in entropy)} (target -{spec['action_dim']})",
+        }
+    if kind == "less_stable":  # TD3's spread over seeds of the end prediction error above SAC's, in most rows
+        rows, wins, lines = spec["rows"], 0, []
+        for row in rows:
+            spreads = {}
+            for learner in ("td3", "sac"):
+                ends_ = [ends(r["prediction_error"])[1] for r in curves.get((row, learner), [])]
+                spreads[learner] = float(np.std(ends_) / (abs(np.mean(ends_)) + 1e-12)) if len(ends_) > 1 else np.nan
+            wins += spreads["td3"] > spreads["sac"]
+            lines.append(f"{row}: td3 {spreads['td3']:.2f}, sac {spreads['sac']:.2f}")
+        measured = [
+            row for row in rows if len(curves.get((row, "td3"), [])) > 1 and len(curves.get((row, "sac"), [])) > 1
+        ]
+        verdict = (
+            NO_RUNS if not measured else HOLDS if wins > len(rows) / 2 else CONTRADICTED if wins == 0 else INCONCLUSIVE
+        )
+        return {
+            "verdict": verdict,
+            "evidence": "coefficient of variation over seeds of the end prediction error: " + "; ".join(lines),
+        }
+    raise ValueError(f"findings: unknown kind {kind!r}")
+
+
+def figure(sweep: dict, curves: dict, learner: str, path: Path) -> Path:
+    """Fig. 4.1 (b-e) for one learner: one panel per row, stacked contact probabilities against iterations."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = sweep["rows"]
+    fig, axes = plt.subplots(1, len(rows), figsize=(3.6 * len(rows), 3.0), sharey=True, squeeze=False)
+    for ax, row in zip(axes[0], rows):
+        runs = curves.get((row["label"], learner), [])
+        ax.set_title(f"({row.get('panel', '')}) {row['label']}", fontsize=9)
+        ax.set_xlabel("training iterations (control steps)")
+        if not runs:
+            ax.text(0.5, 0.5, "no finished runs", ha="center", transform=ax.transAxes)
+            continue
+        length = min(len(r["cube_contact"]) for r in runs)
+        cube = np.mean([r["cube_contact"][:length] for r in runs], axis=0)
+        arm = np.mean([r["self_contact"][:length] for r in runs], axis=0)
+        x = np.arange(1, length + 1) * sweep.get("episode_steps", 200)
+        ax.fill_between(x, 0, cube, color="tab:red", alpha=0.8, label="arm-cube")
+        ax.fill_between(x, cube, cube + arm, color="tab:blue", alpha=0.8, label="arm-arm")
+        ax.text(0.02, 0.95, f"{len(runs)} seeds", transform=ax.transAxes, va="top", fontsize=8)
+    axes[0][0].set_ylabel("P(contact) per iteration, stacked")
+    axes[0][-1].legend(loc="upper right", fontsize=8)
+    fig.suptitle(f"Fig. 4.1 (b-e), {learner}: {sweep.get('title', sweep['name'])}", fontsize=10)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
+    """fig_4_1_<learner>.png per learner and findings.md in the sweep's report folder; returns the files."""
+    records = read_records(sweep.get("records", []))
+    curves: dict[tuple[str, str], list[dict]] = {}
+    for job in jobs:
+        run = run_curves(job, records)
+        if run is not None:
+            curves.setdefault((job.row, job.learner), []).append(run)
+    out = Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
+    files = {
+        f"fig_4_1_{learner}": figure(sweep, curves, learner, out / f"fig_4_1_{learner}.png")
+        for learner in sweep["learners"]
+    }
+    lines = [f"# {sweep.get('title', sweep['name'])}: findings", ""]
+    lines += [
+        f"Runs finished: {sum(len(v) for v in curves.values())} of {len(jobs)}. Start / end: the first and last "
+        f"{WINDOW:.0%} of each run's episodes (the start holds the uniform-random warm-up).",
+        "",
+    ]
+    lines += ["| id | claim | verdict | evidence |", "|---|---|---|---|"]
+    for spec in sweep.get("findings", []):
+        result = finding(spec, curves)
+        lines.append(f"| {spec['id']} | {spec['claim']} | {result['verdict']} | {result['evidence']} |")
+    lines += [
+        "",
+        "| row | learner | seeds | cube contact start -> end | self contact start -> end | "
+        "prediction error start -> end |",
+        "|---|---|---|---|---|---|",
+    ]
+    for (row, learner), runs in curves.items():
+        cells = []
+        for name in ("cube_contact", "self_contact", "prediction_error"):
+            pairs = [ends(r[name]) for r in runs]
+            cells.append(f"{np.mean([a for a, _ in pairs]):.4f} -> {np.mean([b for _, b in pairs]):.4f}")
+        lines.append(f"| {row} | {learner} | {len(runs)} | " + " | ".join(cells) + " |")
+    files["findings"] = out / "findings.md"
+    files["findings"].write_text("\n".join(lines) + "\n")
+    for name, path in files.items():
+        print(f"{name}: {path}")
+    return files
