@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import os
+import re
 import sys
 import textwrap
 from pathlib import Path
@@ -106,17 +107,18 @@ def first_comment(path: Path) -> str:
         if "@package" not in line:
             words.append(line.lstrip("# ").strip())
     text = " ".join(words)
-    sentence = text.split(". ")[0].rstrip(".")
+    # a sentence ends at a full stop before a capital letter: not in "Fig. 4.1", "et al. 2018" or "e.g. x"
+    sentence = re.split(r"\.\s+(?=[A-Z])", text)[0].rstrip(".")
     return sentence if len(sentence) <= 100 else sentence[:97] + "..."
 
 
 def group_kind(group: str) -> str | None:
     """The registry kind a config group's choices build (None for budget, preset, launcher, experiment)."""
-    from platform.families import encoders  # torch and the encoders' trainers: only `list` needs this table
+    from platform.families import curiosity, encoders  # the families' modules: only `list` needs this table
 
     from components.registry import KINDS  # the registry imports no component until one is asked for
 
-    kind = encoders.GROUPS.get(group, group)
+    kind = {**curiosity.GROUPS, **encoders.GROUPS}.get(group, group)
     return kind if kind in KINDS else None
 
 

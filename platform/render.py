@@ -136,8 +136,13 @@ def film(
         numpy_state = np.random.get_state()
         try:
             env = build_env(cfg, seed=seed)
-            agent = build_agent(cfg, env.obs_dim, env.goal_dim, env.action_dim)
-            agent.load_state_dict(agent_state, generators=False)  # greedy: draws nothing
+            if "learner" in cfg:  # a Chapter 4 run (platform/families/curiosity.py)
+                from platform.families.curiosity_train import GreedyActor  # its learners' TorchRL modules
+
+                agent = GreedyActor.of(cfg, env, agent_state)
+            else:
+                agent = build_agent(cfg, env.obs_dim, env.goal_dim, env.action_dim)
+                agent.load_state_dict(agent_state, generators=False)  # greedy: draws nothing
             filmed = _episode(env, agent, size, max_steps)
             env.close()
         finally:
@@ -154,6 +159,7 @@ def _episode(env, agent, size, max_steps) -> Film:
     success = td["success"].squeeze(-1).clone()
     toggles = torch.zeros(env.num_envs)
     returns = torch.zeros(env.num_envs)
+    contacts = torch.zeros(env.num_envs, 2, dtype=torch.long) if "cube_contact" in td.keys() else None
     frames, poses = [], []
 
     def shoot(step: int) -> None:
@@ -165,6 +171,10 @@ def _episode(env, agent, size, max_steps) -> Film:
                     f"toggles {int(toggles[index])}   success {'yes' if success[index] else 'not yet'}",
                 ]
                 goal_row = goal[index].numpy() > 0.5
+            elif contacts is not None:  # the Chapter 4 world: its links are coloured by contact
+                cube, other_arm = contacts[index].tolist()
+                lines = [f"step {step}/{env.episode_steps}", f"contact steps: cube {cube}  arm {other_arm}"]
+                goal_row = None
             else:
                 lines, goal_row = [f"step {step}/{env.episode_steps}", f"return {returns[index]:.1f}"], None
             pictures.append(annotate(_world_picture(env, index, size), lines, goal_row))
@@ -186,6 +196,8 @@ def _episode(env, agent, size, max_steps) -> Film:
             success |= nxt["success"].squeeze(-1)
             toggles += nxt["toggles"].squeeze(-1)
             returns += nxt["reward"].squeeze(-1)
+            if contacts is not None:
+                contacts += torch.cat([nxt["cube_contact"], nxt["self_contact"]], dim=-1)
             observation = nxt["observation"]
             if step % every == 0 or step == steps:
                 shoot(step)

@@ -88,6 +88,12 @@ CASES = [
     pytest.param(["encoders", "encoders_arch=D"], "encoders_arch: no 'D' in conf/encoders_arch/", False, marks=SLOW),
     pytest.param(["encoders", "d_z=abc"], "d_z: expected a list of ints >= 1", False, marks=SLOW),
     pytest.param(["encoders", "repetitions=0"], "repetitions: expected an int >= 1", False, marks=SLOW),
+    pytest.param(["curiosity", "learner=ddpg"], "learner: no 'ddpg' in conf/learner/", False, marks=SLOW),
+    pytest.param(["curiosity", "episodes=0"], "episodes: expected an int >= 1, got 0", False, marks=SLOW),
+    pytest.param(["curiosity", "intrinsic.mode=surprise"], "intrinsic.mode: 'surprise' is not one of", False, marks=SLOW),
+    pytest.param(["curiosity", "learner.gamma=1.5"], "learner.gamma: a discount in [0, 1], got 1.5", False, marks=SLOW),
+    pytest.param(["curiosity", "env=arm_buttons"], "env: the curiosity family runs in two_arms_cubes", False, marks=SLOW),
+    pytest.param(["curiosity", "resume=maybe"], "resume: expected one of auto, false", False, marks=SLOW),
     pytest.param(["render", "run={cwd}"], "run: {cwd} is not a run directory (no config.yaml)", False, marks=SLOW),
     pytest.param(["render"], "run: name a run directory", False, marks=SLOW),
     pytest.param(["render", "run=x", "episodes=zero"], "episodes: expected a positive int", False, marks=SLOW),
@@ -141,7 +147,7 @@ def test_bad_input_is_one_line_exit_2_and_leaves_nothing(
 
 
 def test_the_bad_inputs_cover_every_command():
-    commands = {"run", "sweep", "plan", "status", "report", "render", "list", "encoders", "help"}
+    commands = {"run", "sweep", "plan", "status", "report", "render", "list", "encoders", "curiosity", "help"}
 
     def command(args: list[str]) -> str:
         first = next((a for a in args if "=" not in a and not a.startswith("-")), None)

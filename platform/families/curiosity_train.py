@@ -95,3 +95,20 @@ def run_episode(env, curious: Curious, buffer, iteration: int) -> tuple[dict[str
     steps_updated = max(1, min(env.episode_steps, iteration - config.random_steps) * config.updates_per_step)
     statistics |= {name: total / steps_updated for name, total in updates.items()}
     return statistics, iteration
+
+
+@dataclasses.dataclass
+class GreedyActor:
+    """A trained run's learner as `platform.render` films it: its noiseless actions, one per control step."""
+
+    learner: OnlineLearner
+    n_actions: int = 1
+
+    @classmethod
+    def of(cls, cfg: DictConfig, env, state: dict) -> GreedyActor:
+        learner = build("learner", "learner", cfg.learner, observation_dim=env.obs_dim, action_dim=env.action_dim)
+        learner.load_state_dict(state["learner"])
+        return cls(learner)
+
+    def act(self, observation: torch.Tensor, goal: torch.Tensor, explore: bool) -> dict[str, torch.Tensor]:
+        return {"action": self.learner.act(observation, explore)[:, None]}

@@ -1,0 +1,150 @@
+"""Chapter 4's curiosity family: the learners' maths on hand-computed targets, a run killed with SIGKILL resuming to
+the uninterrupted run's numbers, and the Fig. 4.1 smoke sweep through the CLI (status, report, render)."""
+
+import json
+import signal
+import subprocess
+import time
+
+import pytest
+import torch
+from mlflow import MlflowClient
+from tensordict import TensorDict
+
+from components.agents.online import OnlineConfig, make_sac, make_td3
+from conftest import ROOT, child_runs, platform_command
+
+pytestmark = pytest.mark.usefixtures("one_thread")
+OBSERVATION_DIM, ACTION_DIM, BATCH = 5, 2, 16
+TINY_RUN = [
+    "env.num_envs=2",
+    "env.episode_steps=40",
+    "learner.random_steps=20",
+    "learner.batch_size=32",
+    "learner.hidden=[16,16]",
+    "intrinsic.hidden=[16]",
+]
+
+
+def transitions(terminated_every: int = 3) -> TensorDict:
+    generator = torch.Generator().manual_seed(0)
+    terminated = (torch.arange(BATCH) % terminated_every == 0)[:, None]
+    return TensorDict(
+        {
+            "observation": torch.randn(BATCH, OBSERVATION_DIM, generator=generator),
+            "action": torch.rand(BATCH, ACTION_DIM, generator=generator) * 2 - 1,
+            "next": {
+                "observation": torch.randn(BATCH, OBSERVATION_DIM, generator=generator),
+                "reward": torch.randn(BATCH, 1, generator=generator),
+                "terminated": terminated,
+                "done": terminated.clone(),
+            },
+        },
+        batch_size=[BATCH],
+    )
+
+
+def q_values(loss, params, observation, action) -> torch.Tensor:
+    """Each twin critic's Q(s, a) [2, B] under `params` (the online or the target ones)."""
+    values = []
+    for index in range(2):
+        with params[index].to_module(loss.qvalue_network):
+            td = TensorDict(observation=observation, action=action, batch_size=observation.shape[:1])
+            values.append(loss.qvalue_network(td)["state_action_value"].squeeze(-1))
+    return torch.stack(values)
+
+
+def test_td3_critic_regresses_on_the_clipped_double_q_target():
+    """y = r + gamma (1 - terminated) min_i Q'_i(s', pi'(s')) (no smoothing noise here), and the critic loss is
+    the twin critics' mean squared errors, summed."""
+    torch.manual_seed(0)
+    config = OnlineConfig(hidden=(8,), gamma=0.9, smoothing_std=0.0, policy_delay=2)
+    learner = make_td3(config, OBSERVATION_DIM, ACTION_DIM)
+    batch = transitions()
+    loss = learner.loss
+    with loss.target_actor_network_params.to_module(loss.actor_network):
+        next_action = loss.actor_network(TensorDict(observation=batch["next", "observation"], batch_size=[BATCH]))
+    next_q = q_values(loss, loss.target_qvalue_network_params, batch["next", "observation"], next_action["action"])
+    not_terminated = (~batch["next", "terminated"]).float().squeeze(-1)
+    target = batch["next", "reward"].squeeze(-1) + 0.9 * not_terminated * next_q.min(0).values
+    q = q_values(loss, loss.qvalue_network_params, batch["observation"], batch["action"])
+    expected = (q - target).pow(2).mean(-1).sum()
+    assert learner.update(batch)["loss_critic"] == pytest.approx(expected.item(), rel=1e-5)
+    # the actor and the targets move on every second update only (policy delay 2)
+    actor_before = [p.clone() for p in learner.actor.parameters()]
+    assert all(torch.equal(a, b) for a, b in zip(actor_before, learner.actor.parameters()))
+    assert "loss_actor" in learner.update(batch)
+    assert not all(torch.equal(a, b) for a, b in zip(actor_before, learner.actor.parameters()))
+
+
+def test_td3_explores_with_gaussian_noise_and_acts_greedily_without():
+    torch.manual_seed(0)
+    learner = make_td3(OnlineConfig(hidden=(8,), exploration_std=0.1), OBSERVATION_DIM, ACTION_DIM)
+    observation = torch.zeros(4000, OBSERVATION_DIM)
+    greedy = learner.act(observation, explore=False)
+    assert torch.equal(greedy, learner.act(observation, explore=False))
+    noise = learner.act(observation, explore=True) - greedy
+    assert noise.std().item() == pytest.approx(0.1, rel=0.05) and noise.mean().abs() < 0.01
+
+
+def test_sac_tunes_its_temperature_towards_minus_the_action_dimension():
+    """alpha's loss is -log(alpha) (log pi + target entropy): with the policy's entropy above -dim(A), alpha falls."""
+    torch.manual_seed(0)
+    learner = make_sac(OnlineConfig(hidden=(8,)), OBSERVATION_DIM, ACTION_DIM)
+    assert learner.loss.target_entropy.item() == -ACTION_DIM
+    metrics = learner.update(transitions())
+    assert metrics["entropy"] > -ACTION_DIM and metrics["alpha"] == pytest.approx(1.0)  # alpha before the step
+    assert learner.loss.log_alpha.exp().item() < 1.0
+    sampled = torch.stack([learner.act(torch.zeros(1, OBSERVATION_DIM), explore=True) for _ in range(50)])
+    assert sampled.abs().max() <= 1.0 and sampled.std() > 0.1  # tanh-squashed samples of a wide policy
+
+
+def metrics_of(run_dir) -> list[dict]:
+    return [record["metrics"] for record in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())]
+
+
+@pytest.mark.e2e
+@pytest.mark.parametrize("learner", ["sac", "td3"])
+def test_a_run_killed_after_a_checkpoint_resumes_to_the_uninterrupted_numbers(learner, tmp_path):
+    args = ["curiosity", f"learner={learner}", "episodes=6", "checkpoint_every=1", *TINY_RUN]
+    whole = subprocess.run(platform_command(*args, store=tmp_path / "whole"), cwd=ROOT, capture_output=True, text=True)
+    assert whole.returncode == 0, whole.stderr[-2000:]
+    (whole_dir,) = [p.parent for p in (tmp_path / "whole" / "runs").rglob("finished.json")]
+
+    killed = subprocess.Popen(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, stdout=subprocess.DEVNULL)
+    run_dir = tmp_path / "cut" / "runs" / "curiosity" / whole_dir.name  # the same run key
+    deadline = time.monotonic() + 300
+    while not (run_dir / "checkpoint.pt").exists() and time.monotonic() < deadline:
+        time.sleep(0.02)
+    killed.send_signal(signal.SIGKILL)
+    killed.wait()
+    assert not (run_dir / "finished.json").exists(), "the run finished before it was killed"
+    resumed = subprocess.run(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, capture_output=True, text=True)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    assert "resumed from" in resumed.stdout
+    assert metrics_of(run_dir) == metrics_of(whole_dir)
+
+
+@pytest.mark.e2e
+def test_fig_4_1_smoke_sweep_status_report_and_render(tmp_path):
+    def platform(*args: str) -> subprocess.CompletedProcess:
+        out = subprocess.run(platform_command(*args, store=tmp_path), cwd=ROOT, capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr[-3000:]
+        return out
+
+    assert "8 of 8 runs left" in platform("status", "sweep=ch4_fig_4_1_smoke").stdout
+    platform("sweep=ch4_fig_4_1_smoke")
+    assert "0 of 8 runs left" in platform("status", "sweep=ch4_fig_4_1_smoke").stdout
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    runs = child_runs(client, "ch4_fig_4_1_smoke")
+    assert len(runs) == 8 and {r.info.status for r in runs} == {"FINISHED"}
+    assert {r.data.tags["learner"] for r in runs} == {"sac", "td3"}
+    history = client.get_metric_history(runs[0].info.run_id, "cube_contact")
+    assert [m.step for m in history] == [0, 1, 2]  # one point per episode
+    report = tmp_path / "runs" / "ch4_fig_4_1_smoke" / "report"
+    findings = (report / "findings.md").read_text()
+    assert "Runs finished: 8 of 8" in findings and "| F1 |" in findings and "| F6 |" in findings
+    assert (report / "fig_4_1_sac.png").stat().st_size > 10_000 and (report / "fig_4_1_td3.png").exists()
+    run_dir = next(p.parent for p in (tmp_path / "runs" / "ch4_fig_4_1_smoke").rglob("final_agent.pt"))
+    video = platform("render", f"run={run_dir}", "episodes=2").stdout
+    assert "video:" in video and (run_dir / "evaluation_final.mp4").stat().st_size > 1000
