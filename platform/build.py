@@ -236,10 +236,21 @@ def file_in_the_way(folder: Path) -> Path | None:
 
 
 @functools.lru_cache(maxsize=64)
+# what the training loop reads of a world besides TorchRL's EnvBase (platform/train.py, Env)
+LOOP_ENV_ATTRIBUTES = ("num_envs", "episode_steps", "obs_dim", "goal_dim", "action_dim")
+
+
 def _check_env(env_yaml: str, seed: int) -> None:
     """Build one world of the env config and close it: a task name or an option only the simulator can check
     (`env.task=cheetah-rnu`) fails here, before any run directory exists. Cached: a sweep's cells share worlds."""
-    build("env", "env", {**yaml.safe_load(env_yaml), "num_envs": 1}, seed=seed).close()
+    env = build("env", "env", {**yaml.safe_load(env_yaml), "num_envs": 1}, seed=seed)
+    env.close()
+    missing = [name for name in LOOP_ENV_ATTRIBUTES if not hasattr(env, name)]
+    if missing:  # a world of another family (the binocular eyes): its sizes are not those of a goal-and-action loop
+        raise ConfigError(
+            f"env: {yaml.safe_load(env_yaml)['name']} is not a world of this training loop (no {', '.join(missing)}); "
+            "it belongs to another experiment family"
+        )
 
 
 def validate(cfg: DictConfig) -> None:

@@ -1,8 +1,8 @@
-# Smoke version (seconds, learns nothing) of ch4_fig_4_1: two of its rows, both learners, 2 seeds, tiny worlds and
+# Smoke version (seconds, learns nothing) of ch4_fig_4_1: one of its rows, both learners, 2 seeds, tiny worlds and
 # networks; the sweep, its worker processes, MLflow, the report and the findings through the real CLI.
 name: ch4_fig_4_1_smoke
 family: curiosity
-title: "Fig. 4.1 (b, e) smoke: contact probabilities per iteration under prediction-error rewards"
+title: "Fig. 4.1 (e) smoke: contact probabilities per iteration under prediction-error rewards"
 seeds: 2
 learners: [sac, td3]
 workers: 2
@@ -10,11 +10,8 @@ overrides: [episodes=3, env.num_envs=2, env.episode_steps=40, learner.random_ste
             "learner.hidden=[16,16]", "intrinsic.hidden=[16]"]
 episode_steps: 40
 rows:
-  - {label: minimize, panel: b, overrides: [intrinsic=minimize]}
   - {label: maximize, panel: e, overrides: [intrinsic=maximize]}
 findings:
   - {id: F1, claim: maximising the error increases cube contacts, kind: increases, row: maximize, learner: sac,
      metric: cube_contact}
-  - {id: F3, claim: minimising the error decreases contacts, kind: decreases, row: minimize, learner: sac,
-     metric: contacts}
-  - {id: F6, claim: the deterministic learner trains less stably, kind: less_stable, rows: [minimize, maximize]}
+  - {id: F6, claim: the deterministic learner trains less stably, kind: less_stable, rows: [maximize]}

@@ -90,9 +90,13 @@ CASES = [
     pytest.param(["encoders", "repetitions=0"], "repetitions: expected an int >= 1", False, marks=SLOW),
     pytest.param(["curiosity", "learner=ddpg"], "learner: no 'ddpg' in conf/learner/", False, marks=SLOW),
     pytest.param(["curiosity", "episodes=0"], "episodes: expected an int >= 1, got 0", False, marks=SLOW),
-    pytest.param(["curiosity", "intrinsic.mode=surprise"], "intrinsic.mode: 'surprise' is not one of", False, marks=SLOW),
+    pytest.param(
+        ["curiosity", "intrinsic.mode=surprise"], "intrinsic.mode: 'surprise' is not one of", False, marks=SLOW
+    ),
     pytest.param(["curiosity", "learner.gamma=1.5"], "learner.gamma: a discount in [0, 1], got 1.5", False, marks=SLOW),
-    pytest.param(["curiosity", "env=arm_buttons"], "env: the curiosity family runs in two_arms_cubes", False, marks=SLOW),
+    pytest.param(
+        ["curiosity", "env=arm_buttons"], "env: the curiosity family runs in two_arms_cubes", False, marks=SLOW
+    ),
     pytest.param(["curiosity", "resume=maybe"], "resume: expected one of auto, false", False, marks=SLOW),
     pytest.param(["render", "run={cwd}"], "run: {cwd} is not a run directory (no config.yaml)", False, marks=SLOW),
     pytest.param(["render"], "run: name a run directory", False, marks=SLOW),

@@ -132,18 +132,18 @@ def test_fig_4_1_smoke_sweep_status_report_and_render(tmp_path):
         assert out.returncode == 0, out.stderr[-3000:]
         return out
 
-    assert "8 of 8 runs left" in platform("status", "sweep=ch4_fig_4_1_smoke").stdout
+    assert "4 of 4 runs left" in platform("status", "sweep=ch4_fig_4_1_smoke").stdout
     platform("sweep=ch4_fig_4_1_smoke")
-    assert "0 of 8 runs left" in platform("status", "sweep=ch4_fig_4_1_smoke").stdout
+    assert "0 of 4 runs left" in platform("status", "sweep=ch4_fig_4_1_smoke").stdout
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
     runs = child_runs(client, "ch4_fig_4_1_smoke")
-    assert len(runs) == 8 and {r.info.status for r in runs} == {"FINISHED"}
+    assert len(runs) == 4 and {r.info.status for r in runs} == {"FINISHED"}
     assert {r.data.tags["learner"] for r in runs} == {"sac", "td3"}
     history = client.get_metric_history(runs[0].info.run_id, "cube_contact")
     assert [m.step for m in history] == [0, 1, 2]  # one point per episode
     report = tmp_path / "runs" / "ch4_fig_4_1_smoke" / "report"
     findings = (report / "findings.md").read_text()
-    assert "Runs finished: 8 of 8" in findings and "| F1 |" in findings and "| F6 |" in findings
+    assert "Runs finished: 4 of 4" in findings and "| F1 |" in findings and "| F6 |" in findings
     assert (report / "fig_4_1_sac.png").stat().st_size > 10_000 and (report / "fig_4_1_td3.png").exists()
     run_dir = next(p.parent for p in (tmp_path / "runs" / "ch4_fig_4_1_smoke").rglob("final_agent.pt"))
     video = platform("render", f"run={run_dir}", "episodes=2").stdout

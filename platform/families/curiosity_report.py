@@ -114,7 +114,7 @@ def finding(spec: dict, curves: dict) -> dict:
         pairs = [ends(contacts(r)) for r in runs]
         down = verdict_of([b - a for a, b in pairs], "down")
         kept = all(b > spec["floor"] * a for a, b in pairs)
-        verdict = down if down != HOLDS or kept else INCONCLUSIVE
+        verdict = CONTRADICTED if down == HOLDS and not kept else down  # down, but to nothing: removed
         numbers = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
         return {"verdict": verdict, "evidence": f"contacts first -> last {WINDOW:.0%} per seed: {numbers}"}
     if kind == "fast_high_entropy":  # SAC's end arm speed above the random warm-up's, and its entropy above -|A|
@@ -154,10 +154,10 @@ def finding(spec: dict, curves: dict) -> dict:
 
 def figure(sweep: dict, curves: dict, learner: str, path: Path) -> Path:
     """Fig. 4.1 (b-e) for one learner: one panel per row, stacked contact probabilities against iterations."""
-    import matplotlib
+    import matplotlib  # matplotlib only when a figure is drawn
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # after the headless backend is chosen
 
     rows = sweep["rows"]
     fig, axes = plt.subplots(1, len(rows), figsize=(3.6 * len(rows), 3.0), sharey=True, squeeze=False)
