@@ -1,0 +1,1 @@
+"""The Chapter 5 binocular world."""
