@@ -173,6 +173,19 @@ def test_the_same_seed_gives_the_same_run_and_another_seed_another():
     assert not torch.equal(errors, other_errors) and not torch.equal(images, other_images)
 
 
+def test_a_restored_generator_draws_the_same_next_episode():
+    world = BinocularEnv(num_envs=3, seed=2, spec=SMALL)
+    world.reset()
+    state = world.rng_state()
+    first = world.reset()
+    world.set_rng_state(state)
+    with pytest.raises(RuntimeError, match="episode is over"):  # a restored generator starts a new episode
+        act(world, STILL)
+    again = world.reset()
+    assert torch.equal(first["images"], again["images"]) and torch.equal(first["joints"], again["joints"])
+    world.close()
+
+
 # --- rendering ---
 
 

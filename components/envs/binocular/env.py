@@ -101,6 +101,14 @@ class BinocularEnv(EnvBase):
         self.generator = torch.Generator().manual_seed(0 if seed is None else seed)
         self.steps.fill_(self.spec.episode_steps)  # a new seed starts new episodes: reset before stepping
 
+    def rng_state(self) -> torch.Tensor:
+        """For checkpoints: a run resumes at an episode's start, so the generator is the env's whole memory."""
+        return self.generator.get_state()
+
+    def set_rng_state(self, state: torch.Tensor) -> None:
+        self.generator.set_state(state)
+        self.steps.fill_(self.spec.episode_steps)
+
     def _uniform(self, bounds: tuple[float, float]) -> torch.Tensor:
         low, high = bounds
         draw = torch.rand(self.num_envs, generator=self.generator, dtype=torch.float64)
