@@ -12,6 +12,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import check_env_specs
 
 from components.envs.binocular import BinocularEnv, BinocularSpec
+from components.envs.binocular.env import ACTION_COUNTS
 from components.envs.binocular.homography import HomographyRenderer
 from components.envs.binocular.mujoco_eyes import MujocoRenderer
 from components.envs.binocular.world import CYCLOVERGENCE_ACTIONS, PAN_TILT_VERGENCE_ACTIONS
@@ -153,9 +154,8 @@ def test_a_partial_reset_redraws_only_the_worlds_it_names():
 
 def rollout(seed: int) -> tuple[torch.Tensor, torch.Tensor]:
     world = BinocularEnv(num_envs=3, seed=seed, spec=SMALL)
-    actions = torch.stack(
-        [torch.randint(9, (3, 4), generator=torch.Generator().manual_seed(step)) % 5 for step in range(10)]
-    )
+    g = torch.Generator().manual_seed(0)  # the same actions for every seed
+    actions = torch.stack([torch.randint(count, (10, 3), generator=g) for count in ACTION_COUNTS], dim=-1)
     images, errors = [world.reset()["images"]], []
     for action in actions:
         out = world.step(TensorDict(action=action, batch_size=[3]))["next"]

@@ -121,17 +121,15 @@ class BinocularEnv(EnvBase):
         if tensordict is not None and "_reset" in tensordict.keys():
             mask = tensordict["_reset"].reshape(self.num_envs).to(self.device)
         spec = self.spec
-        # every world draws, masked or not, so that a world's draws do not depend on the others' resets
+        # every world draws, reset or not: what a world draws does not depend on which others reset
         distance = self._uniform(spec.screen_distance)
         speed = self._uniform(spec.screen_speed) * spec.degrees_per_pixel
         direction = torch.deg2rad(self._uniform((0.0, 360.0)))
         fixated = self._uniform(spec.fixation_distance)
         cyclovergence = self._uniform(spec.cyclovergence_reset)
         texture = torch.randint(self.bank.shape[0], (self.num_envs,), generator=self.generator).to(self.device)
-        joints = torch.stack(
-            (torch.zeros_like(distance), torch.zeros_like(distance), fixation_vergence(fixated, spec.baseline)), 1
-        )
-        joints = torch.cat((joints, cyclovergence[:, None]), 1)
+        still = torch.zeros_like(distance)
+        joints = torch.stack((still, still, fixation_vergence(fixated, spec.baseline), cyclovergence), 1)
         where = mask[:, None]
         self.joints = torch.where(where, joints, self.joints)
         self.speeds = torch.where(where, 0.0, self.speeds)
