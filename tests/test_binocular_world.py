@@ -218,6 +218,10 @@ def test_the_homography_renderer_matches_mujocos_cameras_pixel_by_pixel(env):
     shifted = joints + torch.tensor([PX, 0.0, 0.0, 0.0], dtype=torch.float64)  # pan off by one fine pixel
     off = HomographyRenderer(SMALL, env.bank).render(shifted, distance, angles, texture)
     assert float((off[:, :, 0] - reference[:, :, 0]).abs().mean()) > 4 * tolerance[0][0]
+    # the coarse scale's box filter is what brings it near OpenGL's mipmaps: without it, aliasing
+    unfiltered = HomographyRenderer(SMALL, env.bank, prefilter=False).render(*poses)
+    coarse = [float((images[:, :, 1] - reference[:, :, 1]).abs().mean()) for images in (fast, unfiltered)]
+    assert coarse[0] < coarse[1] / 2, coarse
     reference_renderer.close()
 
 
