@@ -23,7 +23,9 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # before torch imports the stdlib `platform`: this package keeps its API
 import platform  # noqa: E402
 
+import mujoco  # noqa: E402
 import torch  # noqa: E402
+from OpenGL import GL  # noqa: E402  (PyOpenGL, a MuJoCo dependency: which OpenGL renders)
 
 from components.envs.binocular import BinocularEnv, BinocularSpec  # noqa: E402
 from components.envs.binocular.homography import HomographyRenderer  # noqa: E402
@@ -42,6 +44,15 @@ def poses(n: int, seed: int = 0):
 
     joints = torch.stack((uniform(-8, 8, n), uniform(-8, 8, n), uniform(0, 12, n), uniform(-10, 10, n)), 1)
     return joints, uniform(0.5, 5.0, n), uniform(-8, 8, n, 2), torch.randint(28, (n,), generator=g)
+
+
+def gl_renderer() -> str:
+    """The OpenGL implementation MuJoCo renders with (a GPU's driver, or Mesa's llvmpipe on the CPU)."""
+    context = mujoco.GLContext(8, 8)
+    context.make_current()
+    name = f"{GL.glGetString(GL.GL_VENDOR).decode()} {GL.glGetString(GL.GL_RENDERER).decode()}"
+    context.free()
+    return name
 
 
 def frames_per_s(renderer, renders: int) -> float:
@@ -82,6 +93,7 @@ def main() -> None:
         "load_average_before": os.getloadavg(),
         "when": time.strftime("%Y-%m-%dT%H:%M:%S"),
         "mujoco_gl": os.environ["MUJOCO_GL"],
+        "gl_renderer": gl_renderer(),
         "frames_per_render": f"{WORLDS} worlds x 2 eyes x 2 scales = {WORLDS * FRAMES_PER_WORLD}, 32 x 32 RGB",
         "frames_per_s": {},
     }
