@@ -146,5 +146,6 @@ def test_fig_4_1_smoke_sweep_status_report_and_render(tmp_path):
     assert "Runs finished: 4 of 4" in findings and "| F1 |" in findings and "| F6 |" in findings
     assert (report / "fig_4_1_sac.png").stat().st_size > 10_000 and (report / "fig_4_1_td3.png").exists()
     run_dir = next(p.parent for p in (tmp_path / "runs" / "ch4_fig_4_1_smoke").rglob("final_agent.pt"))
-    video = platform("render", f"run={run_dir}", "episodes=2").stdout
+    render = platform_command("render", f"run={run_dir}", "episodes=2")  # a run directory, no store
+    video = subprocess.run(render, cwd=ROOT, capture_output=True, text=True, check=True).stdout
     assert "video:" in video and (run_dir / "evaluation_final.mp4").stat().st_size > 1000
