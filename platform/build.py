@@ -235,11 +235,11 @@ def file_in_the_way(folder: Path) -> Path | None:
     return None if existing.is_dir() else existing
 
 
-@functools.lru_cache(maxsize=64)
 # what the training loop reads of a world besides TorchRL's EnvBase (platform/train.py, Env)
 LOOP_ENV_ATTRIBUTES = ("num_envs", "episode_steps", "obs_dim", "goal_dim", "action_dim")
 
 
+@functools.lru_cache(maxsize=64)
 def _check_env(env_yaml: str, seed: int) -> None:
     """Build one world of the env config and close it: a task name or an option only the simulator can check
     (`env.task=cheetah-rnu`) fails here, before any run directory exists. Cached: a sweep's cells share worlds."""

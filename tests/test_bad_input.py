@@ -101,6 +101,7 @@ CASES = [
     pytest.param(["render", "run={cwd}"], "run: {cwd} is not a run directory (no config.yaml)", False, marks=SLOW),
     pytest.param(["render"], "run: name a run directory", False, marks=SLOW),
     pytest.param(["render", "run=x", "episodes=zero"], "episodes: expected a positive int", False, marks=SLOW),
+    pytest.param(["env=binocular"], "env: binocular is not a world of this training loop", True, marks=SLOW),
     pytest.param(["env=dmc", "env.task=cheetah-rnu"], "env: unknown dm_control task 'cheetah-rnu'", True, marks=SLOW),
     pytest.param(["exploration.p_explore=1.5"], "exploration.p_explore: a probability must be in", True, marks=SLOW),
     pytest.param(
