@@ -5,7 +5,9 @@ import json
 import signal
 import subprocess
 import time
+from platform.families.curiosity_report import ends, finding
 
+import numpy as np
 import pytest
 import torch
 from mlflow import MlflowClient
@@ -149,3 +151,27 @@ def test_fig_4_1_smoke_sweep_status_report_and_render(tmp_path):
     render = platform_command("render", f"run={run_dir}", "episodes=2")  # a run directory, no store
     video = subprocess.run(render, cwd=ROOT, capture_output=True, text=True, check=True).stdout
     assert "video:" in video and (run_dir / "evaluation_final.mp4").stat().st_size > 1000
+
+
+def curves_of(cube: list[float], arm: list[float], random_episodes: int = 1) -> dict:
+    cube, arm = np.array(cube), np.array(arm)
+    return {"cube_contact": cube, "self_contact": arm, "contacts": cube + arm, "random_episodes": random_episodes}
+
+
+def test_findings_compare_the_random_policy_with_the_last_fifth_of_each_seed():
+    # 10 episodes: the start is the first (random actions), the end the mean of the last 2
+    rising = curves_of([0.1] + [0.2] * 7 + [0.3, 0.5], [0.0] * 10)
+    falling = curves_of([0.4] + [0.2] * 7 + [0.1, 0.1], [0.0] * 10)
+    gone = curves_of([0.4] + [0.2] * 7 + [0.0, 0.0], [0.0] * 10)
+    assert ends(rising, "cube_contact") == pytest.approx((0.1, 0.4))
+    increases = {"kind": "increases", "row": "r", "learner": "sac", "metric": "cube_contact"}
+    assert finding(increases, {("r", "sac"): [rising, rising]})["verdict"] == "holds"
+    assert finding(increases, {("r", "sac"): [rising, falling]})["verdict"] == "inconclusive"
+    assert finding(increases, {("r", "sac"): [falling, falling]})["verdict"] == "contradicted"
+    assert finding(increases, {})["verdict"] == "no runs"
+    keeps = {"kind": "decreases_not_vanishing", "row": "r", "learner": "sac", "floor": 0.1}
+    assert finding(keeps, {("r", "sac"): [falling]})["verdict"] == "holds"  # 0.4 -> 0.1: down, a quarter kept
+    assert finding(keeps, {("r", "sac"): [gone]})["verdict"] == "contradicted"  # down to nothing: removed
+    kept = {"kind": "not_reduced", "row": "r", "learner": "sac", "metric": "cube_contact", "tolerance": 0.2}
+    assert finding(kept, {("r", "sac"): [curves_of([0.5] + [0.4] * 9, [0.0] * 10)]})["verdict"] == "holds"
+    assert finding(kept, {("r", "sac"): [falling]})["verdict"] == "contradicted"

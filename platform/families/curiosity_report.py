@@ -29,7 +29,7 @@ CURVES = (
     "entropy",
     "alpha",
 )
-# the share of a run's episodes that make its start and its end (the first also holds the random warm-up)
+# the share of a run's episodes that make its end; its start is its episodes of uniform-random actions
 WINDOW = 0.2
 
 
@@ -43,7 +43,11 @@ def run_curves(job, records: dict[str, dict]) -> dict[str, np.ndarray] | None:
         episodes = records[job.key]["episodes"]
     else:
         return None
-    return {name: np.array([e.get(name, np.nan) for e in episodes]) for name in CURVES}
+    curves = {name: np.array([e.get(name, np.nan) for e in episodes]) for name in CURVES}
+    curves["contacts"] = curves["cube_contact"] + curves["self_contact"]
+    # the episodes wholly inside the uniform-random warm-up (at least the first): the policy before learning
+    curves["random_episodes"] = max(1, job.cfg.learner.random_steps // job.cfg.env.episode_steps)
+    return curves
 
 
 def read_records(folders: list[str]) -> dict[str, dict]:
@@ -67,14 +71,16 @@ def write_records(jobs: list, folder: Path) -> int:
     return written
 
 
-def ends(curve: np.ndarray) -> tuple[float, float]:
-    """Mean over the first and over the last WINDOW of a run's episodes."""
+def ends(run: dict, name: str) -> tuple[float, float]:
+    """A run's metric `name` at its start (mean over its random-action episodes) and its end (mean over its last
+    WINDOW of episodes)."""
+    curve = run[name]
     width = max(1, int(round(len(curve) * WINDOW)))
-    return float(np.nanmean(curve[:width])), float(np.nanmean(curve[-width:]))
+    return float(np.nanmean(curve[: run["random_episodes"]])), float(np.nanmean(curve[-width:]))
 
 
 def change(runs: list[dict], name: str) -> list[tuple[float, float]]:
-    return [ends(run[name]) for run in runs]
+    return [ends(run, name) for run in runs]
 
 
 def verdict_of(changes: list[float], want: str) -> str:
@@ -90,36 +96,31 @@ def verdict_of(changes: list[float], want: str) -> str:
     return INCONCLUSIVE
 
 
-def contacts(run: dict) -> np.ndarray:
-    return run["cube_contact"] + run["self_contact"]
-
-
 def finding(spec: dict, curves: dict) -> dict:
     """One finding's verdict and the numbers behind it (`kind`: the rule; see sweeps/ch4_fig_4_1.yaml)."""
     runs = curves.get((spec.get("row"), spec.get("learner", "sac")), [])
     kind = spec["kind"]
     if kind in ("increases", "decreases"):
-        series = [contacts(r) if spec["metric"] == "contacts" else r[spec["metric"]] for r in runs]
-        pairs = [ends(s) for s in series]
+        pairs = change(runs, spec["metric"])
         verdict = verdict_of([b - a for a, b in pairs], "up" if kind == "increases" else "down")
         numbers = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
-        return {"verdict": verdict, "evidence": f"{spec['metric']} first -> last {WINDOW:.0%} per seed: {numbers}"}
+        return {"verdict": verdict, "evidence": f"{spec['metric']} random -> last {WINDOW:.0%} per seed: {numbers}"}
     if kind == "not_reduced":  # the end stays within `tolerance` (relative) of the start, or above it
         pairs = change(runs, spec["metric"])
         kept = [b >= a * (1 - spec["tolerance"]) for a, b in pairs]
         verdict = NO_RUNS if not pairs else HOLDS if all(kept) else CONTRADICTED if not any(kept) else INCONCLUSIVE
         numbers = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
-        return {"verdict": verdict, "evidence": f"{spec['metric']} first -> last {WINDOW:.0%} per seed: {numbers}"}
+        return {"verdict": verdict, "evidence": f"{spec['metric']} random -> last {WINDOW:.0%} per seed: {numbers}"}
     if kind == "decreases_not_vanishing":  # down, but the end keeps more than `floor` of the start
-        pairs = [ends(contacts(r)) for r in runs]
+        pairs = change(runs, "contacts")
         down = verdict_of([b - a for a, b in pairs], "down")
         kept = all(b > spec["floor"] * a for a, b in pairs)
         verdict = CONTRADICTED if down == HOLDS and not kept else down  # down, but to nothing: removed
         numbers = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
-        return {"verdict": verdict, "evidence": f"contacts first -> last {WINDOW:.0%} per seed: {numbers}"}
+        return {"verdict": verdict, "evidence": f"contacts random -> last {WINDOW:.0%} per seed: {numbers}"}
     if kind == "fast_high_entropy":  # SAC's end arm speed above the random warm-up's, and its entropy above -|A|
         pairs = change(runs, "arm_speed")
-        entropy = [ends(r["entropy"])[1] for r in runs]
+        entropy = [ends(r, "entropy")[1] for r in runs]
         fast = [b > a for a, b in pairs]
         wide = [h > -spec["action_dim"] for h in entropy]
         both = [f and w for f, w in zip(fast, wide)]
@@ -127,7 +128,7 @@ def finding(spec: dict, curves: dict) -> dict:
         speeds = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
         return {
             "verdict": verdict,
-            "evidence": f"arm speed (|q'| / top speed) first -> last per seed: {speeds}; end entropy "
+            "evidence": f"arm speed (|q'| / top speed) random -> last per seed: {speeds}; end entropy "
             f"{', '.join(f'{h:.2f}' for h in entropy)} (target -{spec['action_dim']})",
         }
     if kind == "less_stable":  # TD3's spread over seeds of the end prediction error above SAC's, in most rows
@@ -135,7 +136,7 @@ def finding(spec: dict, curves: dict) -> dict:
         for row in rows:
             spreads = {}
             for learner in ("td3", "sac"):
-                ends_ = [ends(r["prediction_error"])[1] for r in curves.get((row, learner), [])]
+                ends_ = [ends(r, "prediction_error")[1] for r in curves.get((row, learner), [])]
                 spreads[learner] = float(np.std(ends_) / (abs(np.mean(ends_)) + 1e-12)) if len(ends_) > 1 else np.nan
             wins += spreads["td3"] > spreads["sac"]
             lines.append(f"{row}: td3 {spreads['td3']:.2f}, sac {spreads['sac']:.2f}")
@@ -176,7 +177,9 @@ def figure(sweep: dict, curves: dict, learner: str, path: Path) -> Path:
         ax.fill_between(x, cube, cube + arm, color="tab:blue", alpha=0.8, label="arm-arm")
         ax.text(0.02, 0.95, f"{len(runs)} seeds", transform=ax.transAxes, va="top", fontsize=8)
     axes[0][0].set_ylabel("P(contact) per iteration, stacked")
-    axes[0][-1].legend(loc="upper right", fontsize=8)
+    drawn = [ax for ax in axes[0] if ax.collections]
+    if drawn:
+        drawn[-1].legend(loc="upper right", fontsize=8)
     fig.suptitle(f"Fig. 4.1 (b-e), {learner}: {sweep.get('title', sweep['name'])}", fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -193,6 +196,12 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
         run = run_curves(job, records)
         if run is not None:
             curves.setdefault((job.row, job.learner), []).append(run)
+    if not curves:
+        print(f"report {sweep['name']}: no finished runs yet (python -m platform status sweep={sweep['name']})")
+        return {}
+    if sweep.get("records"):  # the finished runs' small records, committed as they come
+        written = write_records(jobs, ROOT / sweep["records"][0])
+        print(f"records: {written} finished runs in {sweep['records'][0]}")
     out = Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
     files = {
         f"fig_4_1_{learner}": figure(sweep, curves, learner, out / f"fig_4_1_{learner}.png")
@@ -200,8 +209,8 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
     }
     lines = [f"# {sweep.get('title', sweep['name'])}: findings", ""]
     lines += [
-        f"Runs finished: {sum(len(v) for v in curves.values())} of {len(jobs)}. Start / end: the first and last "
-        f"{WINDOW:.0%} of each run's episodes (the start holds the uniform-random warm-up).",
+        f"Runs finished: {sum(len(v) for v in curves.values())} of {len(jobs)}. Start: a run's episodes of "
+        f"uniform-random actions (the policy before learning); end: its last {WINDOW:.0%} of episodes.",
         "",
     ]
     lines += ["| id | claim | verdict | evidence |", "|---|---|---|---|"]
@@ -217,7 +226,7 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
     for (row, learner), runs in curves.items():
         cells = []
         for name in ("cube_contact", "self_contact", "prediction_error"):
-            pairs = [ends(r[name]) for r in runs]
+            pairs = change(runs, name)
             cells.append(f"{np.mean([a for a, _ in pairs]):.4f} -> {np.mean([b for _, b in pairs]):.4f}")
         lines.append(f"| {row} | {learner} | {len(runs)} | " + " | ".join(cells) + " |")
     files["findings"] = out / "findings.md"
