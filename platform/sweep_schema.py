@@ -75,8 +75,9 @@ GRID = Record(
         "tables": list_of(
             Record(  # the keys of the table kinds of platform/report/tables.py
                 {
-                    "kind": required(str, choices=("saturation", "iqm", "peers")),
+                    "kind": required(str, choices=("saturation", "iqm", "peers", "failure_rate")),
                     "title": Field(str),
+                    "thesis": Field(dict),  # failure_rate: the thesis's share of failed runs, by row label
                     "rows": list_of(STRINGS),  # the rows (by label, or label prefix ending in ": ") it shows
                     "episodes": list_of(Field(int)),
                     "final": list_of(STRINGS),  # eval metrics, without `eval/`, averaged at the last episode

@@ -534,3 +534,26 @@ def test_a_studys_tables_read_mlflow_first_then_its_committed_records(tmp_path):
     sweep["tables"] = [{"kind": "saturation", "title": "T", "episodes": [40, 80], "final": ["return"]}]
     text = report.extra_tables(sweep, uri, {("r", ""): ["k0", "k1", "k2"]}, report.read_records([str(tmp_path)]))
     assert "| r | 2 of 3 | 1/2 | 0/1 | 4.00 | dead_tanh_fraction |  |" in text.splitlines()
+
+
+def test_failure_rates_have_exact_binomial_intervals():
+    from platform.report.stats import binomial_interval
+    from platform.report.tables.failure_rate import failure_rate_table
+
+    # k = n: the lower bound solves p^n = 0.025; k = 0: the upper bound solves (1 - p)^n = 0.025
+    assert binomial_interval(8, 8) == pytest.approx((0.025 ** (1 / 8), 1.0))
+    assert binomial_interval(0, 8) == pytest.approx((0.0, 1 - 0.025 ** (1 / 8)))
+    low, high = binomial_interval(8, 16)
+    assert low == pytest.approx(0.2465, abs=1e-4) and high == pytest.approx(0.7535, abs=1e-4)
+    with pytest.raises(ValueError):
+        binomial_interval(3, 2)
+
+    def run(success: float, dead: list[float]) -> list[dict]:
+        return [{"episodes": 80 * (i + 1), "success": success, "dead_tanh_fraction": d} for i, d in enumerate(dead)]
+
+    runs = [run(0.05, [0.0, 1.0, 1.0]), run(0.10, [1.0, 0.2, 0.0]), run(0.60, [0.0, 0.0, 0.0])]
+    sweep = {"rows": [{"label": "default"}]}
+    spec = {"rows": ["default"], "thesis": {"default": "45-50 %"}}
+    lines = failure_rate_table(sweep, spec, {("default", 0.1): runs}, {("default", 0.1): 4})
+    # failed: success <= 10 % (2 of 3); stuck: saturated from some evaluation to the last (the first run only)
+    assert lines[2] == "| default | 3 of 4 | 2/3 = 67 % [9, 99] | 1/3 = 33 % [1, 91] | 45-50 % |"

@@ -9,6 +9,7 @@ from platform.report.stats import (
     NOT_LEARNED_THRESHOLD,
     PROFILE_TAUS,
     History,
+    did_not_learn,
     mean_curve,
     performance_profile,
     run_score,
@@ -62,7 +63,7 @@ def figure_panels(sweep: Mapping, curves_by_cell: Mapping[Cell, Sequence[History
         for _, value, _ in row_cells(row):
             runs = list(curves_by_cell.get((row["label"], value), []))
             if spec.drop_failed:
-                runs = [h for h in runs if run_score(h) > NOT_LEARNED_THRESHOLD]
+                runs = [h for h in runs if not did_not_learn(run_score(h))]
             curve = mean_curve(runs)
             if curve is not None:
                 lines.append((value, len(runs), curve))

@@ -23,12 +23,33 @@ History = list[tuple[int, float]]  # (training episodes, success rate in [0, 1])
 NOT_LEARNED_THRESHOLD = 10.0  # percent: the thesis's runs that did not learn (its "failed experiments", Fig. 6.7)
 
 
+def did_not_learn(score):
+    """A run score (percent; a float or an array) at or below NOT_LEARNED_THRESHOLD. Rounded first: a mean of
+    k/40 successes that is 10 % exactly comes out of float arithmetic as 10.000000000000002."""
+    return np.round(score, 6) <= NOT_LEARNED_THRESHOLD
+
+
 RESAMPLES = (
     2000  # bootstrap resamples per CI (rliable's default for performance profiles; its bootstrap loops in Python)
 )
 
 
 PI_RESAMPLES = 1000  # for P(improvement), whose rliable statistic (a Mann-Whitney U test) costs 1 ms per resample
+
+
+def binomial_interval(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Clopper-Pearson (exact) interval of a proportion from `successes` of `trials`: the failure rate of a row
+    beside the thesis's 45-50 % (section 6.6). Exact because a row has 8-16 seeds, where the normal
+    approximation is poor near 0 and 1."""
+    # scipy only for this quantile
+    from scipy.stats import beta
+
+    if not 0 <= successes <= trials or trials < 1:
+        raise ValueError(f"binomial_interval: {successes} of {trials}")
+    tail = (1 - confidence) / 2
+    low = 0.0 if successes == 0 else float(beta.ppf(tail, successes, trials - successes + 1))
+    high = 1.0 if successes == trials else float(beta.ppf(1 - tail, successes + 1, trials - successes))
+    return low, high
 
 
 def run_score(history: Sequence[tuple[int, float]]) -> float:
@@ -124,7 +145,7 @@ def probability_of_improvement(a_values: Iterable[float], b_values: Iterable[flo
     return float(rly_metrics.probability_of_improvement(a, b))
 
 
-def cell_statistics(scores: Sequence[float], not_learned_threshold: float = NOT_LEARNED_THRESHOLD) -> dict:
+def cell_statistics(scores: Sequence[float]) -> dict:
     """One table cell: the mean keeps the runs that did not learn, as Table 6.1 does; n_not_learned counts what
     Fig. 6.7 drops; the IQM (mean of the middle half of the runs) is what one run's luck moves least."""
     x = np.asarray(scores, dtype=float)
@@ -138,7 +159,7 @@ def cell_statistics(scores: Sequence[float], not_learned_threshold: float = NOT_
         "iqm_ci_low": estimates["iqm"][1],
         "iqm_ci_high": estimates["iqm"][2],
         "n_finished": int(x.size),
-        "n_not_learned": int((x <= not_learned_threshold).sum()),
+        "n_not_learned": int(did_not_learn(x).sum()),
     }
 
 

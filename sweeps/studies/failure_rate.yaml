@@ -28,6 +28,10 @@ rows:
 # The finished runs' evaluations, committed as they come (bench/results/failure_rate/runs/): the report reads them.
 records: [bench/results/failure_rate/runs]
 tables:
+  - kind: failure_rate
+    title: Failed and stuck-saturated runs at 2000 episodes, beside the thesis's 45-50 % (section 6.6)
+    rows: [default (ada-step TD), AS (ada-step TD), BN (bottleneck size)]
+    thesis: {"default (ada-step TD)": "45-50 % failed", "AS (ada-step TD)": "does not fail so", "BN (bottleneck size)": "-"}
   - kind: saturation
     title: Saturated at 400, 960 and 2000 episodes (original world, policy LR 1e-3)
     rows: [default (ada-step TD), AS (ada-step TD), BN (bottleneck size)]

@@ -6,12 +6,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from platform.report.runs import finished_evaluations
-from platform.report.tables import iqm, saturation
+from platform.report.tables import failure_rate, iqm, saturation
 
 TABLE_KINDS = {
     "saturation": (saturation.saturation_table, saturation.NOTE),
     "peers": (saturation.peers_table, saturation.NOTE),
     "iqm": (iqm.iqm_table, iqm.NOTE),
+    "failure_rate": (failure_rate.failure_rate_table, failure_rate.NOTE),
 }
 SATURATION_METRICS = ("dead_tanh_fraction", "saturated_actions")
 
