@@ -121,6 +121,8 @@ def test_a_run_killed_after_a_checkpoint_resumes_to_the_uninterrupted_numbers(le
     killed.send_signal(signal.SIGKILL)
     killed.wait()
     assert not (run_dir / "finished.json").exists(), "the run finished before it was killed"
+    other = subprocess.run(platform_command(*args, "threads=2", store=tmp_path / "cut"), cwd=ROOT, capture_output=True)
+    assert other.returncode == 2 and b"threads=1, and this command has threads=2" in other.stderr, other.stderr[-500:]
     resumed = subprocess.run(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, capture_output=True, text=True)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     assert "resumed from" in resumed.stdout

@@ -24,7 +24,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from platform import tracking
-from platform.checkpoint import CHECKPOINT, check_resumable, load_checkpoint, save_checkpoint
+from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
 from platform.paths import ROOT
 from platform.sweep_kinds import Plan, measured_cost, title
@@ -90,7 +90,8 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     checkpoint = run_dir / CHECKPOINT
     if str(cfg.resume).lower() == "false":
         checkpoint.unlink(missing_ok=True)
-    check_resumable(checkpoint, key, curious.device)
+    computed = computation(cfg)  # a resume under other thread counts would not give this run's numbers
+    check_resumable(checkpoint, key, curious.device, computed)
     label = f"{cfg.learner.name}-{cfg.intrinsic.mode}" + (
         f"-{cfg.intrinsic.target_error}" if cfg.intrinsic.mode == "target" else ""
     )
@@ -125,7 +126,7 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
                     "wall_s": time.perf_counter() - started,
                     "torch_rng": torch.get_rng_state(),
                 }
-                save_checkpoint(checkpoint, curious, buffer, env, counters)
+                save_checkpoint(checkpoint, curious, buffer, env, counters, computed)
         wall = time.perf_counter() - started
         torch.save(curious.state_dict(), run_dir / FINAL_AGENT)
         summary = {"run_key": key, "mlflow_run_id": tracker.run_id, "wall_s": wall, "episodes": episode}
@@ -142,10 +143,10 @@ def main(args: list[str]) -> None:
     if any(arg in ("--help", "-h", "help") for arg in args):
         print(USAGE, end="")
         return
-    with config_errors(args, CONFIG_NAME):
+    with config_errors(args, CONFIG_NAME):  # a bad key, or a checkpoint that cannot resume: one line
         cfg = compose_job(args)
         check(cfg)
-    run_job(cfg)
+        run_job(cfg)
 
 
 # -- sweeps ------------------------------------------------------------------------------------------
