@@ -27,8 +27,10 @@ KINDS = (
     "learner",  # Chapter 4's goal-free learners (SAC, TD3 from TorchRL's losses)
     "encoder_data",
     "encoder_arch",
-    "encoder_training",
-)  # the last three: Chapter 3's encoders
+    "encoder_training",  # encoder_data, encoder_arch, encoder_training: Chapter 3's encoders
+    "aec_encoder",  # Chapter 5's patch autoencoders of the two visual pathways
+    "aec_learner",  # Chapter 5's DQN on the encoders' codes, rewarded by eq. 5.15
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -99,6 +101,8 @@ KIND_MODULES = {
     "encoder_data": "components.encoders",
     "encoder_arch": "components.encoders",
     "encoder_training": "components.encoders",
+    "aec_encoder": "components.encoders.binocular",
+    "aec_learner": "components.agents.aec",
 }
 
 
