@@ -146,7 +146,8 @@ class AECLearner(torch.nn.Module):
                 EGreedyModule(spec, config.epsilon, config.epsilon, action_key=(joint, "action")),
             ]
         stack = TensorDictModule(stack_actions, [(joint, "action") for joint in JOINTS], ["action"])
-        self.policy = TensorDictSequential(*self.encoders.values(), *self.critics.values(), *acting, stack)
+        self.actor = TensorDictSequential(*self.critics.values(), *acting, stack)  # from the codes to "action"
+        self.policy = TensorDictSequential(*self.encoders.values(), self.actor)  # from the images to "action"
         self.optimizer = torch.optim.Adam(
             [
                 {"params": self.encoders.parameters(), "lr": config.encoder_lr},
