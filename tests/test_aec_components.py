@@ -23,6 +23,7 @@ from components.agents.aec import (
     td_loss,
 )
 from components.encoders.binocular import (
+    TABLE_B1,
     AECEncoderConfig,
     magnocellular_input,
     parvocellular_input,
@@ -76,6 +77,7 @@ def test_pathways_stack_the_eyes_and_frames_on_the_channels():
 )
 def test_encoders_follow_table_b1(pathway, layers, total):
     config = encoder_config(pathway)
+    assert config == TABLE_B1[pathway]  # the YAML is the learner's default
     module = patch_autoencoders(config)
     for scale in module.module.scales:
         assert [tuple(p.shape) for p in scale.parameters()] == layers

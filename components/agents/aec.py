@@ -29,7 +29,7 @@ from torchrl.data import Categorical
 from torchrl.modules import EGreedyModule, QValueModule
 
 from components.buffers import SeededReplayBuffer, make_uniform
-from components.encoders.binocular import SCALES, AECEncoderConfig, PathwayEncoder, pathway_keys
+from components.encoders.binocular import SCALES, TABLE_B1, AECEncoderConfig, PathwayEncoder, pathway_keys
 from components.registry import register
 
 JOINTS = ("pan", "tilt", "vergence", "cyclovergence")  # the env's action order (components/envs/binocular/env.py)
@@ -194,8 +194,7 @@ def aec_dqn(
     config: AECLearnerConfig, parvo: AECEncoderConfig | None = None, magno: AECEncoderConfig | None = None
 ) -> AECLearner:
     """`parvo`, `magno`: the encoders' configs (conf/aec_encoder/); Table B.1's where not given."""
-    parvo = parvo or AECEncoderConfig("parvo", hidden=96, code=24)
-    magno = magno or AECEncoderConfig("magno", hidden=192, code=48)
+    parvo, magno = parvo or TABLE_B1["parvo"], magno or TABLE_B1["magno"]
     if parvo.pathway != "parvo" or magno.pathway != "magno":
         raise ValueError(f"aec_learner: parvo and magno encoders expected, got {parvo.pathway!r}, {magno.pathway!r}")
     return AECLearner(config, parvo, magno)

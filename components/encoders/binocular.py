@@ -94,6 +94,12 @@ class AECEncoderConfig:
         return (self.resolution - self.patch_size) // self.stride + 1
 
 
+TABLE_B1 = {  # each pathway's encoders, as conf/aec_encoder/ holds them
+    "parvo": AECEncoderConfig("parvo", hidden=96, code=24),
+    "magno": AECEncoderConfig("magno", hidden=192, code=48),
+}
+
+
 class PatchAutoencoder(torch.nn.Module):
     """E_i, D_i of eqs. 5.9-5.10 for one scale (Table B.1): conv 8x8 stride 4 (ReLU), conv 1x1 to the code; decoder
     conv 1x1 to 8*8*C, each patch's pixels."""
