@@ -88,7 +88,8 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     resolved = OmegaConf.to_container(cfg, resolve=True)
     env, curious, buffer = build_run(cfg)
     checkpoint = run_dir / CHECKPOINT
-    if str(cfg.resume).lower() == "false":
+    start_over = str(cfg.resume).lower() == "false"
+    if start_over:
         checkpoint.unlink(missing_ok=True)
     computed = computation(cfg)  # a resume under other thread counts would not give this run's numbers
     check_resumable(checkpoint, key, curious.device, computed)
@@ -105,7 +106,10 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
         | (extra_tags or {}),
         params=tracking.flatten_config(resolved),
     )
-    with tracker:  # starts the MLflow run, or resumes the one a killed run left
+    if start_over and tracker.metrics_path.exists():
+        tracker.truncate_history(-1)  # the earlier attempt's episodes are not this run's
+    tracker.start(resume=not start_over)  # the MLflow run a killed run left, or a new one
+    with tracker:
         (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
         episode, iteration, spent = 0, 0, 0.0
         if checkpoint.exists():
