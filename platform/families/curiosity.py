@@ -26,6 +26,7 @@ from pathlib import Path
 from platform import tracking
 from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
+from platform.families.jobs import finished_runs, require_keys
 from platform.paths import ROOT
 from platform.sweep_kinds import Plan, measured_cost, title
 
@@ -181,9 +182,7 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One run per (row, learner, seed), seed-major (a partly run sweep has every curve at fewer seeds), each
     config composed and checked before anything runs."""
     _, overrides = split_workers(sweep, overrides)
-    for key in SWEEP_KEYS:
-        if key not in sweep:
-            raise ConfigError(f"sweep.{key}: missing in sweep {sweep.get('name')!r}")
+    require_keys(sweep, SWEEP_KEYS)
     jobs = []
     for seed in range(sweep["seeds"]):
         for row in sweep["rows"]:
@@ -207,15 +206,6 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     return jobs
 
 
-def finished_runs(jobs: list[Job]) -> dict[str, object]:
-    cfg = jobs[0].cfg
-    uri = tracking_uri(cfg)
-    if not store_exists(uri):
-        return {}
-    runs = tracking.latest_runs_by_key(uri, cfg.tracking.experiment)
-    return {key: run for key, run in runs.items() if run.info.status == "FINISHED"}
-
-
 def run_in_worker(job: Job, tags: dict[str, str]) -> int:
     """One run in a fresh `python -m platform.families.curiosity RUN.yaml TAGS.json` process; its exit code."""
     run_dir = job.run_dir
@@ -232,7 +222,7 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
     """Every run not finished yet, `workers` at once (each in its own process) under a parent MLflow run; then
     the report."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
+    finished = finished_runs(jobs[0].cfg)
     todo = [job for job in jobs if job.key not in finished]
     workers, _ = split_workers(sweep, overrides)
     print(
@@ -275,7 +265,7 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
 
 def status(sweep: dict, overrides: list[str]) -> str:
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
+    finished = finished_runs(jobs[0].cfg)
     lines = [f"{'row':<16} {'learner':<8} {'seed':>4} {'state':<10} key"]
     for job in jobs:
         state = "finished" if job.key in finished else "started" if (job.run_dir / CHECKPOINT).exists() else "missing"
@@ -289,7 +279,7 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's runs (row x learner x seed), those finished, and their cost from the finished runs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
+    finished = finished_runs(jobs[0].cfg)
     cells = [f"{'row':<16} {'learners':<12} {'runs':>5} {'finished':>8}"]
     for row in sweep["rows"]:
         mine = [job for job in jobs if job.row == row["label"]]

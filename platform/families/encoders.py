@@ -24,6 +24,7 @@ from pathlib import Path
 from platform import tracking
 from platform.build import build
 from platform.config import ConfigError, compose_run, config_errors, no_store, require_store, store_exists, tracking_uri
+from platform.families.jobs import finished_runs, require_keys
 from platform.sweep_kinds import Plan, measured_cost, title
 
 import numpy as np
@@ -160,9 +161,7 @@ class Job:
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One job per (panel, architecture), panel by panel (a partly run grid has whole columns of its figure),
     each config composed and validated before anything runs."""
-    for key in SWEEP_KEYS:
-        if key not in sweep:
-            raise ConfigError(f"sweep.{key}: missing in sweep {sweep.get('name')!r}")
+    require_keys(sweep, SWEEP_KEYS)
     jobs = []
     d_z = "[" + ",".join(str(int(d)) for d in sweep["d_z"]) + "]"
     for panel in sweep["panels"]:
@@ -187,19 +186,10 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     return jobs
 
 
-def _finished_runs(jobs: list[Job]) -> dict[str, object]:
-    cfg = jobs[0].cfg
-    uri = tracking_uri(cfg)
-    if not store_exists(uri):
-        return {}
-    runs = tracking.latest_runs_by_key(uri, cfg.tracking.experiment)
-    return {key: run for key, run in runs.items() if run.info.status == "FINISHED"}
-
-
 def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
     """Every job not finished yet, one after the other in this process, under a parent MLflow run; then the report."""
     jobs = expand(sweep, overrides)
-    finished = _finished_runs(jobs)
+    finished = finished_runs(jobs[0].cfg)
     todo = [job for job in jobs if job.key not in finished]
     print(f"sweep {sweep['name']}: {len(jobs)} runs, {len(jobs) - len(todo)} finished, {len(todo)} to run")
     first = jobs[0].cfg
@@ -234,7 +224,7 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
 
 def status(sweep: dict, overrides: list[str]) -> str:
     jobs = expand(sweep, overrides)
-    finished = _finished_runs(jobs)
+    finished = finished_runs(jobs[0].cfg)
     lines = [f"{'architecture':<14} {'panel':<12} {'state':<10} key"]
     lines += [
         f"{job.arch:<14} {job.panel:<12} {'finished' if job.key in finished else 'missing':<10} {job.key}"
@@ -249,7 +239,7 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's jobs (panel x architecture), those finished, and their cost from the finished jobs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = _finished_runs(jobs)
+    finished = finished_runs(jobs[0].cfg)
     cells = [f"{'panel':<16} {'architectures':<24} {'jobs':>5} {'finished':>8}"]
     for panel in sweep["panels"]:
         mine = [job for job in jobs if job.panel == panel["label"]]
@@ -289,7 +279,7 @@ def collect(jobs: list[Job]) -> dict[tuple[str, str], Curves]:
     # seconds to import: only when reading runs
     from mlflow import MlflowClient
 
-    finished = _finished_runs(jobs) if jobs else {}
+    finished = finished_runs(jobs[0].cfg) if jobs else {}
     client = MlflowClient(tracking_uri(jobs[0].cfg)) if jobs else None
     curves = {}
     for job in jobs:
