@@ -12,6 +12,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import check_env_specs
 
 from components.envs.binocular import BinocularEnv, BinocularSpec
+from components.envs.binocular.controlled import controlled_views
 from components.envs.binocular.env import ACTION_COUNTS
 from components.envs.binocular.homography import HomographyRenderer
 from components.envs.binocular.mujoco_eyes import MujocoRenderer
@@ -255,6 +256,37 @@ def test_a_screen_moving_two_pixels_per_iteration_shifts_the_fine_image_by_two_c
         for shift in range(-4, 5)
     }
     assert min(misfit, key=misfit.get) == 2 and misfit[2] < 0.02
+
+
+@pytest.mark.parametrize("joint", ["pan", "tilt", "vergence", "cyclovergence"])
+def test_a_controlled_view_is_the_world_state_with_that_joint_error(env, joint):
+    # Algorithms 5.1 / 5.2: the same error set in the online world (eyes moving against a still screen for pan and
+    # tilt) gives that joint error from world.joint_errors and the same images as the controlled view
+    error, axis, fixating = 3.0, ("pan", "tilt", "vergence", "cyclovergence").index(joint), 1.9478688732023104
+    joints, speeds = [0.0, 0.0, fixating, 0.0], [0.0, 0.0]
+    if axis < 2:
+        speeds[axis] = error * PX
+    else:
+        joints[axis] += error * PX if joint == "vergence" else error
+    pose(env, joints=(0.0, 0.0, fixating, 0.0))
+    texture = env.texture.clone()
+    before = env.render_images()
+    pose(env, joints=[j + s for j, s in zip(joints, speeds + [0.0, 0.0])], speeds=speeds)
+    env.texture = texture
+    assert env.errors()[0].tolist() == pytest.approx([error if i == axis else 0.0 for i in range(4)], abs=1e-9)
+    previous, images = controlled_views(
+        env.renderer, env.spec, joint, torch.full((2,), error), torch.full((2,), 2.0), texture
+    )
+    assert (previous - (before if axis < 2 else images)).abs().max() < 1e-4
+    assert (images - env.render_images()).abs().max() < 1e-4
+    assert (images - before).abs().mean() > 0.01  # the error shows
+
+
+def test_a_controlled_view_names_an_unknown_joint(env):
+    with pytest.raises(ValueError, match="joint: 'roll'"):
+        controlled_views(
+            env.renderer, env.spec, "roll", torch.zeros(1), torch.ones(1), torch.zeros(1, dtype=torch.long)
+        )
 
 
 def test_specs_hold(env):
