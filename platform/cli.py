@@ -114,11 +114,10 @@ def first_comment(path: Path) -> str:
 
 def group_kind(group: str) -> str | None:
     """The registry kind a config group's choices build (None for budget, preset, launcher, experiment)."""
-    from platform.families import curiosity, encoders  # the families' modules: only `list` needs this table
-
     from components.registry import KINDS  # the registry imports no component until one is asked for
 
-    kind = {**curiosity.GROUPS, **encoders.GROUPS}.get(group, group)
+    groups = {name: kind for _, family in family_modules() for name, kind in family.GROUPS.items()}
+    kind = groups.get(group, group)
     return kind if kind in KINDS else None
 
 

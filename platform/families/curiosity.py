@@ -18,16 +18,13 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from platform import tracking
 from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
-from platform.families.jobs import finished_runs, require_keys
-from platform.paths import ROOT
+from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers
 from platform.sweep_kinds import Plan, measured_cost, title
 
 import torch
@@ -167,17 +164,6 @@ class Job:
     run_dir: Path
 
 
-def split_workers(sweep: dict, overrides: list[str]) -> tuple[int, list[str]]:
-    """`launcher.workers=N` (runs at once, as the RL grid's sweeps take it; default: the sweep's `workers`, else
-    1) and the other overrides."""
-    workers = [o for o in overrides if o.startswith("launcher.workers=")]
-    rest = [o for o in overrides if o not in workers]
-    text = workers[-1].split("=", 1)[1] if workers else str(sweep.get("workers", 1))
-    if not text.isdigit() or int(text) < 1:
-        raise ConfigError(f"launcher.workers: expected an int >= 1, got {text!r}")
-    return int(text), rest
-
-
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One run per (row, learner, seed), seed-major (a partly run sweep has every curve at fewer seeds), each
     config composed and checked before anything runs."""
@@ -206,59 +192,21 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     return jobs
 
 
-def run_in_worker(job: Job, tags: dict[str, str]) -> int:
-    """One run in a fresh `python -m platform.families.curiosity RUN.yaml TAGS.json` process; its exit code."""
-    run_dir = job.run_dir
-    run_dir.mkdir(parents=True, exist_ok=True)
-    config, tag_file = run_dir / "launch.yaml", run_dir / "launch_tags.json"
-    config.write_text(OmegaConf.to_yaml(job.cfg))
-    tag_file.write_text(json.dumps(tags))
-    with open(run_dir / "launch.log", "a") as log:
-        command = [sys.executable, "-m", "platform.families.curiosity", str(config), str(tag_file)]
-        return subprocess.run(command, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT).returncode
-
-
 def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
     """Every run not finished yet, `workers` at once (each in its own process) under a parent MLflow run; then
     the report."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
-    todo = [job for job in jobs if job.key not in finished]
     workers, _ = split_workers(sweep, overrides)
-    print(
-        f"sweep {sweep['name']}: {len(jobs)} runs, {len(jobs) - len(todo)} finished, {len(todo)} to run, "
-        f"{workers} at once"
-    )
-    first = jobs[0].cfg
-    uri = tracking_uri(first)
-    parent = tracking.RunTracker(
-        uri,
-        sweep["name"],
-        Path(first.output_dir).resolve() / sweep["name"] / "_sweep",
-        f"sweep:{sweep['name']}",
-        sweep["name"],
-        {"sweep": sweep["name"], "kind": "sweep", "family": "curiosity"},
-        {"sweep.overrides": " ".join(overrides)},
-    )
-    started = time.perf_counter()
-    with parent:
-        parent_id = parent.start()
 
-        def launch(job: Job) -> int:
-            tags = {"row": job.row, "mlflow.parentRunId": parent_id}
-            code = run_in_worker(job, tags)
-            if code:
-                print(
-                    f"run {job.key} ({job.row}, {job.learner}, seed {job.seed}) failed: exit {code}, "
-                    f"log in {job.run_dir / 'launch.log'}",
-                    file=sys.stderr,
-                )
-            return code
+    def run(job: Job, tags: dict[str, str]) -> int:
+        code = run_in_worker("platform.families.curiosity", job.cfg, job.run_dir, {"row": job.row} | tags)
+        if code:
+            print(f"run {job.key}: log in {job.run_dir / 'launch.log'}", file=sys.stderr)
+        return code
 
-        with ThreadPoolExecutor(workers) as pool:
-            codes = list(pool.map(launch, todo))
-        parent.set_tags({"wall_s": f"{time.perf_counter() - started:.1f}"})
-    print(f"sweep {sweep['name']}: {len(todo)} runs in {time.perf_counter() - started:.0f} s")
+    codes = run_sweep_jobs(
+        sweep, jobs, "curiosity", overrides, run, lambda job: f"{job.row}, {job.learner}, seed {job.seed}", workers
+    )
     report(sweep, overrides)
     return codes
 

@@ -24,7 +24,7 @@ from pathlib import Path
 from platform import tracking
 from platform.build import build
 from platform.config import ConfigError, compose_run, config_errors, no_store, require_store, store_exists, tracking_uri
-from platform.families.jobs import finished_runs, require_keys
+from platform.families.jobs import finished_runs, require_keys, run_sweep_jobs
 from platform.sweep_kinds import Plan, measured_cost, title
 
 import numpy as np
@@ -189,35 +189,16 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
 def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
     """Every job not finished yet, one after the other in this process, under a parent MLflow run; then the report."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
-    todo = [job for job in jobs if job.key not in finished]
-    print(f"sweep {sweep['name']}: {len(jobs)} runs, {len(jobs) - len(todo)} finished, {len(todo)} to run")
-    first = jobs[0].cfg
-    uri = tracking_uri(first)
-    sweep_dir = Path(first.output_dir).resolve() / sweep["name"]
-    parent = tracking.RunTracker(
-        uri,
-        sweep["name"],
-        sweep_dir / "_sweep",
-        f"sweep:{sweep['name']}",
-        sweep["name"],
-        {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"},
-        {"sweep.overrides": " ".join(overrides)},
-    )
-    codes, started = [], time.perf_counter()
-    with parent:
-        parent_id = parent.start()
-        for job in todo:
-            try:
-                run_job(job.cfg, {"row": job.arch, "panel": job.panel, "mlflow.parentRunId": parent_id})
-                codes.append(0)
-            except Exception as error:  # noqa: BLE001 -- one failed job must not lose the others; it is listed and retried
-                print(
-                    f"run {job.key} ({job.arch}, {job.panel}) failed: {type(error).__name__}: {error}", file=sys.stderr
-                )
-                codes.append(1)
-        parent.set_tags({"wall_s": f"{time.perf_counter() - started:.1f}"})
-    print(f"sweep {sweep['name']}: {len(todo)} runs in {time.perf_counter() - started:.0f} s")
+
+    def run(job: Job, tags: dict[str, str]) -> int:
+        try:
+            run_job(job.cfg, {"row": job.arch, "panel": job.panel} | tags)
+            return 0
+        except Exception as error:  # noqa: BLE001 -- one failed job must not lose the others; it is listed and retried
+            print(f"run {job.key}: {type(error).__name__}: {error}", file=sys.stderr)
+            return 1
+
+    codes = run_sweep_jobs(sweep, jobs, "encoders", overrides, run, lambda job: f"{job.arch}, {job.panel}")
     report(sweep, overrides)
     return codes
 

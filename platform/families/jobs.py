@@ -1,19 +1,44 @@
-"""What every family's sweep does alike: check the sweep file's keys, and read which of its runs MLflow holds as
-finished (by run key, the latest run of each)."""
+"""What every family's sweep does alike: check the sweep file's keys, read which of its runs MLflow holds as
+finished (by run key, the latest run of each), and run the others under one parent MLflow run, in this process or
+in worker processes."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import json
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 from platform import tracking
 from platform.config import ConfigError, store_exists, tracking_uri
+from platform.paths import ROOT
+from typing import Protocol
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
+
+
+class SweepJob(Protocol):
+    key: str  # the run key
+    cfg: DictConfig  # the run's composed config
 
 
 def require_keys(sweep: dict, keys: Sequence[str]) -> None:
     for key in keys:
         if key not in sweep:
             raise ConfigError(f"sweep.{key}: missing in sweep {sweep.get('name')!r}")
+
+
+def split_workers(sweep: dict, overrides: list[str]) -> tuple[int, list[str]]:
+    """`launcher.workers=N` (runs at once, as the RL grid's sweeps take it; default: the sweep's `workers`, else
+    1) and the other overrides."""
+    workers = [o for o in overrides if o.startswith("launcher.workers=")]
+    rest = [o for o in overrides if o not in workers]
+    text = workers[-1].split("=", 1)[1] if workers else str(sweep.get("workers", 1))
+    if not text.isdigit() or int(text) < 1:
+        raise ConfigError(f"launcher.workers: expected an int >= 1, got {text!r}")
+    return int(text), rest
 
 
 def finished_runs(cfg: DictConfig) -> dict[str, object]:
@@ -24,3 +49,60 @@ def finished_runs(cfg: DictConfig) -> dict[str, object]:
         return {}
     runs = tracking.latest_runs_by_key(uri, cfg.tracking.experiment)
     return {key: run for key, run in runs.items() if run.info.status == "FINISHED"}
+
+
+def run_in_worker(module: str, cfg: DictConfig, run_dir: Path, tags: dict[str, str]) -> int:
+    """One run in a fresh `python -m MODULE RUN.yaml TAGS.json` process (the family module's `__main__`), its output
+    appended to the run's launch.log; its exit code."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    config, tag_file = run_dir / "launch.yaml", run_dir / "launch_tags.json"
+    config.write_text(OmegaConf.to_yaml(cfg))
+    tag_file.write_text(json.dumps(tags))
+    with open(run_dir / "launch.log", "a") as log:
+        command = [sys.executable, "-m", module, str(config), str(tag_file)]
+        return subprocess.run(command, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT).returncode
+
+
+def run_sweep_jobs(
+    sweep: dict,
+    jobs: Sequence[SweepJob],
+    family: str,
+    overrides: list[str],
+    run: Callable[[SweepJob, dict[str, str]], int],
+    describe: Callable[[SweepJob], str],
+    workers: int = 1,
+) -> list[int]:
+    """`run(job, tags)` for every job MLflow does not hold as finished, `workers` at once, under one parent MLflow
+    run of the sweep (its id in the tags, as `mlflow.parentRunId`); their exit codes. A failed run is named with
+    `describe(job)` and does not stop the others: a rerun of the sweep retries it."""
+    finished = finished_runs(jobs[0].cfg)
+    todo = [job for job in jobs if job.key not in finished]
+    print(
+        f"sweep {sweep['name']}: {len(jobs)} runs, {len(jobs) - len(todo)} finished, {len(todo)} to run, "
+        f"{workers} at once"
+    )
+    first = jobs[0].cfg
+    parent = tracking.RunTracker(
+        tracking_uri(first),
+        sweep["name"],
+        Path(first.output_dir).resolve() / sweep["name"] / "_sweep",
+        f"sweep:{sweep['name']}",
+        sweep["name"],
+        {"sweep": sweep["name"], "kind": "sweep", "family": family},
+        {"sweep.overrides": " ".join(overrides)},
+    )
+    started = time.perf_counter()
+    with parent:
+        parent_id = parent.start()
+
+        def launch(job: SweepJob) -> int:
+            code = run(job, {"mlflow.parentRunId": parent_id})
+            if code:
+                print(f"run {job.key} ({describe(job)}) failed: exit {code}", file=sys.stderr)
+            return code
+
+        with ThreadPoolExecutor(workers) as pool:
+            codes = list(pool.map(launch, todo))
+        parent.set_tags({"wall_s": f"{time.perf_counter() - started:.1f}"})
+    print(f"sweep {sweep['name']}: {len(todo)} runs in {time.perf_counter() - started:.0f} s")
+    return codes
