@@ -28,6 +28,7 @@ KINDS = (
     "encoder_data",
     "encoder_arch",
     "encoder_training",  # encoder_data, encoder_arch, encoder_training: Chapter 3's encoders
+    "encoder_vision",  # Chapter 3's visual pathway on the two-arm data: option 1 or option 2
     "aec_encoder",  # Chapter 5's patch autoencoders of the two visual pathways
     "aec_learner",  # Chapter 5's DQN on the encoders' codes, rewarded by eq. 5.15
 )
@@ -101,6 +102,7 @@ KIND_MODULES = {
     "encoder_data": "components.encoders",
     "encoder_arch": "components.encoders",
     "encoder_training": "components.encoders",
+    "encoder_vision": "components.encoders",
     "aec_encoder": "components.encoders.binocular",
     "aec_learner": "components.agents.aec",
 }

@@ -1,15 +1,18 @@
-"""The two-arm data of section 3.3.6 (real MuJoCo, EGL frames) and option 1's architectures A and C on it."""
+"""The two-arm data of section 3.3.6 (real MuJoCo, EGL frames) and options 1 and 2's architectures A and C on it."""
 
+import dataclasses
 from platform.build import ConfigError
 from platform.families.encoders import components, compose_job
 
 import numpy as np
 import pytest
 import torch
+from mlflow import MlflowClient
 
-from components.encoders.architectures import cross_modality, joint_encoding, source_decoding
+from components.encoders import realistic_training
+from components.encoders.architectures import cross_modality, joint_encoding, pretrained_vision, source_decoding
 from components.encoders.realistic import two_arms_data
-from components.encoders.realistic_training import train_and_read_out
+from components.encoders.realistic_training import CODE_V, VisionAutoencoder, train_and_read_out
 from components.encoders.training import adam
 
 
@@ -52,9 +55,47 @@ def test_option_1_runs_for_a_and_c_and_refuses_b(spec):
         train_and_read_out(spec, source_decoding(), [0], [3], adam(batches=2, batch_size=8))
 
 
+def test_option_2_encodes_the_frozen_pretrained_code(spec, monkeypatch):
+    """Option 2: the joint encoder's visual input is exactly the pretrained autoencoder's code of the frames,
+    and joint training (and C's predictors, and the readout) leaves that autoencoder bit for bit unchanged."""
+    option_2 = dataclasses.replace(spec, vision=pretrained_vision())
+    frames = option_2.load().split("train")[0]
+    pretrained, seen = [], []
+
+    def pretrain(*args):
+        autoencoder = real_pretrain(*args)
+        pretrained.append((autoencoder, {k: v.clone() for k, v in autoencoder.state_dict().items()}))
+        return autoencoder
+
+    def encode(self, v, p):
+        seen.append(v.clone())
+        return real_encode(self, v, p)
+
+    real_pretrain, real_encode = realistic_training.pretrain_vision, realistic_training.JointAutoencoder.encode
+    monkeypatch.setattr(realistic_training, "pretrain_vision", pretrain)
+    monkeypatch.setattr(realistic_training.JointAutoencoder, "encode", encode)
+    result = train_and_read_out(option_2, joint_encoding(), [0], [3, 5], adam(batches=4, batch_size=8))
+    ((autoencoder, before),) = pretrained
+    after = autoencoder.state_dict()
+    assert all(torch.equal(after[k], before[k]) for k in before)
+    assert not any(p.requires_grad for p in autoencoder.parameters())
+    torch.manual_seed(0)
+    untrained = VisionAutoencoder().state_dict()
+    assert not all(torch.equal(untrained[k], before[k]) for k in before)  # it was pretrained before it was frozen
+    with torch.no_grad():
+        code = autoencoder.encoder(frames)
+    assert code.shape == (24, CODE_V) and all(v.shape[1] == CODE_V for v in seen)
+    assert any(v.shape == code.shape and torch.equal(v, code) for v in seen)  # the whole training set's codes
+    assert {"pretrained_frame_left", "pretrained_frame_right", "frame_left"} <= set(result[(0, 5)])
+    c = train_and_read_out(option_2, cross_modality(), [0], [3], adam(batches=2, batch_size=8))[(0, 3)]
+    assert np.array(c["error_map"]).shape == (32, 64)
+
+
 def test_bad_two_arms_config_is_one_line():
     with pytest.raises(ConfigError, match=r"^encoders_data\.pose_fraction: expected a float in \(0, 1\]"):
         components(compose_job(["encoders_data=two_arms", "encoders_data.pose_fraction=2.0"]))
+    with pytest.raises(ConfigError, match=r"^encoders_data\.vision: unknown 'dense' \(choices: conv, pretrained\)$"):
+        components(compose_job(["encoders_data=two_arms", "encoders_data.vision=dense"]))
 
 
 @pytest.mark.slow
@@ -66,3 +107,18 @@ def test_two_arms_smoke_sweep_through_the_cli(tmp_path, run_cli):
     assert all((report / name).stat().st_size > 5000 for name in ("fig_3_6.png", "fig_3_8.png", "fig_3_10.png"))
     control = [line for line in (report / "findings.md").read_text().splitlines() if line.startswith("| control")]
     assert len(control) == 1 and control[0].split("|")[3].strip() in ("holds", "contradicted")
+
+
+def test_option_2_smoke_sweep_through_the_cli_and_mlflow(spec, tmp_path, run_cli, tracking_uri):
+    data = [f"encoders_data.{k}={getattr(spec, k)}" for k in ("size", "test_size", "seed", "cache_dir")]
+    done = run_cli("sweep=ch3_two_arms_option2_smoke", *data)  # the frames the module has rendered already
+    assert "2 runs, 0 finished, 2 to run" in done.stdout
+    client = MlflowClient(tracking_uri)
+    runs = client.search_runs([client.get_experiment_by_name("ch3_two_arms_option2_smoke").experiment_id])
+    children = [r for r in runs if r.data.tags.get("kind") != "sweep"]
+    assert len(children) == 2 and all(r.info.status == "FINISHED" for r in children)
+    assert {r.data.params["encoders_data.vision"] for r in children} == {"pretrained"}
+    history = client.get_metric_history(children[0].info.run_id, "pretrained_frame_left")
+    assert sorted(m.step for m in history) == [2, 8]  # step = d_z
+    report = tmp_path / "runs" / "ch3_two_arms_option2_smoke" / "_report"
+    assert all((report / name).stat().st_size > 5000 for name in ("fig_3_7.png", "fig_3_9.png", "fig_3_11.png"))

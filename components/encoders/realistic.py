@@ -25,8 +25,9 @@ import numpy as np  # noqa: E402
 import torch  # noqa: E402
 from dm_control import mjcf  # noqa: E402
 
+from components.encoders.architectures import VisionPathway  # noqa: E402
 from components.envs.arm_buttons.model import WorldSpec, _add_arm  # noqa: E402
-from components.registry import register  # noqa: E402
+from components.registry import entries, register  # noqa: E402
 
 # The iiwa 14 arm, stated here rather than taken from WorldSpec's defaults (which belong to Chapter 6's world).
 ARM = dict(
@@ -65,7 +66,7 @@ def two_arms(separation: float) -> mujoco.MjModel:
 
 @dataclasses.dataclass(frozen=True)
 class RealisticSpec:
-    """The dataset's generation parameters; its cache file is named after them."""
+    """The dataset's generation parameters (its cache file is named after them) and how its frames are encoded."""
 
     size: int
     test_size: int
@@ -73,6 +74,7 @@ class RealisticSpec:
     separation: float
     pose_fraction: float  # joint positions uniform in this fraction of each joint's range
     cache_dir: str
+    vision: VisionPathway  # option 1 or 2 of section 3.3.7; not part of the frames, so not of the cache name
 
     @property
     def name(self) -> str:
@@ -180,9 +182,14 @@ def two_arms_data(
     separation: float = 1.2,
     pose_fraction: float = 0.5,
     cache_dir: str = "data/encoders",
+    vision: str = "conv",
 ) -> RealisticSpec:
     if size < 1 or test_size < 2:
         raise ValueError(f"encoders_data.size: expected size >= 1 and test_size >= 2, got {size}, {test_size}")
     if not 0 < pose_fraction <= 1:
         raise ValueError(f"encoders_data.pose_fraction: expected a float in (0, 1], got {pose_fraction}")
-    return RealisticSpec(size, test_size, seed, float(separation), float(pose_fraction), cache_dir)
+    pathways = entries("encoder_vision")
+    if vision not in pathways:
+        raise ValueError(f"encoders_data.vision: unknown {vision!r} (choices: {', '.join(sorted(pathways))})")
+    pathway = pathways[vision].factory()
+    return RealisticSpec(size, test_size, seed, float(separation), float(pose_fraction), cache_dir, pathway)

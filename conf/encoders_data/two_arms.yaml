@@ -7,3 +7,4 @@ seed: 0
 separation: 1.2       # m between the arms' bases
 pose_fraction: 0.5    # joint positions uniform in this fraction of each joint's range
 cache_dir: data/encoders
+vision: conv          # section 3.3.7: conv = option 1 (conv E_v, deconv D_v trained jointly); pretrained = option 2

@@ -495,6 +495,11 @@ READOUT_STYLE = {
     "vel_l": ("red", ":"),
 }
 MARKERS = {"pos": "o", "vel": "s", "ee": "^"}
+# Each option's figures (section 3.4.3): readouts, frame error by half, error maps.
+OPTION_FIGURES = {
+    "conv": ("option 1", "fig_3_6.png", "fig_3_8.png", "fig_3_10.png"),
+    "pretrained": ("option 2", "fig_3_7.png", "fig_3_9.png", "fig_3_11.png"),
+}
 
 
 def _finished_results(jobs: list[Job]) -> dict[str, dict]:
@@ -509,13 +514,16 @@ def _finished_results(jobs: list[Job]) -> dict[str, dict]:
 
 
 def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Path]:
-    """Figs. 3.6 (readouts), 3.8 (left / right half frame error), 3.10 (error maps) for option 1, and the control:
-    the left arm's velocity, in neither modality, must read out at chance (1.0) at every d_z."""
+    """Figs. 3.6 (readouts), 3.8 (left / right half frame error), 3.10 (error maps) for option 1, or Figs. 3.7,
+    3.9, 3.11 for option 2 (whose frame errors are of the frames decoded through the pretrained decoder, beside
+    that autoencoder's own, dashed), and the control: the left arm's velocity, in neither modality, must read
+    out at chance (1.0) at every d_z."""
     # matplotlib only when a figure is drawn
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     results = _finished_results(jobs)
+    option, readout_png, halves_png, maps_png = OPTION_FIGURES[jobs[0].cfg.encoders_data.vision]
     archs = [a for a in sweep["architectures"] if a in results]
     out_dir.mkdir(parents=True, exist_ok=True)
     files: dict[str, Path] = {}
@@ -543,9 +551,9 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
         fig.savefig(files[name], dpi=110)
 
     per_architecture(
-        "fig_3_6.png",
+        readout_png,
         3.4,
-        "readout errors (option 1)",
+        f"readout errors ({option})",
         [
             (
                 f"r_{name}",
@@ -555,14 +563,17 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
             for name, (colour, style) in READOUT_STYLE.items()
         ],
     )
+    halves = [("left", "red"), ("right", "blue")]
+    floors = [
+        (f"pretrained_frame_{half}", colour, {"linestyle": "--", "label": f"{half} half, pretrained autoencoder"})
+        for half, colour in halves
+        if all(f"pretrained_frame_{half}" in r for arch in archs for r in results[arch].values())
+    ]
     per_architecture(
-        "fig_3_8.png",
+        halves_png,
         3.2,
-        "frame reconstruction MSE",
-        [
-            (name, colour, {"label": name.replace("frame_", "") + " half"})
-            for name, colour in (("frame_left", "red"), ("frame_right", "blue"))
-        ],
+        f"frame reconstruction MSE ({option})",
+        [(f"frame_{half}", colour, {"label": f"{half} half"}) for half, colour in halves] + floors,
     )
 
     d_zs = sorted({d for arch in archs for _, d in results[arch]})
@@ -577,8 +588,8 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
             ax.axis("off")
     if archs:
         fig.colorbar(image, ax=fig.axes, shrink=0.7)
-    files["fig_3_10.png"] = out_dir / "fig_3_10.png"
-    fig.savefig(files["fig_3_10.png"], dpi=110)
+    files[maps_png] = out_dir / maps_png
+    fig.savefig(files[maps_png], dpi=110)
 
     schedule = jobs[0].cfg.encoders_training
     lines = [
