@@ -148,6 +148,7 @@ ENCODERS = Record(
         "figure": Field(str),
         "budget": required(str),
         "repetitions": required(int),
+        "workers": Field(int),
         "overrides": list_of(STRINGS),
         "d_z": list_of(Field(int), required=True),
         "architectures": list_of(STRINGS, required=True),

@@ -111,8 +111,9 @@ def test_fig_3_4_sweep_expands_to_one_job_per_architecture_and_panel():
 @pytest.mark.e2e
 @pytest.mark.parametrize("name", ["ch3_fig_3_4_smoke", "ch3_fig_3_5_smoke"])
 def test_smoke_sweep_runs_through_the_cli_and_mlflow(tmp_path, name, cli, run_cli, tracking_uri):
-    first = run_cli(f"sweep={name}")
-    assert "6 runs, 0 finished, 6 to run" in first.stdout
+    workers = 2 if name == "ch3_fig_3_5_smoke" else 1  # two at once: each job in a worker process of its own
+    first = run_cli(f"sweep={name}", f"launcher.workers={workers}")
+    assert f"6 runs, 0 finished, 6 to run, {workers} at once" in first.stdout
     client = MlflowClient(tracking_uri)
     experiment = client.get_experiment_by_name(name)
     runs = client.search_runs([experiment.experiment_id])

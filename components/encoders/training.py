@@ -61,11 +61,6 @@ def readout_error(prediction: torch.Tensor, target: torch.Tensor) -> torch.Tenso
     return ((prediction - target) ** 2).mean(dim=(-1, -2))
 
 
-def _gather(data: torch.Tensor, owners: torch.Tensor, rows: torch.Tensor) -> torch.Tensor:
-    """data (S, N, d), owners (G,), rows (G, batch) -> (G, batch, d): member g's rows of its owner's set."""
-    return data[owners[:, None], rows]
-
-
 def fit(
     model_params,
     forward,
@@ -78,17 +73,24 @@ def fit(
     target_owners: torch.Tensor | None = None,
 ) -> None:
     """Train one group of networks: member g sees rows of inputs[owners[g]] and of targets[target_owners[g]]
-    (default: owners), drawn from its own generator, so its batches do not depend on the group it is in."""
+    (default: owners), drawn from its own generator, so its batches do not depend on the group it is in.
+
+    On a CPU the step is GEMM-bound (bench/results/ch3_speed/), so the rest is kept off its path: a batch is one
+    index_select of precomputed flat row numbers (the same rows as indexing (owner, row)), and Adam is the fused
+    kernel, one pass over each parameter instead of a dozen element-wise ops."""
     target_owners = owners if target_owners is None else target_owners
     size = inputs.shape[1]
     rows = torch.stack(
         [torch.randint(size, (schedule.batches, schedule.batch_size), generator=g) for g in generators], dim=1
-    )
-    optimiser = torch.optim.Adam(model_params, lr=schedule.lr)
+    )  # (batches, G, batch_size)
+    input_rows, target_rows = owners[:, None] * size + rows, target_owners[:, None] * size + rows
+    flat_inputs, flat_targets = inputs.reshape(-1, inputs.shape[-1]), targets.reshape(-1, targets.shape[-1])
+    batch_shape = (len(generators), schedule.batch_size, -1)
+    optimiser = torch.optim.Adam(model_params, lr=schedule.lr, fused=True)
     for step in range(schedule.batches):
-        loss = batch_loss(
-            forward(_gather(inputs, owners, rows[step])), _gather(targets, target_owners, rows[step]), sizes
-        )
+        x = flat_inputs.index_select(0, input_rows[step].reshape(-1)).view(batch_shape)
+        y = flat_targets.index_select(0, target_rows[step].reshape(-1)).view(batch_shape)
+        loss = batch_loss(forward(x), y, sizes)
         optimiser.zero_grad(set_to_none=True)
         loss.backward()
         optimiser.step()

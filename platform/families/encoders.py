@@ -11,7 +11,8 @@ resolved conf/encoders.yaml; MLflow gets r_m and r_e per seed as metrics whose s
 
 A sweep file (`family: encoders`) lists `architectures`, `panels` (a label and the overrides of one data
 configuration), `d_z`, `repetitions`, `budget` (an encoders_training choice), optional `overrides` for every
-job, and `findings` (below).
+job, optional `workers` (jobs at once, each in its own process; `launcher.workers=N` on the command line), and
+`findings` (below).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from pathlib import Path
 from platform import tracking
 from platform.build import build
 from platform.config import ConfigError, compose_run, config_errors, no_store, require_store, store_exists, tracking_uri
-from platform.families.jobs import finished_runs, require_keys, run_sweep_jobs
+from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers
 from platform.sweep_kinds import Plan, measured_cost, title
 
 import numpy as np
@@ -161,6 +162,7 @@ class Job:
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One job per (panel, architecture), panel by panel (a partly run grid has whole columns of its figure),
     each config composed and validated before anything runs."""
+    _, overrides = split_workers(sweep, overrides)
     require_keys(sweep, SWEEP_KEYS)
     jobs = []
     d_z = "[" + ",".join(str(int(d)) for d in sweep["d_z"]) + "]"
@@ -187,10 +189,13 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
 
 
 def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
-    """Every job not finished yet, one after the other in this process, under a parent MLflow run; then the report."""
+    """Every job not finished yet under a parent MLflow run, then the report. One worker runs the jobs one after
+    the other in this process; more run that many at once, each in a process of its own (a job trains on one
+    thread, so a second core needs a second job)."""
     jobs = expand(sweep, overrides)
+    workers, _ = split_workers(sweep, overrides)
 
-    def run(job: Job, tags: dict[str, str]) -> int:
+    def in_process(job: Job, tags: dict[str, str]) -> int:
         try:
             run_job(job.cfg, {"row": job.arch, "panel": job.panel} | tags)
             return 0
@@ -198,7 +203,17 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
             print(f"run {job.key}: {type(error).__name__}: {error}", file=sys.stderr)
             return 1
 
-    codes = run_sweep_jobs(sweep, jobs, "encoders", overrides, run, lambda job: f"{job.arch}, {job.panel}")
+    def in_worker(job: Job, tags: dict[str, str]) -> int:
+        run_dir = job_identity(job.cfg)[1]
+        code = run_in_worker(
+            "platform.families.encoders", job.cfg, run_dir, {"row": job.arch, "panel": job.panel} | tags
+        )
+        if code:
+            print(f"run {job.key}: log in {run_dir / 'launch.log'}", file=sys.stderr)
+        return code
+
+    run = in_process if workers == 1 else in_worker
+    codes = run_sweep_jobs(sweep, jobs, "encoders", overrides, run, lambda job: f"{job.arch}, {job.panel}", workers)
     report(sweep, overrides)
     return codes
 
@@ -629,3 +644,12 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
     files["findings.md"] = out_dir / "findings.md"
     files["findings.md"].write_text("\n".join(lines) + "\n")
     return files
+
+
+def run_files(config: str, tag_file: str) -> None:
+    """A sweep worker: the job its launcher wrote, with the sweep's tags."""
+    run_job(OmegaConf.load(config), json.loads(Path(tag_file).read_text()))
+
+
+if __name__ == "__main__":
+    run_files(*sys.argv[1:])
