@@ -68,9 +68,9 @@ class GroupedMLP(torch.nn.Module):
         return self.weights[0].shape[0]
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        """x: (G, batch, in_dim) -> (G, batch, out_dim)."""
-        h = torch.baddbmm(self.biases[0], x, self.weights[0]).relu()
-        h = torch.baddbmm(self.biases[1], h, self.weights[1]).relu()
+        """x: (G, batch, in_dim) -> (G, batch, out_dim). ReLU in place: its backward needs only its output."""
+        h = torch.baddbmm(self.biases[0], x, self.weights[0]).relu_()
+        h = torch.baddbmm(self.biases[1], h, self.weights[1]).relu_()
         return torch.baddbmm(self.biases[2], h, self.weights[2])
 
 
