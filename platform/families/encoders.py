@@ -11,7 +11,8 @@ resolved conf/encoders.yaml; MLflow gets r_m and r_e per seed as metrics whose s
 
 A sweep file (`family: encoders`) lists `architectures`, `panels` (a label and the overrides of one data
 configuration), `d_z`, `repetitions`, `budget` (an encoders_training choice), optional `overrides` for every
-job, and `findings` (below).
+job, optional `workers` (jobs at once, each in its own process; `launcher.workers=N` on the command line), and
+`findings` (below).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from pathlib import Path
 from platform import tracking
 from platform.build import build
 from platform.config import ConfigError, compose_run, config_errors, no_store, require_store, store_exists, tracking_uri
-from platform.families.jobs import finished_runs, require_keys, run_sweep_jobs
+from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers
 from platform.sweep_kinds import Plan, measured_cost, title
 
 import numpy as np
@@ -161,6 +162,7 @@ class Job:
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One job per (panel, architecture), panel by panel (a partly run grid has whole columns of its figure),
     each config composed and validated before anything runs."""
+    _, overrides = split_workers(sweep, overrides)
     require_keys(sweep, SWEEP_KEYS)
     jobs = []
     d_z = "[" + ",".join(str(int(d)) for d in sweep["d_z"]) + "]"
@@ -187,10 +189,13 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
 
 
 def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
-    """Every job not finished yet, one after the other in this process, under a parent MLflow run; then the report."""
+    """Every job not finished yet under a parent MLflow run, then the report. One worker runs the jobs one after
+    the other in this process; more run that many at once, each in a process of its own (a job trains on one
+    thread, so a second core needs a second job)."""
     jobs = expand(sweep, overrides)
+    workers, _ = split_workers(sweep, overrides)
 
-    def run(job: Job, tags: dict[str, str]) -> int:
+    def in_process(job: Job, tags: dict[str, str]) -> int:
         try:
             run_job(job.cfg, {"row": job.arch, "panel": job.panel} | tags)
             return 0
@@ -198,7 +203,17 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
             print(f"run {job.key}: {type(error).__name__}: {error}", file=sys.stderr)
             return 1
 
-    codes = run_sweep_jobs(sweep, jobs, "encoders", overrides, run, lambda job: f"{job.arch}, {job.panel}")
+    def in_worker(job: Job, tags: dict[str, str]) -> int:
+        run_dir = job_identity(job.cfg)[1]
+        code = run_in_worker(
+            "platform.families.encoders", job.cfg, run_dir, {"row": job.arch, "panel": job.panel} | tags
+        )
+        if code:
+            print(f"run {job.key}: log in {run_dir / 'launch.log'}", file=sys.stderr)
+        return code
+
+    run = in_process if workers == 1 else in_worker
+    codes = run_sweep_jobs(sweep, jobs, "encoders", overrides, run, lambda job: f"{job.arch}, {job.panel}", workers)
     report(sweep, overrides)
     return codes
 
@@ -495,6 +510,11 @@ READOUT_STYLE = {
     "vel_l": ("red", ":"),
 }
 MARKERS = {"pos": "o", "vel": "s", "ee": "^"}
+# Each option's figures (section 3.4.3): readouts, frame error by half, error maps.
+OPTION_FIGURES = {
+    "conv": ("option 1", "fig_3_6.png", "fig_3_8.png", "fig_3_10.png"),
+    "pretrained": ("option 2", "fig_3_7.png", "fig_3_9.png", "fig_3_11.png"),
+}
 
 
 def _finished_results(jobs: list[Job]) -> dict[str, dict]:
@@ -509,13 +529,16 @@ def _finished_results(jobs: list[Job]) -> dict[str, dict]:
 
 
 def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Path]:
-    """Figs. 3.6 (readouts), 3.8 (left / right half frame error), 3.10 (error maps) for option 1, and the control:
-    the left arm's velocity, in neither modality, must read out at chance (1.0) at every d_z."""
+    """Figs. 3.6 (readouts), 3.8 (left / right half frame error), 3.10 (error maps) for option 1, or Figs. 3.7,
+    3.9, 3.11 for option 2 (whose frame errors are of the frames decoded through the pretrained decoder, beside
+    that autoencoder's own, dashed), and the control: the left arm's velocity, in neither modality, must read
+    out at chance (1.0) at every d_z."""
     # matplotlib only when a figure is drawn
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     results = _finished_results(jobs)
+    option, readout_png, halves_png, maps_png = OPTION_FIGURES[jobs[0].cfg.encoders_data.vision]
     archs = [a for a in sweep["architectures"] if a in results]
     out_dir.mkdir(parents=True, exist_ok=True)
     files: dict[str, Path] = {}
@@ -543,9 +566,9 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
         fig.savefig(files[name], dpi=110)
 
     per_architecture(
-        "fig_3_6.png",
+        readout_png,
         3.4,
-        "readout errors (option 1)",
+        f"readout errors ({option})",
         [
             (
                 f"r_{name}",
@@ -555,14 +578,17 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
             for name, (colour, style) in READOUT_STYLE.items()
         ],
     )
+    halves = [("left", "red"), ("right", "blue")]
+    floors = [
+        (f"pretrained_frame_{half}", colour, {"linestyle": "--", "label": f"{half} half, pretrained autoencoder"})
+        for half, colour in halves
+        if all(f"pretrained_frame_{half}" in r for arch in archs for r in results[arch].values())
+    ]
     per_architecture(
-        "fig_3_8.png",
+        halves_png,
         3.2,
-        "frame reconstruction MSE",
-        [
-            (name, colour, {"label": name.replace("frame_", "") + " half"})
-            for name, colour in (("frame_left", "red"), ("frame_right", "blue"))
-        ],
+        f"frame reconstruction MSE ({option})",
+        [(f"frame_{half}", colour, {"label": f"{half} half"}) for half, colour in halves] + floors,
     )
 
     d_zs = sorted({d for arch in archs for _, d in results[arch]})
@@ -577,8 +603,8 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
             ax.axis("off")
     if archs:
         fig.colorbar(image, ax=fig.axes, shrink=0.7)
-    files["fig_3_10.png"] = out_dir / "fig_3_10.png"
-    fig.savefig(files["fig_3_10.png"], dpi=110)
+    files[maps_png] = out_dir / maps_png
+    fig.savefig(files[maps_png], dpi=110)
 
     schedule = jobs[0].cfg.encoders_training
     lines = [
@@ -618,3 +644,12 @@ def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Pa
     files["findings.md"] = out_dir / "findings.md"
     files["findings.md"].write_text("\n".join(lines) + "\n")
     return files
+
+
+def run_files(config: str, tag_file: str) -> None:
+    """A sweep worker: the job its launcher wrote, with the sweep's tags."""
+    run_job(OmegaConf.load(config), json.loads(Path(tag_file).read_text()))
+
+
+if __name__ == "__main__":
+    run_files(*sys.argv[1:])
