@@ -76,6 +76,8 @@ KEYS_ADDED_LATER = {
     ("env", "armature"): [0.8, 0.8, 0.4, 0.4, 0.2, 0.1, 0.1],
     ("env", "gravity_compensation"): True,
     ("env", "state_scales"): "limits",
+    # Chapter 3: option 1 (section 3.3.7) was the two-arms data's only vision pathway
+    ("encoders_data", "vision"): "conv",
 }
 METRICS_FILE = "metrics.jsonl"
 
