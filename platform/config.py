@@ -42,9 +42,11 @@ def compose_run(overrides: Sequence[str], config_name: str = RUN_CONFIG) -> Dict
 
 
 def config_groups(config_name: str = RUN_CONFIG) -> list[str]:
-    """The config groups a top-level config chooses from (its defaults list), in its order."""
+    """The config groups a top-level config chooses from (its defaults list), in its order; a group chosen twice
+    under other packages (`aec_encoder@parvo`, `aec_encoder@magno`) once."""
     defaults = yaml.safe_load((Path(CONFIG_DIR) / f"{config_name}.yaml").read_text())["defaults"]
-    return [next(iter(entry)) for entry in defaults if isinstance(entry, dict) and "/" not in next(iter(entry))]
+    groups = [next(iter(entry)).split("@")[0] for entry in defaults if isinstance(entry, dict)]
+    return list(dict.fromkeys(group for group in groups if "/" not in group))
 
 
 def group_choices(group: str) -> list[str]:

@@ -20,6 +20,7 @@ from types import ModuleType
 FAMILIES = {
     "encoders": "platform.families.encoders",  # Chapter 3: lossy compression of multimodal input
     "curiosity": "platform.families.curiosity",  # Chapter 4: prediction-based intrinsic motivation
+    "binocular": "platform.families.binocular",  # Chapter 5, section 5.4: active efficient coding, online
 }
 
 

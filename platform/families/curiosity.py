@@ -24,7 +24,15 @@ from pathlib import Path
 from platform import tracking
 from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
-from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers
+from platform.families.jobs import (
+    check_counts,
+    finished_runs,
+    job_identity,
+    require_keys,
+    run_in_worker,
+    run_sweep_jobs,
+    split_workers,
+)
 from platform.sweep_kinds import Plan, measured_cost, title
 
 import torch
@@ -34,7 +42,6 @@ CONFIG_NAME = "curiosity"
 FINISHED, FINAL_AGENT = "finished.json", "final_agent.pt"
 SWEEP_KEYS = ("family", "name", "rows", "learners", "seeds")
 GROUPS = {"env": "env", "intrinsic": "intrinsic", "learner": "learner"}  # config group -> the kind it builds
-RESUME = ("auto", "false")
 USAGE = """\
 usage: python -m platform curiosity [GROUP=CHOICE ...] [key=value ...]: one run of Chapter 4's intrinsic motivation
   a goal-free learner in the two-arms-and-cubes world, rewarded by a forward model's prediction error
@@ -55,22 +62,11 @@ def check(cfg: DictConfig) -> None:
     """Every top-level key and every component's keys, before anything is created: one ConfigError line each."""
     from platform.families.curiosity_train import build_run  # torch, TorchRL and MuJoCo: only to build
 
-    for key, low in (("seed", 0), ("episodes", 1), ("checkpoint_every", 1), ("threads", 1)):
-        value = cfg[key]
-        if not isinstance(value, int) or isinstance(value, bool) or value < low:
-            raise ConfigError(f"{key}: expected an int >= {low}, got {value!r}")
-    if str(cfg.resume).lower() not in RESUME:
-        raise ConfigError(f"resume: expected one of {', '.join(RESUME)}, got {cfg.resume!r}")
+    check_counts(cfg, {"seed": 0, "episodes": 1, "checkpoint_every": 1, "threads": 1})
     if cfg.env.name != "two_arms_cubes":
         raise ConfigError(f"env: the curiosity family runs in two_arms_cubes, got {cfg.env.name!r}")
     env, _, _ = build_run(cfg)
     env.close()
-
-
-def job_identity(cfg: DictConfig) -> tuple[str, Path]:
-    resolved = OmegaConf.to_container(cfg, resolve=True)
-    key = tracking.run_key({k: v for k, v in resolved.items() if k != "checkpoint_every"}, cfg.seed)
-    return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
 
 
 def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:

@@ -1,6 +1,6 @@
-"""What every family's sweep does alike: check the sweep file's keys, read which of its runs MLflow holds as
-finished (by run key, the latest run of each), and run the others under one parent MLflow run, in this process or
-in worker processes."""
+"""What every family's runs and sweeps do alike: check a run's counters and its resume mode, name its run key and
+directory, check the sweep file's keys, read which of its runs MLflow holds as finished (by run key, the latest
+run of each), and run the others under one parent MLflow run, in this process or in worker processes."""
 
 from __future__ import annotations
 
@@ -17,6 +17,25 @@ from platform.paths import ROOT
 from typing import Protocol
 
 from omegaconf import DictConfig, OmegaConf
+
+RESUME = ("auto", "false")  # auto: go on from the run directory's checkpoint; false: start over
+
+
+def check_counts(cfg: DictConfig, lowest: dict[str, int]) -> None:
+    """Each key of `lowest` an int >= its value, and `resume` one of RESUME: one ConfigError line each."""
+    for key, low in lowest.items():
+        value = cfg[key]
+        if not isinstance(value, int) or isinstance(value, bool) or value < low:
+            raise ConfigError(f"{key}: expected an int >= {low}, got {value!r}")
+    if str(cfg.resume).lower() not in RESUME:
+        raise ConfigError(f"resume: expected one of {', '.join(RESUME)}, got {cfg.resume!r}")
+
+
+def job_identity(cfg: DictConfig) -> tuple[str, Path]:
+    """A run's key (its resolved config but `checkpoint_every`, and its seed) and its directory."""
+    resolved = OmegaConf.to_container(cfg, resolve=True)
+    key = tracking.run_key({k: v for k, v in resolved.items() if k != "checkpoint_every"}, cfg.seed)
+    return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
 
 
 class SweepJob(Protocol):

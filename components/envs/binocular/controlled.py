@@ -38,3 +38,39 @@ def controlled_views(
     joints[:, axis] += errors * px if joint == "vergence" else errors
     images = renderer.render(joints, distance, screen_angles, texture)
     return images, images
+
+
+def controlled_start(env, joint: str, errors: torch.Tensor, distance: float, texture: torch.Tensor):
+    """The behaviour set's starts (section 5.4.2): `env`'s N worlds set to the views of `controlled_views`, with
+    `joint`'s error `errors` [N] and the others 0, screens `distance` m away showing `texture` [N], ready to step.
+    For pan and tilt the eyes are still and the screen moves at -e px/iteration; both start turned by 90 % of the
+    joint's range towards where the screen comes from, so that it has the room of 1.8 ranges to be tracked in
+    before the joint's stop (the thesis's starts are straight ahead; its stops are not said to be reached).
+    Returns (previous images, the world's output): the previous images show the screen one iteration back, so the
+    magnocellular pathway sees the start's motion as it would have one iteration into a tracking episode."""
+    if joint not in JOINT_NAMES:
+        raise ValueError(f"joint: {joint!r} is not one of {', '.join(JOINT_NAMES)}")
+    spec, n = env.spec, env.num_envs
+    if errors.shape != (n,) or texture.shape != (n,):
+        raise ValueError(f"controlled_start: {n} errors and textures expected, got {tuple(errors.shape)}")
+    as_tensor = dict(dtype=torch.float64, device=env.device)
+    errors, px = errors.to(**as_tensor), spec.degrees_per_pixel
+    axis = JOINT_NAMES.index(joint)
+    env.screen_distance = torch.full((n,), float(distance), **as_tensor)
+    env.joints = torch.zeros(n, len(JOINT_NAMES), **as_tensor)
+    env.joints[:, 2] = fixation_vergence(env.screen_distance, spec.baseline)
+    env.speeds = torch.zeros(n, 2, **as_tensor)
+    env.screen_speed = torch.zeros(n, 2, **as_tensor)
+    env.screen_angles = torch.zeros(n, 2, **as_tensor)
+    if joint in ("pan", "tilt"):
+        stop = (spec.pan_range if joint == "pan" else spec.tilt_range)[1]
+        env.screen_speed[:, axis] = -errors * px
+        env.joints[:, axis] = 0.9 * stop * torch.sign(errors)
+        env.screen_angles[:, axis] = env.joints[:, axis]
+    else:
+        env.joints[:, axis] += errors * px if joint == "vergence" else errors
+    env.texture = texture.to(env.device).long()
+    env.steps = torch.zeros(n, dtype=torch.long, device=env.device)
+    previous = env.renderer.render(env.joints, env.screen_distance, env.screen_angles - env.screen_speed, env.texture)
+    false = torch.zeros((n, 1), dtype=torch.bool, device=env.device)
+    return previous.to(env.device), env._output(done=false, terminated=false.clone(), truncated=false.clone())

@@ -1,0 +1,261 @@
+"""Chapter 5's active efficient coding, online, as a platform family: one run, the sweep of Figs. 5.5-5.8, its report.
+
+A run is one seed of the online experiment of section 5.4 (platform/families/binocular_train.py has its loop): N
+binocular worlds, the two pathways' autoencoders and a DQN critic per joint. Its run key hashes the resolved
+conf/binocular.yaml; its metrics are per episode (training) and per evaluation (the test sets), in metrics.jsonl
+and MLflow; it checkpoints at episode ends and resumes exactly.
+
+    python -m platform binocular seed=1 episodes=200
+    python -m platform sweep=ch5_online [launcher.workers=2]
+    python -m platform status sweep=ch5_online
+    python -m platform report sweep=ch5_online
+
+A sweep file (`family: binocular`) lists `seeds`, `overrides` for every run, `workers` (runs at once), `records`
+and `findings` (platform/families/binocular_report.py).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+import time
+from pathlib import Path
+from platform import tracking
+from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
+from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
+from platform.families.jobs import (
+    check_counts,
+    finished_runs,
+    job_identity,
+    require_keys,
+    run_in_worker,
+    run_sweep_jobs,
+    split_workers,
+)
+from platform.sweep_kinds import Plan, measured_cost, title
+
+import torch
+from omegaconf import DictConfig, OmegaConf
+
+CONFIG_NAME = "binocular"
+FINISHED, FINAL_AGENT = "finished.json", "final_agent.pt"
+# the test sets of the untrained learner (the random-weights control) and of the trained one
+INITIAL_SETS, FINAL_SETS = "test_sets_initial.json", "test_sets_final.json"
+SWEEP_KEYS = ("family", "name", "seeds")
+GROUPS = {"env": "env", "aec_encoder": "aec_encoder", "aec_learner": "aec_learner"}  # config group -> its kind
+USAGE = """\
+usage: python -m platform binocular [GROUP=CHOICE ...] [key=value ...]: one run of Chapter 5's online experiment
+  two eyes learn to verge, cyclo-verge and track a moving screen, rewarded by their autoencoders' improvement
+  e.g. python -m platform binocular seed=1 episodes=200
+  groups: env, aec_encoder@parvo, aec_encoder@magno, aec_learner (python -m platform list shows their choices)
+  keys: seed, episodes, updates_per_episode, eval_every, evaluation.{stimuli,distance,starts,points,iterations},
+        checkpoint_every, threads, resume (auto|false), output_dir, tracking.uri, tracking.experiment
+"""
+
+
+# -- one run -----------------------------------------------------------------------------------------
+
+
+def compose_job(overrides: list[str]) -> DictConfig:
+    return compose_run(overrides, CONFIG_NAME)
+
+
+def check(cfg: DictConfig) -> None:
+    """Every top-level key and every component's keys, before anything is created: one ConfigError line each."""
+    from platform.families.binocular_train import build_run  # torch and TorchRL: only to build
+
+    check_counts(
+        cfg,
+        {"seed": 0, "episodes": 1, "updates_per_episode": 1, "eval_every": 1, "checkpoint_every": 1, "threads": 1},
+    )
+    if cfg.env.name != "binocular":
+        raise ConfigError(f"env: the binocular family runs in the binocular world, got {cfg.env.name!r}")
+    env, *_ = build_run(cfg)
+    env.close()
+
+
+def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
+    """Train one run, tracked in MLflow, from its checkpoint if a killed one left it; a finished run (same run key)
+    is not rerun."""
+    from platform.families.binocular_train import build_run, evaluate, make_eval_env, run_episode  # torch
+
+    key, run_dir = job_identity(cfg)
+    if (run_dir / FINISHED).exists():
+        print(f"run {key} already finished ({run_dir})")
+        return json.loads((run_dir / FINISHED).read_text())
+    torch.set_num_threads(cfg.threads)
+    resolved = OmegaConf.to_container(cfg, resolve=True)
+    env, agent, buffer, evaluation = build_run(cfg)
+    eval_env = make_eval_env(cfg, env, evaluation)
+    checkpoint = run_dir / CHECKPOINT
+    start_over = str(cfg.resume).lower() == "false"
+    if start_over:
+        checkpoint.unlink(missing_ok=True)
+    computed = computation(cfg)  # a resume under other thread counts would not give this run's numbers
+    check_resumable(checkpoint, key, agent.device, computed)
+    tracker = tracking.RunTracker(
+        tracking_uri=tracking_uri(cfg),
+        experiment=cfg.tracking.experiment,
+        run_dir=run_dir,
+        run_key=key,
+        run_name=f"binocular-seed{cfg.seed}",
+        tags={"family": "binocular", "seed": str(cfg.seed)} | (extra_tags or {}),
+        params=tracking.flatten_config(resolved),
+    )
+    if start_over and tracker.metrics_path.exists():
+        tracker.truncate_history(-1)  # the earlier attempt's episodes are not this run's
+    tracker.start(resume=not start_over)  # the MLflow run a killed run left, or a new one
+    steps = env.spec.episode_steps
+
+    def test(episode: int) -> dict[str, float]:
+        metrics, sets = evaluate(eval_env, agent.learner, evaluation, steps)
+        if episode == 0 or episode == cfg.episodes:
+            name = INITIAL_SETS if episode == 0 else FINAL_SETS
+            (run_dir / name).write_text(json.dumps({"episode": episode, "sets": sets}, separators=(",", ":")))
+        return metrics
+
+    with tracker:
+        (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
+        episode, spent = 0, 0.0
+        if checkpoint.exists():
+            counters = load_checkpoint(checkpoint, agent, buffer, env)
+            episode, spent = counters["episodes"], counters["wall_s"]
+            torch.set_rng_state(counters["torch_rng"])
+            tracker.truncate_history(episode)
+            print(f"run {key}: resumed from {checkpoint} after episode {episode}")
+        else:
+            tracker.truncate_history(-1)  # a run killed before its first checkpoint starts over
+            tracker.log_metrics(test(0) | {"iterations": 0}, step=0)  # the untrained learner
+        started = time.perf_counter() - spent
+        while episode < cfg.episodes:
+            statistics = run_episode(env, agent.learner, buffer, cfg.updates_per_episode)
+            episode += 1
+            if episode % cfg.eval_every == 0 or episode == cfg.episodes:
+                statistics |= test(episode)
+            tracker.log_metrics(statistics | {"iterations": episode * steps}, step=episode)
+            if episode % cfg.checkpoint_every == 0 or episode == cfg.episodes:
+                counters = {
+                    "episodes": episode,
+                    "wall_s": time.perf_counter() - started,
+                    "torch_rng": torch.get_rng_state(),
+                }
+                save_checkpoint(checkpoint, agent, buffer, env, counters, computed)
+        wall = time.perf_counter() - started
+        torch.save(agent.state_dict(), run_dir / FINAL_AGENT)
+        summary = {"run_key": key, "mlflow_run_id": tracker.run_id, "wall_s": wall, "episodes": episode}
+        tracker.set_tags({"wall_s": f"{wall:.1f}"})
+        (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
+        for name in (FINISHED, INITIAL_SETS, FINAL_SETS):
+            tracker.log_artifact(run_dir / name)
+    env.close()
+    eval_env.close()
+    print(f"run {key}: seed {cfg.seed}, {episode} episodes in {wall:.0f} s")
+    return summary
+
+
+def main(args: list[str]) -> None:
+    """`python -m platform binocular [overrides]`: one run."""
+    if any(arg in ("--help", "-h", "help") for arg in args):
+        print(USAGE, end="")
+        return
+    with config_errors(args, CONFIG_NAME):  # a bad key, or a checkpoint that cannot resume: one line
+        cfg = compose_job(args)
+        check(cfg)
+        run_job(cfg)
+
+
+# -- sweeps ------------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class Job:
+    key: str
+    seed: int
+    cfg: DictConfig
+    run_dir: Path
+
+
+def expand(sweep: dict, overrides: list[str]) -> list[Job]:
+    """One run per seed, each config composed and checked before anything runs."""
+    _, overrides = split_workers(sweep, overrides)
+    require_keys(sweep, SWEEP_KEYS)
+    jobs = []
+    for seed in range(sweep["seeds"]):
+        cfg = compose_job(
+            [f"seed={seed}", *sweep.get("overrides", []), *overrides, f"tracking.experiment={sweep['name']}"]
+        )
+        check(cfg)
+        key, run_dir = job_identity(cfg)
+        jobs.append(Job(key, seed, cfg, run_dir))
+    return jobs
+
+
+def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
+    """Every run not finished yet, `workers` at once (each in its own process) under a parent MLflow run; then
+    the report."""
+    jobs = expand(sweep, overrides)
+    workers, _ = split_workers(sweep, overrides)
+
+    def run(job: Job, tags: dict[str, str]) -> int:
+        code = run_in_worker("platform.families.binocular", job.cfg, job.run_dir, tags)
+        if code:
+            print(f"run {job.key}: log in {job.run_dir / 'launch.log'}", file=sys.stderr)
+        return code
+
+    codes = run_sweep_jobs(sweep, jobs, "binocular", overrides, run, lambda job: f"seed {job.seed}", workers)
+    report(sweep, overrides)
+    return codes
+
+
+def status(sweep: dict, overrides: list[str]) -> str:
+    jobs = expand(sweep, overrides)
+    finished = finished_runs(jobs[0].cfg)
+    lines = [f"{'seed':>4} {'state':<10} {'episodes':>9} key"]
+    for job in jobs:
+        state = "finished" if job.key in finished else "started" if (job.run_dir / CHECKPOINT).exists() else "missing"
+        done = tracking.read_metrics(job.run_dir)
+        lines.append(f"{job.seed:>4} {state:<10} {done[-1]['step'] if done else 0:>9} {job.key}")
+    lines.append(f"{sum(job.key not in finished for job in jobs)} of {len(jobs)} runs left")
+    if not store_exists(tracking_uri(jobs[0].cfg)):
+        lines.append(f"{no_store(tracking_uri(jobs[0].cfg))}: nothing has run here")
+    return "\n".join(lines)
+
+
+def plan(sweep: dict, overrides: list[str]) -> Plan:
+    """The sweep's runs (one per seed), those finished, and their cost from the finished runs' wall times."""
+    jobs = expand(sweep, overrides)
+    finished = finished_runs(jobs[0].cfg)
+    first = jobs[0].cfg
+    timed = [
+        (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags
+    ]
+    uri = tracking_uri(first)
+    return Plan(
+        title=title(sweep, "family binocular"),
+        cells=[f"{'seeds':>5} {'finished':>8}", f"{len(jobs):>5} {len(finished):>8}"],
+        runs=len(jobs),
+        finished=len(finished),
+        budget=f"{first.episodes} episodes of {first.env.num_envs} worlds x {first.env.episode_steps} iterations, "
+        f"{first.updates_per_episode} update(s) of {first.aec_learner.batch_size} after each",
+        work_left=sum(job.key not in finished for job in jobs),
+        unit="run",
+        cost=measured_cost(timed, "run"),
+        launcher="local",
+        store=f"MLflow {uri}" if store_exists(uri) else no_store(uri),
+    )
+
+
+def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
+    from platform.families.binocular_report import write_report  # matplotlib: only to draw
+
+    return write_report(sweep, expand(sweep, overrides))
+
+
+def run_files(config: str, tag_file: str) -> None:
+    """A sweep worker: the run its launcher wrote, with the sweep's tags."""
+    run_job(OmegaConf.load(config), json.loads(Path(tag_file).read_text()))
+
+
+if __name__ == "__main__":
+    run_files(*sys.argv[1:])
