@@ -220,7 +220,32 @@ CURIOSITY = Record(
         ),
     }
 )
-FAMILY_SCHEMAS = {"encoders": ENCODERS, "curiosity": CURIOSITY}
+BINOCULAR = Record(
+    {
+        "name": required(str),
+        "family": required(str, choices=("binocular",)),
+        "title": Field(str),
+        "seeds": required(int),
+        "workers": Field(int),
+        "overrides": list_of(STRINGS),
+        "records": list_of(STRINGS),
+        "findings": list_of(
+            Record(  # the keys of the finding kinds of platform/families/binocular_report.py
+                {
+                    "id": required(str),
+                    "claim": required(str),
+                    "kind": required(str, choices=("sub_pixel_end", "within_iterations", "flat_untrained")),
+                    "measure": required(str),
+                    "threshold": required(NUMBER),
+                    "joints": list_of(STRINGS),
+                    "iterations": Field(int),
+                }
+            )
+        ),
+    }
+)
+
+FAMILY_SCHEMAS = {"encoders": ENCODERS, "curiosity": CURIOSITY, "binocular": BINOCULAR}
 
 
 def schema_of(sweep: dict) -> Record:

@@ -109,8 +109,9 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     steps = env.spec.episode_steps
 
     def test(episode: int) -> dict[str, float]:
-        metrics, sets = evaluate(eval_env, agent.learner, evaluation, steps)
-        if episode == 0 or episode == cfg.episodes:
+        whole = episode in (0, cfg.episodes)  # the untrained and the trained learner's sets are kept
+        metrics, sets = evaluate(eval_env, agent.learner, evaluation, steps, whole)
+        if whole:
             name = INITIAL_SETS if episode == 0 else FINAL_SETS
             (run_dir / name).write_text(json.dumps({"episode": episode, "sets": sets}, separators=(",", ":")))
         return metrics
@@ -180,6 +181,7 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One run per seed, each config composed and checked before anything runs."""
     _, overrides = split_workers(sweep, overrides)
     require_keys(sweep, SWEEP_KEYS)
+    check_findings(sweep.get("findings", []))
     jobs = []
     for seed in range(sweep["seeds"]):
         cfg = compose_job(
@@ -189,6 +191,18 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
         key, run_dir = job_identity(cfg)
         jobs.append(Job(key, seed, cfg, run_dir))
     return jobs
+
+
+def check_findings(findings: list[dict]) -> None:
+    """The joints a finding names, and the iterations of a `within_iterations` one: one ConfigError line each."""
+    from components.agents.aec import JOINTS
+
+    for index, spec in enumerate(findings):
+        for joint in spec.get("joints", []):
+            if joint not in JOINTS:
+                raise ConfigError(f"findings[{index}].joints: {joint!r} is not one of {', '.join(JOINTS)}")
+        if spec["kind"] == "within_iterations" and not 0 <= spec.get("iterations", -1):
+            raise ConfigError(f"findings[{index}].iterations: a within_iterations finding needs an int >= 0")
 
 
 def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:

@@ -16,7 +16,8 @@ each on `evaluation.stimuli` textures with the screen `evaluation.distance` m aw
 other errors 0 (components/envs/binocular/controlled.py):
 - the behaviour set: the greedy policy for `evaluation.iterations` iterations from initial errors evenly spaced
   in [-4, 4] px (pan, tilt: px/iteration; vergence: px) and [-5, 5] deg (cyclovergence); the absolute error after
-  `env.episode_steps` iterations is Fig. 5.7's, the whole trajectories Fig. 5.8's;
+  `env.episode_steps` iterations is Fig. 5.7's, the whole trajectories Fig. 5.8's (the evaluations between the
+  first and the last run only the `env.episode_steps` iterations Fig. 5.7 needs);
 - the controlled-error set: the reconstruction error l (eq. 5.12) per stimulus and the greedy action at errors
   evenly spaced over the same ranges (Figs. 5.5, 5.6).
 Each evaluation's quantiles of the episode-end errors are logged as metrics; the whole test sets of the first
@@ -147,7 +148,9 @@ def greedy(learner: AECLearner, previous: torch.Tensor, images: torch.Tensor) ->
         return learner.policy(observation)
 
 
-def behaviour(eval_env: BinocularEnv, learner: AECLearner, evaluation: EvaluationConfig, joint: str) -> np.ndarray:
+def behaviour(
+    eval_env: BinocularEnv, learner: AECLearner, evaluation: EvaluationConfig, joint: str, iterations: int
+) -> np.ndarray:
     """The behaviour set of one joint: its error [starts x stimuli, 1 + iterations] along the greedy episodes
     from each initial error (start-major) on each stimulus."""
     starts = evenly_spaced(joint, evaluation.starts).repeat_interleave(evaluation.stimuli)
@@ -155,7 +158,7 @@ def behaviour(eval_env: BinocularEnv, learner: AECLearner, evaluation: Evaluatio
     previous, state = controlled_start(eval_env, joint, starts, evaluation.distance, textures)
     j = JOINTS.index(joint)
     errors = [state["joint_errors"][:, j]]
-    for _ in range(evaluation.iterations):
+    for _ in range(iterations):
         action = greedy(learner, previous, state["images"])["action"]
         after = eval_env.step(TensorDict(action=action, batch_size=eval_env.batch_size))["next"]
         previous, state = state["images"], after
@@ -187,12 +190,16 @@ def make_eval_env(cfg: DictConfig, env: BinocularEnv, evaluation: EvaluationConf
     return BinocularEnv(evaluation.starts * evaluation.stimuli, cfg.seed, spec, env.device)
 
 
-def evaluate(eval_env: BinocularEnv, learner: AECLearner, evaluation: EvaluationConfig, episode_steps: int):
+def evaluate(
+    eval_env: BinocularEnv, learner: AECLearner, evaluation: EvaluationConfig, episode_steps: int, whole: bool
+):
     """Both test sets for every joint: Fig. 5.7's quantiles of the |error| after `episode_steps` iterations (the
-    metrics) and the sets themselves (Figs. 5.5, 5.6, 5.8)."""
+    metrics) and the sets themselves (Figs. 5.5, 5.6, 5.8). The behaviour runs `evaluation.iterations` iterations
+    if `whole` (the first and the last evaluation, whose sets are kept), else the `episode_steps` Fig. 5.7 needs."""
     metrics, sets = {}, {}
     for joint in JOINTS:
-        trajectory = behaviour(eval_env, learner, evaluation, joint)
+        iterations = evaluation.iterations if whole else episode_steps
+        trajectory = behaviour(eval_env, learner, evaluation, joint, iterations)
         end = np.abs(trajectory[:, episode_steps])
         for q in QUANTILES:
             metrics[f"{joint}_abs_error_q{int(q * 100):02d}"] = float(np.quantile(end, q))
