@@ -22,6 +22,12 @@ DAMAGED = {  # a sweep file's text -> what the line says about it
     "wrong_type.yaml": ((ROOT / "sweeps" / "smoke_grid.yaml").read_text().replace("seeds: 2", "seeds: two"), "seeds"),
     "empty.yaml": ("", "expected a mapping of sweep keys"),
     "binary.yaml": (b"\xff\xfe\x00garbage", "not YAML"),
+    "unknown_joint.yaml": (
+        (ROOT / "sweeps" / "ch5_online_smoke.yaml")
+        .read_text()
+        .replace("[vergence, cyclovergence]", "[vergence, elbow]"),
+        "findings[2].joints: 'elbow' is not one of pan, tilt, vergence, cyclovergence",
+    ),
 }
 SLOW = pytest.mark.e2e
 
@@ -98,6 +104,24 @@ CASES = [
         ["curiosity", "env=arm_buttons"], "env: the curiosity family runs in two_arms_cubes", False, marks=SLOW
     ),
     pytest.param(["curiosity", "resume=maybe"], "resume: expected one of auto, false", False, marks=SLOW),
+    pytest.param(
+        ["binocular", "aec_learner.epsilon=1.5"],
+        "aec_learner.epsilon: expected a probability in [0, 1], got 1.5",
+        False,
+        marks=SLOW,
+    ),
+    pytest.param(
+        ["binocular", "env=two_arms_cubes"], "env: the binocular family runs in the binocular world", False, marks=SLOW
+    ),
+    pytest.param(
+        ["binocular", "aec_encoder@parvo=magno"], "aec_learner: parvo and magno encoders expected", False, marks=SLOW
+    ),
+    pytest.param(
+        ["binocular", "evaluation.stimuli=99"], "evaluation.stimuli: the world has 28 textures", False, marks=SLOW
+    ),
+    pytest.param(
+        ["binocular", "updates_per_episode=0"], "updates_per_episode: expected an int >= 1", False, marks=SLOW
+    ),
     pytest.param(["render", "run={cwd}"], "run: {cwd} is not a run directory (no config.yaml)", False, marks=SLOW),
     pytest.param(["render"], "run: name a run directory", False, marks=SLOW),
     pytest.param(["render", "run=x", "episodes=zero"], "episodes: expected a positive int", False, marks=SLOW),
