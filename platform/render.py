@@ -2,6 +2,8 @@
 
     python -m platform render run=runs/<experiment>/<run key> [episodes=4] [checkpoint=final|latest] [out=FILE]
 
+A Chapter 5 run (platform/families/binocular.py) is filmed as its eyes see: platform/families/binocular_render.py.
+
 Each frame tiles the worlds (one episode each, all stepped together as in an evaluation) and writes on every
 tile the control step, the button toggles and whether the goal has been reached so far; in the arm-and-buttons
 world a cap is green when its switch is ON and red when OFF, and the goal is drawn as a row of the same colours.
@@ -236,8 +238,14 @@ def render_run(
     if not (run_dir / "config.yaml").exists():
         raise ConfigError(f"run: {run_dir} is not a run directory (no config.yaml)")
     cfg = OmegaConf.load(run_dir / "config.yaml")
+    path = Path(out) if out else run_dir / f"evaluation_{checkpoint}.mp4"
+    if "aec_learner" in cfg:  # a Chapter 5 run (platform/families/binocular.py): its eyes' images as anaglyphs
+        from platform.families.binocular_render import film as film_eyes
+
+        frames, fps = film_eyes(cfg, load_agent_state(run_dir, checkpoint), episodes, max_steps)
+        return write_video(frames, path, fps=fps)
     filmed = film(cfg, load_agent_state(run_dir, checkpoint), episodes, size=size, max_steps=max_steps)
-    return write_video(filmed.frames, Path(out) if out else run_dir / f"evaluation_{checkpoint}.mp4", fps=filmed.fps)
+    return write_video(filmed.frames, path, fps=filmed.fps)
 
 
 def main(args: list[str]) -> None:

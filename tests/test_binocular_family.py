@@ -1,12 +1,14 @@
 """Chapter 5's online family: the loop's bookkeeping (the buffer's frames, the magnocellular pathway's frame before),
 the behaviour set's starts, the findings' rules on hand-made numbers, a run killed with SIGKILL resuming to the
-uninterrupted run's numbers, and the smoke sweep through the CLI (sweep, status, report)."""
+uninterrupted run's numbers, the anaglyph of the render, and the smoke sweep through the CLI (sweep, status, report,
+render)."""
 
 import json
 import signal
 import subprocess
 import time
 from platform.config import compose_run
+from platform.families.binocular_render import ZOOM, anaglyph
 from platform.families.binocular_report import finding, v_depth
 from platform.families.binocular_train import build_run, run_episode
 
@@ -92,6 +94,15 @@ def test_v_depth_and_the_findings_on_hand_made_runs():
     assert finding(flat, [good])["verdict"] == "holds" and finding(flat, [bad])["verdict"] == "contradicted"
 
 
+def test_the_anaglyph_puts_the_left_eye_in_red_and_the_right_in_cyan_fine_beside_coarse():
+    images = torch.zeros(2, 2, 3, 32, 32)
+    images[0, 0] = 1.0  # the left eye's fine image white, all else black
+    picture = anaglyph(images)
+    assert picture.shape == (32 * ZOOM, 64 * ZOOM, 3)
+    fine, coarse = picture[:, : 32 * ZOOM], picture[:, 32 * ZOOM :]
+    assert (fine[..., 0] == 255).all() and (fine[..., 1:] == 0).all() and (coarse == 0).all()
+
+
 def records_of(run_dir) -> tuple[list[dict], dict]:
     metrics = [json.loads(line)["metrics"] for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
     return metrics, json.loads((run_dir / "test_sets_final.json").read_text())
@@ -137,3 +148,7 @@ def test_online_smoke_sweep_status_and_report(tmp_path):
     assert "Runs finished: 2 of 2" in findings and all(f"| {f} |" in findings for f in ("F4", "F5", "F6"))
     for figure in ("fig_5_5", "fig_5_5_random_weights", "fig_5_6", "fig_5_7", "fig_5_8"):
         assert (report / f"{figure}.png").stat().st_size > 10_000, figure
+    run_dir = next(p.parent for p in (tmp_path / "runs" / "ch5_online_smoke").rglob("final_agent.pt"))
+    render = platform_command("render", f"run={run_dir}", "episodes=2")  # a run directory, no store
+    video = subprocess.run(render, cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    assert "video:" in video and (run_dir / "evaluation_final.mp4").stat().st_size > 1000
