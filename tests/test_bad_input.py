@@ -176,7 +176,19 @@ def test_bad_input_is_one_line_exit_2_and_leaves_nothing(
 
 
 def test_the_bad_inputs_cover_every_command():
-    commands = {"run", "sweep", "plan", "status", "report", "render", "list", "encoders", "curiosity", "help"}
+    commands = {
+        "run",
+        "sweep",
+        "plan",
+        "status",
+        "report",
+        "render",
+        "list",
+        "encoders",
+        "curiosity",
+        "binocular",
+        "help",
+    }
 
     def command(args: list[str]) -> str:
         first = next((a for a in args if "=" not in a and not a.startswith("-")), None)
