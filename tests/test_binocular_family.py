@@ -1,7 +1,7 @@
 """Chapter 5's online family: the loop's bookkeeping (the buffer's frames, the magnocellular pathway's frame before),
 the behaviour set's starts, the findings' rules on hand-made numbers, a run killed with SIGKILL resuming to the
-uninterrupted run's numbers, the anaglyph of the render, and the smoke sweep through the CLI (sweep, status, report,
-render)."""
+uninterrupted run's numbers, the anaglyph of the render, and the smoke sweep through the CLI (sweep, status, plan,
+report, render)."""
 
 import json
 import signal
@@ -138,6 +138,7 @@ def test_online_smoke_sweep_status_and_report(tmp_path):
 
     platform("sweep=ch5_online_smoke")
     assert "0 of 2 runs left" in platform("status", "sweep=ch5_online_smoke").stdout
+    assert "finished: 2 of 2 runs" in platform("plan", "sweep=ch5_online_smoke").stdout  # not the sweep's parent run
     client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
     runs = child_runs(client, "ch5_online_smoke")
     assert len(runs) == 2 and {r.info.status for r in runs} == {"FINISHED"}

@@ -239,7 +239,8 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's runs (one per seed), those finished, and their cost from the finished runs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
+    keys = {job.key for job in jobs}  # the experiment also holds the sweep's parent run and other runs
+    finished = {key: run for key, run in finished_runs(jobs[0].cfg).items() if key in keys}
     first = jobs[0].cfg
     timed = [
         (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags
