@@ -105,6 +105,11 @@ def build_run(cfg: DictConfig):
             f"aec_learner.buffer_size: an episode's {env.num_envs} x {env.spec.episode_steps} transitions do not "
             f"fit in {learner.config.buffer_size}"
         )
+    unknown = sorted(set(cfg.evaluation) - {field.name for field in dataclasses.fields(EvaluationConfig)})
+    if unknown:
+        raise ConfigError(
+            f"evaluation.{unknown[0]}: not a key of evaluation (stimuli, distance, starts, points, iterations)"
+        )
     evaluation = EvaluationConfig(**cfg.evaluation)
     if evaluation.stimuli > env.bank.shape[0]:
         raise ConfigError(f"evaluation.stimuli: the world has {env.bank.shape[0]} textures, got {evaluation.stimuli}")
