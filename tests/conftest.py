@@ -18,8 +18,10 @@ from omegaconf import DictConfig
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG_DIR = ROOT / "conf"
-# 4 worlds, 6 rounds, evaluation (and checkpoint) every 2 rounds.
-SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false"]
+# 4 worlds, 6 rounds, evaluation (and checkpoint) every 2 rounds. One torch thread: the suite runs one pytest worker
+# per core, and a second intra-op thread per run only waits for a core that another run holds (on 2 busy cores a
+# small matmul took 40 times as long at threads=2).
+SMOKE = ["budget=smoke", "budget.episodes=24", "progress=false", "threads=1"]
 
 
 def compose_config(*overrides: str) -> DictConfig:

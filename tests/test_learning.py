@@ -50,6 +50,7 @@ def test_td3_default_learns_point_mass(tmp_path, cli):
             "budget.episodes=288",
             "budget.eval_every_rounds=4",
             "progress=false",
+            "threads=1",  # on the suite's busy cores a second intra-op thread only waits (tests/conftest.py SMOKE)
             "seed=0",
         ),
         cwd=ROOT,

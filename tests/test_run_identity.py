@@ -16,7 +16,7 @@ from conftest import ROOT, SMOKE
 
 pytestmark = pytest.mark.e2e  # the real CLI, killed and resumed
 
-RUN = [*SMOKE, "tracking.experiment=identity", "tracking.video_episodes=0"]  # threads=2, the default
+RUN = [*SMOKE, "tracking.experiment=identity", "tracking.video_episodes=0", "threads=2"]  # the default threads
 
 
 def killed_after_two_checkpoints(cli, run_dir) -> int:
