@@ -21,6 +21,7 @@ def test_four_parallel_runs_lose_no_metric(tmp_path, cli):
             "budget.eval_every_rounds=1",
             "threads=1",
             "env.num_threads=1",
+            "tracking.video_episodes=0",  # metrics are the point here, not the closing videos (seconds each)
         ),
         cwd=ROOT,
         capture_output=True,

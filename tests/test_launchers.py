@@ -56,8 +56,15 @@ def slurm(tmp_path_factory):
 
 
 def sweep_command(tmp_path: Path, *overrides: str) -> list[str]:
-    """The smoke grid at 4 episodes a run, one thread each, storing under tmp_path."""
-    smoke = ["seeds=1", "budget.episodes=4", "progress=false", "threads=1", "env.num_threads=1"]
+    """The smoke grid at 4 episodes a run, one thread each, no closing video, storing under tmp_path."""
+    smoke = [
+        "seeds=1",
+        "budget.episodes=4",
+        "progress=false",
+        "threads=1",
+        "env.num_threads=1",
+        "tracking.video_episodes=0",
+    ]
     return platform_command("sweep=smoke_grid", *smoke, *overrides, store=tmp_path)
 
 

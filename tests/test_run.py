@@ -16,8 +16,9 @@ pytestmark = pytest.mark.e2e  # every test here runs the real CLI in subprocesse
 
 
 def smoke(*overrides, experiment="test"):
-    """The arguments of a smoke run in `experiment`."""
-    return [*SMOKE, f"tracking.experiment={experiment}", *overrides]
+    """The arguments of a smoke run in `experiment`, without the closing video (seconds of rendering a run) but
+    where a test films it."""
+    return [*SMOKE, f"tracking.experiment={experiment}", "tracking.video_episodes=0", *overrides]
 
 
 def deterministic_records(run_dir: Path):
@@ -33,7 +34,8 @@ def mlflow_history(tmp_path, run_id, key):
 
 
 def test_smoke_run_logs_config_curves_and_artifacts(tmp_path, run_cli, run_dirs):
-    out = run_cli(*smoke())
+    filmed = smoke("tracking.video_episodes=2")
+    out = run_cli(*filmed)
     (run_dir,) = run_dirs("test")
     summary = json.loads((run_dir / "finished.json").read_text())
     from mlflow import MlflowClient
@@ -82,7 +84,7 @@ def test_smoke_run_logs_config_curves_and_artifacts(tmp_path, run_cli, run_dirs)
     for noise in ("OpenGL_accelerate", "attempting to import specified OpenGL backend", "MuJoCo library version"):
         assert noise not in out.stdout + out.stderr
     # Re-running the same command finds the finished run by its key and does not train again.
-    again = run_cli(*smoke())
+    again = run_cli(*filmed)
     assert "already finished" in again.stdout
     assert len(client.search_runs([run.info.experiment_id])) == 1
 

@@ -15,7 +15,7 @@ from conftest import ROOT, SMOKE, child_runs
 pytestmark = pytest.mark.e2e
 
 # 4 worlds, the actor trains from round 0 so that its steps are compared too
-RUN = [*SMOKE, "threads=1", "tracking.video_episodes=0", "agent.actor_first_round=0", "tracking.experiment=k"]
+RUN = [*SMOKE, "tracking.video_episodes=0", "agent.actor_first_round=0", "tracking.experiment=k"]
 # Two rounds, evaluated after each: one round of updates.
 SHORT = ["budget.episodes=8", "budget.eval_every_rounds=1"]
 # the kill and go-back tests resume the stacked path (write_back before each checkpoint, a new stack after a resume)
@@ -227,7 +227,14 @@ def test_a_grouped_sweep_finishes_every_run_once_and_a_rerun_skips_them(tmp_path
     from mlflow import MlflowClient
 
     # in-process (the launchers' worker processes pass a job's K config files to platform.worker as they are)
-    command = cli("sweep=smoke_grid", "seeds=2", "seeds_per_process=2", "budget.episodes=4", "threads=1")
+    command = cli(
+        "sweep=smoke_grid",
+        "seeds=2",
+        "seeds_per_process=2",
+        "budget.episodes=4",
+        "threads=1",
+        "tracking.video_episodes=0",
+    )
     first = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     assert first.returncode == 0, first.stderr[-3000:]
     assert "6 runs, 0 finished, 6 to run" in first.stdout

@@ -84,7 +84,9 @@ def test_studies_are_sweeps_and_the_bridge_keeps_the_run_keys_of_its_committed_r
 @pytest.mark.slow
 @pytest.mark.e2e
 def test_smoke_grid_runs_once_and_rerun_skips_finished(tmp_path, cli):
-    command = cli("sweep=smoke_grid", "seeds=1", "budget.episodes=4", "progress=false")
+    command = cli(
+        "sweep=smoke_grid", "seeds=1", "budget.episodes=4", "progress=false", "threads=1", "tracking.video_episodes=0"
+    )
     first = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     assert first.returncode == 0, first.stderr[-3000:]
     assert "3 runs, 0 finished, 3 to run" in first.stdout
@@ -218,6 +220,7 @@ def test_report_table_equals_a_hand_recomputation_from_mlflow(tmp_path, cli):
         "budget.eval_every_rounds=1",
         "threads=1",
         "env.num_threads=1",
+        "tracking.video_episodes=0",
         ONE_BUTTON,
         "network.init=torch_default",
     ]
@@ -340,6 +343,7 @@ def test_sweep_resumes_a_sigkilled_worker_run_from_its_checkpoint(tmp_path, cli)
         "budget.eval_every_rounds=1",
         "threads=1",
         "env.num_threads=1",
+        "tracking.video_episodes=0",
         "progress=false",
     ]
     command = cli("sweep=smoke_grid", *overrides)
