@@ -303,6 +303,7 @@ def test_preempted_slurm_job_is_requeued_and_resumes_from_its_checkpoint(tmp_pat
             "progress=false",
             "threads=1",
             "env.num_threads=1",
+            "tracking.video_episodes=0",
             f"output_dir={tmp_path}/runs",
             "tracking.experiment=preemption",
         ]
