@@ -220,7 +220,36 @@ CURIOSITY = Record(
         ),
     }
 )
-FAMILY_SCHEMAS = {"encoders": ENCODERS, "curiosity": CURIOSITY}
+BINOCULAR_OFFLINE = Record(
+    {
+        "name": required(str),
+        "family": required(str, choices=("binocular_offline",)),
+        "title": Field(str),
+        "seeds": required(int),
+        "joints": list_of(STRINGS, required=True),
+        "sigmas": list_of(Field(NUMBER), required=True),
+        "workers": Field(int),
+        "overrides": list_of(STRINGS),
+        "records": list_of(STRINGS),
+        "findings": list_of(
+            Record(  # the keys of the finding kinds of platform/families/binocular_offline_report.py
+                {
+                    "id": required(str),
+                    "claim": required(str),
+                    "kind": required(str, choices=("v_centred", "sharper_as_sigma_falls", "fine_sharper_coarse_wider")),
+                    "share": required(NUMBER),
+                    "losses": list_of(STRINGS),
+                    "loss": Field(str),
+                    "tolerance": Field(NUMBER),
+                    "depth": Field(NUMBER),
+                    "at": Field(NUMBER),
+                    "max_correlation": Field(NUMBER),
+                }
+            )
+        ),
+    }
+)
+FAMILY_SCHEMAS = {"encoders": ENCODERS, "curiosity": CURIOSITY, "binocular_offline": BINOCULAR_OFFLINE}
 
 
 def schema_of(sweep: dict) -> Record:

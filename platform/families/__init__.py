@@ -20,6 +20,7 @@ from types import ModuleType
 FAMILIES = {
     "encoders": "platform.families.encoders",  # Chapter 3: lossy compression of multimodal input
     "curiosity": "platform.families.curiosity",  # Chapter 4: prediction-based intrinsic motivation
+    "binocular_offline": "platform.families.binocular_offline",  # Chapter 5, section 5.3: Fig. 5.2's V-curves
 }
 
 

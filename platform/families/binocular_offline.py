@@ -1,0 +1,351 @@
+"""Chapter 5's offline experiment as a platform family: one run, the sweep of Fig. 5.2, its report.
+
+A run is one joint J and one sigma (section 5.3.3): Algorithm 5.1's training set of `samples` views whose J error is
+drawn from N(0, sigma), the pathway's fine and coarse autoencoders (parvocellular for vergence and cyclovergence,
+magnocellular for pan and tilt) trained on `batches` random batches of `batch_size`, then Algorithm 5.2's test set
+(the screen at `test_distance` m, J's error on the `test_errors` grid, every texture) giving the V-curves of Fig. 5.2
+(platform/families/binocular_offline_train.py has the pieces). Its run key hashes the resolved
+conf/binocular_offline.yaml; training losses go to metrics.jsonl and MLflow, the V-curves to finished.json; it
+checkpoints and resumes.
+
+    python -m platform binocular_offline joint=vergence sigma=2 batches=500
+    python -m platform sweep=ch5_fig_5_2 [launcher.workers=2]
+    python -m platform status sweep=ch5_fig_5_2
+    python -m platform report sweep=ch5_fig_5_2
+
+A sweep file (`family: binocular_offline`) lists `joints`, `sigmas`, `seeds`, `overrides` for every run, `workers`
+(runs at once), `records` and `findings` (platform/families/binocular_offline_report.py).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+import time
+from pathlib import Path
+from platform import tracking
+from platform.build import build, component_kwargs, factory_arguments
+from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
+from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
+from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers
+from platform.sweep_kinds import Plan, measured_cost, title
+
+from omegaconf import DictConfig, OmegaConf
+
+CONFIG_NAME = "binocular_offline"
+FINISHED = "finished.json"
+SWEEP_KEYS = ("family", "name", "joints", "sigmas", "seeds")
+GROUPS = {"env": "env", "aec_encoder": "aec_encoder"}  # config group -> the kind it builds
+JOINTS = ("pan", "tilt", "vergence", "cyclovergence")
+PATHWAY = {"pan": "magno", "tilt": "magno", "vergence": "parvo", "cyclovergence": "parvo"}  # section 5.3.3
+RESUME = ("auto", "false")
+USAGE = """\
+usage: python -m platform binocular_offline [GROUP=CHOICE ...] [key=value ...]: one run of section 5.3 (Fig. 5.2)
+  a pathway's fine and coarse autoencoders trained on views with one joint's error ~ N(0, sigma), then tested on
+  an error grid
+  e.g. python -m platform binocular_offline joint=vergence sigma=2 batches=500
+  groups: env, aec_encoder (joint=pan or tilt picks aec_encoder=magno)
+  keys: joint, sigma, samples, batches, batch_size, lr, test_distance, test_errors.{low,high,step}, seed,
+        log_every, checkpoint_every, threads, resume (auto|false), output_dir, tracking.uri, tracking.experiment
+"""
+
+
+# -- one run -----------------------------------------------------------------------------------------
+
+
+def compose_job(overrides: list[str]) -> DictConfig:
+    """conf/binocular_offline.yaml with `overrides`; the joint's pathway (section 5.3.3) is the encoder's unless an
+    override names one."""
+    joints = [o.split("=", 1)[1] for o in overrides if o.startswith("joint=")]
+    named = any(o.split("=", 1)[0].lstrip("+~") == "aec_encoder" for o in overrides)
+    pathway = [f"aec_encoder={PATHWAY[joints[-1]]}"] if joints and joints[-1] in PATHWAY and not named else []
+    return compose_run([*pathway, *overrides], CONFIG_NAME)
+
+
+def positive_int(cfg: DictConfig, key: str, low: int = 1) -> None:
+    value = OmegaConf.select(cfg, key)
+    if not isinstance(value, int) or isinstance(value, bool) or value < low:
+        raise ConfigError(f"{key}: expected an int >= {low}, got {value!r}")
+
+
+def number(cfg: DictConfig, key: str) -> float:
+    value = OmegaConf.select(cfg, key)
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        raise ConfigError(f"{key}: expected a number, got {value!r}")
+    return float(value)
+
+
+def world_spec(cfg: DictConfig):
+    """The world's BinocularSpec from the env group, checked (one line naming the key) without building the world."""
+    if cfg.env.name != "binocular":
+        raise ConfigError(f"env: the binocular_offline family runs in binocular, got {cfg.env.name!r}")
+    entry, kwargs = component_kwargs("env", "env", cfg.env)
+    try:
+        return factory_arguments(entry.factory, kwargs)["config"]
+    except ValueError as error:
+        raise ConfigError(str(error).splitlines()[0]) from None
+
+
+def check(cfg: DictConfig) -> None:
+    """Every top-level key and every component's keys, before anything is created: one ConfigError line each."""
+    if cfg.joint not in JOINTS:
+        raise ConfigError(f"joint: expected one of {', '.join(JOINTS)}, got {cfg.joint!r}")
+    if number(cfg, "sigma") < 0:
+        raise ConfigError(f"sigma: expected a number >= 0, got {cfg.sigma!r}")
+    for key, low in (("samples", 1), ("batches", 1), ("batch_size", 1), ("seed", 0)):
+        positive_int(cfg, key, low)
+    for key in ("log_every", "checkpoint_every", "threads"):
+        positive_int(cfg, key)
+    if not number(cfg, "lr") > 0:
+        raise ConfigError(f"lr: expected a number > 0, got {cfg.lr!r}")
+    if not number(cfg, "test_distance") > 0:
+        raise ConfigError(f"test_distance: expected a number > 0 (m), got {cfg.test_distance!r}")
+    low, high, step = (number(cfg, f"test_errors.{key}") for key in ("low", "high", "step"))
+    if not step > 0 or not low <= high:
+        raise ConfigError(f"test_errors: expected low <= high and step > 0, got {low}, {high}, {step}")
+    if str(cfg.resume).lower() not in RESUME:
+        raise ConfigError(f"resume: expected one of {', '.join(RESUME)}, got {cfg.resume!r}")
+    world_spec(cfg)
+    encoder = build("aec_encoder", "aec_encoder", cfg.aec_encoder).module
+    if encoder.config.pathway != PATHWAY[cfg.joint]:
+        raise ConfigError(
+            f"aec_encoder.pathway: joint {cfg.joint} is learnt on the {PATHWAY[cfg.joint]} pathway (section 5.3.3), "
+            f"got {encoder.config.pathway}"
+        )
+    if encoder.config.resolution != cfg.env.resolution:
+        raise ConfigError(
+            f"aec_encoder.resolution: the world renders {cfg.env.resolution} px, got {encoder.config.resolution}"
+        )
+
+
+def job_identity(cfg: DictConfig) -> tuple[str, Path]:
+    resolved = OmegaConf.to_container(cfg, resolve=True)
+    key = tracking.run_key({k: v for k, v in resolved.items() if k != "checkpoint_every"}, cfg.seed)
+    return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
+
+
+def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
+    """Train and test one run, tracked in MLflow, from its checkpoint if a killed one left it; a finished run (same
+    run key) is not rerun."""
+    from platform.families import binocular_offline_train as offline
+    from platform.families.binocular_offline_report import curve_measures
+
+    import torch  # torch and the world only to run
+
+    key, run_dir = job_identity(cfg)
+    if (run_dir / FINISHED).exists():
+        print(f"run {key} already finished ({run_dir})")
+        return json.loads((run_dir / FINISHED).read_text())
+    torch.set_num_threads(cfg.threads)
+    resolved = OmegaConf.to_container(cfg, resolve=True)
+    started = time.perf_counter()
+    world = build("env", "env", cfg.env, num_envs=1, seed=cfg.seed)
+    textures = world.bank.shape[0]
+    generator = torch.Generator().manual_seed(cfg.seed)
+    drawn = offline.training_parameters(cfg.samples, cfg.sigma, world.spec.screen_distance, textures, generator)
+    magno = PATHWAY[cfg.joint] == "magno"
+    dataset = offline.ControlledSet.render(world.renderer, world.spec, cfg.joint, *drawn, magno)
+    grid = offline.error_grid(cfg.test_errors.low, cfg.test_errors.high, cfg.test_errors.step)
+    test = offline.testing_set(world.renderer, world.spec, cfg.joint, grid, cfg.test_distance, textures, magno)
+    render_s = time.perf_counter() - started
+    torch.manual_seed(cfg.seed)  # the autoencoders' initialisation
+    encoder = build("aec_encoder", "aec_encoder", cfg.aec_encoder).module.to(world.device)
+    trainer = offline.PathwayTrainer(encoder, torch.optim.Adam(encoder.parameters(), lr=cfg.lr), world.device)
+    sampler = offline.BatchSampler(dataset, cfg.batch_size, cfg.seed + 1)
+    checkpoint = run_dir / CHECKPOINT
+    start_over = str(cfg.resume).lower() == "false"
+    if start_over:
+        checkpoint.unlink(missing_ok=True)
+    computed = computation(cfg)
+    check_resumable(checkpoint, key, world.device, computed)
+    tracker = tracking.RunTracker(
+        tracking_uri=tracking_uri(cfg),
+        experiment=cfg.tracking.experiment,
+        run_dir=run_dir,
+        run_key=key,
+        run_name=f"{cfg.joint}-sigma{cfg.sigma:g}-seed{cfg.seed}",
+        tags={"family": "binocular_offline", "joint": cfg.joint, "sigma": f"{cfg.sigma:g}", "seed": str(cfg.seed)}
+        | (extra_tags or {}),
+        params=tracking.flatten_config(resolved),
+    )
+    if start_over and tracker.metrics_path.exists():
+        tracker.truncate_history(-1)  # the earlier attempt's losses are not this run's
+    tracker.start(resume=not start_over)
+    with tracker:
+        (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
+        done, spent = 0, 0.0
+        if checkpoint.exists():
+            counters = load_checkpoint(checkpoint, trainer, sampler, sampler)
+            done, spent = counters["batches"], counters["wall_s"]
+            tracker.truncate_history(done)
+            print(f"run {key}: resumed from {checkpoint} after batch {done}")
+        trained = time.perf_counter() - spent
+        while done < cfg.batches:
+            chunk = min(cfg.log_every, cfg.batches - done)
+            losses = torch.stack([trainer.step(dataset.inputs(sampler.indices(), world.device)) for _ in range(chunk)])
+            done += chunk
+            fine, coarse = losses.mean(dim=0).tolist()
+            tracker.log_metrics({"train/l_fine": fine, "train/l_coarse": coarse, "train/l": (fine + coarse) / 2}, done)
+            if done % cfg.checkpoint_every == 0 or done == cfg.batches:
+                counters = {"batches": done, "wall_s": time.perf_counter() - trained}
+                save_checkpoint(checkpoint, trainer, sampler, sampler, counters, computed)
+        train_s = time.perf_counter() - trained
+        encoder.eval()
+        losses = offline.reconstruction_errors(encoder, test, world.device)
+        curves = {"errors": grid.tolist()} | offline.v_curves(losses, len(grid), textures)
+        measures = {
+            f"test/{name}_{k}": v
+            for name in ("l_fine", "l_coarse", "l")
+            for k, v in curve_measures(curves["errors"], curves[name]).items()
+        }
+        tracker.log_metrics(measures, cfg.batches)
+        wall = time.perf_counter() - started
+        summary = {
+            "run_key": key,
+            "mlflow_run_id": tracker.run_id,
+            "joint": cfg.joint,
+            "sigma": cfg.sigma,
+            "seed": cfg.seed,
+            "batches": done,
+            "render_s": render_s,
+            "train_s": train_s,
+            "wall_s": wall,
+            "textures": textures,
+            "curves": curves,
+        }
+        tracker.set_tags({"wall_s": f"{wall:.1f}"})
+        (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
+        tracker.log_artifact(run_dir / FINISHED)
+    print(f"run {key}: {cfg.joint} sigma {cfg.sigma:g}, {done} batches in {wall:.0f} s (rendering {render_s:.0f} s)")
+    return summary
+
+
+def main(args: list[str]) -> None:
+    """`python -m platform binocular_offline [overrides]`: one run."""
+    if any(arg in ("--help", "-h", "help") for arg in args):
+        print(USAGE, end="")
+        return
+    with config_errors(args, CONFIG_NAME):  # a bad key, or a checkpoint that cannot resume: one line
+        cfg = compose_job(args)
+        check(cfg)
+        run_job(cfg)
+
+
+# -- sweeps ------------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class Job:
+    key: str
+    joint: str
+    sigma: float
+    seed: int
+    cfg: DictConfig
+    run_dir: Path
+
+
+def expand(sweep: dict, overrides: list[str]) -> list[Job]:
+    """One run per (seed, joint, sigma), seed- then joint-major (a partly run sweep has whole joints' figures),
+    each config composed and checked before anything runs."""
+    _, overrides = split_workers(sweep, overrides)
+    require_keys(sweep, SWEEP_KEYS)
+    jobs = []
+    for seed in range(sweep["seeds"]):
+        for joint in sweep["joints"]:
+            for sigma in sweep["sigmas"]:
+                cfg = compose_job(
+                    [
+                        f"joint={joint}",
+                        f"sigma={sigma}",
+                        f"seed={seed}",
+                        *sweep.get("overrides", []),
+                        *overrides,
+                        f"tracking.experiment={sweep['name']}",
+                    ]
+                )
+                try:
+                    check(cfg)
+                except ConfigError as error:
+                    raise ConfigError(f"{error} (sweep joint {joint}, sigma {sigma})") from None
+                key, run_dir = job_identity(cfg)
+                jobs.append(Job(key, joint, float(sigma), seed, cfg, run_dir))
+    return jobs
+
+
+def describe(job: Job) -> str:
+    return f"{job.joint}, sigma {job.sigma:g}, seed {job.seed}"
+
+
+def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
+    """Every run not finished yet, `workers` at once (each in its own process) under a parent MLflow run; then
+    the report."""
+    jobs = expand(sweep, overrides)
+    workers, _ = split_workers(sweep, overrides)
+
+    def run(job: Job, tags: dict[str, str]) -> int:
+        code = run_in_worker("platform.families.binocular_offline", job.cfg, job.run_dir, tags)
+        if code:
+            print(f"run {job.key}: log in {job.run_dir / 'launch.log'}", file=sys.stderr)
+        return code
+
+    codes = run_sweep_jobs(sweep, jobs, "binocular_offline", overrides, run, describe, workers)
+    report(sweep, overrides)
+    return codes
+
+
+def status(sweep: dict, overrides: list[str]) -> str:
+    jobs = expand(sweep, overrides)
+    finished = finished_runs(jobs[0].cfg)
+    lines = [f"{'joint':<14} {'sigma':>6} {'seed':>4} {'state':<10} key"]
+    for job in jobs:
+        state = "finished" if job.key in finished else "started" if (job.run_dir / CHECKPOINT).exists() else "missing"
+        lines.append(f"{job.joint:<14} {job.sigma:>6g} {job.seed:>4} {state:<10} {job.key}")
+    lines.append(f"{sum(job.key not in finished for job in jobs)} of {len(jobs)} runs left")
+    if not store_exists(tracking_uri(jobs[0].cfg)):
+        lines.append(f"{no_store(tracking_uri(jobs[0].cfg))}: nothing has run here")
+    return "\n".join(lines)
+
+
+def plan(sweep: dict, overrides: list[str]) -> Plan:
+    """The sweep's runs (joint x sigma x seed), those finished, and their cost from the finished runs' wall times."""
+    jobs = expand(sweep, overrides)
+    finished = finished_runs(jobs[0].cfg)
+    cells = [f"{'joint':<14} {'sigmas':<24} {'runs':>5} {'finished':>8}"]
+    for joint in sweep["joints"]:
+        mine = [job for job in jobs if job.joint == joint]
+        done = sum(job.key in finished for job in mine)
+        sigmas = ", ".join(f"{s:g}" for s in sweep["sigmas"])
+        cells.append(f"{joint:<14} {sigmas:<24} {len(mine):>5} {done:>8}")
+    first = jobs[0].cfg
+    timed = [
+        (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags
+    ]
+    uri = tracking_uri(first)
+    return Plan(
+        title=title(sweep, "family binocular_offline"),
+        cells=cells,
+        runs=len(jobs),
+        finished=len(finished),
+        budget=f"{first.batches} batches of {first.batch_size} from {first.samples} views per run",
+        work_left=sum(job.key not in finished for job in jobs),
+        unit="run",
+        cost=measured_cost(timed, "run"),
+        launcher="local",
+        store=f"MLflow {uri}" if store_exists(uri) else no_store(uri),
+    )
+
+
+def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
+    from platform.families.binocular_offline_report import write_report  # matplotlib: only to draw
+
+    return write_report(sweep, expand(sweep, overrides))
+
+
+def run_files(config: str, tag_file: str) -> None:
+    """A sweep worker: the run its launcher wrote, with the sweep's tags."""
+    run_job(OmegaConf.load(config), json.loads(Path(tag_file).read_text()))
+
+
+if __name__ == "__main__":
+    run_files(*sys.argv[1:])
