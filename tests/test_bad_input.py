@@ -98,6 +98,20 @@ CASES = [
         ["curiosity", "env=arm_buttons"], "env: the curiosity family runs in two_arms_cubes", False, marks=SLOW
     ),
     pytest.param(["curiosity", "resume=maybe"], "resume: expected one of auto, false", False, marks=SLOW),
+    pytest.param(
+        ["binocular_offline", "joint=nose"],
+        "joint: expected one of pan, tilt, vergence, cyclovergence",
+        False,
+        marks=SLOW,
+    ),
+    pytest.param(["binocular_offline", "sigma=-1"], "sigma: expected a number >= 0, got -1", False, marks=SLOW),
+    pytest.param(["binocular_offline", "batches=0"], "batches: expected an int >= 1, got 0", False, marks=SLOW),
+    pytest.param(
+        ["binocular_offline", "joint=pan", "aec_encoder=parvo"],
+        "aec_encoder.pathway: joint pan is learnt on the magno",
+        False,
+        marks=SLOW,
+    ),
     pytest.param(["render", "run={cwd}"], "run: {cwd} is not a run directory (no config.yaml)", False, marks=SLOW),
     pytest.param(["render"], "run: name a run directory", False, marks=SLOW),
     pytest.param(["render", "run=x", "episodes=zero"], "episodes: expected a positive int", False, marks=SLOW),

@@ -147,7 +147,7 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     magno = PATHWAY[cfg.joint] == "magno"
     dataset = offline.ControlledSet.render(world.renderer, world.spec, cfg.joint, *drawn, magno)
     grid = offline.error_grid(cfg.test_errors.low, cfg.test_errors.high, cfg.test_errors.step)
-    test = offline.testing_set(world.renderer, world.spec, cfg.joint, grid, cfg.test_distance, textures, magno)
+    test = offline.evaluation_set(world.renderer, world.spec, cfg.joint, grid, cfg.test_distance, textures, magno)
     render_s = time.perf_counter() - started
     torch.manual_seed(cfg.seed)  # the autoencoders' initialisation
     encoder = build("aec_encoder", "aec_encoder", cfg.aec_encoder).module.to(world.device)

@@ -132,7 +132,7 @@ def reconstruction_errors(encoder: PathwayEncoder, test: ControlledSet, device: 
 
 
 def v_curves(scale_losses: torch.Tensor, errors: int, textures: int) -> dict[str, list]:
-    """Fig. 5.2's curves from the test views' losses [E * T, 2] (error-major, as `testing_set` orders them):
+    """Fig. 5.2's curves from the test views' losses [E * T, 2] (error-major, as `evaluation_set` orders them):
     l_fine, l_coarse and l (eq. 5.8) per error and texture ([E][T]) and their means over the textures ([E])."""
     per_texture = scale_losses.double().reshape(errors, textures, 2)
     losses = {"l_fine": per_texture[..., 0], "l_coarse": per_texture[..., 1], "l": per_texture.mean(-1)}
@@ -140,7 +140,7 @@ def v_curves(scale_losses: torch.Tensor, errors: int, textures: int) -> dict[str
     return curves | {name: value.mean(dim=1).tolist() for name, value in losses.items()}
 
 
-def testing_set(
+def evaluation_set(
     renderer, spec, joint: str, grid: torch.Tensor, distance: float, textures: int, magno: bool
 ) -> ControlledSet:
     """Algorithm 5.2: the screen at `distance` m, every error of `grid` with every texture (error-major)."""
