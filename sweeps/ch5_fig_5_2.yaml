@@ -9,9 +9,9 @@ seeds: 1
 joints: [vergence, cyclovergence, pan, tilt]   # joint-major: a partly run sweep has whole columns of the figure
 sigmas: [0, 1, 2, 4, 8, 16]
 workers: 2
-# 300 batches of 64 from 4000 views per run (the thesis: 50 000 batches from 10 000, ch5_fig_5_2_thesis): measured
-# here, one thread per run, two at once on the shared 2-core machine, about 1 min per parvocellular run and 3 min
-# per magnocellular one, so the 24 runs take about 50 min.
+# 300 batches of 64 from 4000 views per run (the thesis: 50 000 batches from 10 000, ch5_fig_5_2_thesis). Measured
+# here on one thread: about 1 min per parvocellular run (vergence, cyclovergence) and 2.5 min per magnocellular one
+# (pan, tilt), so the 24 runs are about 45 min of one core, under 25 min with two at once on two free cores.
 overrides: [batches=300, samples=4000]
 records: [bench/results/ch5_fig_5_2/runs]
 # Section 5.3.4's findings, on the mean curves over the test textures (platform/families/binocular_offline_report.py
