@@ -2,7 +2,9 @@
 the V measures and verdicts on hand-made curves, and the Fig. 5.2 smoke sweep through the CLI (status, report)."""
 
 import json
+import signal
 import subprocess
+import time
 from platform.families.binocular_offline_report import curve_measures, finding, share_verdict, sharpness
 from platform.families.binocular_offline_train import (
     ControlledSet,
@@ -22,6 +24,14 @@ from components.envs.binocular.world import BinocularSpec
 from conftest import ROOT, child_runs, platform_command
 
 pytestmark = pytest.mark.usefixtures("one_thread")
+TINY_RUN = [
+    "samples=32",
+    "batch_size=8",
+    "env.procedural_textures=2",
+    "test_errors.low=-4",
+    "test_errors.high=4",
+    "test_errors.step=2",
+]
 
 
 def test_training_errors_are_drawn_from_a_zero_mean_gaussian_of_std_sigma():
@@ -108,6 +118,33 @@ def test_findings_on_hand_made_curves():
     scales = {"kind": "fine_sharper_coarse_wider", "at": 1.0, "share": 0.75}
     assert finding(scales, {("tilt", 0.0): curves(0.2, 0.05, cap=1.4)})["verdict"] == "holds"  # widths 1 and 2
     assert finding(scales, {("tilt", 0.0): curves(0.05, 0.2)})["verdict"] == "contradicted"
+
+
+def metrics_of(run_dir) -> list[dict]:
+    return [record["metrics"] for record in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())]
+
+
+@pytest.mark.e2e
+def test_a_run_killed_after_a_checkpoint_resumes_to_the_uninterrupted_numbers(tmp_path):
+    args = ["binocular_offline", "joint=pan", "batches=60", "log_every=2", "checkpoint_every=2", *TINY_RUN]
+    whole = subprocess.run(platform_command(*args, store=tmp_path / "whole"), cwd=ROOT, capture_output=True, text=True)
+    assert whole.returncode == 0, whole.stderr[-2000:]
+    (whole_dir,) = [p.parent for p in (tmp_path / "whole" / "runs").rglob("finished.json")]
+
+    killed = subprocess.Popen(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, stdout=subprocess.DEVNULL)
+    run_dir = tmp_path / "cut" / "runs" / "binocular_offline" / whole_dir.name  # the same run key
+    deadline = time.monotonic() + 300
+    while not (run_dir / "checkpoint.pt").exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    killed.send_signal(signal.SIGKILL)
+    killed.wait()
+    assert not (run_dir / "finished.json").exists(), "the run finished before it was killed"
+    resumed = subprocess.run(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, capture_output=True, text=True)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    assert "resumed from" in resumed.stdout
+    assert metrics_of(run_dir) == metrics_of(whole_dir)
+    curves = [json.loads((d / "finished.json").read_text())["curves"] for d in (run_dir, whole_dir)]
+    assert curves[0] == curves[1]
 
 
 @pytest.mark.e2e

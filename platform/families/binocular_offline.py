@@ -318,15 +318,14 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
         sigmas = ", ".join(f"{s:g}" for s in sweep["sigmas"])
         cells.append(f"{joint:<14} {sigmas:<24} {len(mine):>5} {done:>8}")
     first = jobs[0].cfg
-    timed = [
-        (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags
-    ]
+    mine = [finished[job.key] for job in jobs if job.key in finished]  # not the sweep's parent run, nor others'
+    timed = [(float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in mine if "wall_s" in run.data.tags]
     uri = tracking_uri(first)
     return Plan(
         title=title(sweep, "family binocular_offline"),
         cells=cells,
         runs=len(jobs),
-        finished=len(finished),
+        finished=len(mine),
         budget=f"{first.batches} batches of {first.batch_size} from {first.samples} views per run",
         work_left=sum(job.key not in finished for job in jobs),
         unit="run",
