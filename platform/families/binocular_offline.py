@@ -28,6 +28,7 @@ from platform import tracking
 from platform.build import build, component_kwargs, factory_arguments
 from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
+from platform.families.curiosity import job_identity  # the run key of a family run: generic, not Chapter 4's
 from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers
 from platform.sweep_kinds import Plan, measured_cost, title
 
@@ -117,12 +118,6 @@ def check(cfg: DictConfig) -> None:
         raise ConfigError(
             f"aec_encoder.resolution: the world renders {cfg.env.resolution} px, got {encoder.config.resolution}"
         )
-
-
-def job_identity(cfg: DictConfig) -> tuple[str, Path]:
-    resolved = OmegaConf.to_container(cfg, resolve=True)
-    key = tracking.run_key({k: v for k, v in resolved.items() if k != "checkpoint_every"}, cfg.seed)
-    return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
 
 
 def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from platform.families.curiosity_report import read_records  # a sweep's committed records: generic
 from platform.paths import ROOT
 
 import numpy as np
@@ -86,14 +87,6 @@ def run_curves(job, records: dict[str, dict]) -> dict | None:
     return {name: curves[name] for name in ("errors", *LOSSES)}
 
 
-def read_records(folders: list[str]) -> dict[str, dict]:
-    records = {}
-    for folder in folders:
-        for path in sorted((ROOT / folder).glob("*.json")):
-            records[path.stem] = json.loads(path.read_text())
-    return records
-
-
 def write_records(jobs: list, folder: Path) -> int:
     """Each finished run's mean V-curves as a small committed record; the number written."""
     folder.mkdir(parents=True, exist_ok=True)
@@ -143,6 +136,8 @@ def finding(spec: dict, curves: dict[tuple[str, float], dict]) -> dict:
             passed += bool(rho <= spec["max_correlation"])
             numbers = ", ".join(f"{s:g}: {v:.3f}" for s, v in zip(sigmas, values))
             lines.append(f"{joint} rho {rho:.2f} ({numbers})")
+        if not total:
+            return {"verdict": NO_RUNS, "evidence": "no joint has 3 sigmas finished"}
         return {
             "verdict": share_verdict(passed, total, share),
             "evidence": f"{passed} of {total} joints; sharpness of {spec['loss']} at +-{spec['at']:g} by sigma: "
@@ -192,7 +187,7 @@ def figure(sweep: dict, curves: dict[tuple[str, float], dict], path: Path) -> Pa
     drawn = [ax for ax in axes.flat if ax.lines]
     if drawn:
         drawn[0].legend(fontsize=7)
-    fig.suptitle(f"Fig. 5.2: {sweep.get('title', sweep['name'])}", fontsize=10)
+    fig.suptitle(sweep.get("title", sweep["name"]), fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
