@@ -123,10 +123,10 @@ def check(cfg: DictConfig) -> None:
 def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     """Train and test one run, tracked in MLflow, from its checkpoint if a killed one left it; a finished run (same
     run key) is not rerun."""
-    from platform.families import binocular_offline_train as offline
-    from platform.families.binocular_offline_report import curve_measures
+    from platform.families import binocular_offline_train as offline  # torch and the world: only to run
+    from platform.families.binocular_offline_report import curve_measures  # numpy: only to run
 
-    import torch  # torch and the world only to run
+    import torch  # only to run
 
     key, run_dir = job_identity(cfg)
     if (run_dir / FINISHED).exists():
