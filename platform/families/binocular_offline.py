@@ -136,6 +136,12 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     resolved = OmegaConf.to_container(cfg, resolve=True)
     started = time.perf_counter()
     world = build("env", "env", cfg.env, num_envs=1, seed=cfg.seed)
+    checkpoint = run_dir / CHECKPOINT
+    start_over = str(cfg.resume).lower() == "false"
+    if start_over:
+        checkpoint.unlink(missing_ok=True)
+    computed = computation(cfg)
+    check_resumable(checkpoint, key, world.device, computed)  # before the minutes of rendering
     textures = world.bank.shape[0]
     generator = torch.Generator().manual_seed(cfg.seed)
     drawn = offline.training_parameters(cfg.samples, cfg.sigma, world.spec.screen_distance, textures, generator)
@@ -148,12 +154,6 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     encoder = build("aec_encoder", "aec_encoder", cfg.aec_encoder).module.to(world.device)
     trainer = offline.PathwayTrainer(encoder, torch.optim.Adam(encoder.parameters(), lr=cfg.lr), world.device)
     sampler = offline.BatchSampler(dataset, cfg.batch_size, cfg.seed + 1)
-    checkpoint = run_dir / CHECKPOINT
-    start_over = str(cfg.resume).lower() == "false"
-    if start_over:
-        checkpoint.unlink(missing_ok=True)
-    computed = computation(cfg)
-    check_resumable(checkpoint, key, world.device, computed)
     tracker = tracking.RunTracker(
         tracking_uri=tracking_uri(cfg),
         experiment=cfg.tracking.experiment,
