@@ -21,6 +21,7 @@ FAMILIES = {
     "encoders": "platform.families.encoders",  # Chapter 3: lossy compression of multimodal input
     "curiosity": "platform.families.curiosity",  # Chapter 4: prediction-based intrinsic motivation
     "binocular": "platform.families.binocular",  # Chapter 5, section 5.4: active efficient coding, online
+    "binocular_offline": "platform.families.binocular_offline",  # Chapter 5, section 5.3: Fig. 5.2's V-curves
 }
 
 
