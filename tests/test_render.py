@@ -2,7 +2,7 @@
 
 import subprocess
 import sys
-from platform import render
+from platform import frames, render
 from platform.build import build_agent, build_env
 
 import imageio.v3 as iio
@@ -43,7 +43,7 @@ def picture(frame, index=0, size=SMALL):
     width, height = size
     columns = frame.shape[1] // width
     row, column = divmod(index, columns)
-    top = row * (height + render.CAPTION_HEIGHT)
+    top = row * (height + frames.CAPTION_HEIGHT)
     return frame[top : top + height, column * width : (column + 1) * width].astype(float)
 
 
@@ -52,9 +52,9 @@ def test_video_has_a_frame_per_step_the_tiled_size_and_shows_the_arm_move(arm_ru
     filmed = render.film(cfg, torch.load(run_dir / render.FINAL_AGENT), episodes=3, size=SMALL, max_steps=6)
     assert len(filmed.frames) == 7  # before the first action, then after each of 6 control steps
     # 3 worlds tile as 2 x 2, each picture with its caption strip under it
-    assert filmed.frames[0].shape == (2 * (SMALL[1] + render.CAPTION_HEIGHT), 2 * SMALL[0], 3)
+    assert filmed.frames[0].shape == (2 * (SMALL[1] + frames.CAPTION_HEIGHT), 2 * SMALL[0], 3)
     assert filmed.fps == pytest.approx(render.SPEED_UP / 0.2)
-    assert not filmed.frames[0][SMALL[1] + render.CAPTION_HEIGHT :, SMALL[0] :].any()  # the 4th place stays empty
+    assert not filmed.frames[0][SMALL[1] + frames.CAPTION_HEIGHT :, SMALL[0] :].any()  # the 4th place stays empty
 
     path = render.write_video(filmed.frames, tmp_path / "v.mp4", fps=filmed.fps)
     assert path.suffix == ".mp4" and path.stat().st_size > 1000
@@ -67,8 +67,8 @@ def test_video_has_a_frame_per_step_the_tiled_size_and_shows_the_arm_move(arm_ru
     assert changed > 30, f"the arm moved by {moved:.2f} rad but only {changed} pixels changed"
     assert (
         np.array_equal(
-            filmed.frames[1][SMALL[1] : SMALL[1] + render.CAPTION_HEIGHT],  # step 1's caption is not step 0's
-            filmed.frames[0][SMALL[1] : SMALL[1] + render.CAPTION_HEIGHT],
+            filmed.frames[1][SMALL[1] : SMALL[1] + frames.CAPTION_HEIGHT],  # step 1's caption is not step 0's
+            filmed.frames[0][SMALL[1] : SMALL[1] + frames.CAPTION_HEIGHT],
         )
         is False
     )
@@ -89,17 +89,17 @@ def test_the_same_pose_gives_the_same_picture_and_another_pose_another():
 def test_caption_shows_the_goal_in_the_button_colours():
     from components.envs.arm_buttons.model import OFF_RGBA, ON_RGBA
 
-    frame = render.annotate(np.zeros((72, 96, 3), np.uint8), ["step 1/150"], goal=np.array([True, False]))
-    assert frame.shape == (72 + render.CAPTION_HEIGHT, 96, 3)
+    frame = frames.annotate(np.zeros((72, 96, 3), np.uint8), ["step 1/150"], goal=np.array([True, False]))
+    assert frame.shape == (72 + frames.CAPTION_HEIGHT, 96, 3)
     caption = frame[72:].reshape(-1, 3)
     for rgba in (ON_RGBA, OFF_RGBA):
-        assert (caption == render._rgb(rgba)).all(axis=1).sum() > 100  # a 12 x 12 square of that colour
+        assert (caption == frames._rgb(rgba)).all(axis=1).sum() > 100  # a 12 x 12 square of that colour
 
 
 def test_dm_control_task_is_filmed_with_its_own_camera():
     cfg = composed("env=dmc", "env.task=cartpole-balance", "env.action_repeat=4", "env.num_envs=1")
     filmed = render.film(cfg, fresh_agent_state(cfg), episodes=2, size=SMALL, max_steps=3)
-    assert len(filmed.frames) == 4 and filmed.frames[0].shape == (SMALL[1] + render.CAPTION_HEIGHT, 2 * SMALL[0], 3)
+    assert len(filmed.frames) == 4 and filmed.frames[0].shape == (SMALL[1] + frames.CAPTION_HEIGHT, 2 * SMALL[0], 3)
     assert filmed.poses == [None] * 4
     assert picture(filmed.frames[0]).std() > 5  # a scene, not a blank picture
 
@@ -124,7 +124,7 @@ def test_render_command_writes_the_file_and_refuses_bad_input(arm_run, tmp_path)
     )
     assert done.returncode == 0, done.stderr[-2000:]
     assert f"video: {out}" in done.stdout
-    assert iio.imread(out).shape == (4, 240 + render.CAPTION_HEIGHT, 640, 3)  # 2 worlds side by side at 320 x 240
+    assert iio.imread(out).shape == (4, 240 + frames.CAPTION_HEIGHT, 640, 3)  # 2 worlds side by side at 320 x 240
     assert (
         "OpenGL_accelerate" not in done.stdout + done.stderr
         and "MuJoCo library version" not in done.stdout + done.stderr

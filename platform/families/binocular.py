@@ -195,7 +195,7 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
 
 def check_findings(findings: list[dict]) -> None:
     """The joints a finding names, and the iterations of a `within_iterations` one: one ConfigError line each."""
-    from components.agents.aec import JOINTS
+    from components.agents.aec import JOINTS  # torch and TorchRL: only where a sweep names joints
 
     for index, spec in enumerate(findings):
         for joint in spec.get("joints", []):
@@ -224,7 +224,7 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
 
 def status(sweep: dict, overrides: list[str]) -> str:
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
+    finished = finished_runs(jobs)
     lines = [f"{'seed':>4} {'state':<10} {'episodes':>9} key"]
     for job in jobs:
         state = "finished" if job.key in finished else "started" if (job.run_dir / CHECKPOINT).exists() else "missing"
@@ -239,8 +239,7 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's runs (one per seed), those finished, and their cost from the finished runs' wall times."""
     jobs = expand(sweep, overrides)
-    keys = {job.key for job in jobs}  # the experiment also holds the sweep's parent run and other runs
-    finished = {key: run for key, run in finished_runs(jobs[0].cfg).items() if key in keys}
+    finished = finished_runs(jobs)
     first = jobs[0].cfg
     timed = [
         (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags

@@ -28,8 +28,14 @@ from platform import tracking
 from platform.build import build, component_kwargs, factory_arguments
 from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
-from platform.families.curiosity import job_identity  # the run key of a family run: generic, not Chapter 4's
-from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers
+from platform.families.jobs import (
+    finished_runs,
+    job_identity,
+    require_keys,
+    run_in_worker,
+    run_sweep_jobs,
+    split_workers,
+)
 from platform.sweep_kinds import Plan, measured_cost, title
 
 from omegaconf import DictConfig, OmegaConf
@@ -291,7 +297,7 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
 
 def status(sweep: dict, overrides: list[str]) -> str:
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
+    finished = finished_runs(jobs)
     lines = [f"{'joint':<14} {'sigma':>6} {'seed':>4} {'state':<10} key"]
     for job in jobs:
         state = "finished" if job.key in finished else "started" if (job.run_dir / CHECKPOINT).exists() else "missing"
@@ -305,7 +311,7 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's runs (joint x sigma x seed), those finished, and their cost from the finished runs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
+    finished = finished_runs(jobs)
     cells = [f"{'joint':<14} {'sigmas':<24} {'runs':>5} {'finished':>8}"]
     for joint in sweep["joints"]:
         mine = [job for job in jobs if job.joint == joint]

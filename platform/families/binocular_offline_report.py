@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from platform.families.curiosity_report import read_records  # a sweep's committed records: generic
+from platform.families.jobs import read_records, write_records
 from platform.paths import ROOT
 
 import numpy as np
@@ -87,20 +87,12 @@ def run_curves(job, records: dict[str, dict]) -> dict | None:
     return {name: curves[name] for name in ("errors", *LOSSES)}
 
 
-def write_records(jobs: list, folder: Path) -> int:
-    """Each finished run's mean V-curves as a small committed record; the number written."""
-    folder.mkdir(parents=True, exist_ok=True)
-    written = 0
-    for job in jobs:
-        finished = job.run_dir / "finished.json"
-        if finished.exists():
-            summary = json.loads(finished.read_text())
-            curves = {name: summary["curves"][name] for name in ("errors", *LOSSES)}
-            record = {"run_key": job.key, "joint": job.joint, "sigma": job.sigma, "seed": job.seed}
-            record |= {"batches": summary["batches"], "wall_s": summary["wall_s"], "curves": curves}
-            (folder / f"{job.key}.json").write_text(json.dumps(record, separators=(",", ":")) + "\n")
-            written += 1
-    return written
+def record_of(job) -> dict:
+    """A finished run's committed record: its (joint, sigma, seed), budget, wall time and mean V-curves."""
+    summary = json.loads((job.run_dir / "finished.json").read_text())
+    curves = {name: summary["curves"][name] for name in ("errors", *LOSSES)}
+    record = {"joint": job.joint, "sigma": job.sigma, "seed": job.seed}
+    return record | {"batches": summary["batches"], "wall_s": summary["wall_s"], "curves": curves}
 
 
 def mean_curves(runs: list[dict]) -> dict:
@@ -207,7 +199,7 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
         print(f"report {sweep['name']}: no finished runs yet (python -m platform status sweep={sweep['name']})")
         return {}
     if sweep.get("records"):  # the finished runs' small records, committed as they come
-        written = write_records(jobs, ROOT / sweep["records"][0])
+        written = write_records(jobs, ROOT / sweep["records"][0], record_of)
         print(f"records: {written} finished runs in {sweep['records'][0]}")
     curves = {cell: mean_curves(found) for cell, found in runs.items()}
     out = Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from platform.build import build
 from platform.families.binocular_train import Agent, build_learner, greedy
+from platform.frames import annotate, tile
 
 import numpy as np
 import torch
@@ -31,7 +32,6 @@ def anaglyph(images: torch.Tensor) -> np.ndarray:
 def film(cfg: DictConfig, agent_state: dict, episodes: int, max_steps: int | None) -> tuple[list[np.ndarray], float]:
     """One greedy episode in each of `episodes` worlds from the run's own reset distribution (its seed): the tiled
     frames, the first before any action, and the video's frames per second."""
-    from platform.render import annotate, tile  # the captions and the grid every family's video uses
 
     learner = build_learner(cfg)
     Agent(learner).load_state_dict(agent_state)

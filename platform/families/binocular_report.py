@@ -21,6 +21,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 from platform import tracking
+from platform.families.jobs import read_records, write_records
 from platform.paths import ROOT
 
 import numpy as np
@@ -57,25 +58,9 @@ def run_data(job, records: dict[str, dict]) -> dict | None:
     return records.get(job.key)
 
 
-def read_records(folders: list[str]) -> dict[str, dict]:
-    records = {}
-    for folder in folders:
-        for path in sorted((ROOT / folder).glob("*.json")):
-            records[path.stem] = json.loads(path.read_text())
-    return records
-
-
-def write_records(jobs: list, folder: Path) -> int:
-    """Each finished run's metrics and test sets as a small committed record; the number written."""
-    folder.mkdir(parents=True, exist_ok=True)
-    written = 0
-    for job in jobs:
-        if (job.run_dir / "finished.json").exists():
-            data = run_data(job, {})
-            record = {"run_key": job.key, "label": f"seed {job.seed}", **rounded(data)}
-            (folder / f"{job.key}.json").write_text(json.dumps(record, separators=(",", ":")) + "\n")
-            written += 1
-    return written
+def record_of(job) -> dict:
+    """A finished run's committed record: its metrics and test sets, rounded to 5 significant digits."""
+    return {"label": f"seed {job.seed}", **rounded(run_data(job, {}))}
 
 
 def v_depth(errors: list[float], loss: np.ndarray) -> float:
@@ -240,7 +225,7 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
         print(f"report {sweep['name']}: no finished runs yet (python -m platform status sweep={sweep['name']})")
         return {}
     if sweep.get("records"):  # the finished runs' small records, committed as they come
-        written = write_records(jobs, ROOT / sweep["records"][0])
+        written = write_records(jobs, ROOT / sweep["records"][0], record_of)
         print(f"records: {written} finished runs in {sweep['records'][0]}")
     out = Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
     steps = jobs[0].cfg.env.episode_steps

@@ -209,7 +209,7 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
 
 def status(sweep: dict, overrides: list[str]) -> str:
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
+    finished = finished_runs(jobs)
     lines = [f"{'row':<16} {'learner':<8} {'seed':>4} {'state':<10} key"]
     for job in jobs:
         state = "finished" if job.key in finished else "started" if (job.run_dir / CHECKPOINT).exists() else "missing"
@@ -223,7 +223,7 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's runs (row x learner x seed), those finished, and their cost from the finished runs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
+    finished = finished_runs(jobs)
     cells = [f"{'row':<16} {'learners':<12} {'runs':>5} {'finished':>8}"]
     for row in sweep["rows"]:
         mine = [job for job in jobs if job.row == row["label"]]

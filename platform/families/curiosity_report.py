@@ -11,9 +11,9 @@ Each run's curves come from its run directory's metrics.jsonl, else from the swe
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from platform import tracking
+from platform.families.jobs import read_records, write_records
 from platform.paths import ROOT
 
 import numpy as np
@@ -33,6 +33,12 @@ CURVES = (
 WINDOW = 0.2
 
 
+def record_of(job) -> dict:
+    """A finished run's committed record: its label and per-episode metrics."""
+    episodes = [record["metrics"] for record in tracking.read_metrics(job.run_dir)]
+    return {"label": f"{job.row} {job.learner} seed {job.seed}", "episodes": episodes}
+
+
 def run_curves(job, records: dict[str, dict]) -> dict[str, np.ndarray] | None:
     """Per-episode metrics of a finished run (a platform.families.curiosity.Job), from its run directory, else its
     committed record."""
@@ -48,27 +54,6 @@ def run_curves(job, records: dict[str, dict]) -> dict[str, np.ndarray] | None:
     # the episodes wholly inside the uniform-random warm-up (at least the first): the policy before learning
     curves["random_episodes"] = max(1, job.cfg.learner.random_steps // job.cfg.env.episode_steps)
     return curves
-
-
-def read_records(folders: list[str]) -> dict[str, dict]:
-    records = {}
-    for folder in folders:
-        for path in sorted((ROOT / folder).glob("*.json")):
-            records[path.stem] = json.loads(path.read_text())
-    return records
-
-
-def write_records(jobs: list, folder: Path) -> int:
-    """Each finished run's per-episode metrics as a small committed record; the number written."""
-    folder.mkdir(parents=True, exist_ok=True)
-    written = 0
-    for job in jobs:
-        if (job.run_dir / "finished.json").exists():
-            episodes = [record["metrics"] for record in tracking.read_metrics(job.run_dir)]
-            record = {"run_key": job.key, "label": f"{job.row} {job.learner} seed {job.seed}", "episodes": episodes}
-            (folder / f"{job.key}.json").write_text(json.dumps(record, separators=(",", ":")) + "\n")
-            written += 1
-    return written
 
 
 def ends(run: dict, name: str) -> tuple[float, float]:
@@ -200,7 +185,7 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
         print(f"report {sweep['name']}: no finished runs yet (python -m platform status sweep={sweep['name']})")
         return {}
     if sweep.get("records"):  # the finished runs' small records, committed as they come
-        written = write_records(jobs, ROOT / sweep["records"][0])
+        written = write_records(jobs, ROOT / sweep["records"][0], record_of)
         print(f"records: {written} finished runs in {sweep['records'][0]}")
     out = Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
     files = {

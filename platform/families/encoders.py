@@ -220,7 +220,7 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
 
 def status(sweep: dict, overrides: list[str]) -> str:
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
+    finished = finished_runs(jobs)
     lines = [f"{'architecture':<14} {'panel':<12} {'state':<10} key"]
     lines += [
         f"{job.arch:<14} {job.panel:<12} {'finished' if job.key in finished else 'missing':<10} {job.key}"
@@ -235,7 +235,7 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's jobs (panel x architecture), those finished, and their cost from the finished jobs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs[0].cfg)
+    finished = finished_runs(jobs)
     cells = [f"{'panel':<16} {'architectures':<24} {'jobs':>5} {'finished':>8}"]
     for panel in sweep["panels"]:
         mine = [job for job in jobs if job.panel == panel["label"]]
@@ -275,7 +275,7 @@ def collect(jobs: list[Job]) -> dict[tuple[str, str], Curves]:
     # seconds to import: only when reading runs
     from mlflow import MlflowClient
 
-    finished = finished_runs(jobs[0].cfg) if jobs else {}
+    finished = finished_runs(jobs)
     client = MlflowClient(tracking_uri(jobs[0].cfg)) if jobs else None
     curves = {}
     for job in jobs:

@@ -60,14 +60,41 @@ def split_workers(sweep: dict, overrides: list[str]) -> tuple[int, list[str]]:
     return int(text), rest
 
 
-def finished_runs(cfg: DictConfig) -> dict[str, object]:
-    """The finished MLflow runs of `cfg`'s experiment by run key; none where its store does not exist (a read-only
-    command must not create one)."""
+def finished_runs(jobs: Sequence[SweepJob]) -> dict[str, object]:
+    """The finished MLflow runs of these jobs by run key (not the sweep's parent run, nor other runs of the
+    experiment); none where the store does not exist (a read-only command must not create one)."""
+    if not jobs:
+        return {}
+    cfg = jobs[0].cfg
     uri = tracking_uri(cfg)
     if not store_exists(uri):
         return {}
+    keys = {job.key for job in jobs}
     runs = tracking.latest_runs_by_key(uri, cfg.tracking.experiment)
-    return {key: run for key, run in runs.items() if run.info.status == "FINISHED"}
+    return {key: run for key, run in runs.items() if key in keys and run.info.status == "FINISHED"}
+
+
+def read_records(folders: Sequence[str]) -> dict[str, dict]:
+    """The committed records of a sweep's finished runs (`<run key>.json` in each of the sweep's `records:`
+    folders), by run key: a report reads them where the run directory is not on this machine."""
+    records = {}
+    for folder in folders:
+        for path in sorted((ROOT / folder).glob("*.json")):
+            records[path.stem] = json.loads(path.read_text())
+    return records
+
+
+def write_records(jobs: Sequence, folder: Path, record_of: Callable[[object], dict]) -> int:
+    """For each job whose run directory holds a finished run, `record_of(job)` as `<run key>.json` in `folder`,
+    small enough to commit; the number written."""
+    folder.mkdir(parents=True, exist_ok=True)
+    written = 0
+    for job in jobs:
+        if (job.run_dir / "finished.json").exists():
+            record = {"run_key": job.key, **record_of(job)}
+            (folder / f"{job.key}.json").write_text(json.dumps(record, separators=(",", ":")) + "\n")
+            written += 1
+    return written
 
 
 def run_in_worker(module: str, cfg: DictConfig, run_dir: Path, tags: dict[str, str]) -> int:
@@ -94,7 +121,7 @@ def run_sweep_jobs(
     """`run(job, tags)` for every job MLflow does not hold as finished, `workers` at once, under one parent MLflow
     run of the sweep (its id in the tags, as `mlflow.parentRunId`); their exit codes. A failed run is named with
     `describe(job)` and does not stop the others: a rerun of the sweep retries it."""
-    finished = finished_runs(jobs[0].cfg)
+    finished = finished_runs(jobs)
     todo = [job for job in jobs if job.key not in finished]
     print(
         f"sweep {sweep['name']}: {len(jobs)} runs, {len(jobs) - len(todo)} finished, {len(todo)} to run, "
