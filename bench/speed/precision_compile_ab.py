@@ -9,8 +9,8 @@ compile, where compile is `torch.compile` of the loss module's `value_loss` and 
 backward and the optimiser steps, stays eager). Each variant first trains `--warmup` rounds (compilation included,
 its seconds recorded), then the blocks interleave the variants: `--rounds` rounds of each in turn, `--blocks` times,
 so that the machine's load falls on all alike. A round is `platform.train.train_round`, what a run does between its
-evaluations. Reported: per variant the episodes per minute of each block, their median, and the ratio of medians to
-fp32 (above 1 is faster); the updates per second the rounds logged.
+evaluations. Reported: per variant the episodes per minute of each block, their median, the ratio to
+fp32 in the same block and their median (above 1 is faster); the updates per second the rounds logged.
 """
 
 from __future__ import annotations
@@ -80,10 +80,14 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--warmup", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated, fp32 first")
     parser.add_argument("--out", type=Path, default=ROOT / "bench" / "results" / "precision_compile_ab.json")
     args = parser.parse_args()
     torch.set_num_threads(1)
-    variants = {name: Variant(precision, compiled, args.seed) for name, (precision, compiled) in VARIANTS.items()}
+    names = args.variants.split(",")
+    if names[0] != "fp32" or not set(names) <= set(VARIANTS):
+        raise SystemExit(f"--variants: fp32 first, then any of {', '.join(VARIANTS)}")
+    variants = {name: Variant(*VARIANTS[name], args.seed) for name in names}
     worlds = next(iter(variants.values())).env.num_envs
     result = {name: {"warmup_s": None, "episodes_per_min": [], "updates_per_s": []} for name in variants}
     for name, variant in variants.items():
@@ -95,10 +99,11 @@ def main() -> None:
             result[name]["episodes_per_min"].append(round(60 * args.rounds * worlds / seconds, 1))
             result[name]["updates_per_s"] += [round(s, 1) for s in speeds]
         print(f"block {block}: " + ", ".join(f"{n} {r['episodes_per_min'][-1]}" for n, r in result.items()), flush=True)
-    base = statistics.median(result["fp32"]["episodes_per_min"])
+    base = result["fp32"]["episodes_per_min"]
     for values in result.values():
         values["median_episodes_per_min"] = statistics.median(values["episodes_per_min"])
-        values["ratio_to_fp32"] = round(values["median_episodes_per_min"] / base, 3)
+        values["ratio_to_fp32_per_block"] = [round(v / b, 3) for v, b in zip(values["episodes_per_min"], base)]
+        values["ratio_to_fp32"] = statistics.median(values["ratio_to_fp32_per_block"])
         values["median_updates_per_s"] = statistics.median(values["updates_per_s"])
     record = {
         "command": " ".join(["bench/speed/precision_compile_ab.py", *sys.argv[1:]]),
