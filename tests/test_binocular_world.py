@@ -269,7 +269,8 @@ def test_a_controlled_view_is_the_world_state_with_that_joint_error(env, joint):
     else:
         joints[axis] += error * PX if joint == "vergence" else error
     pose(env, joints=(0.0, 0.0, fixating, 0.0))
-    texture = env.texture.clone()
+    texture = torch.tensor([0, 4])  # two detailed images, whatever the resets drew: 3 deg of cyclovergence shows
+    env.texture = texture
     before = env.render_images()
     pose(env, joints=[j + s for j, s in zip(joints, speeds + [0.0, 0.0])], speeds=speeds)
     env.texture = texture
