@@ -32,8 +32,9 @@ from platform.families.jobs import (
     run_in_worker,
     run_sweep_jobs,
     split_workers,
+    sweep_plan,
 )
-from platform.sweep_kinds import Plan, measured_cost, title
+from platform.sweep_kinds import Plan
 
 import torch
 from omegaconf import DictConfig, OmegaConf
@@ -241,23 +242,12 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
     jobs = expand(sweep, overrides)
     finished = finished_runs(jobs)
     first = jobs[0].cfg
-    timed = [
-        (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags
-    ]
-    uri = tracking_uri(first)
-    return Plan(
-        title=title(sweep, "family binocular"),
-        cells=[f"{'seeds':>5} {'finished':>8}", f"{len(jobs):>5} {len(finished):>8}"],
-        runs=len(jobs),
-        finished=len(finished),
-        budget=f"{first.episodes} episodes of {first.env.num_envs} worlds x {first.env.episode_steps} iterations, "
-        f"{first.updates_per_episode} update(s) of {first.aec_learner.batch_size} after each",
-        work_left=sum(job.key not in finished for job in jobs),
-        unit="run",
-        cost=measured_cost(timed, "run"),
-        launcher="local",
-        store=f"MLflow {uri}" if store_exists(uri) else no_store(uri),
+    cells = [f"{'seeds':>5} {'finished':>8}", f"{len(jobs):>5} {len(finished):>8}"]
+    budget = (
+        f"{first.episodes} episodes of {first.env.num_envs} worlds x {first.env.episode_steps} iterations, "
+        f"{first.updates_per_episode} update(s) of {first.aec_learner.batch_size} after each"
     )
+    return sweep_plan(sweep, jobs, "binocular", finished, cells, budget)
 
 
 def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:

@@ -35,8 +35,9 @@ from platform.families.jobs import (
     run_in_worker,
     run_sweep_jobs,
     split_workers,
+    sweep_plan,
 )
-from platform.sweep_kinds import Plan, measured_cost, title
+from platform.sweep_kinds import Plan
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -319,21 +320,8 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
         sigmas = ", ".join(f"{s:g}" for s in sweep["sigmas"])
         cells.append(f"{joint:<14} {sigmas:<24} {len(mine):>5} {done:>8}")
     first = jobs[0].cfg
-    mine = [finished[job.key] for job in jobs if job.key in finished]  # not the sweep's parent run, nor others'
-    timed = [(float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in mine if "wall_s" in run.data.tags]
-    uri = tracking_uri(first)
-    return Plan(
-        title=title(sweep, "family binocular_offline"),
-        cells=cells,
-        runs=len(jobs),
-        finished=len(mine),
-        budget=f"{first.batches} batches of {first.batch_size} from {first.samples} views per run",
-        work_left=sum(job.key not in finished for job in jobs),
-        unit="run",
-        cost=measured_cost(timed, "run"),
-        launcher="local",
-        store=f"MLflow {uri}" if store_exists(uri) else no_store(uri),
-    )
+    budget = f"{first.batches} batches of {first.batch_size} from {first.samples} views per run"
+    return sweep_plan(sweep, jobs, "binocular_offline", finished, cells, budget)
 
 
 def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:

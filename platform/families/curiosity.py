@@ -32,8 +32,9 @@ from platform.families.jobs import (
     run_in_worker,
     run_sweep_jobs,
     split_workers,
+    sweep_plan,
 )
-from platform.sweep_kinds import Plan, measured_cost, title
+from platform.sweep_kinds import Plan
 
 import torch
 from omegaconf import DictConfig, OmegaConf
@@ -230,22 +231,8 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
         done = sum(job.key in finished for job in mine)
         cells.append(f"{row['label']:<16} {', '.join(sweep['learners']):<12} {len(mine):>5} {done:>8}")
     first = jobs[0].cfg
-    timed = [
-        (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags
-    ]
-    uri = tracking_uri(first)
-    return Plan(
-        title=title(sweep, "family curiosity"),
-        cells=cells,
-        runs=len(jobs),
-        finished=len(finished),
-        budget=f"{first.episodes} episodes of {first.env.num_envs} worlds x {first.env.episode_steps} control steps",
-        work_left=sum(job.key not in finished for job in jobs),
-        unit="run",
-        cost=measured_cost(timed, "run"),
-        launcher="local",
-        store=f"MLflow {uri}" if store_exists(uri) else no_store(uri),
-    )
+    budget = f"{first.episodes} episodes of {first.env.num_envs} worlds x {first.env.episode_steps} control steps"
+    return sweep_plan(sweep, jobs, "curiosity", finished, cells, budget)
 
 
 def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:

@@ -25,8 +25,8 @@ from pathlib import Path
 from platform import tracking
 from platform.build import build
 from platform.config import ConfigError, compose_run, config_errors, no_store, require_store, store_exists, tracking_uri
-from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers
-from platform.sweep_kinds import Plan, measured_cost, title
+from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers, sweep_plan
+from platform.sweep_kinds import Plan
 
 import numpy as np
 import torch
@@ -243,25 +243,11 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
         cells.append(f"{panel['label']:<16} {', '.join(job.arch for job in mine):<24} {len(mine):>5} {done:>8}")
     first = jobs[0].cfg
     schedule = first.encoders_training
-    timed = [
-        (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags
-    ]
-    uri = tracking_uri(first)
-    return Plan(
-        title=title(sweep, "family encoders"),
-        cells=cells,
-        runs=len(jobs),
-        finished=len(finished),
-        budget=(
-            f"{sweep['budget']}: {schedule.batches} batches of {schedule.batch_size} per network, "
-            f"d_z in {list(sweep['d_z'])}, {first.repetitions} repetitions"
-        ),
-        work_left=sum(job.key not in finished for job in jobs),
-        unit="job",
-        cost=measured_cost(timed, "job"),
-        launcher="local",
-        store=f"MLflow {uri}" if store_exists(uri) else no_store(uri),
+    budget = (
+        f"{sweep['budget']}: {schedule.batches} batches of {schedule.batch_size} per network, "
+        f"d_z in {list(sweep['d_z'])}, {first.repetitions} repetitions"
     )
+    return sweep_plan(sweep, jobs, "encoders", finished, cells, budget, unit="job")
 
 
 # -- report ------------------------------------------------------------------------------------------

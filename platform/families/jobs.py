@@ -12,8 +12,9 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from platform import tracking
-from platform.config import ConfigError, store_exists, tracking_uri
+from platform.config import ConfigError, no_store, store_exists, tracking_uri
 from platform.paths import ROOT
+from platform.sweep_kinds import Plan, measured_cost, title
 from typing import Protocol
 
 from omegaconf import DictConfig, OmegaConf
@@ -72,6 +73,30 @@ def finished_runs(jobs: Sequence[SweepJob]) -> dict[str, object]:
     keys = {job.key for job in jobs}
     runs = tracking.latest_runs_by_key(uri, cfg.tracking.experiment)
     return {key: run for key, run in runs.items() if key in keys and run.info.status == "FINISHED"}
+
+
+def sweep_plan(
+    sweep: dict, jobs: Sequence[SweepJob], family: str, finished: dict, cells: list[str], budget: str, unit: str = "run"
+) -> Plan:
+    """A family sweep's `plan`: its runs, those finished (`finished_runs(jobs)`), and the cost of the rest from the
+    finished runs' wall times (times their threads: core-seconds)."""
+    first = jobs[0].cfg
+    timed = [
+        (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags
+    ]
+    uri = tracking_uri(first)
+    return Plan(
+        title=title(sweep, f"family {family}"),
+        cells=cells,
+        runs=len(jobs),
+        finished=len(finished),
+        budget=budget,
+        work_left=sum(job.key not in finished for job in jobs),
+        unit=unit,
+        cost=measured_cost(timed, unit),
+        launcher="local",
+        store=f"MLflow {uri}" if store_exists(uri) else no_store(uri),
+    )
 
 
 def read_records(folders: Sequence[str]) -> dict[str, dict]:
