@@ -171,9 +171,16 @@ ENCODERS = Record(
                     "d_z_below": Field(int),
                     "faster": list_of(STRINGS),
                     "unchanged": list_of(STRINGS),
+                    "metric": Field(str),
+                    "above": Field(NUMBER),
+                    "below": Field(NUMBER),
+                    "lower": Field(str),
+                    "higher": Field(str),
+                    "d_z_min": Field(int),
                 }
             )
         ),
+        "findings_of": Field(str),  # another sweep's findings, judged on this one's runs
     }
 )
 

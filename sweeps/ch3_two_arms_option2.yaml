@@ -12,3 +12,5 @@ d_z: [2, 8, 32]
 architectures: [A, C]
 panels:
   - {label: option 2, overrides: []}
+# Section 3.4.3's statements and thresholds, as ch3_two_arms states them.
+findings_of: ch3_two_arms

@@ -25,8 +25,11 @@ from pathlib import Path
 from platform import tracking
 from platform.build import build
 from platform.config import ConfigError, compose_run, config_errors, no_store, require_store, store_exists, tracking_uri
+from platform.families import encoders_two_arms_report as two_arms_report
 from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers, sweep_plan
+from platform.sweep import load_sweep
 from platform.sweep_kinds import Plan
+from platform.verdict import CONTRADICTED, HOLDS, INCONCLUSIVE, NO_RUNS
 
 import numpy as np
 import torch
@@ -34,7 +37,6 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 
 CONFIG_NAME = "encoders"
 FINISHED = "finished.json"
-HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
 SWEEP_KEYS = ("family", "name", "architectures", "panels", "d_z", "repetitions", "budget")
 
 
@@ -437,6 +439,14 @@ def evaluate(finding: dict, curves: dict) -> dict:
     return {**finding, "verdict": verdict, "reason": reason}
 
 
+def findings_of(sweep: dict) -> list[dict]:
+    """The sweep's findings, or those of the sweep its `findings_of` names: the same claims and thresholds judged
+    on other runs (a smoke or a thesis-budget version, the other option)."""
+    if "findings_of" in sweep:
+        return load_sweep(sweep["findings_of"]).get("findings", [])
+    return sweep.get("findings", [])
+
+
 def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     """The figure, a table of r_m, r_e per d_z (mean ± std) and each finding's verdict beside the thesis's words."""
     jobs = expand(sweep, overrides)
@@ -444,7 +454,8 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     require_store(tracking_uri(first), sweep["file"])
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
     if first.encoders_data.name == "two_arms":
-        files = two_arms_report(sweep, jobs, out_dir)
+        configs = {job.panel: job.cfg for job in jobs}
+        files = two_arms_report.report(sweep, findings_of(sweep), two_arms_results(jobs), configs, out_dir)
         _log_report(sweep, first, files, out_dir)
         return files
     curves = collect(jobs)
@@ -459,7 +470,7 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
         "| finding | thesis (Chapter 3) | verdict | evidence |",
         "|---|---|---|---|",
     ]
-    findings = [evaluate(finding, curves) for finding in sweep.get("findings", [])]
+    findings = [evaluate(finding, curves) for finding in findings_of(sweep)]
     lines += [f"| {f['id']} | {f['claim']} | {f['verdict']} | {f['reason']} |" for f in findings]
     lines += ["", "| architecture | panel | d_z | r_m | r_e |", "|---|---|---|---|---|"]
     for (arch, panel), curve in curves.items():
@@ -486,150 +497,17 @@ def _log_report(sweep: dict, first: DictConfig, files: dict[str, Path], out_dir:
 
 # -- the two-arm data (sections 3.3.6-3.3.10, Figs. 3.6-3.11) ----------------------------------------
 
-# Fig. 3.6's legend: blue right arm, red left; solid in both modalities, dashed in one, dotted in none (Fig. 3.3).
-READOUT_STYLE = {
-    "pos_r": ("blue", "-"),
-    "ee_r": ("blue", "-"),
-    "vel_r": ("blue", "--"),
-    "pos_l": ("red", "--"),
-    "ee_l": ("red", "--"),
-    "vel_l": ("red", ":"),
-}
-MARKERS = {"pos": "o", "vel": "s", "ee": "^"}
-# Each option's figures (section 3.4.3): readouts, frame error by half, error maps.
-OPTION_FIGURES = {
-    "conv": ("option 1", "fig_3_6.png", "fig_3_8.png", "fig_3_10.png"),
-    "pretrained": ("option 2", "fig_3_7.png", "fig_3_9.png", "fig_3_11.png"),
-}
 
-
-def _finished_results(jobs: list[Job]) -> dict[str, dict]:
-    """arch -> {(seed, d_z): result} from the run directories of finished jobs (error maps are not metrics)."""
+def two_arms_results(jobs: list[Job]) -> two_arms_report.Results:
+    """(arch, panel) -> {(seed, d_z): result} from the run directories of finished jobs (error maps are not
+    metrics, so they are read from the run's record rather than MLflow)."""
     out = {}
     for job in jobs:
         path = job_identity(job.cfg)[1] / FINISHED
         if path.exists():
             raw = json.loads(path.read_text())["results"]
-            out[job.arch] = {tuple(int(v) for v in k.split(",")): r for k, r in raw.items()}
+            out[(job.arch, job.panel)] = {tuple(int(v) for v in k.split(",")): r for k, r in raw.items()}
     return out
-
-
-def two_arms_report(sweep: dict, jobs: list[Job], out_dir: Path) -> dict[str, Path]:
-    """Figs. 3.6 (readouts), 3.8 (left / right half frame error), 3.10 (error maps) for option 1, or Figs. 3.7,
-    3.9, 3.11 for option 2 (whose frame errors are of the frames decoded through the pretrained decoder, beside
-    that autoencoder's own, dashed), and the control: the left arm's velocity, in neither modality, must read
-    out at chance (1.0) at every d_z."""
-    # matplotlib only when a figure is drawn
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    results = _finished_results(jobs)
-    option, readout_png, halves_png, maps_png = OPTION_FIGURES[jobs[0].cfg.encoders_data.vision]
-    archs = [a for a in sweep["architectures"] if a in results]
-    out_dir.mkdir(parents=True, exist_ok=True)
-    files: dict[str, Path] = {}
-
-    def series(arch: str, name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        d_zs = sorted({d for _, d in results[arch]})
-        values = np.array([[results[arch][(s, d)][name] for s, dd in results[arch] if dd == d] for d in d_zs])
-        return np.array(d_zs), values.mean(axis=1), values.std(axis=1)
-
-    def per_architecture(name: str, height: float, title: str, lines: list[tuple[str, str, dict]]) -> None:
-        """One panel per architecture: each (metric, colour, plot options) as mean +- std over repetitions vs d_z."""
-        fig = Figure(figsize=(4.5 * max(len(archs), 1), height), layout="constrained")
-        FigureCanvasAgg(fig)
-        for i, arch in enumerate(archs):
-            ax = fig.add_subplot(1, len(archs), i + 1)
-            for metric, colour, options in lines:
-                x, mean, std = series(arch, metric)
-                ax.plot(x, mean, color=colour, **options)
-                ax.fill_between(x, mean - std, mean + std, color=colour, alpha=0.15, linewidth=0)
-            ax.set_title(f"{arch}: {title}", fontsize=9)
-            ax.set_xlabel("d_z")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
-        files[name] = out_dir / name
-        fig.savefig(files[name], dpi=110)
-
-    per_architecture(
-        readout_png,
-        3.4,
-        f"readout errors ({option})",
-        [
-            (
-                f"r_{name}",
-                colour,
-                {"linestyle": style, "marker": MARKERS[name.split("_")[0]], "markersize": 3, "label": name},
-            )
-            for name, (colour, style) in READOUT_STYLE.items()
-        ],
-    )
-    halves = [("left", "red"), ("right", "blue")]
-    floors = [
-        (f"pretrained_frame_{half}", colour, {"linestyle": "--", "label": f"{half} half, pretrained autoencoder"})
-        for half, colour in halves
-        if all(f"pretrained_frame_{half}" in r for arch in archs for r in results[arch].values())
-    ]
-    per_architecture(
-        halves_png,
-        3.2,
-        f"frame reconstruction MSE ({option})",
-        [(f"frame_{half}", colour, {"label": f"{half} half"}) for half, colour in halves] + floors,
-    )
-
-    d_zs = sorted({d for arch in archs for _, d in results[arch]})
-    fig = Figure(figsize=(1.9 * max(len(d_zs), 1), 1.3 * max(len(archs), 1) + 0.4), layout="constrained")
-    FigureCanvasAgg(fig)
-    for i, arch in enumerate(archs):
-        for j, d_z in enumerate(d_zs):
-            ax = fig.add_subplot(len(archs), len(d_zs), i * len(d_zs) + j + 1)
-            maps = [np.array(r["error_map"]) for (s, d), r in results[arch].items() if d == d_z]
-            image = ax.imshow(np.mean(maps, axis=0), cmap="viridis", vmin=0)
-            ax.set_title(f"{arch}, d_z={d_z}", fontsize=7)
-            ax.axis("off")
-    if archs:
-        fig.colorbar(image, ax=fig.axes, shrink=0.7)
-    files[maps_png] = out_dir / maps_png
-    fig.savefig(files[maps_png], dpi=110)
-
-    schedule = jobs[0].cfg.encoders_training
-    lines = [
-        f"# {sweep.get('title', sweep['name'])}",
-        "",
-        f"Budget: {schedule.batches} batches of {schedule.batch_size} per network (thesis: 2500 of 128), "
-        f"{jobs[0].cfg.repetitions} repetition(s); data {OmegaConf.to_container(jobs[0].cfg.encoders_data)}.",
-        "",
-        "| finding | thesis (Chapter 3) | verdict | evidence |",
-        "|---|---|---|---|",
-    ]
-    control = [series(arch, "r_vel_l") for arch in archs]
-    if not control:
-        verdict, reason = NO_RUNS, "no finished run"
-    else:
-        lowest = min(float(mean.min()) for _, mean, _ in control)
-        verdict = HOLDS if lowest >= 0.9 else CONTRADICTED
-        reason = "; ".join(
-            f"{arch}: r_vel_l from {mean.min():.2f} to {mean.max():.2f}" for arch, (_, mean, _) in zip(archs, control)
-        )
-        reason += f" (chance is 1.0; holds if never below 0.9, lowest {lowest:.2f})"
-    lines.append(
-        "| control | the left arm's velocity, in neither modality, stays at chance (1.0) for every d_z "
-        f"| {verdict} | {reason} |"
-    )
-    lines += [
-        "",
-        "| architecture | d_z | " + " | ".join(f"r_{n}" for n in READOUT_STYLE) + " | frame left | frame right |",
-        "|---" * (4 + len(READOUT_STYLE)) + "|",
-    ]
-    for arch in archs:
-        for d_z in d_zs:
-            rows = [r for (s, d), r in results[arch].items() if d == d_z]
-            cells = [f"{np.mean([r[f'r_{n}'] for r in rows]):.3f}" for n in READOUT_STYLE]
-            cells += [f"{np.mean([r[k] for r in rows]):.4f}" for k in ("frame_left", "frame_right")]
-            lines.append(f"| {arch} | {d_z} | " + " | ".join(cells) + " |")
-    files["findings.md"] = out_dir / "findings.md"
-    files["findings.md"].write_text("\n".join(lines) + "\n")
-    return files
 
 
 def run_files(config: str, tag_file: str) -> None:

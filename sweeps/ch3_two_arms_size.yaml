@@ -1,0 +1,34 @@
+# How many training frames the two-arm figures need (the thesis does not say): architecture A, option 1, at the
+# thesis's budget per network (2500 batches of 128), against the training set's size. The figures' size is the
+# smallest at which vision alone reads the left arm out clearly below chance (findings S1-S2) at d_z >= 8.
+# 1 repetition: a sizing curve, not a figure. Each panel renders its own frames once (about 0.1 s a frame here).
+name: ch3_two_arms_size
+family: encoders
+title: "Two arms, option 1, A: readout errors against the number of training frames"
+budget: thesis
+workers: 2
+repetitions: 1
+overrides: [encoders_data=two_arms, encoders_data.test_size=1000]
+d_z: [8, 32]
+architectures: [A]
+panels:  # the largest first: it takes longest
+  - {label: 8000 frames, overrides: [encoders_data.size=8000]}
+  - {label: 2000 frames, overrides: [encoders_data.size=2000]}
+  - {label: 500 frames, overrides: [encoders_data.size=500]}
+# The size's criterion, judged in each panel (rules in platform/families/encoders_two_arms_report.py): what only
+# vision carries, the left arm, reads out clearly below chance (1.0) from A's code at d_z >= 8.
+findings:
+  - id: S1
+    claim: the left arm's joint positions (vision only) read out clearly below chance at d_z >= 8
+    kind: readout_bound
+    architectures: [A]
+    metric: r_pos_l
+    below: 0.8
+    d_z_min: 8
+  - id: S2
+    claim: the left end-effector's position (vision only) reads out clearly below chance at d_z >= 8
+    kind: readout_bound
+    architectures: [A]
+    metric: r_ee_l
+    below: 0.8
+    d_z_min: 8
