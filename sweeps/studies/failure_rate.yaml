@@ -1,4 +1,4 @@
-# Issue 30, item 2: how often Table 6.1's comparable rows fail at policy LR 1e-3 in the original world
+# How often Table 6.1's comparable rows fail at policy LR 1e-3 in the original world
 # (env.buttons=sensor, the defaults), over 2000 episodes evaluated every 2 rounds (80 episodes), so that a
 # saturated policy (eval/dead_tanh_fraction) is seen when it starts and whether it ever leaves. The thesis
 # counts 45-50 % of its default runs as failed (mean success <= 10 %, section 6.6, Fig. 6.7); it says AS does not fail so.
