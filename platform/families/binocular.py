@@ -22,25 +22,17 @@ import sys
 import time
 from pathlib import Path
 from platform import tracking
-from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
-from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
-from platform.families.jobs import (
-    check_counts,
-    finished_runs,
-    job_identity,
-    require_keys,
-    run_in_worker,
-    run_sweep_jobs,
-    split_workers,
-    sweep_plan,
-)
+from platform.checkpoint import load_checkpoint, save_checkpoint
+from platform.config import ConfigError, compose_run
+from platform.families import runs
+from platform.families.jobs import finished_runs, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
 from platform.sweep_kinds import Plan
 
 import torch
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 CONFIG_NAME = "binocular"
-FINISHED, FINAL_AGENT = "finished.json", "final_agent.pt"
+FINAL_AGENT = "final_agent.pt"
 # the test sets of the untrained learner (the random-weights control) and of the trained one
 INITIAL_SETS, FINAL_SETS = "test_sets_initial.json", "test_sets_final.json"
 SWEEP_KEYS = ("family", "name", "seeds")
@@ -66,7 +58,7 @@ def check(cfg: DictConfig) -> None:
     """Every top-level key and every component's keys, before anything is created: one ConfigError line each."""
     from platform.families.binocular_train import build_run  # torch and TorchRL: only to build
 
-    check_counts(
+    runs.check_counts(
         cfg,
         {"seed": 0, "episodes": 1, "updates_per_episode": 1, "eval_every": 1, "checkpoint_every": 1, "threads": 1},
     )
@@ -81,32 +73,15 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     is not rerun."""
     from platform.families.binocular_train import build_run, evaluate, make_eval_env, run_episode  # torch
 
-    key, run_dir = job_identity(cfg)
-    if (run_dir / FINISHED).exists():
-        print(f"run {key} already finished ({run_dir})")
-        return json.loads((run_dir / FINISHED).read_text())
+    key, run_dir = runs.job_identity(cfg)
+    if (summary := runs.finished_summary(key, run_dir)) is not None:
+        return summary
     torch.set_num_threads(cfg.threads)
-    resolved = OmegaConf.to_container(cfg, resolve=True)
     env, agent, buffer, evaluation = build_run(cfg)
     eval_env = make_eval_env(cfg, env, evaluation)
-    checkpoint = run_dir / CHECKPOINT
-    start_over = str(cfg.resume).lower() == "false"
-    if start_over:
-        checkpoint.unlink(missing_ok=True)
-    computed = computation(cfg)  # a resume under other thread counts would not give this run's numbers
-    check_resumable(checkpoint, key, agent.device, computed)
-    tracker = tracking.RunTracker(
-        tracking_uri=tracking_uri(cfg),
-        experiment=cfg.tracking.experiment,
-        run_dir=run_dir,
-        run_key=key,
-        run_name=f"binocular-seed{cfg.seed}",
-        tags={"family": "binocular", "seed": str(cfg.seed)} | (extra_tags or {}),
-        params=tracking.flatten_config(resolved),
-    )
-    if start_over and tracker.metrics_path.exists():
-        tracker.truncate_history(-1)  # the earlier attempt's episodes are not this run's
-    tracker.start(resume=not start_over)  # the MLflow run a killed run left, or a new one
+    checkpoint, start_over, computed = runs.resumable_checkpoint(cfg, key, run_dir, agent.device)
+    tags = {"family": "binocular", "seed": str(cfg.seed)} | (extra_tags or {})
+    tracker = runs.start_tracker(cfg, key, run_dir, f"binocular-seed{cfg.seed}", tags, start_over)
     steps = env.spec.episode_steps
 
     def test(episode: int) -> dict[str, float]:
@@ -118,7 +93,6 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
         return metrics
 
     with tracker:
-        (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
         episode, spent = 0, 0.0
         if checkpoint.exists():
             counters = load_checkpoint(checkpoint, agent, buffer, env)
@@ -145,11 +119,7 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
                 save_checkpoint(checkpoint, agent, buffer, env, counters, computed)
         wall = time.perf_counter() - started
         torch.save(agent.state_dict(), run_dir / FINAL_AGENT)
-        summary = {"run_key": key, "mlflow_run_id": tracker.run_id, "wall_s": wall, "episodes": episode}
-        tracker.set_tags({"wall_s": f"{wall:.1f}"})
-        (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
-        for name in (FINISHED, INITIAL_SETS, FINAL_SETS):
-            tracker.log_artifact(run_dir / name)
+        summary = runs.finish_run(tracker, {"wall_s": wall, "episodes": episode}, (INITIAL_SETS, FINAL_SETS))
     env.close()
     eval_env.close()
     print(f"run {key}: seed {cfg.seed}, {episode} episodes in {wall:.0f} s")
@@ -158,13 +128,7 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
 
 def main(args: list[str]) -> None:
     """`python -m platform binocular [overrides]`: one run."""
-    if any(arg in ("--help", "-h", "help") for arg in args):
-        print(USAGE, end="")
-        return
-    with config_errors(args, CONFIG_NAME):  # a bad key, or a checkpoint that cannot resume: one line
-        cfg = compose_job(args)
-        check(cfg)
-        run_job(cfg)
+    runs.run_command(args, USAGE, CONFIG_NAME, compose_job, check, run_job)
 
 
 # -- sweeps ------------------------------------------------------------------------------------------
@@ -180,16 +144,12 @@ class Job:
 
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One run per seed, each config composed and checked before anything runs."""
-    _, overrides = split_workers(sweep, overrides)
     require_keys(sweep, SWEEP_KEYS)
     check_findings(sweep.get("findings", []))
     jobs = []
     for seed in range(sweep["seeds"]):
-        cfg = compose_job(
-            [f"seed={seed}", *sweep.get("overrides", []), *overrides, f"tracking.experiment={sweep['name']}"]
-        )
-        check(cfg)
-        key, run_dir = job_identity(cfg)
+        cfg = sweep_run(sweep, overrides, [f"seed={seed}"], compose_job, check)
+        key, run_dir = runs.job_identity(cfg)
         jobs.append(Job(key, seed, cfg, run_dir))
     return jobs
 
@@ -207,34 +167,18 @@ def check_findings(findings: list[dict]) -> None:
 
 
 def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
-    """Every run not finished yet, `workers` at once (each in its own process) under a parent MLflow run; then
-    the report."""
-    jobs = expand(sweep, overrides)
-    workers, _ = split_workers(sweep, overrides)
-
-    def run(job: Job, tags: dict[str, str]) -> int:
-        code = run_in_worker("platform.families.binocular", job.cfg, job.run_dir, tags)
-        if code:
-            print(f"run {job.key}: log in {job.run_dir / 'launch.log'}", file=sys.stderr)
-        return code
-
-    codes = run_sweep_jobs(sweep, jobs, "binocular", overrides, run, lambda job: f"seed {job.seed}", workers)
+    """Every run not finished yet, each in its own process, under a parent MLflow run; then the report."""
+    codes = sweep_in_workers(sweep, overrides, "binocular", expand(sweep, overrides), lambda job: f"seed {job.seed}")
     report(sweep, overrides)
     return codes
 
 
 def status(sweep: dict, overrides: list[str]) -> str:
-    jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
-    lines = [f"{'seed':>4} {'state':<10} {'episodes':>9} key"]
-    for job in jobs:
-        state = "finished" if job.key in finished else "started" if (job.run_dir / CHECKPOINT).exists() else "missing"
+    def row(job: Job, state: str) -> str:
         done = tracking.read_metrics(job.run_dir)
-        lines.append(f"{job.seed:>4} {state:<10} {done[-1]['step'] if done else 0:>9} {job.key}")
-    lines.append(f"{sum(job.key not in finished for job in jobs)} of {len(jobs)} runs left")
-    if not store_exists(tracking_uri(jobs[0].cfg)):
-        lines.append(f"{no_store(tracking_uri(jobs[0].cfg))}: nothing has run here")
-    return "\n".join(lines)
+        return f"{job.seed:>4} {state:<10} {done[-1]['step'] if done else 0:>9} {job.key}"
+
+    return sweep_status(expand(sweep, overrides), f"{'seed':>4} {'state':<10} {'episodes':>9} key", row)
 
 
 def plan(sweep: dict, overrides: list[str]) -> Plan:
@@ -256,10 +200,5 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     return write_report(sweep, expand(sweep, overrides))
 
 
-def run_files(config: str, tag_file: str) -> None:
-    """A sweep worker: the run its launcher wrote, with the sweep's tags."""
-    run_job(OmegaConf.load(config), json.loads(Path(tag_file).read_text()))
-
-
 if __name__ == "__main__":
-    run_files(*sys.argv[1:])
+    runs.run_worker(run_job, *sys.argv[1:])

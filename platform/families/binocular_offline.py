@@ -20,34 +20,23 @@ A sweep file (`family: binocular_offline`) lists `joints`, `sigmas`, `seeds`, `o
 from __future__ import annotations
 
 import dataclasses
-import json
 import sys
 import time
 from pathlib import Path
-from platform import tracking
 from platform.build import build, component_kwargs, factory_arguments
-from platform.checkpoint import CHECKPOINT, check_resumable, computation, load_checkpoint, save_checkpoint
-from platform.config import ConfigError, compose_run, config_errors, no_store, store_exists, tracking_uri
-from platform.families.jobs import (
-    finished_runs,
-    job_identity,
-    require_keys,
-    run_in_worker,
-    run_sweep_jobs,
-    split_workers,
-    sweep_plan,
-)
+from platform.checkpoint import load_checkpoint, save_checkpoint
+from platform.config import ConfigError, compose_run
+from platform.families import runs
+from platform.families.jobs import finished_runs, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
 from platform.sweep_kinds import Plan
 
 from omegaconf import DictConfig, OmegaConf
 
 CONFIG_NAME = "binocular_offline"
-FINISHED = "finished.json"
 SWEEP_KEYS = ("family", "name", "joints", "sigmas", "seeds")
 GROUPS = {"env": "env", "aec_encoder": "aec_encoder"}  # config group -> the kind it builds
 JOINTS = ("pan", "tilt", "vergence", "cyclovergence")
 PATHWAY = {"pan": "magno", "tilt": "magno", "vergence": "parvo", "cyclovergence": "parvo"}  # section 5.3.3
-RESUME = ("auto", "false")
 USAGE = """\
 usage: python -m platform binocular_offline [GROUP=CHOICE ...] [key=value ...]: one run of section 5.3 (Fig. 5.2)
   a pathway's fine and coarse autoencoders trained on views with one joint's error ~ N(0, sigma), then tested on
@@ -69,12 +58,6 @@ def compose_job(overrides: list[str]) -> DictConfig:
     named = any(o.split("=", 1)[0].lstrip("+~") == "aec_encoder" for o in overrides)
     pathway = [f"aec_encoder={PATHWAY[joints[-1]]}"] if joints and joints[-1] in PATHWAY and not named else []
     return compose_run([*pathway, *overrides], CONFIG_NAME)
-
-
-def positive_int(cfg: DictConfig, key: str, low: int = 1) -> None:
-    value = OmegaConf.select(cfg, key)
-    if not isinstance(value, int) or isinstance(value, bool) or value < low:
-        raise ConfigError(f"{key}: expected an int >= {low}, got {value!r}")
 
 
 def number(cfg: DictConfig, key: str) -> float:
@@ -101,10 +84,8 @@ def check(cfg: DictConfig) -> None:
         raise ConfigError(f"joint: expected one of {', '.join(JOINTS)}, got {cfg.joint!r}")
     if number(cfg, "sigma") < 0:
         raise ConfigError(f"sigma: expected a number >= 0, got {cfg.sigma!r}")
-    for key, low in (("samples", 1), ("batches", 1), ("batch_size", 1), ("seed", 0)):
-        positive_int(cfg, key, low)
-    for key in ("log_every", "checkpoint_every", "threads"):
-        positive_int(cfg, key)
+    counts = {"samples": 1, "batches": 1, "batch_size": 1, "seed": 0, "log_every": 1, "checkpoint_every": 1}
+    runs.check_counts(cfg, counts | {"threads": 1})
     if not number(cfg, "lr") > 0:
         raise ConfigError(f"lr: expected a number > 0, got {cfg.lr!r}")
     if not number(cfg, "test_distance") > 0:
@@ -112,8 +93,6 @@ def check(cfg: DictConfig) -> None:
     low, high, step = (number(cfg, f"test_errors.{key}") for key in ("low", "high", "step"))
     if not step > 0 or not low <= high:
         raise ConfigError(f"test_errors: expected low <= high and step > 0, got {low}, {high}, {step}")
-    if str(cfg.resume).lower() not in RESUME:
-        raise ConfigError(f"resume: expected one of {', '.join(RESUME)}, got {cfg.resume!r}")
     world_spec(cfg)
     encoder = build("aec_encoder", "aec_encoder", cfg.aec_encoder).module
     if encoder.config.pathway != PATHWAY[cfg.joint]:
@@ -135,20 +114,14 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
 
     import torch  # only to run
 
-    key, run_dir = job_identity(cfg)
-    if (run_dir / FINISHED).exists():
-        print(f"run {key} already finished ({run_dir})")
-        return json.loads((run_dir / FINISHED).read_text())
+    key, run_dir = runs.job_identity(cfg)
+    if (summary := runs.finished_summary(key, run_dir)) is not None:
+        return summary
     torch.set_num_threads(cfg.threads)
-    resolved = OmegaConf.to_container(cfg, resolve=True)
     started = time.perf_counter()
     world = build("env", "env", cfg.env, num_envs=1, seed=cfg.seed)
-    checkpoint = run_dir / CHECKPOINT
-    start_over = str(cfg.resume).lower() == "false"
-    if start_over:
-        checkpoint.unlink(missing_ok=True)
-    computed = computation(cfg)
-    check_resumable(checkpoint, key, world.device, computed)  # before the minutes of rendering
+    # checked before the minutes of rendering
+    checkpoint, start_over, computed = runs.resumable_checkpoint(cfg, key, run_dir, world.device)
     textures = world.bank.shape[0]
     generator = torch.Generator().manual_seed(cfg.seed)
     drawn = offline.training_parameters(cfg.samples, cfg.sigma, world.spec.screen_distance, textures, generator)
@@ -161,21 +134,10 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     encoder = build("aec_encoder", "aec_encoder", cfg.aec_encoder).module.to(world.device)
     trainer = offline.PathwayTrainer(encoder, torch.optim.Adam(encoder.parameters(), lr=cfg.lr), world.device)
     sampler = offline.BatchSampler(dataset, cfg.batch_size, cfg.seed + 1)
-    tracker = tracking.RunTracker(
-        tracking_uri=tracking_uri(cfg),
-        experiment=cfg.tracking.experiment,
-        run_dir=run_dir,
-        run_key=key,
-        run_name=f"{cfg.joint}-sigma{cfg.sigma:g}-seed{cfg.seed}",
-        tags={"family": "binocular_offline", "joint": cfg.joint, "sigma": f"{cfg.sigma:g}", "seed": str(cfg.seed)}
-        | (extra_tags or {}),
-        params=tracking.flatten_config(resolved),
-    )
-    if start_over and tracker.metrics_path.exists():
-        tracker.truncate_history(-1)  # the earlier attempt's losses are not this run's
-    tracker.start(resume=not start_over)
+    name = f"{cfg.joint}-sigma{cfg.sigma:g}-seed{cfg.seed}"
+    tags = {"family": "binocular_offline", "joint": cfg.joint, "sigma": f"{cfg.sigma:g}", "seed": str(cfg.seed)}
+    tracker = runs.start_tracker(cfg, key, run_dir, name, tags | (extra_tags or {}), start_over)
     with tracker:
-        (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
         done, spent = 0, 0.0
         if checkpoint.exists():
             counters = load_checkpoint(checkpoint, trainer, sampler, sampler)
@@ -203,35 +165,27 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
         }
         tracker.log_metrics(measures, cfg.batches)
         wall = time.perf_counter() - started
-        summary = {
-            "run_key": key,
-            "mlflow_run_id": tracker.run_id,
-            "joint": cfg.joint,
-            "sigma": cfg.sigma,
-            "seed": cfg.seed,
-            "batches": done,
-            "render_s": render_s,
-            "train_s": train_s,
-            "wall_s": wall,
-            "textures": textures,
-            "curves": curves,
-        }
-        tracker.set_tags({"wall_s": f"{wall:.1f}"})
-        (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
-        tracker.log_artifact(run_dir / FINISHED)
+        summary = runs.finish_run(
+            tracker,
+            {
+                "joint": cfg.joint,
+                "sigma": cfg.sigma,
+                "seed": cfg.seed,
+                "batches": done,
+                "render_s": render_s,
+                "train_s": train_s,
+                "wall_s": wall,
+                "textures": textures,
+                "curves": curves,
+            },
+        )
     print(f"run {key}: {cfg.joint} sigma {cfg.sigma:g}, {done} batches in {wall:.0f} s (rendering {render_s:.0f} s)")
     return summary
 
 
 def main(args: list[str]) -> None:
     """`python -m platform binocular_offline [overrides]`: one run."""
-    if any(arg in ("--help", "-h", "help") for arg in args):
-        print(USAGE, end="")
-        return
-    with config_errors(args, CONFIG_NAME):  # a bad key, or a checkpoint that cannot resume: one line
-        cfg = compose_job(args)
-        check(cfg)
-        run_job(cfg)
+    runs.run_command(args, USAGE, CONFIG_NAME, compose_job, check, run_job)
 
 
 # -- sweeps ------------------------------------------------------------------------------------------
@@ -250,27 +204,14 @@ class Job:
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One run per (seed, joint, sigma), seed- then joint-major (a partly run sweep has whole joints' figures),
     each config composed and checked before anything runs."""
-    _, overrides = split_workers(sweep, overrides)
     require_keys(sweep, SWEEP_KEYS)
     jobs = []
     for seed in range(sweep["seeds"]):
         for joint in sweep["joints"]:
             for sigma in sweep["sigmas"]:
-                cfg = compose_job(
-                    [
-                        f"joint={joint}",
-                        f"sigma={sigma}",
-                        f"seed={seed}",
-                        *sweep.get("overrides", []),
-                        *overrides,
-                        f"tracking.experiment={sweep['name']}",
-                    ]
-                )
-                try:
-                    check(cfg)
-                except ConfigError as error:
-                    raise ConfigError(f"{error} (sweep joint {joint}, sigma {sigma})") from None
-                key, run_dir = job_identity(cfg)
+                own = [f"joint={joint}", f"sigma={sigma}", f"seed={seed}"]
+                cfg = sweep_run(sweep, overrides, own, compose_job, check, f"sweep joint {joint}, sigma {sigma}")
+                key, run_dir = runs.job_identity(cfg)
                 jobs.append(Job(key, joint, float(sigma), seed, cfg, run_dir))
     return jobs
 
@@ -280,33 +221,17 @@ def describe(job: Job) -> str:
 
 
 def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
-    """Every run not finished yet, `workers` at once (each in its own process) under a parent MLflow run; then
-    the report."""
-    jobs = expand(sweep, overrides)
-    workers, _ = split_workers(sweep, overrides)
-
-    def run(job: Job, tags: dict[str, str]) -> int:
-        code = run_in_worker("platform.families.binocular_offline", job.cfg, job.run_dir, tags)
-        if code:
-            print(f"run {job.key}: log in {job.run_dir / 'launch.log'}", file=sys.stderr)
-        return code
-
-    codes = run_sweep_jobs(sweep, jobs, "binocular_offline", overrides, run, describe, workers)
+    """Every run not finished yet, each in its own process, under a parent MLflow run; then the report."""
+    codes = sweep_in_workers(sweep, overrides, "binocular_offline", expand(sweep, overrides), describe)
     report(sweep, overrides)
     return codes
 
 
 def status(sweep: dict, overrides: list[str]) -> str:
-    jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
-    lines = [f"{'joint':<14} {'sigma':>6} {'seed':>4} {'state':<10} key"]
-    for job in jobs:
-        state = "finished" if job.key in finished else "started" if (job.run_dir / CHECKPOINT).exists() else "missing"
-        lines.append(f"{job.joint:<14} {job.sigma:>6g} {job.seed:>4} {state:<10} {job.key}")
-    lines.append(f"{sum(job.key not in finished for job in jobs)} of {len(jobs)} runs left")
-    if not store_exists(tracking_uri(jobs[0].cfg)):
-        lines.append(f"{no_store(tracking_uri(jobs[0].cfg))}: nothing has run here")
-    return "\n".join(lines)
+    def row(job: Job, state: str) -> str:
+        return f"{job.joint:<14} {job.sigma:>6g} {job.seed:>4} {state:<10} {job.key}"
+
+    return sweep_status(expand(sweep, overrides), f"{'joint':<14} {'sigma':>6} {'seed':>4} {'state':<10} key", row)
 
 
 def plan(sweep: dict, overrides: list[str]) -> Plan:
@@ -330,10 +255,5 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     return write_report(sweep, expand(sweep, overrides))
 
 
-def run_files(config: str, tag_file: str) -> None:
-    """A sweep worker: the run its launcher wrote, with the sweep's tags."""
-    run_job(OmegaConf.load(config), json.loads(Path(tag_file).read_text()))
-
-
 if __name__ == "__main__":
-    run_files(*sys.argv[1:])
+    runs.run_worker(run_job, *sys.argv[1:])

@@ -24,9 +24,19 @@ import time
 from pathlib import Path
 from platform import tracking
 from platform.build import build
-from platform.config import ConfigError, compose_run, config_errors, no_store, require_store, store_exists, tracking_uri
+from platform.config import ConfigError, compose_run, require_store, tracking_uri
 from platform.families import encoders_two_arms_report as two_arms_report
-from platform.families.jobs import finished_runs, require_keys, run_in_worker, run_sweep_jobs, split_workers, sweep_plan
+from platform.families import runs
+from platform.families.jobs import (
+    finished_runs,
+    require_keys,
+    run_sweep_jobs,
+    split_workers,
+    sweep_in_workers,
+    sweep_plan,
+    sweep_run,
+    sweep_status,
+)
 from platform.sweep import load_sweep
 from platform.sweep_kinds import Plan
 from platform.verdict import CONTRADICTED, HOLDS, INCONCLUSIVE, NO_RUNS
@@ -36,7 +46,6 @@ import torch
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
 CONFIG_NAME = "encoders"
-FINISHED = "finished.json"
 SWEEP_KEYS = ("family", "name", "architectures", "panels", "d_z", "repetitions", "budget")
 
 
@@ -93,29 +102,14 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     """Train and read out one job, tracked in MLflow; a finished job (same run key) is not rerun."""
     spec, architecture, schedule, d_zs = components(cfg)
     key, run_dir = job_identity(cfg)
-    if (run_dir / FINISHED).exists():
-        print(f"run {key} already finished ({run_dir})")
-        return json.loads((run_dir / FINISHED).read_text())
+    if (summary := runs.finished_summary(key, run_dir)) is not None:
+        return summary
     torch.set_num_threads(cfg.threads)
-    resolved = OmegaConf.to_container(cfg, resolve=True)
     data = cfg.encoders_data
     label = f"n{data.n}-dm{data.d_m}-de{data.d_e}" if data.name == "synthetic" else data.name
-    tracker = tracking.RunTracker(
-        tracking_uri=tracking_uri(cfg),
-        experiment=cfg.tracking.experiment,
-        run_dir=run_dir,
-        run_key=key,
-        run_name=f"{architecture.name}-{label}",
-        tags={
-            "family": "encoders",
-            "arch": architecture.name,
-            "budget": str(cfg.encoders_training.batches),
-            **(extra_tags or {}),
-        },
-        params=tracking.flatten_config(resolved),
-    )
-    with tracker:  # starts the MLflow run, or resumes the one a killed job left
-        (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(resolved))
+    tags = {"family": "encoders", "arch": architecture.name, "budget": str(cfg.encoders_training.batches)}
+    tracker = runs.start_tracker(cfg, key, run_dir, f"{architecture.name}-{label}", tags | (extra_tags or {}))
+    with tracker:
         started = time.perf_counter()
         results = trainer(spec)(spec, architecture, range(cfg.repetitions), d_zs, schedule)
         wall = time.perf_counter() - started
@@ -125,29 +119,16 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
             metrics = {f"{name}/seed{s}": r[name] for s, r in per_seed.items() for name in names}
             metrics |= {name: float(np.mean([r[name] for r in per_seed.values()])) for name in names}
             tracker.log_metrics(metrics, step=d_z)
-        summary = {
-            "run_key": key,
-            "mlflow_run_id": tracker.run_id,
-            "wall_s": wall,
-            "d_min": getattr(spec, "d_min", None),
-            "results": {f"{s},{d_z}": r for (s, d_z), r in results.items()},
-        }
-        tracker.set_tags({"wall_s": f"{wall:.1f}"})
-        (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
-        tracker.log_artifact(run_dir / FINISHED)
+        d_min = getattr(spec, "d_min", None)
+        results = {f"{s},{d_z}": r for (s, d_z), r in results.items()}
+        summary = runs.finish_run(tracker, {"wall_s": wall, "d_min": d_min, "results": results})
     print(f"run {key}: {architecture.name} {label}, {len(d_zs)} d_z x {cfg.repetitions} repetitions in {wall:.0f} s")
     return summary
 
 
 def main(args: list[str]) -> None:
     """`python -m platform encoders [overrides]`: one job."""
-    if any(arg in ("--help", "-h", "help") for arg in args):
-        print(USAGE, end="")
-        return
-    with config_errors(args, CONFIG_NAME):
-        cfg = compose_job(args)
-        components(cfg)
-    run_job(cfg)
+    runs.run_command(args, USAGE, CONFIG_NAME, compose_job, components, run_job)
 
 
 # -- sweeps ------------------------------------------------------------------------------------------
@@ -159,34 +140,28 @@ class Job:
     arch: str
     panel: str
     cfg: DictConfig
+    run_dir: Path
 
 
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One job per (panel, architecture), panel by panel (a partly run grid has whole columns of its figure),
     each config composed and validated before anything runs."""
-    _, overrides = split_workers(sweep, overrides)
     require_keys(sweep, SWEEP_KEYS)
     jobs = []
     d_z = "[" + ",".join(str(int(d)) for d in sweep["d_z"]) + "]"
     for panel in sweep["panels"]:
         for arch in sweep["architectures"]:
-            cfg = compose_job(
-                [
-                    f"encoders_training={sweep['budget']}",
-                    f"encoders_arch={arch}",
-                    *panel["overrides"],
-                    f"d_z={d_z}",
-                    f"repetitions={sweep['repetitions']}",
-                    *sweep.get("overrides", []),
-                    *overrides,
-                    f"tracking.experiment={sweep['name']}",
-                ]
-            )
-            try:
-                components(cfg)
-            except ConfigError as error:
-                raise ConfigError(f"{error} (sweep panel {panel['label']!r}, architecture {arch})") from None
-            jobs.append(Job(job_identity(cfg)[0], arch, panel["label"], cfg))
+            own = [
+                f"encoders_training={sweep['budget']}",
+                f"encoders_arch={arch}",
+                *panel["overrides"],
+                f"d_z={d_z}",
+                f"repetitions={sweep['repetitions']}",
+            ]
+            where = f"sweep panel {panel['label']!r}, architecture {arch}"
+            cfg = sweep_run(sweep, overrides, own, compose_job, components, where)
+            key, run_dir = job_identity(cfg)
+            jobs.append(Job(key, arch, panel["label"], cfg, run_dir))
     return jobs
 
 
@@ -197,41 +172,33 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
     jobs = expand(sweep, overrides)
     workers, _ = split_workers(sweep, overrides)
 
+    def describe(job: Job) -> str:
+        return f"{job.arch}, {job.panel}"
+
+    def own_tags(job: Job) -> dict[str, str]:
+        return {"row": job.arch, "panel": job.panel}
+
     def in_process(job: Job, tags: dict[str, str]) -> int:
         try:
-            run_job(job.cfg, {"row": job.arch, "panel": job.panel} | tags)
+            run_job(job.cfg, own_tags(job) | tags)
             return 0
         except Exception as error:  # noqa: BLE001 -- one failed job must not lose the others; it is listed and retried
             print(f"run {job.key}: {type(error).__name__}: {error}", file=sys.stderr)
             return 1
 
-    def in_worker(job: Job, tags: dict[str, str]) -> int:
-        run_dir = job_identity(job.cfg)[1]
-        code = run_in_worker(
-            "platform.families.encoders", job.cfg, run_dir, {"row": job.arch, "panel": job.panel} | tags
-        )
-        if code:
-            print(f"run {job.key}: log in {run_dir / 'launch.log'}", file=sys.stderr)
-        return code
-
-    run = in_process if workers == 1 else in_worker
-    codes = run_sweep_jobs(sweep, jobs, "encoders", overrides, run, lambda job: f"{job.arch}, {job.panel}", workers)
+    if workers == 1:
+        codes = run_sweep_jobs(sweep, jobs, "encoders", overrides, in_process, describe)
+    else:
+        codes = sweep_in_workers(sweep, overrides, "encoders", jobs, describe, own_tags)
     report(sweep, overrides)
     return codes
 
 
 def status(sweep: dict, overrides: list[str]) -> str:
-    jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
-    lines = [f"{'architecture':<14} {'panel':<12} {'state':<10} key"]
-    lines += [
-        f"{job.arch:<14} {job.panel:<12} {'finished' if job.key in finished else 'missing':<10} {job.key}"
-        for job in jobs
-    ]
-    lines.append(f"{sum(job.key not in finished for job in jobs)} of {len(jobs)} runs left")
-    if not store_exists(tracking_uri(jobs[0].cfg)):
-        lines.append(f"{no_store(tracking_uri(jobs[0].cfg))}: nothing has run here")
-    return "\n".join(lines)
+    def row(job: Job, state: str) -> str:
+        return f"{job.arch:<14} {job.panel:<12} {state:<10} {job.key}"
+
+    return sweep_status(expand(sweep, overrides), f"{'architecture':<14} {'panel':<12} {'state':<10} key", row)
 
 
 def plan(sweep: dict, overrides: list[str]) -> Plan:
@@ -503,17 +470,12 @@ def two_arms_results(jobs: list[Job]) -> two_arms_report.Results:
     metrics, so they are read from the run's record rather than MLflow)."""
     out = {}
     for job in jobs:
-        path = job_identity(job.cfg)[1] / FINISHED
+        path = job.run_dir / runs.FINISHED
         if path.exists():
             raw = json.loads(path.read_text())["results"]
             out[(job.arch, job.panel)] = {tuple(int(v) for v in k.split(",")): r for k, r in raw.items()}
     return out
 
 
-def run_files(config: str, tag_file: str) -> None:
-    """A sweep worker: the job its launcher wrote, with the sweep's tags."""
-    run_job(OmegaConf.load(config), json.loads(Path(tag_file).read_text()))
-
-
 if __name__ == "__main__":
-    run_files(*sys.argv[1:])
+    runs.run_worker(run_job, *sys.argv[1:])

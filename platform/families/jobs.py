@@ -1,6 +1,6 @@
-"""What every family's runs and sweeps do alike: check a run's counters and its resume mode, name its run key and
-directory, check the sweep file's keys, read which of its runs MLflow holds as finished (by run key, the latest
-run of each), and run the others under one parent MLflow run, in this process or in worker processes."""
+"""What every family's sweeps do alike: check the sweep file's keys, compose and check each of its runs, read
+which of its runs MLflow holds as finished (by run key, the latest run of each), run the others under one parent
+MLflow run, in this process or in worker processes, and say how far it is."""
 
 from __future__ import annotations
 
@@ -12,42 +12,48 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from platform import tracking
+from platform.checkpoint import CHECKPOINT
 from platform.config import ConfigError, no_store, store_exists, tracking_uri
+from platform.families.runs import FINISHED
 from platform.paths import ROOT
 from platform.sweep_kinds import Plan, measured_cost, title
 from typing import Protocol
 
 from omegaconf import DictConfig, OmegaConf
 
-RESUME = ("auto", "false")  # auto: go on from the run directory's checkpoint; false: start over
-
-
-def check_counts(cfg: DictConfig, lowest: dict[str, int]) -> None:
-    """Each key of `lowest` an int >= its value, and `resume` one of RESUME: one ConfigError line each."""
-    for key, low in lowest.items():
-        value = cfg[key]
-        if not isinstance(value, int) or isinstance(value, bool) or value < low:
-            raise ConfigError(f"{key}: expected an int >= {low}, got {value!r}")
-    if str(cfg.resume).lower() not in RESUME:
-        raise ConfigError(f"resume: expected one of {', '.join(RESUME)}, got {cfg.resume!r}")
-
-
-def job_identity(cfg: DictConfig) -> tuple[str, Path]:
-    """A run's key (its resolved config but `checkpoint_every`, and its seed) and its directory."""
-    resolved = OmegaConf.to_container(cfg, resolve=True)
-    key = tracking.run_key({k: v for k, v in resolved.items() if k != "checkpoint_every"}, cfg.seed)
-    return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
-
 
 class SweepJob(Protocol):
     key: str  # the run key
     cfg: DictConfig  # the run's composed config
+    run_dir: Path  # the run's directory
 
 
 def require_keys(sweep: dict, keys: Sequence[str]) -> None:
     for key in keys:
         if key not in sweep:
             raise ConfigError(f"sweep.{key}: missing in sweep {sweep.get('name')!r}")
+
+
+def sweep_run(
+    sweep: dict,
+    overrides: list[str],
+    own: list[str],
+    compose: Callable[[list[str]], DictConfig],
+    check: Callable[[DictConfig], object],
+    where: str | None = None,
+) -> DictConfig:
+    """One run of a sweep, composed from its `own` overrides, then the sweep's `overrides`, then the command
+    line's (but `launcher.workers`, the launcher's), in the sweep's experiment, and checked: a bad key is one
+    ConfigError line, naming the sweep's cell `where`."""
+    _, overrides = split_workers(sweep, overrides)
+    cfg = compose([*own, *sweep.get("overrides", []), *overrides, f"tracking.experiment={sweep['name']}"])
+    try:
+        check(cfg)
+    except ConfigError as error:
+        if where is None:
+            raise
+        raise ConfigError(f"{error} ({where})") from None
+    return cfg
 
 
 def split_workers(sweep: dict, overrides: list[str]) -> tuple[int, list[str]]:
@@ -115,23 +121,26 @@ def write_records(jobs: Sequence, folder: Path, record_of: Callable[[object], di
     folder.mkdir(parents=True, exist_ok=True)
     written = 0
     for job in jobs:
-        if (job.run_dir / "finished.json").exists():
+        if (job.run_dir / FINISHED).exists():
             record = {"run_key": job.key, **record_of(job)}
             (folder / f"{job.key}.json").write_text(json.dumps(record, separators=(",", ":")) + "\n")
             written += 1
     return written
 
 
-def run_in_worker(module: str, cfg: DictConfig, run_dir: Path, tags: dict[str, str]) -> int:
+def run_in_worker(module: str, job: SweepJob, tags: dict[str, str]) -> int:
     """One run in a fresh `python -m MODULE RUN.yaml TAGS.json` process (the family module's `__main__`), its output
-    appended to the run's launch.log; its exit code."""
-    run_dir.mkdir(parents=True, exist_ok=True)
-    config, tag_file = run_dir / "launch.yaml", run_dir / "launch_tags.json"
-    config.write_text(OmegaConf.to_yaml(cfg))
+    appended to the run's launch.log (named where the run fails); its exit code."""
+    job.run_dir.mkdir(parents=True, exist_ok=True)
+    config, tag_file, log = (job.run_dir / name for name in ("launch.yaml", "launch_tags.json", "launch.log"))
+    config.write_text(OmegaConf.to_yaml(job.cfg))
     tag_file.write_text(json.dumps(tags))
-    with open(run_dir / "launch.log", "a") as log:
+    with open(log, "a") as output:
         command = [sys.executable, "-m", module, str(config), str(tag_file)]
-        return subprocess.run(command, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT).returncode
+        code = subprocess.run(command, cwd=ROOT, stdout=output, stderr=subprocess.STDOUT).returncode
+    if code:
+        print(f"run {job.key}: log in {log}", file=sys.stderr)
+    return code
 
 
 def run_sweep_jobs(
@@ -177,3 +186,38 @@ def run_sweep_jobs(
         parent.set_tags({"wall_s": f"{time.perf_counter() - started:.1f}"})
     print(f"sweep {sweep['name']}: {len(todo)} runs in {time.perf_counter() - started:.0f} s")
     return codes
+
+
+def sweep_in_workers(
+    sweep: dict,
+    overrides: list[str],
+    family: str,
+    jobs: Sequence[SweepJob],
+    describe: Callable[[SweepJob], str],
+    own_tags: Callable[[SweepJob], dict[str, str]] = lambda job: {},
+) -> list[int]:
+    """`run_sweep_jobs` with each run in a worker process of its family's module (`run_in_worker`), tagged with
+    `own_tags(job)` and the sweep's tags; their exit codes."""
+    workers, _ = split_workers(sweep, overrides)
+
+    def run(job: SweepJob, tags: dict[str, str]) -> int:
+        return run_in_worker(f"platform.families.{family}", job, own_tags(job) | tags)
+
+    return run_sweep_jobs(sweep, jobs, family, overrides, run, describe, workers)
+
+
+def run_state(job: SweepJob, finished: dict) -> str:
+    """finished (MLflow holds it as finished), started (its run directory holds a checkpoint) or missing."""
+    return "finished" if job.key in finished else "started" if (job.run_dir / CHECKPOINT).exists() else "missing"
+
+
+def sweep_status(jobs: Sequence[SweepJob], header: str, row: Callable[[SweepJob, str], str]) -> str:
+    """A family sweep's `status`: `header`, a `row(job, its run_state)` per run, how many are left, and whether
+    its MLflow store exists."""
+    finished = finished_runs(jobs)
+    lines = [header, *(row(job, run_state(job, finished)) for job in jobs)]
+    lines.append(f"{sum(job.key not in finished for job in jobs)} of {len(jobs)} runs left")
+    uri = tracking_uri(jobs[0].cfg)
+    if not store_exists(uri):
+        lines.append(f"{no_store(uri)}: nothing has run here")
+    return "\n".join(lines)
