@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from platform.families.jobs import read_records, write_records
-from platform.paths import ROOT
+from platform.families.reports import read_records, report_folder, write_findings
+from platform.families.runs import FINISHED
+from platform.verdict import NO_RUNS, share_verdict
 
 import numpy as np
 
-HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
 LOSSES = ("l_fine", "l_coarse", "l")
 PANELS = {"l_fine": "(a) fine scale, l_fine", "l_coarse": "(b) coarse scale, l_coarse", "l": "(c) both scales, l"}
 UNITS = {"pan": "px/iteration", "tilt": "px/iteration", "vergence": "px", "cyclovergence": "deg"}
@@ -65,19 +65,10 @@ def rank_correlation(x: list[float], y: list[float]) -> float:
     return float(np.corrcoef(rx, ry)[0, 1])
 
 
-def share_verdict(passed: int, total: int, share: float) -> str:
-    """holds if at least `share` of the cases pass, contradicted if at most 1 - share do, else inconclusive."""
-    if total == 0:
-        return NO_RUNS
-    if passed >= share * total:
-        return HOLDS
-    return CONTRADICTED if passed <= (1 - share) * total else INCONCLUSIVE
-
-
 def run_curves(job, records: dict[str, dict]) -> dict | None:
     """A finished run's mean curves {"errors", "l_fine", "l_coarse", "l"} (a binocular_offline.Job), from its run
     directory, else its committed record."""
-    finished = job.run_dir / "finished.json"
+    finished = job.run_dir / FINISHED
     if finished.exists():
         curves = json.loads(finished.read_text())["curves"]
     elif job.key in records:
@@ -89,7 +80,7 @@ def run_curves(job, records: dict[str, dict]) -> dict | None:
 
 def record_of(job) -> dict:
     """A finished run's committed record: its (joint, sigma, seed), budget, wall time and mean V-curves."""
-    summary = json.loads((job.run_dir / "finished.json").read_text())
+    summary = json.loads((job.run_dir / FINISHED).read_text())
     curves = {name: summary["curves"][name] for name in ("errors", *LOSSES)}
     record = {"joint": job.joint, "sigma": job.sigma, "seed": job.seed}
     return record | {"batches": summary["batches"], "wall_s": summary["wall_s"], "curves": curves}
@@ -195,28 +186,17 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
         run = run_curves(job, records)
         if run is not None:
             runs.setdefault((job.joint, job.sigma), []).append(run)
-    if not runs:
-        print(f"report {sweep['name']}: no finished runs yet (python -m platform status sweep={sweep['name']})")
+    out = report_folder(sweep, jobs, len(runs), record_of)
+    if out is None:
         return {}
-    if sweep.get("records"):  # the finished runs' small records, committed as they come
-        written = write_records(jobs, ROOT / sweep["records"][0], record_of)
-        print(f"records: {written} finished runs in {sweep['records'][0]}")
     curves = {cell: mean_curves(found) for cell, found in runs.items()}
-    out = Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
     files = {"fig_5_2": figure(sweep, curves, out / "fig_5_2.png")}
     first = jobs[0].cfg
-    lines = [f"# {sweep.get('title', sweep['name'])}: findings", ""]
-    lines += [
+    ran = (
         f"Runs finished: {sum(len(v) for v in runs.values())} of {len(jobs)} ({first.batches} batches of "
-        f"{first.batch_size} from {first.samples} views each). Curves: the mean over the test textures and seeds.",
-        "",
-    ]
-    lines += ["| id | claim | verdict | evidence |", "|---|---|---|---|"]
-    for spec in sweep.get("findings", []):
-        result = finding(spec, curves)
-        lines.append(f"| {spec['id']} | {spec['claim']} | {result['verdict']} | {result['evidence']} |")
-    lines += [
-        "",
+        f"{first.batch_size} from {first.samples} views each). Curves: the mean over the test textures and seeds."
+    )
+    lines = [
         "| joint | sigma | seeds | loss | argmin | minimum | end depth | half-width |",
         "|---|---|---|---|---|---|---|---|",
     ]
@@ -227,8 +207,4 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
                 f"| {joint} | {sigma:g} | {len(runs[joint, sigma])} | {name} | {m['argmin']:g} | {m['minimum']:.5f} "
                 f"| {m['end_depth']:.3f} | {m['half_width']:.2f} |"
             )
-    files["findings"] = out / "findings.md"
-    files["findings"].write_text("\n".join(lines) + "\n")
-    for name, path in files.items():
-        print(f"{name}: {path}")
-    return files
+    return write_findings(sweep, out, files, ran, lambda spec: finding(spec, curves), lines)

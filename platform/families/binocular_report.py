@@ -21,15 +21,15 @@ from __future__ import annotations
 import json
 from pathlib import Path
 from platform import tracking
-from platform.families.jobs import read_records, write_records
-from platform.paths import ROOT
+from platform.families.reports import read_records, report_folder, write_findings
+from platform.families.runs import FINISHED
+from platform.verdict import three_way
 
 import numpy as np
 
 from components.agents.aec import JOINTS
 from components.envs.binocular.world import CYCLOVERGENCE_ACTIONS, PAN_TILT_VERGENCE_ACTIONS
 
-HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
 INITIAL_SETS, FINAL_SETS = "test_sets_initial.json", "test_sets_final.json"
 UNITS = {"pan": "px/it", "tilt": "px/it", "vergence": "px", "cyclovergence": "deg"}
 ACTIONS = {"pan": PAN_TILT_VERGENCE_ACTIONS, "tilt": PAN_TILT_VERGENCE_ACTIONS}
@@ -49,7 +49,7 @@ def run_data(job, records: dict[str, dict]) -> dict | None:
     """A finished run's metrics and test sets (a platform.families.binocular.Job), from its run directory, else its
     committed record."""
     run_dir = job.run_dir
-    if (run_dir / "finished.json").exists():
+    if (run_dir / FINISHED).exists():
         return {
             "metrics": tracking.read_metrics(run_dir),
             "initial": json.loads((run_dir / INITIAL_SETS).read_text())["sets"],
@@ -79,12 +79,6 @@ def end_quantile(metrics: list[dict], joint: str, q: str = "q50") -> float:
     """The last evaluation's quantile `q` of the episode-end |error|."""
     key = f"{joint}_abs_error_{q}"
     return [r["metrics"][key] for r in metrics if key in r["metrics"]][-1]
-
-
-def three_way(passed: list[bool], failed_all: bool) -> str:
-    if not passed:
-        return NO_RUNS
-    return HOLDS if all(passed) else CONTRADICTED if failed_all else INCONCLUSIVE
 
 
 def finding(spec: dict, runs: list[dict]) -> dict:
@@ -221,13 +215,9 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
     sweep's report folder; returns the files."""
     records = read_records(sweep.get("records", []))
     runs = [data for data in (run_data(job, records) for job in jobs) if data is not None]
-    if not runs:
-        print(f"report {sweep['name']}: no finished runs yet (python -m platform status sweep={sweep['name']})")
+    out = report_folder(sweep, jobs, len(runs), record_of)
+    if out is None:
         return {}
-    if sweep.get("records"):  # the finished runs' small records, committed as they come
-        written = write_records(jobs, ROOT / sweep["records"][0], record_of)
-        print(f"records: {written} finished runs in {sweep['records'][0]}")
-    out = Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
     steps = jobs[0].cfg.env.episode_steps
     files = {
         "fig_5_5": fig_5_5(
@@ -244,19 +234,11 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
         "fig_5_8": fig_5_8(runs, out / "fig_5_8.png"),
     }
     last = max(r["step"] for r in runs[0]["metrics"])
-    lines = [f"# {sweep.get('title', sweep['name'])}: findings", ""]
-    lines += [
+    ran = (
         f"Runs finished: {len(runs)} of {len(jobs)}; {last} episodes of {jobs[0].cfg.env.num_envs} worlds x {steps} "
-        f"iterations each. Test sets: {jobs[0].cfg.evaluation.stimuli} stimuli at {jobs[0].cfg.evaluation.distance} m.",
-        "",
-        "| id | claim | verdict | evidence |",
-        "|---|---|---|---|",
-    ]
-    for spec in sweep.get("findings", []):
-        result = finding(spec, runs)
-        lines.append(f"| {spec['id']} | {spec['claim']} | {result['verdict']} | {result['evidence']} |")
-    lines += [
-        "",
+        f"iterations each. Test sets: {jobs[0].cfg.evaluation.stimuli} stimuli at {jobs[0].cfg.evaluation.distance} m."
+    )
+    lines = [
         "Per joint, mean over seeds: the last evaluation's median episode-end |error|, the trained and the untrained "
         "mean l(e) (its V depth, the error of its minimum, its mean).",
         "",
@@ -274,8 +256,4 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
             f"{errors[int(np.argmin(trained))]:.2f} {UNITS[joint]} | {trained.mean():.4f} | "
             f"{v_depth(errors, untrained):.3f} | {untrained.mean():.4f} |"
         )
-    files["findings"] = out / "findings.md"
-    files["findings"].write_text("\n".join(lines) + "\n")
-    for name, path in files.items():
-        print(f"{name}: {path}")
-    return files
+    return write_findings(sweep, out, files, ran, lambda spec: finding(spec, runs), lines)

@@ -13,12 +13,12 @@ from __future__ import annotations
 
 from pathlib import Path
 from platform import tracking
-from platform.families.jobs import read_records, write_records
-from platform.paths import ROOT
+from platform.families.reports import read_records, report_folder, write_findings
+from platform.families.runs import FINISHED
+from platform.verdict import CONTRADICTED, HOLDS, INCONCLUSIVE, NO_RUNS, three_way
 
 import numpy as np
 
-HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
 CURVES = (
     "cube_contact",
     "self_contact",
@@ -43,7 +43,7 @@ def run_curves(job, records: dict[str, dict]) -> dict[str, np.ndarray] | None:
     """Per-episode metrics of a finished run (a platform.families.curiosity.Job), from its run directory, else its
     committed record."""
     run_dir = job.run_dir
-    if (run_dir / "finished.json").exists():
+    if (run_dir / FINISHED).exists():
         episodes = [record["metrics"] for record in tracking.read_metrics(run_dir)]
     elif job.key in records:
         episodes = records[job.key]["episodes"]
@@ -70,15 +70,8 @@ def change(runs: list[dict], name: str) -> list[tuple[float, float]]:
 
 def verdict_of(changes: list[float], want: str) -> str:
     """`want` 'up' or 'down': holds if every seed moves that way, contradicted if every seed moves the other."""
-    if not changes:
-        return NO_RUNS
-    up = all(c > 0 for c in changes)
-    down = all(c < 0 for c in changes)
-    if (want == "up" and up) or (want == "down" and down):
-        return HOLDS
-    if (want == "up" and down) or (want == "down" and up):
-        return CONTRADICTED
-    return INCONCLUSIVE
+    sign = 1 if want == "up" else -1
+    return three_way([sign * c > 0 for c in changes], all(sign * c < 0 for c in changes))
 
 
 def finding(spec: dict, curves: dict) -> dict:
@@ -93,7 +86,7 @@ def finding(spec: dict, curves: dict) -> dict:
     if kind == "not_reduced":  # the end stays within `tolerance` (relative) of the start, or above it
         pairs = change(runs, spec["metric"])
         kept = [b >= a * (1 - spec["tolerance"]) for a, b in pairs]
-        verdict = NO_RUNS if not pairs else HOLDS if all(kept) else CONTRADICTED if not any(kept) else INCONCLUSIVE
+        verdict = three_way(kept)
         numbers = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
         return {"verdict": verdict, "evidence": f"{spec['metric']} random -> last {WINDOW:.0%} per seed: {numbers}"}
     if kind == "decreases_not_vanishing":  # down, but the end keeps more than `floor` of the start
@@ -109,7 +102,7 @@ def finding(spec: dict, curves: dict) -> dict:
         fast = [b > a for a, b in pairs]
         wide = [h > -spec["action_dim"] for h in entropy]
         both = [f and w for f, w in zip(fast, wide)]
-        verdict = NO_RUNS if not runs else HOLDS if all(both) else CONTRADICTED if not any(both) else INCONCLUSIVE
+        verdict = three_way(both)
         speeds = ", ".join(f"{a:.3f} -> {b:.3f}" for a, b in pairs)
         return {
             "verdict": verdict,
@@ -181,29 +174,18 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
         run = run_curves(job, records)
         if run is not None:
             curves.setdefault((job.row, job.learner), []).append(run)
-    if not curves:
-        print(f"report {sweep['name']}: no finished runs yet (python -m platform status sweep={sweep['name']})")
+    out = report_folder(sweep, jobs, len(curves), record_of)
+    if out is None:
         return {}
-    if sweep.get("records"):  # the finished runs' small records, committed as they come
-        written = write_records(jobs, ROOT / sweep["records"][0], record_of)
-        print(f"records: {written} finished runs in {sweep['records'][0]}")
-    out = Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
     files = {
         f"fig_4_1_{learner}": figure(sweep, curves, learner, out / f"fig_4_1_{learner}.png")
         for learner in sweep["learners"]
     }
-    lines = [f"# {sweep.get('title', sweep['name'])}: findings", ""]
-    lines += [
+    ran = (
         f"Runs finished: {sum(len(v) for v in curves.values())} of {len(jobs)}. Start: a run's episodes of "
-        f"uniform-random actions (the policy before learning); end: its last {WINDOW:.0%} of episodes.",
-        "",
-    ]
-    lines += ["| id | claim | verdict | evidence |", "|---|---|---|---|"]
-    for spec in sweep.get("findings", []):
-        result = finding(spec, curves)
-        lines.append(f"| {spec['id']} | {spec['claim']} | {result['verdict']} | {result['evidence']} |")
-    lines += [
-        "",
+        f"uniform-random actions (the policy before learning); end: its last {WINDOW:.0%} of episodes."
+    )
+    lines = [
         "| row | learner | seeds | cube contact start -> end | self contact start -> end | "
         "prediction error start -> end |",
         "|---|---|---|---|---|---|",
@@ -214,8 +196,4 @@ def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
             pairs = change(runs, name)
             cells.append(f"{np.mean([a for a, _ in pairs]):.4f} -> {np.mean([b for _, b in pairs]):.4f}")
         lines.append(f"| {row} | {learner} | {len(runs)} | " + " | ".join(cells) + " |")
-    files["findings"] = out / "findings.md"
-    files["findings"].write_text("\n".join(lines) + "\n")
-    for name, path in files.items():
-        print(f"{name}: {path}")
-    return files
+    return write_findings(sweep, out, files, ran, lambda spec: finding(spec, curves), lines)

@@ -14,7 +14,6 @@ from pathlib import Path
 from platform import tracking
 from platform.checkpoint import CHECKPOINT
 from platform.config import ConfigError, no_store, store_exists, tracking_uri
-from platform.families.runs import FINISHED
 from platform.paths import ROOT
 from platform.sweep_kinds import Plan, measured_cost, title
 from typing import Protocol
@@ -103,29 +102,6 @@ def sweep_plan(
         launcher="local",
         store=f"MLflow {uri}" if store_exists(uri) else no_store(uri),
     )
-
-
-def read_records(folders: Sequence[str]) -> dict[str, dict]:
-    """The committed records of a sweep's finished runs (`<run key>.json` in each of the sweep's `records:`
-    folders), by run key: a report reads them where the run directory is not on this machine."""
-    records = {}
-    for folder in folders:
-        for path in sorted((ROOT / folder).glob("*.json")):
-            records[path.stem] = json.loads(path.read_text())
-    return records
-
-
-def write_records(jobs: Sequence, folder: Path, record_of: Callable[[object], dict]) -> int:
-    """For each job whose run directory holds a finished run, `record_of(job)` as `<run key>.json` in `folder`,
-    small enough to commit; the number written."""
-    folder.mkdir(parents=True, exist_ok=True)
-    written = 0
-    for job in jobs:
-        if (job.run_dir / FINISHED).exists():
-            record = {"run_key": job.key, **record_of(job)}
-            (folder / f"{job.key}.json").write_text(json.dumps(record, separators=(",", ":")) + "\n")
-            written += 1
-    return written
 
 
 def run_in_worker(module: str, job: SweepJob, tags: dict[str, str]) -> int:

@@ -1,0 +1,68 @@
+"""What every family's report does alike: the committed records of a sweep's finished
+runs (read where a run directory is not on this machine, written as runs finish), the report folder, and
+findings.md (the sweep's title, what ran, each finding's verdict, the numbers behind them)."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from platform.families.runs import FINISHED
+from platform.paths import ROOT
+
+
+def read_records(folders: Sequence[str]) -> dict[str, dict]:
+    """The committed records of a sweep's finished runs (`<run key>.json` in each of the sweep's `records:`
+    folders), by run key: a report reads them where the run directory is not on this machine."""
+    records = {}
+    for folder in folders:
+        for path in sorted((ROOT / folder).glob("*.json")):
+            records[path.stem] = json.loads(path.read_text())
+    return records
+
+
+def write_records(jobs: Sequence, folder: Path, record_of: Callable[[object], dict]) -> int:
+    """For each job whose run directory holds a finished run, `record_of(job)` as `<run key>.json` in `folder`,
+    small enough to commit; the number written."""
+    folder.mkdir(parents=True, exist_ok=True)
+    written = 0
+    for job in jobs:
+        if (job.run_dir / FINISHED).exists():
+            record = {"run_key": job.key, **record_of(job)}
+            (folder / f"{job.key}.json").write_text(json.dumps(record, separators=(",", ":")) + "\n")
+            written += 1
+    return written
+
+
+def report_folder(sweep: dict, jobs: Sequence, finished: int, record_of: Callable[[object], dict]) -> Path | None:
+    """The sweep's report folder, once the records of its finished runs are written to its first `records:`
+    folder (small, committed as they come); None, said in one line, where the report found no run `finished`."""
+    if not finished:
+        print(f"report {sweep['name']}: no finished runs yet (python -m platform status sweep={sweep['name']})")
+        return None
+    if sweep.get("records"):
+        written = write_records(jobs, ROOT / sweep["records"][0], record_of)
+        print(f"records: {written} finished runs in {sweep['records'][0]}")
+    return Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
+
+
+def write_findings(
+    sweep: dict,
+    out: Path,
+    files: dict[str, Path],
+    ran: str,
+    finding_of: Callable[[dict], dict],
+    numbers: list[str],
+) -> dict[str, Path]:
+    """findings.md in `out`: the sweep's title, what `ran`, each finding's verdict and evidence (`finding_of(spec)`)
+    and the table of the `numbers` behind them; `files` (the figures) and it, each said in a line."""
+    lines = [f"# {sweep.get('title', sweep['name'])}: findings", "", ran, ""]
+    lines += ["| id | claim | verdict | evidence |", "|---|---|---|---|"]
+    for spec in sweep.get("findings", []):
+        result = finding_of(spec)
+        lines.append(f"| {spec['id']} | {spec['claim']} | {result['verdict']} | {result['evidence']} |")
+    files["findings"] = out / "findings.md"
+    files["findings"].write_text("\n".join([*lines, "", *numbers]) + "\n")
+    for name, path in files.items():
+        print(f"{name}: {path}")
+    return files
