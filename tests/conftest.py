@@ -7,8 +7,11 @@ docker); `pytest -m "not e2e"` runs the fast unit tests only.
 
 from __future__ import annotations
 
+import json
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -118,3 +121,34 @@ def child_runs(client, experiment: str) -> list:
     return [
         r for r in client.search_runs([found.experiment_id], max_results=1000) if r.data.tags.get("kind") != "sweep"
     ]
+
+
+def metrics_of(run_dir: Path) -> list[dict]:
+    """A run directory's metrics.jsonl: each step's metrics."""
+    return [record["metrics"] for record in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())]
+
+
+def killed_run(args: list[str], tmp_path: Path, experiment: str) -> tuple[Path, Path]:
+    """`python -m platform ARGS` run to its end under tmp_path/whole, then again under tmp_path/cut, SIGKILLed once
+    its first checkpoint exists and before it finishes: the whole run's directory and the killed one's (the same
+    run key)."""
+    whole = subprocess.run(platform_command(*args, store=tmp_path / "whole"), cwd=ROOT, capture_output=True, text=True)
+    assert whole.returncode == 0, whole.stderr[-2000:]
+    (whole_dir,) = [p.parent for p in (tmp_path / "whole" / "runs").rglob("finished.json")]
+
+    killed = subprocess.Popen(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, stdout=subprocess.DEVNULL)
+    run_dir = tmp_path / "cut" / "runs" / experiment / whole_dir.name
+    deadline = time.monotonic() + 300
+    while not (run_dir / "checkpoint.pt").exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    killed.send_signal(signal.SIGKILL)
+    killed.wait()
+    assert not (run_dir / "finished.json").exists(), "the run finished before it was killed"
+    return whole_dir, run_dir
+
+
+def resume_killed_run(args: list[str], tmp_path: Path) -> None:
+    """`python -m platform ARGS` again on the run `killed_run` killed: it must resume from its checkpoint."""
+    resumed = subprocess.run(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, capture_output=True, text=True)
+    assert resumed.returncode == 0, resumed.stderr[-2000:]
+    assert "resumed from" in resumed.stdout

@@ -4,9 +4,7 @@ uninterrupted run's numbers, the anaglyph of the render, and the smoke sweep thr
 report, render)."""
 
 import json
-import signal
 import subprocess
-import time
 from platform.config import compose_run
 from platform.families.binocular_render import ZOOM, anaglyph
 from platform.families.binocular_report import finding, v_depth
@@ -20,7 +18,7 @@ from mlflow import MlflowClient
 from components.agents.aec import JOINTS
 from components.envs.binocular import BinocularEnv
 from components.envs.binocular.controlled import controlled_start
-from conftest import ROOT, child_runs, platform_command
+from conftest import ROOT, child_runs, killed_run, metrics_of, platform_command, resume_killed_run
 
 pytestmark = pytest.mark.usefixtures("one_thread")
 TINY_RUN = [
@@ -104,42 +102,23 @@ def test_the_anaglyph_puts_the_left_eye_in_red_and_the_right_in_cyan_fine_beside
 
 
 def records_of(run_dir) -> tuple[list[dict], dict]:
-    metrics = [json.loads(line)["metrics"] for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
-    return metrics, json.loads((run_dir / "test_sets_final.json").read_text())
+    return metrics_of(run_dir), json.loads((run_dir / "test_sets_final.json").read_text())
 
 
 @pytest.mark.e2e
 def test_a_run_killed_after_a_checkpoint_resumes_to_the_uninterrupted_numbers(tmp_path):
     args = ["binocular", "episodes=5", "eval_every=2", "checkpoint_every=1", *TINY_RUN]
-    whole = subprocess.run(platform_command(*args, store=tmp_path / "whole"), cwd=ROOT, capture_output=True, text=True)
-    assert whole.returncode == 0, whole.stderr[-2000:]
-    (whole_dir,) = [p.parent for p in (tmp_path / "whole" / "runs").rglob("finished.json")]
-
-    killed = subprocess.Popen(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, stdout=subprocess.DEVNULL)
-    run_dir = tmp_path / "cut" / "runs" / "binocular" / whole_dir.name  # the same run key
-    deadline = time.monotonic() + 300
-    while not (run_dir / "checkpoint.pt").exists() and time.monotonic() < deadline:
-        time.sleep(0.02)
-    killed.send_signal(signal.SIGKILL)
-    killed.wait()
-    assert not (run_dir / "finished.json").exists(), "the run finished before it was killed"
-    resumed = subprocess.run(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, capture_output=True, text=True)
-    assert resumed.returncode == 0, resumed.stderr[-2000:]
-    assert "resumed from" in resumed.stdout
+    whole_dir, run_dir = killed_run(args, tmp_path, "binocular")
+    resume_killed_run(args, tmp_path)
     assert records_of(run_dir) == records_of(whole_dir)
 
 
 @pytest.mark.e2e
-def test_online_smoke_sweep_status_and_report(tmp_path):
-    def platform(*args: str) -> subprocess.CompletedProcess:
-        out = subprocess.run(platform_command(*args, store=tmp_path), cwd=ROOT, capture_output=True, text=True)
-        assert out.returncode == 0, out.stderr[-3000:]
-        return out
-
-    platform("sweep=ch5_online_smoke")
-    assert "0 of 2 runs left" in platform("status", "sweep=ch5_online_smoke").stdout
-    assert "finished: 2 of 2 runs" in platform("plan", "sweep=ch5_online_smoke").stdout  # not the sweep's parent run
-    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+def test_online_smoke_sweep_status_and_report(tmp_path, run_cli, tracking_uri):
+    run_cli("sweep=ch5_online_smoke")
+    assert "0 of 2 runs left" in run_cli("status", "sweep=ch5_online_smoke").stdout
+    assert "finished: 2 of 2 runs" in run_cli("plan", "sweep=ch5_online_smoke").stdout  # not the sweep's parent run
+    client = MlflowClient(tracking_uri)
     runs = child_runs(client, "ch5_online_smoke")
     assert len(runs) == 2 and {r.info.status for r in runs} == {"FINISHED"}
     history = client.get_metric_history(runs[0].info.run_id, "vergence_abs_error_q50")

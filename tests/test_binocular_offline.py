@@ -2,10 +2,7 @@
 the V measures and verdicts on hand-made curves, and the Fig. 5.2 smoke sweep through the CLI (status, report)."""
 
 import json
-import signal
-import subprocess
-import time
-from platform.families.binocular_offline_report import curve_measures, finding, share_verdict, sharpness
+from platform.families.binocular_offline_report import curve_measures, finding, sharpness
 from platform.families.binocular_offline_train import (
     ControlledSet,
     error_grid,
@@ -13,6 +10,7 @@ from platform.families.binocular_offline_train import (
     training_parameters,
     v_curves,
 )
+from platform.verdict import share_verdict
 
 import numpy as np
 import pytest
@@ -21,7 +19,7 @@ from mlflow import MlflowClient
 
 from components.envs.binocular.homography import HomographyRenderer
 from components.envs.binocular.world import BinocularSpec
-from conftest import ROOT, child_runs, platform_command
+from conftest import child_runs, killed_run, metrics_of, resume_killed_run
 
 pytestmark = pytest.mark.usefixtures("one_thread")
 TINY_RUN = [
@@ -120,44 +118,22 @@ def test_findings_on_hand_made_curves():
     assert finding(scales, {("tilt", 0.0): curves(0.05, 0.2)})["verdict"] == "contradicted"
 
 
-def metrics_of(run_dir) -> list[dict]:
-    return [record["metrics"] for record in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())]
-
-
 @pytest.mark.e2e
 def test_a_run_killed_after_a_checkpoint_resumes_to_the_uninterrupted_numbers(tmp_path):
     args = ["binocular_offline", "joint=pan", "batches=60", "log_every=2", "checkpoint_every=2", *TINY_RUN]
-    whole = subprocess.run(platform_command(*args, store=tmp_path / "whole"), cwd=ROOT, capture_output=True, text=True)
-    assert whole.returncode == 0, whole.stderr[-2000:]
-    (whole_dir,) = [p.parent for p in (tmp_path / "whole" / "runs").rglob("finished.json")]
-
-    killed = subprocess.Popen(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, stdout=subprocess.DEVNULL)
-    run_dir = tmp_path / "cut" / "runs" / "binocular_offline" / whole_dir.name  # the same run key
-    deadline = time.monotonic() + 300
-    while not (run_dir / "checkpoint.pt").exists() and time.monotonic() < deadline:
-        time.sleep(0.01)
-    killed.send_signal(signal.SIGKILL)
-    killed.wait()
-    assert not (run_dir / "finished.json").exists(), "the run finished before it was killed"
-    resumed = subprocess.run(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, capture_output=True, text=True)
-    assert resumed.returncode == 0, resumed.stderr[-2000:]
-    assert "resumed from" in resumed.stdout
+    whole_dir, run_dir = killed_run(args, tmp_path, "binocular_offline")
+    resume_killed_run(args, tmp_path)
     assert metrics_of(run_dir) == metrics_of(whole_dir)
     curves = [json.loads((d / "finished.json").read_text())["curves"] for d in (run_dir, whole_dir)]
     assert curves[0] == curves[1]
 
 
 @pytest.mark.e2e
-def test_fig_5_2_smoke_sweep_status_and_report(tmp_path):
-    def platform(*args: str) -> subprocess.CompletedProcess:
-        out = subprocess.run(platform_command(*args, store=tmp_path), cwd=ROOT, capture_output=True, text=True)
-        assert out.returncode == 0, out.stderr[-3000:]
-        return out
-
-    assert "4 of 4 runs left" in platform("status", "sweep=ch5_fig_5_2_smoke").stdout
-    platform("sweep=ch5_fig_5_2_smoke")
-    assert "0 of 4 runs left" in platform("status", "sweep=ch5_fig_5_2_smoke").stdout
-    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+def test_fig_5_2_smoke_sweep_status_and_report(tmp_path, run_cli, tracking_uri):
+    assert "4 of 4 runs left" in run_cli("status", "sweep=ch5_fig_5_2_smoke").stdout
+    run_cli("sweep=ch5_fig_5_2_smoke")
+    assert "0 of 4 runs left" in run_cli("status", "sweep=ch5_fig_5_2_smoke").stdout
+    client = MlflowClient(tracking_uri)
     runs = child_runs(client, "ch5_fig_5_2_smoke")
     assert len(runs) == 4 and {r.info.status for r in runs} == {"FINISHED"}
     assert {(r.data.tags["joint"], r.data.tags["sigma"]) for r in runs} == {

@@ -1,10 +1,7 @@
 """Chapter 4's curiosity family: the learners' maths on hand-computed targets, a run killed with SIGKILL resuming to
 the uninterrupted run's numbers, and the Fig. 4.1 smoke sweep through the CLI (status, report, render)."""
 
-import json
-import signal
 import subprocess
-import time
 from platform.families.curiosity_report import ends, finding
 
 import numpy as np
@@ -14,7 +11,7 @@ from mlflow import MlflowClient
 from tensordict import TensorDict
 
 from components.agents.online import OnlineConfig, make_sac, make_td3
-from conftest import ROOT, child_runs, platform_command
+from conftest import ROOT, child_runs, killed_run, metrics_of, platform_command, resume_killed_run
 
 pytestmark = pytest.mark.usefixtures("one_thread")
 OBSERVATION_DIM, ACTION_DIM, BATCH = 5, 2, 16
@@ -101,45 +98,23 @@ def test_sac_tunes_its_temperature_towards_minus_the_action_dimension():
     assert sampled.abs().max() <= 1.0 and sampled.std() > 0.1  # tanh-squashed samples of a wide policy
 
 
-def metrics_of(run_dir) -> list[dict]:
-    return [record["metrics"] for record in map(json.loads, (run_dir / "metrics.jsonl").read_text().splitlines())]
-
-
 @pytest.mark.e2e
 @pytest.mark.parametrize("learner", ["sac", "td3"])
 def test_a_run_killed_after_a_checkpoint_resumes_to_the_uninterrupted_numbers(learner, tmp_path):
     args = ["curiosity", f"learner={learner}", "episodes=6", "checkpoint_every=1", *TINY_RUN]
-    whole = subprocess.run(platform_command(*args, store=tmp_path / "whole"), cwd=ROOT, capture_output=True, text=True)
-    assert whole.returncode == 0, whole.stderr[-2000:]
-    (whole_dir,) = [p.parent for p in (tmp_path / "whole" / "runs").rglob("finished.json")]
-
-    killed = subprocess.Popen(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, stdout=subprocess.DEVNULL)
-    run_dir = tmp_path / "cut" / "runs" / "curiosity" / whole_dir.name  # the same run key
-    deadline = time.monotonic() + 300
-    while not (run_dir / "checkpoint.pt").exists() and time.monotonic() < deadline:
-        time.sleep(0.02)
-    killed.send_signal(signal.SIGKILL)
-    killed.wait()
-    assert not (run_dir / "finished.json").exists(), "the run finished before it was killed"
+    whole_dir, run_dir = killed_run(args, tmp_path, "curiosity")
     other = subprocess.run(platform_command(*args, "threads=2", store=tmp_path / "cut"), cwd=ROOT, capture_output=True)
     assert other.returncode == 2 and b"threads=1, and this command has threads=2" in other.stderr, other.stderr[-500:]
-    resumed = subprocess.run(platform_command(*args, store=tmp_path / "cut"), cwd=ROOT, capture_output=True, text=True)
-    assert resumed.returncode == 0, resumed.stderr[-2000:]
-    assert "resumed from" in resumed.stdout
+    resume_killed_run(args, tmp_path)
     assert metrics_of(run_dir) == metrics_of(whole_dir)
 
 
 @pytest.mark.e2e
-def test_fig_4_1_smoke_sweep_status_report_and_render(tmp_path):
-    def platform(*args: str) -> subprocess.CompletedProcess:
-        out = subprocess.run(platform_command(*args, store=tmp_path), cwd=ROOT, capture_output=True, text=True)
-        assert out.returncode == 0, out.stderr[-3000:]
-        return out
-
-    assert "4 of 4 runs left" in platform("status", "sweep=ch4_fig_4_1_smoke").stdout
-    platform("sweep=ch4_fig_4_1_smoke")
-    assert "0 of 4 runs left" in platform("status", "sweep=ch4_fig_4_1_smoke").stdout
-    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+def test_fig_4_1_smoke_sweep_status_report_and_render(tmp_path, run_cli, tracking_uri):
+    assert "4 of 4 runs left" in run_cli("status", "sweep=ch4_fig_4_1_smoke").stdout
+    run_cli("sweep=ch4_fig_4_1_smoke")
+    assert "0 of 4 runs left" in run_cli("status", "sweep=ch4_fig_4_1_smoke").stdout
+    client = MlflowClient(tracking_uri)
     runs = child_runs(client, "ch4_fig_4_1_smoke")
     assert len(runs) == 4 and {r.info.status for r in runs} == {"FINISHED"}
     assert {r.data.tags["learner"] for r in runs} == {"sac", "td3"}
