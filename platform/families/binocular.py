@@ -25,7 +25,7 @@ from platform import tracking
 from platform.checkpoint import load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run
 from platform.families import runs
-from platform.families.jobs import finished_runs, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
+from platform.families.jobs import require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
 from platform.sweep_kinds import Plan
 
 import torch
@@ -184,14 +184,16 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's runs (one per seed), those finished, and their cost from the finished runs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
     first = jobs[0].cfg
-    cells = [f"{'seeds':>5} {'finished':>8}", f"{len(jobs):>5} {len(finished):>8}"]
     budget = (
         f"{first.episodes} episodes of {first.env.num_envs} worlds x {first.env.episode_steps} iterations, "
         f"{first.updates_per_episode} update(s) of {first.aec_learner.batch_size} after each"
     )
-    return sweep_plan(sweep, jobs, "binocular", finished, cells, budget)
+
+    def row(_: str, mine: list[Job], done: int) -> str:  # one cell: all the seeds
+        return f"{len(mine):>5} {done:>8}"
+
+    return sweep_plan(sweep, jobs, "binocular", f"{'seeds':>5} {'finished':>8}", lambda job: "seeds", row, budget)
 
 
 def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:

@@ -27,7 +27,7 @@ from platform.build import build, component_kwargs, factory_arguments
 from platform.checkpoint import load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run
 from platform.families import runs
-from platform.families.jobs import finished_runs, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
+from platform.families.jobs import require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
 from platform.sweep_kinds import Plan
 
 from omegaconf import DictConfig, OmegaConf
@@ -237,16 +237,15 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's runs (joint x sigma x seed), those finished, and their cost from the finished runs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
-    cells = [f"{'joint':<14} {'sigmas':<24} {'runs':>5} {'finished':>8}"]
-    for joint in sweep["joints"]:
-        mine = [job for job in jobs if job.joint == joint]
-        done = sum(job.key in finished for job in mine)
-        sigmas = ", ".join(f"{s:g}" for s in sweep["sigmas"])
-        cells.append(f"{joint:<14} {sigmas:<24} {len(mine):>5} {done:>8}")
+    columns = f"{'joint':<14} {'sigmas':<24} {'runs':>5} {'finished':>8}"
+    sigmas = ", ".join(f"{s:g}" for s in sweep["sigmas"])
+
+    def row(joint: str, mine: list[Job], done: int) -> str:
+        return f"{joint:<14} {sigmas:<24} {len(mine):>5} {done:>8}"
+
     first = jobs[0].cfg
     budget = f"{first.batches} batches of {first.batch_size} from {first.samples} views per run"
-    return sweep_plan(sweep, jobs, "binocular_offline", finished, cells, budget)
+    return sweep_plan(sweep, jobs, "binocular_offline", columns, lambda job: job.joint, row, budget)
 
 
 def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:

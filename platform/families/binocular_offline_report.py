@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from platform.families.reports import read_records, report_folder, write_findings
+from platform.families.reports import finished_data, pyplot, report_folder, save_figure, write_findings
 from platform.families.runs import FINISHED
 from platform.verdict import NO_RUNS, share_verdict
 
@@ -146,10 +146,7 @@ def finding(spec: dict, curves: dict[tuple[str, float], dict]) -> dict:
 
 def figure(sweep: dict, curves: dict[tuple[str, float], dict], path: Path) -> Path:
     """Fig. 5.2: rows l_fine, l_coarse, l; columns the sweep's joints; one curve per sigma."""
-    import matplotlib  # matplotlib only when a figure is drawn
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt  # after the headless backend is chosen
+    plt = pyplot()
 
     joints, sigmas = sweep["joints"], sorted(float(s) for s in sweep["sigmas"])
     colours = plt.cm.viridis(np.linspace(0, 0.9, len(sigmas)))
@@ -171,21 +168,14 @@ def figure(sweep: dict, curves: dict[tuple[str, float], dict], path: Path) -> Pa
     if drawn:
         drawn[0].legend(fontsize=7)
     fig.suptitle(sweep.get("title", sweep["name"]), fontsize=10)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
     """fig_5_2.png and findings.md in the sweep's report folder; returns the files."""
-    records = read_records(sweep.get("records", []))
     runs: dict[tuple[str, float], list[dict]] = {}
-    for job in jobs:
-        run = run_curves(job, records)
-        if run is not None:
-            runs.setdefault((job.joint, job.sigma), []).append(run)
+    for job, run in finished_data(sweep, jobs, run_curves):
+        runs.setdefault((job.joint, job.sigma), []).append(run)
     out = report_folder(sweep, jobs, len(runs), record_of)
     if out is None:
         return {}

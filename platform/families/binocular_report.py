@@ -21,7 +21,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 from platform import tracking
-from platform.families.reports import read_records, report_folder, write_findings
+from platform.families.reports import finished_data, pyplot, report_folder, save_figure, write_findings
 from platform.families.runs import FINISHED
 from platform.verdict import three_way
 
@@ -111,23 +111,6 @@ def finding(spec: dict, runs: list[dict]) -> dict:
     }
 
 
-def pyplot():
-    import matplotlib  # matplotlib only when a figure is drawn
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt  # after the headless backend is chosen
-
-    return plt
-
-
-def save(fig, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    fig.clf()
-    return path
-
-
 def fig_5_5(runs: list[dict], which: str, title: str, path: Path) -> Path:
     plt = pyplot()
     fig, axes = plt.subplots(1, 4, figsize=(14, 3.2), squeeze=False)
@@ -142,7 +125,7 @@ def fig_5_5(runs: list[dict], which: str, title: str, path: Path) -> Path:
     axes[0][0].set_ylabel("reconstruction error l")
     axes[0][0].legend(fontsize=8)
     fig.suptitle(title, fontsize=10)
-    return save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig_5_6(runs: list[dict], path: Path) -> Path:
@@ -166,7 +149,7 @@ def fig_5_6(runs: list[dict], path: Path) -> Path:
         ax.set_title(joint, fontsize=9)
     axes[0][0].set_ylabel("action")
     fig.suptitle("Fig. 5.6: probability of each greedy action against the joint error", fontsize=10)
-    return save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig_5_7(runs: list[dict], episode_steps: int, worlds: int, path: Path) -> Path:
@@ -188,7 +171,7 @@ def fig_5_7(runs: list[dict], episode_steps: int, worlds: int, path: Path) -> Pa
         ax.set_title(f"{joint} |error| after an episode ({UNITS[joint]})", fontsize=9)
     axes[0][0].set_ylabel("median |error|")
     fig.suptitle(f"Fig. 5.7: episode-end error against training time ({len(runs)} seeds)", fontsize=10)
-    return save(fig, path)
+    return save_figure(fig, path)
 
 
 def fig_5_8(runs: list[dict], path: Path) -> Path:
@@ -207,14 +190,13 @@ def fig_5_8(runs: list[dict], path: Path) -> Path:
         ax.set_title(f"{joint} error ({UNITS[joint]})", fontsize=9)
     axes[0][0].legend(fontsize=8)
     fig.suptitle("Fig. 5.8: fixation and tracking from evenly spaced initial errors", fontsize=10)
-    return save(fig, path)
+    return save_figure(fig, path)
 
 
 def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
     """fig_5_5.png, fig_5_5_random_weights.png, fig_5_6.png, fig_5_7.png, fig_5_8.png and findings.md in the
     sweep's report folder; returns the files."""
-    records = read_records(sweep.get("records", []))
-    runs = [data for data in (run_data(job, records) for job in jobs) if data is not None]
+    runs = [data for _, data in finished_data(sweep, jobs, run_data)]
     out = report_folder(sweep, jobs, len(runs), record_of)
     if out is None:
         return {}

@@ -23,7 +23,7 @@ from pathlib import Path
 from platform.checkpoint import load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run
 from platform.families import runs
-from platform.families.jobs import finished_runs, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
+from platform.families.jobs import require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
 from platform.sweep_kinds import Plan
 
 import torch
@@ -162,15 +162,14 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's runs (row x learner x seed), those finished, and their cost from the finished runs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
-    cells = [f"{'row':<16} {'learners':<12} {'runs':>5} {'finished':>8}"]
-    for row in sweep["rows"]:
-        mine = [job for job in jobs if job.row == row["label"]]
-        done = sum(job.key in finished for job in mine)
-        cells.append(f"{row['label']:<16} {', '.join(sweep['learners']):<12} {len(mine):>5} {done:>8}")
+    columns = f"{'row':<16} {'learners':<12} {'runs':>5} {'finished':>8}"
+
+    def row(label: str, mine: list[Job], done: int) -> str:
+        return f"{label:<16} {', '.join(sweep['learners']):<12} {len(mine):>5} {done:>8}"
+
     first = jobs[0].cfg
     budget = f"{first.episodes} episodes of {first.env.num_envs} worlds x {first.env.episode_steps} control steps"
-    return sweep_plan(sweep, jobs, "curiosity", finished, cells, budget)
+    return sweep_plan(sweep, jobs, "curiosity", columns, lambda job: job.row, row, budget)
 
 
 def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 from platform import tracking
-from platform.families.reports import read_records, report_folder, write_findings
+from platform.families.reports import finished_data, pyplot, report_folder, save_figure, write_findings
 from platform.families.runs import FINISHED
 from platform.verdict import CONTRADICTED, HOLDS, INCONCLUSIVE, NO_RUNS, three_way
 
@@ -133,10 +133,7 @@ def finding(spec: dict, curves: dict) -> dict:
 
 def figure(sweep: dict, curves: dict, learner: str, path: Path) -> Path:
     """Fig. 4.1 (b-e) for one learner: one panel per row, stacked contact probabilities against iterations."""
-    import matplotlib  # matplotlib only when a figure is drawn
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt  # after the headless backend is chosen
+    plt = pyplot()
 
     rows = sweep["rows"]
     fig, axes = plt.subplots(1, len(rows), figsize=(3.6 * len(rows), 3.0), sharey=True, squeeze=False)
@@ -159,21 +156,14 @@ def figure(sweep: dict, curves: dict, learner: str, path: Path) -> Path:
     if drawn:
         drawn[-1].legend(loc="upper right", fontsize=8)
     fig.suptitle(f"Fig. 4.1 (b-e), {learner}: {sweep.get('title', sweep['name'])}", fontsize=10)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
     """fig_4_1_<learner>.png per learner and findings.md in the sweep's report folder; returns the files."""
-    records = read_records(sweep.get("records", []))
     curves: dict[tuple[str, str], list[dict]] = {}
-    for job in jobs:
-        run = run_curves(job, records)
-        if run is not None:
-            curves.setdefault((job.row, job.learner), []).append(run)
+    for job, run in finished_data(sweep, jobs, run_curves):
+        curves.setdefault((job.row, job.learner), []).append(run)
     out = report_folder(sweep, jobs, len(curves), record_of)
     if out is None:
         return {}

@@ -204,19 +204,18 @@ def status(sweep: dict, overrides: list[str]) -> str:
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's jobs (panel x architecture), those finished, and their cost from the finished jobs' wall times."""
     jobs = expand(sweep, overrides)
-    finished = finished_runs(jobs)
-    cells = [f"{'panel':<16} {'architectures':<24} {'jobs':>5} {'finished':>8}"]
-    for panel in sweep["panels"]:
-        mine = [job for job in jobs if job.panel == panel["label"]]
-        done = sum(job.key in finished for job in mine)
-        cells.append(f"{panel['label']:<16} {', '.join(job.arch for job in mine):<24} {len(mine):>5} {done:>8}")
+    columns = f"{'panel':<16} {'architectures':<24} {'jobs':>5} {'finished':>8}"
+
+    def row(panel: str, mine: list[Job], done: int) -> str:
+        return f"{panel:<16} {', '.join(job.arch for job in mine):<24} {len(mine):>5} {done:>8}"
+
     first = jobs[0].cfg
     schedule = first.encoders_training
     budget = (
         f"{sweep['budget']}: {schedule.batches} batches of {schedule.batch_size} per network, "
         f"d_z in {list(sweep['d_z'])}, {first.repetitions} repetitions"
     )
-    return sweep_plan(sweep, jobs, "encoders", finished, cells, budget, unit="job")
+    return sweep_plan(sweep, jobs, "encoders", columns, lambda job: job.panel, row, budget, unit="job")
 
 
 # -- report ------------------------------------------------------------------------------------------

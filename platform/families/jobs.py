@@ -81,10 +81,23 @@ def finished_runs(jobs: Sequence[SweepJob]) -> dict[str, object]:
 
 
 def sweep_plan(
-    sweep: dict, jobs: Sequence[SweepJob], family: str, finished: dict, cells: list[str], budget: str, unit: str = "run"
+    sweep: dict,
+    jobs: Sequence[SweepJob],
+    family: str,
+    columns: str,
+    group_of: Callable[[SweepJob], str],
+    row: Callable[[str, list, int], str],
+    budget: str,
+    unit: str = "run",
 ) -> Plan:
-    """A family sweep's `plan`: its runs, those finished (`finished_runs(jobs)`), and the cost of the rest from the
-    finished runs' wall times (times their threads: core-seconds)."""
+    """A family sweep's `plan`: under the header `columns`, a cell per group of its runs (`group_of(job)`, in the
+    jobs' order), `row(group, its jobs, how many of them are finished)`; the finished runs (`finished_runs`), and
+    the cost of the rest from their wall times (times their threads: core-seconds)."""
+    finished = finished_runs(jobs)
+    groups: dict[str, list] = {}
+    for job in jobs:
+        groups.setdefault(group_of(job), []).append(job)
+    cells = [columns, *(row(group, mine, sum(job.key in finished for job in mine)) for group, mine in groups.items())]
     first = jobs[0].cfg
     timed = [
         (float(run.data.tags["wall_s"]) * first.threads, 1.0) for run in finished.values() if "wall_s" in run.data.tags

@@ -1,5 +1,5 @@
-"""What every family's report does alike: the committed records of a sweep's finished
-runs (read where a run directory is not on this machine, written as runs finish), the report folder, and
+"""What every family's report does alike: the committed records of a sweep's finished runs (read where a run
+directory is not on this machine, written as runs finish), the report folder, drawing its figures headless, and
 findings.md (the sweep's title, what ran, each finding's verdict, the numbers behind them)."""
 
 from __future__ import annotations
@@ -34,6 +34,14 @@ def write_records(jobs: Sequence, folder: Path, record_of: Callable[[object], di
     return written
 
 
+def finished_data(sweep: dict, jobs: Sequence, data_of: Callable[[object, dict[str, dict]], object]) -> list[tuple]:
+    """(job, its data) for each finished run of the sweep: `data_of(job, records)` reads it from the run directory,
+    else from the sweep's committed `records` (None: the run has not finished)."""
+    records = read_records(sweep.get("records", []))
+    found = ((job, data_of(job, records)) for job in jobs)
+    return [(job, data) for job, data in found if data is not None]
+
+
 def report_folder(sweep: dict, jobs: Sequence, finished: int, record_of: Callable[[object], dict]) -> Path | None:
     """The sweep's report folder, once the records of its finished runs are written to its first `records:`
     folder (small, committed as they come); None, said in one line, where the report found no run `finished`."""
@@ -44,6 +52,25 @@ def report_folder(sweep: dict, jobs: Sequence, finished: int, record_of: Callabl
         written = write_records(jobs, ROOT / sweep["records"][0], record_of)
         print(f"records: {written} finished runs in {sweep['records'][0]}")
     return Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
+
+
+def pyplot():
+    """matplotlib.pyplot on the headless Agg backend."""
+    import matplotlib  # matplotlib only when a figure is drawn
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # after the headless backend is chosen
+
+    return plt
+
+
+def save_figure(fig, path: Path) -> Path:
+    """`fig` laid out, written to `path` at 110 dpi and closed."""
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    pyplot().close(fig)
+    return path
 
 
 def write_findings(
