@@ -115,6 +115,25 @@ def one_thread():
     torch.set_num_threads(threads)
 
 
+@pytest.fixture
+def smoke_sweep(run_cli, tracking_uri):
+    """`smoke_sweep(name, runs)`: `python -m platform sweep=NAME`, whose status says all its `runs` are left before
+    and none after; the MLflow client of its store and the sweep's child runs, every one of them FINISHED."""
+
+    def sweep(name: str, runs: int) -> tuple:
+        from mlflow import MlflowClient  # seconds to import: only the tests that read MLflow
+
+        assert f"{runs} of {runs} runs left" in run_cli("status", f"sweep={name}").stdout
+        run_cli(f"sweep={name}")
+        assert f"0 of {runs} runs left" in run_cli("status", f"sweep={name}").stdout
+        client = MlflowClient(tracking_uri)
+        children = child_runs(client, name)
+        assert len(children) == runs and {r.info.status for r in children} == {"FINISHED"}
+        return client, children
+
+    return sweep
+
+
 def child_runs(client, experiment: str) -> list:
     """A sweep's child runs in an MLflow store (every run of `experiment` but the sweep's parent)."""
     found = client.get_experiment_by_name(experiment)

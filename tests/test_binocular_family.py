@@ -13,12 +13,11 @@ from platform.families.binocular_train import build_run, run_episode
 import numpy as np
 import pytest
 import torch
-from mlflow import MlflowClient
 
 from components.agents.aec import JOINTS
 from components.envs.binocular import BinocularEnv
 from components.envs.binocular.controlled import controlled_start
-from conftest import ROOT, child_runs, killed_run, metrics_of, platform_command, resume_killed_run
+from conftest import ROOT, killed_run, metrics_of, platform_command, resume_killed_run
 
 pytestmark = pytest.mark.usefixtures("one_thread")
 TINY_RUN = [
@@ -114,13 +113,9 @@ def test_a_run_killed_after_a_checkpoint_resumes_to_the_uninterrupted_numbers(tm
 
 
 @pytest.mark.e2e
-def test_online_smoke_sweep_status_and_report(tmp_path, run_cli, tracking_uri):
-    run_cli("sweep=ch5_online_smoke")
-    assert "0 of 2 runs left" in run_cli("status", "sweep=ch5_online_smoke").stdout
+def test_online_smoke_sweep_status_and_report(tmp_path, run_cli, smoke_sweep):
+    client, runs = smoke_sweep("ch5_online_smoke", 2)
     assert "finished: 2 of 2 runs" in run_cli("plan", "sweep=ch5_online_smoke").stdout  # not the sweep's parent run
-    client = MlflowClient(tracking_uri)
-    runs = child_runs(client, "ch5_online_smoke")
-    assert len(runs) == 2 and {r.info.status for r in runs} == {"FINISHED"}
     history = client.get_metric_history(runs[0].info.run_id, "vergence_abs_error_q50")
     assert [m.step for m in history] == [0, 2, 3]  # before training, every 2 episodes and at the end
     report = tmp_path / "runs" / "ch5_online_smoke" / "report"

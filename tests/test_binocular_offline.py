@@ -15,11 +15,10 @@ from platform.verdict import share_verdict
 import numpy as np
 import pytest
 import torch
-from mlflow import MlflowClient
 
 from components.envs.binocular.homography import HomographyRenderer
 from components.envs.binocular.world import BinocularSpec
-from conftest import child_runs, killed_run, metrics_of, resume_killed_run
+from conftest import killed_run, metrics_of, resume_killed_run
 
 pytestmark = pytest.mark.usefixtures("one_thread")
 TINY_RUN = [
@@ -129,13 +128,8 @@ def test_a_run_killed_after_a_checkpoint_resumes_to_the_uninterrupted_numbers(tm
 
 
 @pytest.mark.e2e
-def test_fig_5_2_smoke_sweep_status_and_report(tmp_path, run_cli, tracking_uri):
-    assert "4 of 4 runs left" in run_cli("status", "sweep=ch5_fig_5_2_smoke").stdout
-    run_cli("sweep=ch5_fig_5_2_smoke")
-    assert "0 of 4 runs left" in run_cli("status", "sweep=ch5_fig_5_2_smoke").stdout
-    client = MlflowClient(tracking_uri)
-    runs = child_runs(client, "ch5_fig_5_2_smoke")
-    assert len(runs) == 4 and {r.info.status for r in runs} == {"FINISHED"}
+def test_fig_5_2_smoke_sweep_status_and_report(tmp_path, smoke_sweep):
+    client, runs = smoke_sweep("ch5_fig_5_2_smoke", 4)
     assert {(r.data.tags["joint"], r.data.tags["sigma"]) for r in runs} == {
         (j, s) for j in ("vergence", "pan") for s in ("0", "4")
     }

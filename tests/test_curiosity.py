@@ -7,11 +7,10 @@ from platform.families.curiosity_report import ends, finding
 import numpy as np
 import pytest
 import torch
-from mlflow import MlflowClient
 from tensordict import TensorDict
 
 from components.agents.online import OnlineConfig, make_sac, make_td3
-from conftest import ROOT, child_runs, killed_run, metrics_of, platform_command, resume_killed_run
+from conftest import ROOT, killed_run, metrics_of, platform_command, resume_killed_run
 
 pytestmark = pytest.mark.usefixtures("one_thread")
 OBSERVATION_DIM, ACTION_DIM, BATCH = 5, 2, 16
@@ -110,13 +109,8 @@ def test_a_run_killed_after_a_checkpoint_resumes_to_the_uninterrupted_numbers(le
 
 
 @pytest.mark.e2e
-def test_fig_4_1_smoke_sweep_status_report_and_render(tmp_path, run_cli, tracking_uri):
-    assert "4 of 4 runs left" in run_cli("status", "sweep=ch4_fig_4_1_smoke").stdout
-    run_cli("sweep=ch4_fig_4_1_smoke")
-    assert "0 of 4 runs left" in run_cli("status", "sweep=ch4_fig_4_1_smoke").stdout
-    client = MlflowClient(tracking_uri)
-    runs = child_runs(client, "ch4_fig_4_1_smoke")
-    assert len(runs) == 4 and {r.info.status for r in runs} == {"FINISHED"}
+def test_fig_4_1_smoke_sweep_status_report_and_render(tmp_path, smoke_sweep):
+    client, runs = smoke_sweep("ch4_fig_4_1_smoke", 4)
     assert {r.data.tags["learner"] for r in runs} == {"sac", "td3"}
     history = client.get_metric_history(runs[0].info.run_id, "cube_contact")
     assert [m.step for m in history] == [0, 1, 2]  # one point per episode
