@@ -16,6 +16,7 @@ import math
 from collections.abc import Mapping, Sequence
 from platform.report.stats import PI_RESAMPLES, RESAMPLES, mean_difference, pair_interval
 from platform.report.text import value_text
+from platform.verdict import CONTRADICTED, HOLDS, INCONCLUSIVE, NO_RUNS
 
 import numpy as np
 from rliable import metrics as rly_metrics
@@ -24,9 +25,6 @@ Cell = tuple[str, float]  # (row label, value); 5 and 5.0 are the same dict key
 
 
 MIN_SEEDS = 2  # below this a cell has no spread, so no verdict
-
-
-HOLDS, CONTRADICTED, INCONCLUSIVE, NO_RUNS = "holds", "contradicted", "inconclusive", "no runs"
 
 
 CAVEAT = "At budgets below `thesis` or with few seeds, verdicts are not evidence about the thesis."

@@ -7,7 +7,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from platform.report.tables.table_6_1 import to_csv, to_latex, to_markdown
 from platform.report.text import md_row, number
-from platform.report.verdicts import CAVEAT, NO_RUNS
+from platform.report.verdicts import CAVEAT
+from platform.verdict import NO_RUNS
 
 PRESET_NOTE = (
     "preset=thesis: each critic target computed once, when its item enters the buffer (the thesis's "
