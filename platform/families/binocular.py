@@ -25,7 +25,7 @@ from platform import tracking
 from platform.checkpoint import load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run
 from platform.families import runs
-from platform.families.jobs import require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
+from platform.families.jobs import SweepJob, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
 from platform.sweep_kinds import Plan
 
 import torch
@@ -135,11 +135,8 @@ def main(args: list[str]) -> None:
 
 
 @dataclasses.dataclass
-class Job:
-    key: str
+class Job(SweepJob):
     seed: int
-    cfg: DictConfig
-    run_dir: Path
 
 
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
@@ -150,7 +147,7 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     for seed in range(sweep["seeds"]):
         cfg = sweep_run(sweep, overrides, [f"seed={seed}"], compose_job, check)
         key, run_dir = runs.job_identity(cfg)
-        jobs.append(Job(key, seed, cfg, run_dir))
+        jobs.append(Job(key, cfg, run_dir, seed))
     return jobs
 
 

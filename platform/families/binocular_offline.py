@@ -27,7 +27,7 @@ from platform.build import build, component_kwargs, factory_arguments
 from platform.checkpoint import load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run
 from platform.families import runs
-from platform.families.jobs import require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
+from platform.families.jobs import SweepJob, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
 from platform.sweep_kinds import Plan
 
 from omegaconf import DictConfig, OmegaConf
@@ -192,13 +192,10 @@ def main(args: list[str]) -> None:
 
 
 @dataclasses.dataclass
-class Job:
-    key: str
+class Job(SweepJob):
     joint: str
     sigma: float
     seed: int
-    cfg: DictConfig
-    run_dir: Path
 
 
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
@@ -212,7 +209,7 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
                 own = [f"joint={joint}", f"sigma={sigma}", f"seed={seed}"]
                 cfg = sweep_run(sweep, overrides, own, compose_job, check, f"sweep joint {joint}, sigma {sigma}")
                 key, run_dir = runs.job_identity(cfg)
-                jobs.append(Job(key, joint, float(sigma), seed, cfg, run_dir))
+                jobs.append(Job(key, cfg, run_dir, joint, float(sigma), seed))
     return jobs
 
 

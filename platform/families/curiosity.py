@@ -23,7 +23,7 @@ from pathlib import Path
 from platform.checkpoint import load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run
 from platform.families import runs
-from platform.families.jobs import require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
+from platform.families.jobs import SweepJob, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
 from platform.sweep_kinds import Plan
 
 import torch
@@ -114,13 +114,10 @@ def main(args: list[str]) -> None:
 
 
 @dataclasses.dataclass
-class Job:
-    key: str
+class Job(SweepJob):
     row: str
     learner: str
     seed: int
-    cfg: DictConfig
-    run_dir: Path
 
 
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
@@ -135,7 +132,7 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
                 where = f"sweep row {row['label']!r}, learner {learner}"
                 cfg = sweep_run(sweep, overrides, own, compose_job, check, where)
                 key, run_dir = runs.job_identity(cfg)
-                jobs.append(Job(key, row["label"], learner, seed, cfg, run_dir))
+                jobs.append(Job(key, cfg, run_dir, row["label"], learner, seed))
     return jobs
 
 

@@ -28,6 +28,7 @@ from platform.config import ConfigError, compose_run, require_store, tracking_ur
 from platform.families import encoders_two_arms_report as two_arms_report
 from platform.families import runs
 from platform.families.jobs import (
+    SweepJob,
     finished_runs,
     require_keys,
     run_sweep_jobs,
@@ -135,12 +136,9 @@ def main(args: list[str]) -> None:
 
 
 @dataclasses.dataclass
-class Job:
-    key: str
+class Job(SweepJob):
     arch: str
     panel: str
-    cfg: DictConfig
-    run_dir: Path
 
 
 def expand(sweep: dict, overrides: list[str]) -> list[Job]:
@@ -161,7 +159,7 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
             where = f"sweep panel {panel['label']!r}, architecture {arch}"
             cfg = sweep_run(sweep, overrides, own, compose_job, components, where)
             key, run_dir = job_identity(cfg)
-            jobs.append(Job(key, arch, panel["label"], cfg, run_dir))
+            jobs.append(Job(key, cfg, run_dir, arch, panel["label"]))
     return jobs
 
 

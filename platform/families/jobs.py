@@ -4,6 +4,7 @@ MLflow run, in this process or in worker processes, and say how far it is."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -16,12 +17,14 @@ from platform.checkpoint import CHECKPOINT
 from platform.config import ConfigError, no_store, store_exists, tracking_uri
 from platform.paths import ROOT
 from platform.sweep_kinds import Plan, measured_cost, title
-from typing import Protocol
 
 from omegaconf import DictConfig, OmegaConf
 
 
-class SweepJob(Protocol):
+@dataclasses.dataclass
+class SweepJob:
+    """One run of a family's sweep; a family's `Job` adds the coordinates of its cell."""
+
     key: str  # the run key
     cfg: DictConfig  # the run's composed config
     run_dir: Path  # the run's directory
