@@ -6,3 +6,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG_DIR = str(ROOT / "conf")  # Hydra's config groups; a str, as Hydra's config_path takes it
 SWEEPS_DIR = ROOT / "sweeps"
+
+
+def run_dir(cfg, key: str) -> Path:
+    """A run's directory, in every family: `<output_dir>/<tracking.experiment>/<run key>`."""
+    return Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key

@@ -30,7 +30,7 @@ from platform.config import (
     tracking_uri,
 )
 from platform.launch import detached_tracking_server, in_flight, launch, local_tracking_server, validate_launcher
-from platform.paths import SWEEPS_DIR
+from platform.paths import SWEEPS_DIR, run_dir
 from platform.saturation import SATURATED_FRACTION, saturated_since
 from platform.sweep_kinds import Plan, measured_cost, speed_benchmark_cost, sweep_path, title
 from platform.sweep_schema import check_sweep, row_cells
@@ -384,6 +384,9 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     if not sweep.get("records"):  # a study with committed records reports from them where no store is
         require_store(uri, sweep["file"])
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
+    if store and sweep.get("records"):
+        runs_here = ((run.key, run_dir(run.cfg, run.key)) for run in runs[asked])
+        print(f"report: {reporting.write_records(runs_here, sweep['records'][0])} run records in {sweep['records'][0]}")
     records = reporting.read_records(sweep.get("records", []))
     collected = {
         preset: reporting.collect(uri, sweep["name"], keys_by_cell(runs[preset]), sweep["metric"], records)

@@ -495,6 +495,25 @@ def test_a_damaged_run_record_is_one_line_naming_it(tmp_path):
         read_records([str(tmp_path)])
 
 
+def test_finished_runs_become_run_records_that_read_back_as_their_evaluations(tmp_path):
+    from platform.report.runs import read_records, write_records
+
+    for key, finished in (("k0", True), ("k1", False)):
+        run_dir = tmp_path / "runs" / key
+        run_dir.mkdir(parents=True)
+        rows = [{"step": 40, "metrics": {"eval/success": 0.25, "train/success": 0.5}, "time": 1.0}]
+        rows.append({"step": 80, "metrics": {"eval/success": 0.5, "eval/return": -2.0}, "time": 2.0})
+        (run_dir / "metrics.jsonl").write_text("".join(json.dumps(row) + "\n" for row in rows))
+        if finished:
+            (run_dir / "finished.json").write_text("{}")
+    runs = [(key, tmp_path / "runs" / key) for key in ("k0", "k1")]
+    assert write_records(runs, str(tmp_path / "records")) == 1  # k1 has not finished
+    assert read_records([str(tmp_path / "records")]) == {
+        "k0": [{"episodes": 40, "success": 0.25}, {"episodes": 80, "success": 0.5, "return": -2.0}]
+    }
+    assert write_records(runs, str(tmp_path / "runs" / "k0")) == 0  # a committed run directory is not a folder of them
+
+
 def test_a_peer_row_sits_after_the_row_it_names_with_the_same_columns(tmp_path):
     from platform.report.tables.saturation import peers_table
 

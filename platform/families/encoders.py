@@ -38,6 +38,7 @@ from platform.families.jobs import (
     sweep_run,
     sweep_status,
 )
+from platform.paths import run_dir
 from platform.sweep import load_sweep
 from platform.sweep_kinds import Plan
 from platform.verdict import CONTRADICTED, HOLDS, INCONCLUSIVE, NO_RUNS
@@ -96,7 +97,7 @@ def trainer(spec):
 
 def job_identity(cfg: DictConfig) -> tuple[str, Path]:
     key = tracking.run_key(OmegaConf.to_container(cfg, resolve=True), 0)
-    return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
+    return key, run_dir(cfg, key)
 
 
 def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:

@@ -10,6 +10,7 @@ from pathlib import Path
 from platform import tracking
 from platform.checkpoint import CHECKPOINT, check_resumable, computation
 from platform.config import ConfigError, config_errors, tracking_uri
+from platform.paths import run_dir
 
 import torch
 from omegaconf import DictConfig, OmegaConf
@@ -32,7 +33,7 @@ def job_identity(cfg: DictConfig) -> tuple[str, Path]:
     """A run's key (its resolved config but `checkpoint_every`, and its seed) and its directory."""
     resolved = OmegaConf.to_container(cfg, resolve=True)
     key = tracking.run_key({k: v for k, v in resolved.items() if k != "checkpoint_every"}, cfg.seed)
-    return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
+    return key, run_dir(cfg, key)
 
 
 def finished_summary(key: str, run_dir: Path) -> dict | None:

@@ -32,6 +32,25 @@ def run_dir_evaluations(run_dir: Path) -> Evaluations:
     return [by_step[step] for step in sorted(by_step)]
 
 
+def write_records(runs: Iterable[tuple[str, Path]], folder: str) -> int:
+    """Each finished run, given as (run key, run directory), as a run record in `folder` (relative to the
+    repository root), written whole or not at all; the number written. A study commits them as its runs finish.
+    A folder that is itself a committed finished run directory gets none."""
+    if (ROOT / folder / FINISHED).exists():
+        return 0
+    written = 0
+    for key, run_dir in runs:
+        if not (run_dir / FINISHED).exists():
+            continue
+        path = ROOT / folder / f"{key}.json"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        record = {"run_key": key, "finished": True, "evaluations": run_dir_evaluations(run_dir)}
+        path.with_suffix(".tmp").write_text(json.dumps(record) + "\n")
+        path.with_suffix(".tmp").replace(path)
+        written += 1
+    return written
+
+
 def read_records(folders: Iterable[str]) -> dict[str, Evaluations]:
     """The evaluations of every finished run recorded in `folders`, by run key: a folder of run records, or a
     committed finished run directory (its finished.json names its run key); a damaged record is one line."""
