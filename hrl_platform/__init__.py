@@ -19,6 +19,6 @@ def main() -> None:
         sys.path.insert(0, str(REPOSITORY))
     if not hasattr(sys.modules.get("platform"), "__path__"):
         sys.modules.pop("platform", None)
-    from platform.cli import main as cli_main
+    from platform.__main__ import main as cli_main
 
     cli_main()

@@ -279,55 +279,58 @@ def finish_run(cfg: DictConfig, key: str, run_dir: Path, member: Member, summary
     return summary
 
 
+def check_start(cfg: DictConfig, key: str, run_dir: Path, tags: dict[str, str] | None):
+    """What a claimed run starts from, checked before any MLflow run exists: (its summary, None, None) if it
+    finished already (`check_finished`); else (None, the tags it is tracked with, how a `resume=force` changed
+    its computation), with its directory cleared (`resume=false`) or seeded from a shorter run (`extend_from`)."""
+    if cfg.resume is False:
+        clear_run_dir(run_dir)
+    elif (run_dir / FINISHED).exists():
+        summary = check_finished(cfg, key, run_dir)
+        print(f"run {key} already finished ({run_dir}); resume=false starts it over")
+        return summary, None, None
+    forced = None
+    if cfg.resume is not False:
+        forced = check_resumable(
+            run_dir / CHECKPOINT, key, resolve_device(cfg.device), computation(cfg), cfg.resume == "force"
+        )
+        if forced:
+            print(f"{forced}; resume=force: going on with {computation_text(computation(cfg))}")
+    tags = dict(tags or {})
+    if forced:
+        tags["computation_forced"] = forced
+    if cfg.extend_from and not (run_dir / CHECKPOINT).exists():
+        tags["extended_from"] = start_from_shorter_run(cfg, run_dir)
+    return None, tags, forced
+
+
 def run_lockstep(cfgs: list[DictConfig], extra_tags: list[dict[str, str] | None], should_stop=None) -> list[dict]:
     """`run` for K configs that differ only in their seeds, trained in one process (`seeds_per_process=K`). Each
     is a run of its own (run key, directory, checkpoint, MLflow run), claimed by this process first (`claim`:
-    RunClaimed if another process trains one of them); those finished already are skipped, and the others
-    resume together from their checkpoints."""
-    summaries: dict[int, dict] = {}
-    pending = []
-    with contextlib.ExitStack() as claimed:
+    RunClaimed if another process trains one of them) and checked (`check_start`); those finished already are
+    skipped, and the others are tracked, resume together from their checkpoints, and are finished (`finish_run`)."""
+    summaries, pending = {}, []
+    with contextlib.ExitStack() as held:  # the claims, then the MLflow runs: ended in reverse, the claims last
         for i, (cfg, tags) in enumerate(zip(cfgs, extra_tags)):
             key, run_dir = run_identity(cfg)
-            claimed.enter_context(claim(run_dir, key))
-            if cfg.resume is False:
-                clear_run_dir(run_dir)
-            elif (run_dir / FINISHED).exists():
-                summaries[i] = check_finished(cfg, key, run_dir)
-                print(f"run {key} already finished ({run_dir}); resume=false starts it over")
-                continue
-            forced = None
-            if cfg.resume is not False:
-                forced = check_resumable(
-                    run_dir / CHECKPOINT, key, resolve_device(cfg.device), computation(cfg), cfg.resume == "force"
-                )
-                if forced:
-                    print(f"{forced}; resume=force: going on with {computation_text(computation(cfg))}")
-            tags = dict(tags or {})
-            if forced:
-                tags["computation_forced"] = forced
-            if cfg.extend_from and not (run_dir / CHECKPOINT).exists():
-                tags["extended_from"] = start_from_shorter_run(cfg, run_dir)
-            pending.append((i, cfg, key, run_dir, tags, forced))
+            held.enter_context(claim(run_dir, key))
+            summaries[i], tags, forced = check_start(cfg, key, run_dir, tags)
+            if summaries[i] is None:
+                pending.append((i, cfg, key, run_dir, tags, forced))
         if pending:
-            train_pending(pending, should_stop, summaries)
+            # SLURM preemption and `kill` send SIGTERM: exit through Python so MLflow marks the runs KILLED; the
+            # checkpoints and metrics.jsonl are already on disk, and re-running the command resumes them.
+            signal.signal(signal.SIGTERM, _exit_on_sigterm)
+            members = []
+            for _, cfg, key, run_dir, tags, _ in pending:
+                tracker = held.enter_context(start_tracking(cfg, key, run_dir, tags))
+                members.append(
+                    Member(cfg, run_dir, tracker, _every_kth_evaluation_video(cfg, run_dir, tracker, should_stop))
+                )
+            trained = train_lockstep(members, resume=pending[0][1].resume is not False)
+            for (i, cfg, key, run_dir, _, forced), member, summary in zip(pending, members, trained):
+                summaries[i] = finish_run(cfg, key, run_dir, member, summary, forced)
     return [summaries[i] for i in range(len(cfgs))]
-
-
-def train_pending(pending: list[tuple], should_stop, summaries: dict[int, dict]) -> None:
-    """Train the claimed runs that are not finished, together, and finish each (`finish_run`)."""
-    # SLURM preemption and `kill` send SIGTERM: exit through Python so MLflow marks the runs KILLED; the
-    # checkpoints and metrics.jsonl are already on disk, and re-running the command resumes them.
-    signal.signal(signal.SIGTERM, _exit_on_sigterm)
-    with contextlib.ExitStack() as tracked:
-        members = []
-        for _, cfg, key, run_dir, tags, _ in pending:
-            tracker = tracked.enter_context(start_tracking(cfg, key, run_dir, tags))
-            stop = _every_kth_evaluation_video(cfg, run_dir, tracker, should_stop)
-            members.append(Member(cfg, run_dir, tracker, stop))
-        trained = train_lockstep(members, resume=pending[0][1].resume is not False)
-        for (i, cfg, key, run_dir, _, forced), member, summary in zip(pending, members, trained):
-            summaries[i] = finish_run(cfg, key, run_dir, member, summary, forced)
 
 
 def closing_lines(cfg: DictConfig, summary: dict, run_dir: Path, tracking_uri: str) -> str:

@@ -94,7 +94,7 @@ def test_imports_are_read_including_function_level_and_relative_ones():
     graph = import_graph()
     assert "platform.config" in graph["platform.sweep"]  # from platform.config import ...
     assert "platform.tracking" in graph["platform.config"]  # from platform import tracking
-    assert "components.registry" in graph["platform.cli"]  # inside list_components
+    assert "components.registry" in graph["platform.__main__"]  # inside list_components
     assert "platform.report" in graph["platform.sweep"]  # inside report()
 
 
@@ -104,7 +104,7 @@ def test_platform_and_components_import_without_cycles():
 
 def test_no_upward_imports_from_families_into_the_command_line():
     graph = import_graph()
-    assert not any("platform.cli" in graph[name] for name in graph if name != "platform.__main__")
+    assert not any("platform.__main__" in graph[name] for name in graph)
 
 
 def uncommented_function_imports(path: Path) -> list[str]:

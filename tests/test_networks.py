@@ -69,7 +69,7 @@ def layout(module: nn.Sequential):
 
 def composed_networks(network, **dims):
     from platform.build import build
-    from platform.cli import CONFIG_DIR
+    from platform.paths import CONFIG_DIR
 
     from hydra import compose, initialize_config_dir
 

@@ -3,7 +3,7 @@ and checkpoints written before these parts were TorchRL objects."""
 
 from pathlib import Path
 from platform.build import build_agent, build_env
-from platform.cli import CONFIG_DIR
+from platform.paths import CONFIG_DIR
 from platform.train import Agent, Env, run_episodes
 
 import pytest
