@@ -15,7 +15,6 @@ take the concatenated (s, g[, a]) and return tensors: that is the path the losse
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import math
 from collections.abc import Callable
@@ -31,17 +30,7 @@ OBSERVATION, GOAL, Z, PLAN, PRE_TANH = "observation", "goal", "z", "action", "pr
 STATE_ACTION_VALUE = "state_action_value"
 
 INITIALISATIONS = ("glorot_uniform", "torch_default")
-PRECISIONS = ("fp32", "bf16")
-
-
-def forward_precision(device: torch.device, precision: str):
-    """The context of the networks' forward passes (`precision`): `fp32` as they are, or `bf16` under
-    torch.autocast(bfloat16), whose matmuls run in bfloat16 on fp32 parameters (the optimisers' states stay fp32
-    too). The networks give their outputs (values, pre-activations, plans) in their parameters' dtype either way,
-    so losses and targets are computed in fp32."""
-    if precision == "fp32":
-        return contextlib.nullcontext()
-    return torch.autocast(device.type, dtype=torch.bfloat16)
+PRECISIONS = ("fp32", "bf16")  # of the forward passes: `components.agents.learner.Learner.autocast`
 
 
 def glorot_bound(fan_in: int, fan_out: int) -> float:

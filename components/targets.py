@@ -16,9 +16,10 @@ time, each step stores where its recursion ends: with binary alpha the target is
     T[i] = G[i] + gamma^m[i] * Q'[k(i)+1],
 the discounted rewards G up to the first bootstrapping step k(i) >= i, and one bootstrap value.
 
-Where the values Q' are taken is one typed structure, `NextStates`, on its way from the replay items
-(`components.agents.items`) to the loss modules' `bootstrap_values` and `critic_targets`
-(`components.agents.losses`): computed there at insertion, or stored in the items for sample time.
+Where the values Q' are taken is one typed structure, `NextStates`, on its way from an episode
+(`NextStates.of_episode`, when `components.agents.learner.Learner.make_items` makes its replay items) to the loss
+modules' `bootstrap_values` and `critic_targets` (`components.agents.losses`): evaluated there at insertion, or
+kept in the items for sample time (`CriticTarget.stored_fields`).
 """
 
 from __future__ import annotations
@@ -123,6 +124,24 @@ class NextStates:
 
     STORED: ClassVar[tuple[str, ...]] = ("observation", "plan_observation", "position", "noise")  # goal: the item's
 
+    @classmethod
+    def of_episode(cls, episode: TensorDict, n: int) -> NextStates:
+        """Per step t of [N, T] episodes of n-step movements: the state after it, and where the target action
+        there is planned from. The state after step t continues the movement that started at its first state, or
+        starts movement (t+1)/n itself (position 0) when t ends a movement; after the episode's last step that is
+        the final state."""
+        steps, device = episode["reward"].shape[1], episode["reward"].device
+        movement_start = torch.arange(steps, device=device) // n * n
+        next_start = torch.cat([movement_start[1:], torch.tensor([steps], device=device)])
+        next_position = torch.arange(1, steps + 1, device=device) % n
+        observations_with_last = torch.cat([episode["observation"], episode["next_observation"][:, -1:]], dim=1)
+        return cls(
+            observation=episode["next_observation"],
+            goal=episode["goal"],
+            plan_observation=observations_with_last[:, next_start],
+            position=next_position.expand(episode.batch_size[0], -1),
+        )
+
     def at(self, rows: torch.Tensor, index: torch.Tensor) -> dict[str, torch.Tensor]:
         """The fields an item keeps for sample time: each step's next states at its bootstrapping step k(i)."""
         stored = ((name, getattr(self, name)) for name in self.STORED)
@@ -189,6 +208,21 @@ class CriticTarget:
             batch_size=reward.shape,
         )
         return AdaStepEstimator(gamma).value_estimate(episodes).squeeze(-1)
+
+    def stored_fields(
+        self,
+        reward: torch.Tensor,
+        lmbda: torch.Tensor,
+        gamma: float,
+        after: NextStates,
+        next_value: torch.Tensor | None,
+    ) -> dict[str, torch.Tensor]:
+        """What replay items keep of the recursion over [episodes, steps]: the targets (eqs. 6.13, 6.20, 6.26) from
+        the target networks' values `next_value` at the next states `after` (`timing=insertion`), or those next
+        states at each step's bootstrapping point (`sample`, where `next_value` is None)."""
+        if self.timing == "insertion":
+            return {"target": self.targets(reward, next_value, lmbda, gamma)}
+        return self.sample_time_fields(reward, lmbda, gamma, after)
 
     def sample_time_fields(
         self, reward: torch.Tensor, lmbda: torch.Tensor, gamma: float, next_states: NextStates

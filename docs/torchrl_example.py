@@ -13,7 +13,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type  # noqa: E4
 from torchrl.objectives import SoftUpdate  # noqa: E402
 
 from components.agents.config import TD3Config  # noqa: E402
-from components.agents.items import movement_items  # noqa: E402
+from components.agents.learner import movement_items  # noqa: E402
 from components.agents.losses import SequenceTD3Loss  # noqa: E402
 from components.exploration import BernoulliGaussianNoise  # noqa: E402
 from components.registry import get  # noqa: E402

@@ -17,7 +17,6 @@ import torch
 from tensordict import TensorDict
 
 from components.agents.config import HTD3Config, TD3Config
-from components.agents.items import movement_items, target_fields
 from components.agents.learner import Learner, Step, check_policy_fits
 from components.agents.losses import FusedSoftUpdate, HTD3Loss
 from components.exploration import BernoulliGaussianNoise
@@ -105,15 +104,15 @@ class HTD3Agent(Learner):
         """Replay items, one per movement: the low level's n steps as in AS, plus the executed z and the high
         level's recursion (eq. 6.26 with the target rule's timing, flag and alpha) under "high"."""
         n = self.n_actions
+        items = super().make_items(episode)
         with self.autocast():
-            items = movement_items(episode, n, self.target_rule, self.gamma, self.loss_module)
             reward, alpha = self.high_level_steps(episode)
             # the state after each movement (eq. 6.26's s'), where z' = pi'_H(s', g) (eq. 6.27)
             after = NextStates(observation=episode["next_observation"][:, n - 1 :: n], goal=episode["goal"][:, ::n])
             insertion = self.target_rule.timing == "insertion"
             next_value = self.loss_module.bootstrap_values_high(after) if insertion else None
             lmbda = self.target_rule.lambdas(alpha)
-            high = target_fields(self.target_rule, reward, lmbda, self.gamma_high, after, next_value)
+            high = self.target_rule.stored_fields(reward, lmbda, self.gamma_high, after, next_value)
         items["z"] = episode["z"][:, ::n].flatten(0, 1)
         items["high"] = TensorDict(
             {key: value.flatten(0, 1) for key, value in high.items()}, batch_size=items.batch_size

@@ -1,5 +1,6 @@
 """The learner base of the TD3 family: what `TD3Agent` (default, AS, BN) and `HTD3Agent` share, and what the
-training loop needs from an agent (`platform.train.Agent`): acting, one update, checkpointing, seeding.
+training loop needs from an agent (`platform.train.Agent`): acting, replay items with their critic targets' data,
+one update, checkpointing, seeding.
 
 An agent declares its update as data (`Step`s), which `Learner.update` runs and `components.agents.stacked` runs for
 K learners at once.
@@ -7,6 +8,7 @@ K learners at once.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 
 import torch
@@ -15,9 +17,10 @@ from torch import nn
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from components.agents.config import TD3Config, check_choice
+from components.agents.losses import SequenceTD3Loss
 from components.exploration import BernoulliGaussianNoise
-from components.networks import GOAL, OBSERVATION, PRECISIONS, forward_precision
-from components.targets import CriticTarget
+from components.networks import GOAL, OBSERVATION, PRECISIONS
+from components.targets import CriticTarget, NextStates
 
 # A run's seed s seeds the network initialisation; these streams get s + their offset (the buffer's: s + 3,
 # `platform.train.BUFFER_SEED_OFFSET`), so no two of them draw the same numbers.
@@ -80,6 +83,31 @@ class Checkpointed:
             generator.set_state(state[name])
 
 
+def movement_items(
+    episode: TensorDict, n: int, target_rule: CriticTarget, gamma: float, loss_module: SequenceTD3Loss
+) -> TensorDict:
+    """Replay items of the per-step critics Q(s_i, g, v_i) (eqs. 6.15-6.17, 6.20) from collected episodes [N, T]:
+    one per movement, [N * T/n] items of n steps, with the critic targets' data of each step.
+
+    The recursion runs over the flattened episode (the sequences laid end to end). With `timing=insertion` (the
+    thesis code) the targets "target" [n] are computed here, once, from the target networks of this moment
+    (`loss_module.bootstrap_values`, `components.agents.losses`); with `timing=sample` each step keeps where its
+    recursion bootstraps ("boot_*"), and the critic step recomputes its target at every update."""
+    after = NextStates.of_episode(episode, n)
+    lmbda = target_rule.lambdas(target_rule.alphas(episode["explored"], episode["noise_norm"]))
+    next_value = loss_module.bootstrap_values(after) if target_rule.timing == "insertion" else None
+    fields = target_rule.stored_fields(episode["reward"], lmbda, gamma, after, next_value)
+    per_step = TensorDict(
+        {"observation": episode["observation"], "action": episode["action"], "goal": episode["goal"], **fields},
+        batch_size=episode.batch_size,
+    )
+    movements = per_step.reshape(-1, n)
+    items = movements.exclude("goal")
+    items.batch_size = movements.batch_size[:1]
+    items["goal"] = movements["goal"][:, 0]  # one goal per movement
+    return items
+
+
 class Learner(Checkpointed):
     """What TD3 and H-TD3 share: the config, the exploration, the target rule, and what the training loop needs
     from an agent (`platform.train.Agent`).
@@ -90,7 +118,7 @@ class Learner(Checkpointed):
 
     The networks, their targets and optimisers live on `device` (the policy's); so does the target smoothing's
     generator, which the updates draw from. The exploration draws on the CPU when acting (`BernoulliGaussianNoise`).
-    `precision` is the networks' forward passes' (`components.networks.forward_precision`)."""
+    `precision` is the networks' forward passes' (`autocast`)."""
 
     CRITIC_STEPS: tuple[Step, ...] = ()
     ACTOR_STEPS: tuple[Step, ...] = ()
@@ -117,12 +145,22 @@ class Learner(Checkpointed):
         self.smoothing_generator = torch.Generator(device=self.device)
 
     def autocast(self):
-        """The context of the networks' forward passes under this run's `precision`."""
-        return forward_precision(self.device, self.precision)
+        """The context of the networks' forward passes under this run's `precision`: `fp32` as they are, or `bf16`
+        under torch.autocast(bfloat16), whose matmuls run in bfloat16 on fp32 parameters (the optimisers' states
+        stay fp32 too). The networks give their outputs (values, pre-activations, plans) in their parameters' dtype
+        either way, so losses and targets are computed in fp32."""
+        if self.precision == "fp32":
+            return contextlib.nullcontext()
+        return torch.autocast(self.device.type, dtype=torch.bfloat16)
 
     def seed(self, seed: int) -> None:
         self.exploration.seed(seed + EXPLORATION_SEED_OFFSET)
         self.smoothing_generator.manual_seed(seed + SMOOTHING_SEED_OFFSET)
+
+    def make_items(self, episode: TensorDict) -> TensorDict:
+        """Replay items from collected episodes [N, T] (`movement_items`), under this run's `precision`."""
+        with self.autocast():
+            return movement_items(episode, self.n_actions, self.target_rule, self.gamma, self.loss_module)
 
     def steps(self, train_actor: bool) -> tuple[Step, ...]:
         return self.CRITIC_STEPS + (self.ACTOR_STEPS if train_actor else ())

@@ -3,16 +3,13 @@
 The pieces it is composed of live elsewhere, all TorchRL objects but the config: the networks
 (`components.networks`), the exploration noise (`components.exploration`), the critic-target rule and its value
 estimator (`components.targets`), the losses with their target parameters (`components.agents.losses`); and, shared
-with H-TD3, the config (`components.agents.config`), the replay items (`components.agents.items`) and the learner
-base (`components.agents.learner`).
+with H-TD3, the config (`components.agents.config`) and the learner base with the replay items
+(`components.agents.learner`).
 """
 
 from __future__ import annotations
 
-from tensordict import TensorDict
-
 from components.agents.config import TD3Config
-from components.agents.items import movement_items
 from components.agents.learner import Learner, Step, check_policy_fits
 from components.agents.losses import FusedSoftUpdate, SequenceTD3Loss
 from components.exploration import BernoulliGaussianNoise
@@ -52,16 +49,6 @@ class TD3Agent(Learner):
         self.policy_target, self.critic_target = self.loss_module.actor_target, self.loss_module.qvalue_target
         self.policy_optimizer = config.make_optimizer(self.policy.parameters(), networks.policy_lr)
         self.critic_optimizer = config.make_optimizer(self.critic.parameters(), networks.critic_lr)
-
-    def make_items(self, episode: TensorDict) -> TensorDict:
-        """Turn collected episodes [N, T] into replay items, one per movement ([N * T/n] items of n steps).
-
-        With `timing=insertion` the targets are computed here, once, by one backward pass per episode with
-        the target networks of this moment (the thesis code). With `timing=sample` each step keeps where its
-        recursion bootstraps, and the target is recomputed at every update.
-        """
-        with self.autocast():
-            return movement_items(episode, self.n_actions, self.target_rule, self.gamma, self.loss_module)
 
 
 @register(
