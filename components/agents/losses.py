@@ -41,15 +41,6 @@ def per_step_goal(batch: TensorDictBase, n: int) -> torch.Tensor:
     return batch["goal"][:, None].expand(-1, n, -1)
 
 
-def plan_element(plan: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
-    """Element `position` [...] of each planned sequence [..., n, A] -> [..., A].
-
-    The AS target action (eqs. 6.16-6.17, 6.29-6.31): at an intermediate state, the element of the
-    sequence that the target policy planned from the movement's first state.
-    """
-    return plan.gather(-2, position[..., None, None].expand(*position.shape, 1, plan.shape[-1])).squeeze(-2)
-
-
 def smooth(options: TD3Options, action: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
     """a' + noise, the sum clipped to [-1, 1] only with `clip_smoothed_action` (TD3 clips, the thesis code does
     not)."""
@@ -110,11 +101,6 @@ class FusedSoftUpdate(SoftUpdate):
         torch._foreach_lerp_(self.targets, self.sources, 1 - self.eps)
 
 
-def twin_min(critic: torch.nn.Module, x: torch.Tensor) -> torch.Tensor:
-    """min_j Q_j(x) over the twin critics."""
-    return critic(x).min(dim=0).values
-
-
 class SequenceTD3Loss(LossModule):
     """TD3's critic loss (`value_loss`, eqs. 6.15/6.20) and actor loss (`actor_loss`, minus eq. 6.18) for n-action
     plans. Items are movements: "observation" [B, n, S], "action" [B, n, A], "goal" [B, G], and the target
@@ -169,9 +155,10 @@ class SequenceTD3Loss(LossModule):
         For AS, the target action at an intermediate state is the element of the sequence that the target policy
         plans from the movement's first state; for n = 1 this is pi'(s', g) (eq. 6.13)."""
         s, g = next_states.observation, next_states.goal
-        action = plan_element(self.actor_target(inputs(next_states.plan_observation, g)), next_states.position)
+        plan = self.actor_target(inputs(next_states.plan_observation, g))  # [..., n, A]
+        action = torch.take_along_dim(plan, next_states.position[..., None, None], dim=-2).squeeze(-2)
         noise = self.smoothing_noise(action.shape) if next_states.noise is None else next_states.noise
-        return twin_min(self.qvalue_target, inputs(s, g, smooth(self.config, action, noise)))
+        return self.qvalue_target(inputs(s, g, smooth(self.config, action, noise))).min(dim=0).values
 
     def critic_targets(self, batch: TensorDictBase) -> torch.Tensor:
         """[B, n] targets: the stored "target" (`timing=insertion`), or eq. 6.20 re-evaluated from the items' next
@@ -239,7 +226,7 @@ class HTD3Loss(SequenceTD3Loss):
         s, g = next_states.observation, next_states.goal
         z = self.actor_target.high(inputs(s, g))
         noise = self.smoothing_noise(z.shape) if next_states.noise is None else next_states.noise
-        return twin_min(self.qvalue_high_target, inputs(s, g, smooth(self.config, z, noise)))
+        return self.qvalue_high_target(inputs(s, g, smooth(self.config, z, noise))).min(dim=0).values
 
     def critic_targets_high(self, batch: TensorDictBase) -> torch.Tensor:
         """High level [B]: the stored "high" "target", or eq. 6.26 re-evaluated with today's target networks."""
