@@ -17,9 +17,9 @@ What a reader counts (`reader` in the result): every such function once, with
 - comprehensions, generator expressions and lambdas counted as part of the function they are written in;
 - code without a source line of its own left out: what `dataclasses` generates (`__init__`, `__eq__`), whose
   code objects are named "<string>";
-- the networks' forward passes left out (the `forward` of the modules in components/networks.py, and the
-  helpers they call there): they say what Q and pi compute, which is the same for every loss, not what the
-  critic regresses on. They are listed apart (`networks`), and `all` counts everything that ran.
+- the networks' forward passes left out (a `forward` in components/networks.py, and the functions of that file
+  that run inside one): they say what Q and pi compute, which is the same for every loss, not what the critic
+  regresses on. They are listed apart (`networks`), and `all` counts everything that ran.
 
 Properties count like any function (a reader follows them too); none is on this path today.
 
@@ -72,15 +72,26 @@ def function_name(code) -> str:
     return ".".join(parts) or code.co_qualname
 
 
-def traced_functions(call) -> dict[tuple[str, str], int]:
-    """Every repository function `call()` runs: (file relative to the root, qualified name) -> first line."""
-    seen: dict[tuple[str, str], int] = {}
+def in_forward_pass(frame) -> bool:
+    """Whether `frame` runs inside a network's forward pass: a `forward` of components/networks.py on its stack."""
+    while frame is not None:
+        if frame.f_code.co_name == "forward" and Path(frame.f_code.co_filename) == NETWORKS_FILE:
+            return True
+        frame = frame.f_back
+    return False
+
+
+def traced_functions(call) -> dict[tuple[str, str], tuple[int, bool]]:
+    """Every repository function `call()` runs: (file relative to the root, qualified name) -> (first line,
+    whether it is part of a network's forward pass)."""
+    seen: dict[tuple[str, str], tuple[int, bool]] = {}
 
     def profile(frame, event, _arg):
         if event == "call" and in_repository(frame.f_code.co_filename):
             code = frame.f_code
             key = (str(Path(code.co_filename).relative_to(ROOT)), function_name(code))
-            seen.setdefault(key, code.co_firstlineno)
+            if key not in seen:
+                seen[key] = (code.co_firstlineno, Path(code.co_filename) == NETWORKS_FILE and in_forward_pass(frame))
 
     sys.setprofile(profile)
     try:
@@ -112,9 +123,9 @@ def critic_path() -> dict:
     loss_part = traced_functions(lambda: agent.loss_module.value_loss(batch))
     env.close()
     ran = {**items_part, **loss_part}
-    ordered = sorted(ran, key=lambda key: (key[0], ran[key]))
-    networks = [key for key in ordered if Path(ROOT / key[0]) == NETWORKS_FILE and key[1] != "forward_precision"]
-    reader = [key for key in ordered if key not in networks]
+    ordered = sorted(ran, key=lambda key: (key[0], ran[key][0]))
+    networks = [key for key in ordered if ran[key][1]]
+    reader = [key for key in ordered if not ran[key][1]]
     return {
         "config": {
             "overrides": DEFAULT_RUN,
