@@ -19,7 +19,7 @@ the discounted rewards G up to the first bootstrapping step k(i) >= i, and one b
 Where the values Q' are taken is one typed structure, `NextStates`, on its way from an episode
 (`NextStates.of_episode`, when `components.agents.learner.Learner.make_items` makes its replay items) to the loss
 modules' `bootstrap_values` and `critic_targets` (`components.agents.losses`): evaluated there at insertion, or
-kept in the items for sample time (`CriticTarget.stored_fields`).
+kept in the items for sample time (`CriticTarget.sample_time_fields`).
 """
 
 from __future__ import annotations
@@ -208,21 +208,6 @@ class CriticTarget:
             batch_size=reward.shape,
         )
         return AdaStepEstimator(gamma).value_estimate(episodes).squeeze(-1)
-
-    def stored_fields(
-        self,
-        reward: torch.Tensor,
-        lmbda: torch.Tensor,
-        gamma: float,
-        after: NextStates,
-        next_value: torch.Tensor | None,
-    ) -> dict[str, torch.Tensor]:
-        """What replay items keep of the recursion over [episodes, steps]: the targets (eqs. 6.13, 6.20, 6.26) from
-        the target networks' values `next_value` at the next states `after` (`timing=insertion`), or those next
-        states at each step's bootstrapping point (`sample`, where `next_value` is None)."""
-        if self.timing == "insertion":
-            return {"target": self.targets(reward, next_value, lmbda, gamma)}
-        return self.sample_time_fields(reward, lmbda, gamma, after)
 
     def sample_time_fields(
         self, reward: torch.Tensor, lmbda: torch.Tensor, gamma: float, next_states: NextStates

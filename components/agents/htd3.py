@@ -109,10 +109,12 @@ class HTD3Agent(Learner):
             reward, alpha = self.high_level_steps(episode)
             # the state after each movement (eq. 6.26's s'), where z' = pi'_H(s', g) (eq. 6.27)
             after = NextStates(observation=episode["next_observation"][:, n - 1 :: n], goal=episode["goal"][:, ::n])
-            insertion = self.target_rule.timing == "insertion"
-            next_value = self.loss_module.bootstrap_values_high(after) if insertion else None
-            lmbda = self.target_rule.lambdas(alpha)
-            high = self.target_rule.stored_fields(reward, lmbda, self.gamma_high, after, next_value)
+            rule, lmbda = self.target_rule, self.target_rule.lambdas(alpha)
+            if rule.timing == "insertion":  # eq. 6.26 from the high level's target values at `after`
+                next_value = self.loss_module.bootstrap_values_high(after)
+                high = {"target": rule.targets(reward, next_value, lmbda, self.gamma_high)}
+            else:
+                high = rule.sample_time_fields(reward, lmbda, self.gamma_high, after)
         items["z"] = episode["z"][:, ::n].flatten(0, 1)
         items["high"] = TensorDict(
             {key: value.flatten(0, 1) for key, value in high.items()}, batch_size=items.batch_size

@@ -95,8 +95,12 @@ def movement_items(
     recursion bootstraps ("boot_*"), and the critic step recomputes its target at every update."""
     after = NextStates.of_episode(episode, n)
     lmbda = target_rule.lambdas(target_rule.alphas(episode["explored"], episode["noise_norm"]))
-    next_value = loss_module.bootstrap_values(after) if target_rule.timing == "insertion" else None
-    fields = target_rule.stored_fields(episode["reward"], lmbda, gamma, after, next_value)
+    reward = episode["reward"]
+    if target_rule.timing == "insertion":  # eqs. 6.13, 6.20 from the target networks' values Q' at `after`
+        next_value = loss_module.bootstrap_values(after)
+        fields = {"target": target_rule.targets(reward, next_value, lmbda, gamma)}
+    else:
+        fields = target_rule.sample_time_fields(reward, lmbda, gamma, after)
     per_step = TensorDict(
         {"observation": episode["observation"], "action": episode["action"], "goal": episode["goal"], **fields},
         batch_size=episode.batch_size,
