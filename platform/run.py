@@ -279,7 +279,9 @@ def finish_run(cfg: DictConfig, key: str, run_dir: Path, member: Member, summary
     return summary
 
 
-def check_start(cfg: DictConfig, key: str, run_dir: Path, tags: dict[str, str] | None):
+def check_start(
+    cfg: DictConfig, key: str, run_dir: Path, tags: dict[str, str] | None
+) -> tuple[dict | None, dict[str, str] | None, str | None]:
     """What a claimed run starts from, checked before any MLflow run exists: (its summary, None, None) if it
     finished already (`check_finished`); else (None, the tags it is tracked with, how a `resume=force` changed
     its computation), with its directory cleared (`resume=false`) or seeded from a shorter run (`extend_from`)."""
@@ -324,9 +326,8 @@ def run_lockstep(cfgs: list[DictConfig], extra_tags: list[dict[str, str] | None]
             members = []
             for _, cfg, key, run_dir, tags, _ in pending:
                 tracker = held.enter_context(start_tracking(cfg, key, run_dir, tags))
-                members.append(
-                    Member(cfg, run_dir, tracker, _every_kth_evaluation_video(cfg, run_dir, tracker, should_stop))
-                )
+                stop = _every_kth_evaluation_video(cfg, run_dir, tracker, should_stop)
+                members.append(Member(cfg, run_dir, tracker, stop))
             trained = train_lockstep(members, resume=pending[0][1].resume is not False)
             for (i, cfg, key, run_dir, _, forced), member, summary in zip(pending, members, trained):
                 summaries[i] = finish_run(cfg, key, run_dir, member, summary, forced)
