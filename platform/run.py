@@ -10,7 +10,7 @@ import shutil
 import signal
 import socket
 from pathlib import Path
-from platform import tracking
+from platform import paths, tracking
 from platform.build import ConfigError, resolve_device, resolve_seed_updates
 from platform.checkpoint import CHECKPOINT, check_computation, check_resumable, computation, computation_text
 from platform.config import tracking_uri
@@ -92,7 +92,7 @@ def check_finished(cfg: DictConfig, key: str, run_dir: Path) -> dict:
 def run_identity(cfg: DictConfig) -> tuple[str, Path]:
     resolved = OmegaConf.to_container(cfg, resolve=True)
     key = tracking.run_key(resolved, cfg.seed)
-    return key, Path(cfg.output_dir).resolve() / cfg.tracking.experiment / key
+    return key, paths.run_dir(cfg, key)
 
 
 def check_extension(cfg: DictConfig) -> None:
