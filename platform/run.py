@@ -273,6 +273,7 @@ def finish_run(cfg: DictConfig, key: str, run_dir: Path, member: Member, summary
         tracker.experiment_id,
     )
     summary["mlflow_model_uri"], summary["computation"] = model_uri, computation(cfg)
+    tracker.set_tags({"train_seconds": f"{summary['train_seconds']:.1f}"})  # what `plan` prices a run at
     if forced:
         summary["computation_forced"] = forced
     (run_dir / FINISHED).write_text(json.dumps(summary, indent=1))

@@ -137,8 +137,11 @@ def store_line(uri: str) -> str:
 
 
 def core_seconds(run) -> float:
-    """A finished MLflow run's wall time times its torch threads."""
-    return (run.info.end_time - run.info.start_time) / 1000 * int(run.data.tags.get("threads", "1"))
+    """A finished MLflow run's training time (summed over its sittings; for runs from before that was recorded,
+    its MLflow start to end) times its torch threads."""
+    seconds = run.data.tags.get("train_seconds")
+    wall = float(seconds) if seconds is not None else (run.info.end_time - run.info.start_time) / 1000
+    return wall * int(run.data.tags.get("threads", "1"))
 
 
 def cells_in_file_order(sweep: dict, by_cell: dict) -> list:

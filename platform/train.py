@@ -474,9 +474,13 @@ def train_lockstep(members: list[Member], resume: bool) -> list[dict[str, float]
         dynamic_ncols=True,
     )
     evaluations, speed, stopped_early = [{} for _ in members], {}, False
+    # the training's own time, summed over the sittings a resumed run took (a checkpoint keeps it): a run's MLflow
+    # start and end would also count the time between a kill and its resume
+    seconds_before, sitting_started = counters.get("train_seconds", 0.0), time.perf_counter()
     for round_index in range(counters["round"], rounds + 1):
         evaluation_due = round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds
         if evaluation_due and counters["evaluated_round"] != round_index:
+            counters["train_seconds"] = seconds_before + time.perf_counter() - sitting_started
             if stack is not None:
                 stack.write_back()  # the optimiser states each checkpoint holds
             evaluations = [
@@ -511,6 +515,7 @@ def train_lockstep(members: list[Member], resume: bool) -> list[dict[str, float]
                 "episodes": counters["episodes"],
                 "updates": counters["updates"],
                 "stopped_early": stopped_early,
+                "train_seconds": seconds_before + time.perf_counter() - sitting_started,
                 **{f"final_eval/{k}": v for k, v in evaluation.items()},
             }
         )

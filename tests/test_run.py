@@ -125,14 +125,20 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path, whole_store, c
     assert process.poll() is None, "the run ended before it could be killed"
     os.killpg(process.pid, signal.SIGKILL)
     process.wait()
-    killed_at = torch.load(checkpoint, weights_only=False)["counters"]["round"]
-    assert 2 <= killed_at < 6
+    killed = torch.load(checkpoint, weights_only=False)["counters"]
+    assert 2 <= killed["round"] < 6
 
     run_cli(*smoke(), store=broken)
     (resumed,) = run_dirs("test", store=broken)
     assert deterministic_records(resumed) == deterministic_records(whole)
     summary_whole = json.loads((whole / "finished.json").read_text())
     summary_resumed = json.loads((resumed / "finished.json").read_text())
+    # the training time goes on from the killed sitting's, and is what MLflow's run is priced at
+    assert 0 < killed["train_seconds"] < summary_resumed["train_seconds"]
+    from mlflow import MlflowClient
+
+    tags = MlflowClient(f"sqlite:///{broken}/mlflow.db").get_run(summary_resumed["mlflow_run_id"]).data.tags
+    assert float(tags["train_seconds"]) == pytest.approx(summary_resumed["train_seconds"], abs=0.06)
     for key in ("eval/success", "eval/return", "train/critic_loss"):
         assert mlflow_history(broken, summary_resumed["mlflow_run_id"], key) == mlflow_history(
             whole_store, summary_whole["mlflow_run_id"], key

@@ -342,6 +342,10 @@ def test_plan_estimates_the_runs_left_from_the_finished_runs_durations(tmp_path)
     text = format_plan(after)
     assert "finished: 3 of 6 runs" in text and "= 6.0 core-hours" in text
     assert "mean of this sweep's 3 finished runs" in text
+    # a run that trained for half an hour, though it was killed and resumed later (1 h from start to end), costs that
+    first = client.search_runs([experiment_id], f"tags.run_key = '{expand(sweep, overrides)[0].key}'")[0]
+    client.set_tag(first.info.run_id, "train_seconds", "1800.0")
+    assert plan(sweep, overrides).cost.core_seconds == pytest.approx((300 + 600 + 600) / 3)
 
 
 def test_a_local_sweep_over_a_day_refuses_in_one_line_naming_the_alternatives():
