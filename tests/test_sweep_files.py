@@ -102,3 +102,19 @@ def test_the_cli_refuses_a_bad_sweep_file_before_any_run(tmp_path, cli):
 
 
 KNOWN = "name, kind, budget, seeds, metric, thesis_table, records, rows, tables, findings"
+
+
+FAMILY_SWEEPS = sorted(
+    path for path in SWEEPS_DIR.rglob("*.yaml") if "family" in (yaml.safe_load(path.read_text()) or {})
+)
+
+
+@pytest.mark.parametrize("path", FAMILY_SWEEPS, ids=lambda path: str(path.relative_to(SWEEPS_DIR)))
+def test_every_family_sweep_composes_and_validates_every_run(path, tmp_path):
+    """What the schema cannot see: each run's composed config builds (a wrong value for a key, a key the family's
+    config does not have), as `plan` checks it before anything runs."""
+    from platform.sweep_kinds import module_of
+
+    sweep = load_sweep(str(path.relative_to(SWEEPS_DIR).with_suffix("")))
+    plan = module_of(sweep).plan(sweep, [f"output_dir={tmp_path}/runs", f"tracking.uri=sqlite:///{tmp_path}/m.db"])
+    assert plan.runs > 0 and plan.finished == 0
