@@ -5,7 +5,7 @@ better than this has learned nothing of that half. The thesis gives about 0.027 
 
     .venv/bin/python bench/diagnostics/two_arms_chance.py DATASET.npz [DATASET.npz ...] [--test-size 1000]
 
-writes bench/results/ch3_two_arms_size/chance.json.
+writes bench/results/ch3_two_arms_size/chance.json, and the first dataset's first 8 frames, 4x enlarged, as frames.png.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "bench" / "results" / "ch3_two_arms_size" / "chance.json"
+SAMPLE = RESULTS.with_name("frames.png")
 
 
 def mean_frame_errors(path: Path, test_size: int) -> dict[str, float]:
@@ -29,6 +30,16 @@ def mean_frame_errors(path: Path, test_size: int) -> dict[str, float]:
     return {"frame_left": float(error_map[:, :half].mean()), "frame_right": float(error_map[:, half:].mean())}
 
 
+def save_sample(path: Path, out: Path, scale: int = 4) -> None:
+    """Frames 0-7 of a dataset as a 2 x 4 grid, each pixel `scale` x `scale`, to see what the networks see."""
+    from PIL import Image
+
+    with np.load(path) as data:
+        frames = data["frames"][:8]
+    grid = np.concatenate([np.concatenate(list(frames[row * 4 : row * 4 + 4]), axis=1) for row in range(2)], axis=0)
+    Image.fromarray(grid).resize((grid.shape[1] * scale, grid.shape[0] * scale), Image.NEAREST).save(out)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("datasets", nargs="+", type=Path)
@@ -37,6 +48,7 @@ def main() -> None:
     result = {path.name: mean_frame_errors(path, args.test_size) for path in args.datasets}
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps(result, indent=1) + "\n")
+    save_sample(args.datasets[0], SAMPLE)
     print(json.dumps(result, indent=1))
 
 
