@@ -109,7 +109,8 @@ def test_k_runs_in_one_process_one_by_one_are_bitwise_the_runs_made_alone(alone_
         final, expected = agent_tensors(mine / "final_agent.pt"), agent_tensors(theirs / "final_agent.pt")
         assert all(torch.equal(final[name], tensor) for name, tensor in expected.items())
         ours, reference = (torch.load(d / "checkpoint.pt", weights_only=False) for d in (mine, theirs))
-        assert ours["counters"] == reference["counters"]
+        # every counter but the training time, which is measured, not computed
+        assert {**ours["counters"], "train_seconds": 0} == {**reference["counters"], "train_seconds": 0}
         assert identical(ours["agent"], reference["agent"])
         filled = ours["counters"]["items"]  # the storage's slots past it were never written (torch.empty)
         mine_items, their_items = (state["buffer"].pop("_storage")["_storage"] for state in (ours, reference))
