@@ -78,6 +78,10 @@ KEYS_ADDED_LATER = {
     ("env", "state_scales"): "limits",
     # Chapter 3: option 1 (section 3.3.7) was the two-arms data's only vision pathway
     ("encoders_data", "vision"): "conv",
+    # Chapter 3: the two-arms data's first camera (components/encoders/realistic.py: FIRST_CAMERA)
+    ("encoders_data", "camera_distance"): 3.4,
+    ("encoders_data", "camera_height"): 0.8,
+    ("encoders_data", "fovy"): 40,
 }
 METRICS_FILE = "metrics.jsonl"
 

@@ -7,7 +7,7 @@ budget: local
 repetitions: 1
 # What fits here (2 shared cores; a frame costs ~0.4 s to render): 300 + 100 frames, batches of 32. The
 # thesis's scale is encoders_data.size=20000 encoders_training=thesis.
-overrides: [encoders_data=two_arms, encoders_data.size=300, encoders_data.test_size=100, encoders_training.batch_size=32]
+overrides: [encoders_data=two_arms_first_camera, encoders_data.size=300, encoders_data.test_size=100, encoders_training.batch_size=32]
 d_z: [2, 8, 32]
 architectures: [A, C]
 panels:

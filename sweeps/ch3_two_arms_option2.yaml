@@ -7,7 +7,7 @@ title: "Two arms, option 2: readouts, frame error by half, error maps"
 budget: local
 repetitions: 1
 # The same frames and budget as option 1's sweep (ch3_two_arms), so the two compare row by row.
-overrides: [encoders_data=two_arms, encoders_data.vision=pretrained, encoders_data.size=300, encoders_data.test_size=100, encoders_training.batch_size=32]
+overrides: [encoders_data=two_arms_first_camera, encoders_data.vision=pretrained, encoders_data.size=300, encoders_data.test_size=100, encoders_training.batch_size=32]
 d_z: [2, 8, 32]
 architectures: [A, C]
 panels:

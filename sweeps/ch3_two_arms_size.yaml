@@ -2,19 +2,24 @@
 # thesis's budget per network (2500 batches of 128), against the training set's size. The figures' size is the
 # smallest at which vision alone reads the left arm out clearly below chance (findings S1-S2) at d_z >= 8.
 # 1 repetition: a sizing curve, not a figure. Each panel renders its own frames once (about 0.1 s a frame here).
+# The first camera's panels (encoders_data=two_arms_first_camera: each arm a line 1-2 px wide) came first; the
+# default camera's, which frames the arms whole at the thesis's chance level, are the ones that size the figures.
 name: ch3_two_arms_size
 family: encoders
 title: "Two arms, option 1, A: readout errors against the number of training frames"
 budget: thesis
 workers: 2
 repetitions: 1
-overrides: [encoders_data=two_arms, encoders_data.test_size=1000]
+overrides: [encoders_data.test_size=1000]  # after each panel's own: a panel names its data
 d_z: [8, 32]
 architectures: [A]
-panels:  # the largest first: it takes longest
-  - {label: 8000 frames, overrides: [encoders_data.size=8000]}
-  - {label: 2000 frames, overrides: [encoders_data.size=2000]}
-  - {label: 500 frames, overrides: [encoders_data.size=500]}
+panels:  # the default camera's first, 2000 frames before the others: it says the most per CPU-hour
+  - {label: 2000 frames, overrides: [encoders_data=two_arms, encoders_data.size=2000]}
+  - {label: 8000 frames, overrides: [encoders_data=two_arms, encoders_data.size=8000]}
+  - {label: 500 frames, overrides: [encoders_data=two_arms, encoders_data.size=500]}
+  - {label: 8000 frames first camera, overrides: [encoders_data=two_arms_first_camera, encoders_data.size=8000]}
+  - {label: 2000 frames first camera, overrides: [encoders_data=two_arms_first_camera, encoders_data.size=2000]}
+  - {label: 500 frames first camera, overrides: [encoders_data=two_arms_first_camera, encoders_data.size=500]}
 # The size's criterion, judged in each panel (rules in platform/families/encoders_two_arms_report.py): what only
 # vision carries, the left arm, reads out clearly below chance (1.0) from A's code at d_z >= 8.
 findings:

@@ -11,7 +11,7 @@ from mlflow import MlflowClient
 
 from components.encoders import realistic_training
 from components.encoders.architectures import cross_modality, joint_encoding, pretrained_vision, source_decoding
-from components.encoders.realistic import two_arms_data
+from components.encoders.realistic import FIRST_CAMERA, two_arms_data
 from components.encoders.realistic_training import CODE_V, VisionAutoencoder, train_and_read_out
 from components.encoders.training import adam
 
@@ -39,9 +39,25 @@ def test_frames_proprioception_and_targets(spec):
 
 def test_dataset_is_cached_under_its_parameters(spec):
     path = next(iter(__import__("pathlib").Path(spec.cache_dir).glob("*.npz")))
-    assert path.name == "two_arms_n24_test8_seed3_sep1.2_pose0.5_32x64.npz"
+    assert path.name == "two_arms_n24_test8_seed3_sep1.2_pose0.5_cam1.7_0.95_fovy45_32x64.npz"
     first, again = spec.load(), spec.load()
     torch.testing.assert_close(first.frames, again.frames)
+    far = dataclasses.replace(spec, camera=FIRST_CAMERA)  # the first datasets' files keep their names
+    assert far.name == "two_arms_n24_test8_seed3_sep1.2_pose0.5_32x64"
+
+
+def test_the_nearer_camera_sees_the_same_poses_larger(spec):
+    """The same arm poses through the first camera (3.4 m, 40 deg) and the default one (1.7 m, 45 deg): the image
+    scale grows by 3.4 / 1.7 * tan 20 / tan 22.5 = 1.76, so the pixels the arms cross grow by about 1.76^2 = 3.1."""
+    near = spec.load()
+    far = dataclasses.replace(spec, camera=FIRST_CAMERA).load()
+    torch.testing.assert_close(near.targets, far.targets)  # same seed, same poses: only the camera differs
+
+    def varying_pixels(frames):  # pixels that an arm crosses in some frame
+        return (frames.std(dim=0).amax(dim=0) > 0.1).float().mean()
+
+    ratio = varying_pixels(near.frames) / varying_pixels(far.frames)
+    assert 2.5 < ratio < 3.7, ratio
 
 
 def test_option_1_runs_for_a_and_c_and_refuses_b(spec):
@@ -96,6 +112,8 @@ def test_bad_two_arms_config_is_one_line():
         components(compose_job(["encoders_data=two_arms", "encoders_data.pose_fraction=2.0"]))
     with pytest.raises(ConfigError, match=r"^encoders_data\.vision: unknown 'dense' \(choices: conv, pretrained\)$"):
         components(compose_job(["encoders_data=two_arms", "encoders_data.vision=dense"]))
+    with pytest.raises(ConfigError, match=r"^encoders_data\.fovy: expected an angle in \(0, 180\) deg, got 180$"):
+        components(compose_job(["encoders_data=two_arms", "encoders_data.fovy=180"]))
 
 
 @pytest.mark.slow

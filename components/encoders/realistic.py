@@ -47,14 +47,21 @@ SIDES = ("left", "right")
 HEIGHT, WIDTH = 32, 64  # section 3.3.6
 
 
-def two_arms(separation: float) -> mujoco.MjModel:
-    """Fig. 3.2's scene: the two arms `separation` m apart on a floor, a camera facing both."""
+# The camera of the first two-arm datasets, (distance m, height m, fovy deg). Each arm is then a line 1-2 px wide and
+# the mean-frame error a third of the thesis's chance level (section 3.4.3). Their caches keep their names.
+FIRST_CAMERA = (3.4, 0.8, 40.0)
+
+
+def two_arms(separation: float, camera: tuple[float, float, float]) -> mujoco.MjModel:
+    """Fig. 3.2's scene: the two arms `separation` m apart on a floor and a camera facing both, `camera` = (distance
+    from the arms' plane m, height m, vertical field of view deg), tilted 7 deg down."""
+    distance, height, fovy = camera
     scene = mjcf.RootElement(model="two_arms")
     scene.compiler.angle = "radian"
     scene.worldbody.add("light", pos=(0, 0, 3), dir=(0, 0, -1), diffuse=(0.9, 0.9, 0.9))
     scene.worldbody.add("geom", name="floor", type="plane", size=(3, 3, 0.1), rgba=(0.3, 0.35, 0.4, 1))
     scene.worldbody.add(
-        "camera", name="front", pos=(3.4, 0, 0.8), xyaxes=(0, 1, 0, -0.12, 0, 1), fovy=40
+        "camera", name="front", pos=(distance, 0, height), xyaxes=(0, 1, 0, -0.12, 0, 1), fovy=fovy
     )  # image right = +y
     spec = WorldSpec(**ARM)
     for side, y in zip(SIDES, (-separation / 2, separation / 2)):
@@ -73,14 +80,16 @@ class RealisticSpec:
     seed: int
     separation: float
     pose_fraction: float  # joint positions uniform in this fraction of each joint's range
+    camera: tuple[float, float, float]  # distance from the arms' plane m, height m, vertical field of view deg
     cache_dir: str
     vision: VisionPathway  # option 1 or 2 of section 3.3.7; not part of the frames, so not of the cache name
 
     @property
     def name(self) -> str:
+        camera = "" if self.camera == FIRST_CAMERA else "_cam{:g}_{:g}_fovy{:g}".format(*self.camera)
         return (
             f"two_arms_n{self.size}_test{self.test_size}_seed{self.seed}_sep{self.separation:g}"
-            f"_pose{self.pose_fraction:g}_{HEIGHT}x{WIDTH}"
+            f"_pose{self.pose_fraction:g}{camera}_{HEIGHT}x{WIDTH}"
         )
 
     def load(self) -> RealisticData:
@@ -136,7 +145,7 @@ class RealisticData:
 def generate(spec: RealisticSpec, path: Path) -> None:
     """Random poses and velocities of both arms (uniform in `pose_fraction` of the joint ranges, and in the
     velocity limits), one rendered frame each; the rendering cost per frame goes into the file."""
-    model = two_arms(spec.separation)
+    model = two_arms(spec.separation, spec.camera)
     data = mujoco.MjData(model)
     rng = np.random.default_rng(spec.seed)
     renderer = mujoco.Renderer(model, HEIGHT, WIDTH)
@@ -181,6 +190,9 @@ def two_arms_data(
     seed: int = 0,
     separation: float = 1.2,
     pose_fraction: float = 0.5,
+    camera_distance: float = 1.7,
+    camera_height: float = 0.95,
+    fovy: float = 45.0,
     cache_dir: str = "data/encoders",
     vision: str = "conv",
 ) -> RealisticSpec:
@@ -188,8 +200,23 @@ def two_arms_data(
         raise ValueError(f"encoders_data.size: expected size >= 1 and test_size >= 2, got {size}, {test_size}")
     if not 0 < pose_fraction <= 1:
         raise ValueError(f"encoders_data.pose_fraction: expected a float in (0, 1], got {pose_fraction}")
+    if not camera_distance > 0:
+        raise ValueError(f"encoders_data.camera_distance: expected a distance > 0 m, got {camera_distance}")
+    if not camera_height > 0:
+        raise ValueError(f"encoders_data.camera_height: expected a height > 0 m, got {camera_height}")
+    if not 0 < fovy < 180:
+        raise ValueError(f"encoders_data.fovy: expected an angle in (0, 180) deg, got {fovy}")
     pathways = entries("encoder_vision")
     if vision not in pathways:
         raise ValueError(f"encoders_data.vision: unknown {vision!r} (choices: {', '.join(sorted(pathways))})")
     pathway = pathways[vision].factory()
-    return RealisticSpec(size, test_size, seed, float(separation), float(pose_fraction), cache_dir, pathway)
+    return RealisticSpec(
+        size,
+        test_size,
+        seed,
+        float(separation),
+        float(pose_fraction),
+        (float(camera_distance), float(camera_height), float(fovy)),
+        cache_dir,
+        pathway,
+    )

@@ -6,5 +6,10 @@ test_size: 2000       # held-out frames
 seed: 0
 separation: 1.2       # m between the arms' bases
 pose_fraction: 0.5    # joint positions uniform in this fraction of each joint's range
+# The thesis does not give its camera. This one frames both arms whole and makes the mean-frame error of each half
+# about the thesis's chance level of 0.027 (section 3.4.3; bench/diagnostics/two_arms_chance.py --cameras).
+camera_distance: 1.7  # m in front of the arms' plane, looking at them 7 deg down
+camera_height: 0.95   # m
+fovy: 45              # deg, vertical field of view
 cache_dir: data/encoders
 vision: conv          # section 3.3.7: conv = option 1 (conv E_v, deconv D_v trained jointly); pretrained = option 2

@@ -42,6 +42,11 @@ OPTION_FIGURES = {
 HALVES = (("left", "red"), ("right", "blue"))
 
 
+def camera_of(data: DictConfig) -> tuple[float, float, float]:
+    """A panel's camera: (distance m, height m, fovy deg), as `components.encoders.realistic.two_arms` takes it."""
+    return float(data.camera_distance), float(data.camera_height), float(data.fovy)
+
+
 def d_zs_of(cell: dict[tuple[int, int], dict]) -> list[int]:
     return sorted({d_z for _, d_z in cell})
 
@@ -177,8 +182,11 @@ def cell_figures(
     return files
 
 
-def size_curve(results: Results, sizes: dict[str, int], archs: list[str], path: Path) -> Path:
-    """Each readout error against the number of training frames (log scale), one panel per (architecture, d_z)."""
+def size_curve(
+    results: Results, sizes: dict[str, int], cameras: dict[str, tuple], archs: list[str], path: Path
+) -> Path:
+    """Each readout error against the number of training frames (log scale), one panel per (camera, architecture,
+    d_z): a row per camera (distance m, height m, fovy deg) among the sweep's panels."""
     # matplotlib only when a figure is drawn
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -186,21 +194,25 @@ def size_curve(results: Results, sizes: dict[str, int], archs: list[str], path: 
     pairs = [
         (a, d) for a in archs for d in sorted({d for (aa, _), c in results.items() if aa == a for d in d_zs_of(c)})
     ]
-    fig = Figure(figsize=(3.6 * max(len(pairs), 1), 3.2), layout="constrained")
+    rows = sorted({cameras[p] for (_, p) in results})
+    fig = Figure(figsize=(3.6 * max(len(pairs), 1), 3.2 * len(rows)), layout="constrained")
     FigureCanvasAgg(fig)
-    for i, (arch, d_z) in enumerate(pairs):
-        ax = fig.add_subplot(1, len(pairs), i + 1)
-        panels = sorted((p for (a, p) in results if a == arch), key=sizes.get)
-        x = [sizes[p] for p in panels]
-        for n, (colour, style) in READOUT_STYLE.items():
-            mean = [values(results[(arch, p)], f"r_{n}", d_z).mean() for p in panels]
-            ax.plot(x, mean, color=colour, linestyle=style, marker=MARKERS[n.split("_")[0]], markersize=3, label=n)
-        ax.axhline(1.0, color="grey", linewidth=0.8)
-        ax.set_xscale("log")
-        ax.set_title(f"{arch}, d_z={d_z}: readout error", fontsize=9)
-        ax.set_xlabel("training frames")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+    for row, camera in enumerate(rows):
+        for i, (arch, d_z) in enumerate(pairs):
+            ax = fig.add_subplot(len(rows), len(pairs), row * len(pairs) + i + 1)
+            panels = sorted((p for (a, p) in results if a == arch and cameras[p] == camera), key=sizes.get)
+            x = [sizes[p] for p in panels]
+            for n, (colour, style) in READOUT_STYLE.items():
+                mean = [values(results[(arch, p)], f"r_{n}", d_z).mean() for p in panels]
+                marker = MARKERS[n.split("_")[0]]
+                ax.plot(x, mean, color=colour, linestyle=style, marker=marker, markersize=3, label=n)
+            ax.axhline(1.0, color="grey", linewidth=0.8)
+            ax.set_xscale("log")
+            distance, height, fovy = camera
+            ax.set_title(f"{arch}, d_z={d_z}, camera {distance:g} m, fovy {fovy:g}: readout error", fontsize=9)
+            ax.set_xlabel("training frames")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     return path
@@ -223,18 +235,20 @@ def report(
         prefix = "" if len(panels) == 1 else panel.replace(" ", "_") + "_"
         files |= cell_figures(results, archs, panel, option, tuple(prefix + n for n in names), out_dir)
     sizes = {p: int(cfg.encoders_data.size) for p, cfg in configs.items()}
+    cameras = {p: camera_of(cfg.encoders_data) for p, cfg in configs.items()}
     if len(set(sizes.values())) > 1 and results:
-        files["size_curve.png"] = size_curve(results, sizes, archs, out_dir / "size_curve.png")
+        files["size_curve.png"] = size_curve(results, sizes, cameras, archs, out_dir / "size_curve.png")
 
     first = next(iter(configs.values()))
     schedule = first.encoders_training
-    data = OmegaConf.to_container(first.encoders_data)
+    datas = [OmegaConf.to_container(cfg.encoders_data) for cfg in configs.values()]
+    varying = [key for key in datas[0] if len({str(d.get(key)) for d in datas}) > 1]
     lines = [
         f"# {sweep.get('title', sweep['name'])}",
         "",
         f"Budget: {schedule.batches} batches of {schedule.batch_size} per network (thesis: 2500 of 128), "
-        f"{first.repetitions} repetition(s); data {data}"
-        + (" (training frames per panel)" if len(set(sizes.values())) > 1 else "")
+        f"{first.repetitions} repetition(s); data {datas[0]}"
+        + (f" ({', '.join(varying)} per panel)" if varying else "")
         + ".",
         "",
         "| finding | thesis (section 3.4.3) | verdict | evidence |",
