@@ -2,7 +2,7 @@
 
 import dataclasses
 from platform.build import ConfigError
-from platform.families.encoders import components, compose_job
+from platform.families.encoders import components, compose_job, job_identity, run_job
 
 import numpy as np
 import pytest
@@ -105,6 +105,44 @@ def test_option_2_encodes_the_frozen_pretrained_code(spec, monkeypatch):
     assert {"pretrained_frame_left", "pretrained_frame_right", "frame_left"} <= set(result[(0, 5)])
     c = train_and_read_out(option_2, cross_modality(), [0], [3], adam(batches=2, batch_size=8))[(0, 3)]
     assert np.array(c["error_map"]).shape == (32, 64)
+
+
+def test_a_job_killed_after_a_seed_resumes_at_the_next_and_gives_the_uninterrupted_results(
+    spec, tmp_path, monkeypatch, tracking_store
+):
+    """A two-arm job trains seed by seed and keeps each seed's results as it finishes: a job that dies in its
+    second seed trains only that seed when run again, and ends with the results of a job that never died."""
+
+    def job(folder: str):
+        data = [f"encoders_data.{k}={getattr(spec, k)}" for k in ("size", "test_size", "seed", "cache_dir")]
+        budget = ["encoders_training=smoke", "encoders_training.batch_size=8", "d_z=[2,3]", "repetitions=2"]
+        where = [f"output_dir={tmp_path / folder}", f"tracking.uri={tracking_store}", f"tracking.experiment={folder}"]
+        return compose_job(["encoders_data=two_arms", *data, "encoders_arch=A", *budget, *where])
+
+    real, trained = realistic_training.train_and_read_out, []
+
+    def dies_in_seed_1(spec, architecture, seeds, d_zs, schedule):
+        trained.append(list(seeds))
+        if 1 in seeds:
+            raise KeyboardInterrupt  # as a kill would stop it: nothing after this point runs
+        return real(spec, architecture, seeds, d_zs, schedule)
+
+    monkeypatch.setattr(realistic_training, "train_and_read_out", dies_in_seed_1)
+    with pytest.raises(KeyboardInterrupt):
+        run_job(job("killed"))
+    assert trained == [[0], [1]]
+    monkeypatch.setattr(realistic_training, "train_and_read_out", lambda *a: trained.append(list(a[2])) or real(*a))
+    resumed = run_job(job("killed"))
+    assert trained[2:] == [[1]]  # seed 0 was kept, not trained again
+    whole = run_job(job("whole"))
+    assert resumed["results"] == whole["results"] and set(whole["results"]) == {"0,2", "0,3", "1,2", "1,3"}
+    damaged = job("damaged")
+    run_dir = job_identity(damaged)[1]
+    run_dir.mkdir(parents=True)
+    (run_dir / "partial.json").write_text('{"seconds": 1.0, "resu')
+    with pytest.raises(ConfigError, match=r"partial\.json: damaged \(JSONDecodeError: .*\); delete it to start"):
+        run_job(damaged)
+    assert not (run_dir / "config.yaml").exists()  # refused before its tracker (and its MLflow run) started
 
 
 def test_bad_two_arms_config_is_one_line():

@@ -1,7 +1,8 @@
 """Chapter 3's encoders as a platform family: one run, the sweeps of Figs. 3.4 and 3.5, and their report.
 
 A run (a job) is one architecture on one data configuration, for every d_z of `d_z` and every repetition:
-all its (seed, d_z) networks train at once (components/encoders/training.py). Its run key hashes the
+all its (seed, d_z) networks train at once (components/encoders/training.py), or, on the two arms, seed by seed,
+each seed's results kept in the run directory as it finishes. Its run key hashes the
 resolved conf/encoders.yaml; MLflow gets r_m and r_e per seed as metrics whose step is d_z.
 
     python -m platform encoders encoders_arch=C encoders_data.d_e=10 d_z=[1,4,8] repetitions=3
@@ -84,15 +85,19 @@ def components(cfg: DictConfig):
 
 
 def trainer(spec):
-    """The training of a data kind: synthetic (components/encoders/training.py) or two arms (realistic_training.py)."""
+    """The training of a data kind, and whether it trains seed by seed: synthetic sources train every seed in one
+    group (components/encoders/training.py); the two arms train one seed at a time, each independent of the others
+    and up to an hour on a core (realistic_training.py), so a killed job resumes at its next seed."""
     # Each data kind's trainer imports its own simulator and data code: only the one a job uses.
     from components.encoders.realistic import RealisticSpec
 
     if isinstance(spec, RealisticSpec):
         from components.encoders.realistic_training import train_and_read_out  # MuJoCo's two arms
-    else:
-        from components.encoders.training import train_and_read_out  # synthetic sources
-    return train_and_read_out
+
+        return train_and_read_out, True
+    from components.encoders.training import train_and_read_out  # synthetic sources
+
+    return train_and_read_out, False
 
 
 def job_identity(cfg: DictConfig) -> tuple[str, Path]:
@@ -106,15 +111,20 @@ def run_job(cfg: DictConfig, extra_tags: dict[str, str] | None = None) -> dict:
     key, run_dir = job_identity(cfg)
     if (summary := runs.finished_summary(key, run_dir)) is not None:
         return summary
+    results, wall = runs.read_partial(run_dir)  # a killed job's finished seeds
+    train, seed_by_seed = trainer(spec)
+    todo = [s for s in range(cfg.repetitions) if (s, d_zs[0]) not in results]
     torch.set_num_threads(cfg.threads)
     data = cfg.encoders_data
     label = f"n{data.n}-dm{data.d_m}-de{data.d_e}" if data.name == "synthetic" else data.name
     tags = {"family": "encoders", "arch": architecture.name, "budget": str(cfg.encoders_training.batches)}
     tracker = runs.start_tracker(cfg, key, run_dir, f"{architecture.name}-{label}", tags | (extra_tags or {}))
     with tracker:
-        started = time.perf_counter()
-        results = trainer(spec)(spec, architecture, range(cfg.repetitions), d_zs, schedule)
-        wall = time.perf_counter() - started
+        for seeds in [[s] for s in todo] if seed_by_seed else [todo] if todo else []:
+            started = time.perf_counter()
+            results |= train(spec, architecture, seeds, d_zs, schedule)
+            wall += time.perf_counter() - started
+            runs.write_partial(run_dir, results, wall)
         for d_z in d_zs:
             per_seed = {s: results[(s, d_z)] for s in range(cfg.repetitions)}
             names = [k for k, v in per_seed[0].items() if isinstance(v, float)]  # not the realistic data's error maps

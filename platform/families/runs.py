@@ -5,6 +5,7 @@ start it from the command line or as a sweep's worker process. The training betw
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Callable
 from pathlib import Path
 from platform import tracking
@@ -17,6 +18,34 @@ from omegaconf import DictConfig, OmegaConf
 
 RESUME = ("auto", "false")  # auto: go on from the run directory's checkpoint; false: start over
 FINISHED = "finished.json"  # a run's summary, written last: its run directory holds a finished run
+PARTIAL = "partial.json"  # the results of a run's trainings so far, where a run is several independent trainings
+
+
+def write_json(path: Path, value) -> None:
+    """`value` as `path`, whole or not at all: written beside it, then renamed over it."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(value, indent=1))
+    os.replace(tmp, path)
+
+
+def write_partial(run_dir: Path, results: dict[tuple[int, int], dict], seconds: float) -> None:
+    """The results per (seed, d_z) of the trainings done so far, and the seconds they took in all sittings."""
+    write_json(run_dir / PARTIAL, {"seconds": seconds, "results": {f"{s},{d}": r for (s, d), r in results.items()}})
+
+
+def read_partial(run_dir: Path) -> tuple[dict[tuple[int, int], dict], float]:
+    """What `write_partial` kept of a killed run (nothing where it kept nothing); a damaged file is one line."""
+    path = run_dir / PARTIAL
+    if not path.exists():
+        return {}, 0.0
+    try:
+        kept = json.loads(path.read_text())
+        results = {tuple(int(v) for v in k.split(",")): r for k, r in kept["results"].items()}
+        return results, float(kept["seconds"])
+    except (ValueError, KeyError, TypeError) as error:
+        raise ConfigError(
+            f"{path}: damaged ({type(error).__name__}: {error}); delete it to start the run over"
+        ) from None
 
 
 def check_counts(cfg: DictConfig, lowest: dict[str, int]) -> None:
@@ -79,7 +108,7 @@ def finish_run(tracker: tracking.RunTracker, fields: dict, artifacts: tuple[str,
     which marks it finished, and logged to MLflow with the run directory's `artifacts`; the wall time as a tag."""
     summary = {"run_key": tracker.run_key, "mlflow_run_id": tracker.run_id, **fields}
     tracker.set_tags({"wall_s": f"{fields['wall_s']:.1f}"})
-    (tracker.run_dir / FINISHED).write_text(json.dumps(summary, indent=1))
+    write_json(tracker.run_dir / FINISHED, summary)
     for name in (FINISHED, *artifacts):
         tracker.log_artifact(tracker.run_dir / name)
     return summary
