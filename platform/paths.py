@@ -6,6 +6,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG_DIR = str(ROOT / "conf")  # Hydra's config groups; a str, as Hydra's config_path takes it
 SWEEPS_DIR = ROOT / "sweeps"
+FINISHED = "finished.json"  # a run's summary, written last: its run directory holds a finished run
 
 
 def run_dir(cfg, key: str) -> Path:

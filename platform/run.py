@@ -14,12 +14,12 @@ from platform import paths, tracking
 from platform.build import ConfigError, resolve_device, resolve_seed_updates
 from platform.checkpoint import CHECKPOINT, check_computation, check_resumable, computation, computation_text
 from platform.config import tracking_uri
+from platform.paths import FINISHED
 from platform.train import Member, train_lockstep
 
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-FINISHED = "finished.json"
 CLAIM = "run.lock"  # in the run directory: flock-ed by the process that trains the run, for as long as it lives
 
 

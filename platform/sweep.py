@@ -31,6 +31,7 @@ from platform.config import (
 )
 from platform.launch import detached_tracking_server, in_flight, launch, local_tracking_server, validate_launcher
 from platform.paths import SWEEPS_DIR, run_dir
+from platform.records import write_records
 from platform.saturation import SATURATED_FRACTION, saturated_since
 from platform.sweep_kinds import Plan, measured_cost, speed_benchmark_cost, sweep_path, title
 from platform.sweep_schema import check_sweep, row_cells
@@ -52,6 +53,10 @@ class PlannedRun:
     seed: int
     cfg: DictConfig
     cells: list[Cell]
+
+    @property
+    def run_dir(self) -> Path:
+        return run_dir(self.cfg, self.key)
 
 
 def sweep_names() -> list[str]:
@@ -388,8 +393,8 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
         require_store(uri, sweep["file"])
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
     if store and sweep.get("records"):
-        runs_here = ((run.key, run_dir(run.cfg, run.key)) for run in runs[asked])
-        print(f"report: {reporting.write_records(runs_here, sweep['records'][0])} run records in {sweep['records'][0]}")
+        written = write_records(runs[asked], sweep["records"][0], reporting.run_record)
+        print(f"report: {written} run records in {sweep['records'][0]}")
     records = reporting.read_records(sweep.get("records", []))
     collected = {
         preset: reporting.collect(uri, sweep["name"], keys_by_cell(runs[preset]), sweep["metric"], records)

@@ -1,12 +1,15 @@
 """Chapter 4's curiosity family: the learners' maths on hand-computed targets, a run killed with SIGKILL resuming to
 the uninterrupted run's numbers, and the Fig. 4.1 smoke sweep through the CLI (status, report, render)."""
 
+import json
 import subprocess
 from platform.families.curiosity_report import ends, finding
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 import torch
+from omegaconf import OmegaConf
 from tensordict import TensorDict
 
 from components.agents.online import OnlineConfig, make_sac, make_td3
@@ -146,3 +149,28 @@ def test_findings_compare_the_random_policy_with_the_last_fifth_of_each_seed():
     kept = {"kind": "not_reduced", "row": "r", "learner": "sac", "metric": "cube_contact", "tolerance": 0.2}
     assert finding(kept, {("r", "sac"): [curves_of([0.5] + [0.4] * 9, [0.0] * 10)]})["verdict"] == "holds"
     assert finding(kept, {("r", "sac"): [falling]})["verdict"] == "contradicted"
+
+
+def test_a_finished_runs_committed_record_reads_back_as_the_curves_of_its_run_directory(tmp_path):
+    from platform.families.curiosity_report import record_of, run_curves
+    from platform.families.reports import read_records
+    from platform.records import write_records
+
+    cfg = OmegaConf.create({"learner": {"random_steps": 400}, "env": {"episode_steps": 200}})
+    jobs = [
+        SimpleNamespace(key=key, cfg=cfg, run_dir=tmp_path / "runs" / key, row="r", learner="sac", seed=seed)
+        for seed, key in enumerate(("k0", "k1"))
+    ]
+    jobs[0].run_dir.mkdir(parents=True)
+    rows = [{"step": n, "metrics": {"cube_contact": 0.25 * n, "self_contact": 0.5}, "time": 1.0} for n in (1, 2)]
+    (jobs[0].run_dir / "metrics.jsonl").write_text("".join(json.dumps(row) + "\n" for row in rows))
+    (jobs[0].run_dir / "finished.json").write_text("{}")
+    assert write_records(jobs, tmp_path / "records", record_of) == 1  # k1 has not finished
+    assert sorted(path.name for path in (tmp_path / "records").iterdir()) == ["k0.json"]  # no temporary file left
+    elsewhere = SimpleNamespace(**{**vars(jobs[0]), "run_dir": tmp_path / "not_on_this_machine"})
+    from_record = run_curves(elsewhere, read_records([str(tmp_path / "records")]))
+    from_run_dir = run_curves(jobs[0], {})
+    assert from_record.keys() == from_run_dir.keys()
+    for name, curve in from_run_dir.items():
+        np.testing.assert_array_equal(from_record[name], curve)
+    np.testing.assert_array_equal(from_record["contacts"], [0.75, 1.0])

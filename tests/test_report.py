@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 from platform import report
 from platform.tracking import default_tracking_uri
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -496,7 +497,8 @@ def test_a_damaged_run_record_is_one_line_naming_it(tmp_path):
 
 
 def test_finished_runs_become_run_records_that_read_back_as_their_evaluations(tmp_path):
-    from platform.report.runs import read_records, write_records
+    from platform.records import write_records
+    from platform.report.runs import read_records, run_record
 
     for key, finished in (("k0", True), ("k1", False)):
         run_dir = tmp_path / "runs" / key
@@ -506,12 +508,14 @@ def test_finished_runs_become_run_records_that_read_back_as_their_evaluations(tm
         (run_dir / "metrics.jsonl").write_text("".join(json.dumps(row) + "\n" for row in rows))
         if finished:
             (run_dir / "finished.json").write_text("{}")
-    runs = [(key, tmp_path / "runs" / key) for key in ("k0", "k1")]
-    assert write_records(runs, str(tmp_path / "records")) == 1  # k1 has not finished
+    runs = [SimpleNamespace(key=key, run_dir=tmp_path / "runs" / key) for key in ("k0", "k1")]
+    assert write_records(runs, str(tmp_path / "records"), run_record) == 1  # k1 has not finished
+    assert sorted(path.name for path in (tmp_path / "records").iterdir()) == ["k0.json"]  # no temporary file left
     assert read_records([str(tmp_path / "records")]) == {
         "k0": [{"episodes": 40, "success": 0.25}, {"episodes": 80, "success": 0.5, "return": -2.0}]
     }
-    assert write_records(runs, str(tmp_path / "runs" / "k0")) == 0  # a committed run directory is not a folder of them
+    # a committed run directory is not a folder of them
+    assert write_records(runs, str(tmp_path / "runs" / "k0"), run_record) == 0
 
 
 def test_a_peer_row_sits_after_the_row_it_names_with_the_same_columns(tmp_path):

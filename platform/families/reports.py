@@ -7,8 +7,8 @@ from __future__ import annotations
 import json
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from platform.families.runs import FINISHED
 from platform.paths import ROOT
+from platform.records import write_records
 
 
 def read_records(folders: Sequence[str]) -> dict[str, dict]:
@@ -19,19 +19,6 @@ def read_records(folders: Sequence[str]) -> dict[str, dict]:
         for path in sorted((ROOT / folder).glob("*.json")):
             records[path.stem] = json.loads(path.read_text())
     return records
-
-
-def write_records(jobs: Sequence, folder: Path, record_of: Callable[[object], dict]) -> int:
-    """For each job whose run directory holds a finished run, `record_of(job)` as `<run key>.json` in `folder`,
-    small enough to commit; the number written."""
-    folder.mkdir(parents=True, exist_ok=True)
-    written = 0
-    for job in jobs:
-        if (job.run_dir / FINISHED).exists():
-            record = {"run_key": job.key, **record_of(job)}
-            (folder / f"{job.key}.json").write_text(json.dumps(record, separators=(",", ":")) + "\n")
-            written += 1
-    return written
 
 
 def finished_data(sweep: dict, jobs: Sequence, data_of: Callable[[object, dict[str, dict]], object]) -> list[tuple]:
@@ -49,7 +36,7 @@ def report_folder(sweep: dict, jobs: Sequence, finished: int, record_of: Callabl
         print(f"report {sweep['name']}: no finished runs yet (python -m platform status sweep={sweep['name']})")
         return None
     if sweep.get("records"):
-        written = write_records(jobs, ROOT / sweep["records"][0], record_of)
+        written = write_records(jobs, sweep["records"][0], record_of)
         print(f"records: {written} finished runs in {sweep['records'][0]}")
     return Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
 

@@ -10,13 +10,12 @@ from pathlib import Path
 from platform import tracking
 from platform.checkpoint import CHECKPOINT, check_resumable, computation
 from platform.config import ConfigError, config_errors, tracking_uri
-from platform.paths import run_dir
+from platform.paths import FINISHED, run_dir
 
 import torch
 from omegaconf import DictConfig, OmegaConf
 
 RESUME = ("auto", "false")  # auto: go on from the run directory's checkpoint; false: start over
-FINISHED = "finished.json"  # a run's summary, written last: its run directory holds a finished run
 
 
 def check_counts(cfg: DictConfig, lowest: dict[str, int]) -> None:

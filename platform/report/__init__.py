@@ -17,7 +17,7 @@ from platform.report.figures import (
     learning_curve_figures,
     performance_profile_figures,
 )
-from platform.report.runs import collect, read_records, write_records
+from platform.report.runs import collect, read_records, run_record
 from platform.report.stats import (
     NOT_LEARNED_THRESHOLD,
     PROFILE_TAUS,
@@ -60,7 +60,7 @@ __all__ = [
     "performance_profile_figures",
     "probability_of_improvement",
     "read_records",
-    "write_records",
+    "run_record",
     "run_score",
     "to_csv",
     "to_latex",

@@ -13,10 +13,9 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from platform.build import ConfigError
 from platform.config import store_exists
-from platform.paths import ROOT
+from platform.paths import FINISHED, ROOT
 from platform.report.stats import History, run_score
 from platform.report.verdicts import Cell
-from platform.run import FINISHED
 from platform.tracking import latest_runs_by_key, read_metrics
 
 Evaluations = list[dict]  # a run's evaluations in order: {"episodes": n, "<metric>": value, ...}
@@ -32,23 +31,9 @@ def run_dir_evaluations(run_dir: Path) -> Evaluations:
     return [by_step[step] for step in sorted(by_step)]
 
 
-def write_records(runs: Iterable[tuple[str, Path]], folder: str) -> int:
-    """Each finished run, given as (run key, run directory), as a run record in `folder` (relative to the
-    repository root), written whole or not at all; the number written. A study commits them as its runs finish.
-    A folder that is itself a committed finished run directory gets none."""
-    if (ROOT / folder / FINISHED).exists():
-        return 0
-    written = 0
-    for key, run_dir in runs:
-        if not (run_dir / FINISHED).exists():
-            continue
-        path = ROOT / folder / f"{key}.json"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        record = {"run_key": key, "finished": True, "evaluations": run_dir_evaluations(run_dir)}
-        path.with_suffix(".tmp").write_text(json.dumps(record) + "\n")
-        path.with_suffix(".tmp").replace(path)
-        written += 1
-    return written
+def run_record(run) -> dict:
+    """A finished grid run's record (platform.records writes it): its evaluations, from its `run_dir`."""
+    return {"finished": True, "evaluations": run_dir_evaluations(run.run_dir)}
 
 
 def read_records(folders: Iterable[str]) -> dict[str, Evaluations]:
