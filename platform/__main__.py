@@ -179,7 +179,8 @@ def command_help(command: str) -> str:
 
 @hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="config")
 def app(cfg: DictConfig) -> dict | None:
-    from platform.run import check_extension, closing_lines, run_identity, run_lockstep, seed_configs  # torch
+    from platform.run import check_extension, closing_lines, run_identity, seed_configs  # torch
+    from platform.train import run_lockstep  # torch and the components: for a run only
 
     with config_errors():
         validate(cfg)

@@ -12,9 +12,10 @@ from __future__ import annotations
 from pathlib import Path
 from platform.build import validate
 from platform.config import ConfigError, compose_run, split_overrides
-from platform.run import run, run_identity
+from platform.run import run_identity
 from platform.sweep_kinds import Plan, speed_benchmark_cost, title
 from platform.tracking import read_metrics
+from platform.train import run
 
 import optuna
 

@@ -1,21 +1,23 @@
-"""The life of one run: its key, directory and claim on it, MLflow, resume or skip, training, artifacts."""
+"""The life of one run around its training (platform.train): its key, directory and claim on it, MLflow, resume or
+skip, artifacts, and its summary in finished.json."""
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import fcntl
 import json
 import os
 import shutil
 import signal
 import socket
+from collections.abc import Callable
 from pathlib import Path
 from platform import paths, tracking
 from platform.build import ConfigError, resolve_device, resolve_seed_updates
 from platform.checkpoint import CHECKPOINT, check_computation, check_resumable, computation, computation_text
 from platform.config import tracking_uri
 from platform.paths import FINISHED
-from platform.train import Member, train_lockstep
 
 import torch
 from omegaconf import DictConfig, OmegaConf
@@ -187,14 +189,6 @@ def _exit_on_sigterm(signum, frame):
     raise SystemExit(128 + signum)
 
 
-def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=None) -> dict:
-    """Train one composed config, tracked in MLflow; resumable and idempotent by run key.
-
-    `extra_tags` label a sweep's child runs (row, param, value, and `mlflow.parentRunId`); `should_stop`
-    is asked after every evaluation (see `train`)."""
-    return run_lockstep([cfg], [extra_tags], should_stop)[0]
-
-
 def seed_configs(cfg: DictConfig) -> list[DictConfig]:
     """The K runs of `seeds_per_process=K`: this config with seeds s, s+1, ..., s+K-1."""
     configs = []
@@ -246,17 +240,17 @@ def has_success_rate(cfg: DictConfig) -> bool:
     return cfg.env.name == "arm_buttons"
 
 
-def finish_run(cfg: DictConfig, key: str, run_dir: Path, member: Member, summary: dict, forced: str | None) -> dict:
+def finish_run(run: StartedRun, agent, env, summary: dict) -> dict:
     """A trained run's learning curve, final agent (a file, and the policy as an MLflow model) and video in
     MLflow, then its summary in finished.json, with the computation it ran under (`forced`: how a
     `resume=force` changed it)."""
-    tracker = member.tracker
+    cfg, key, run_dir, tracker, forced = run.cfg, run.key, run.run_dir, run.tracker, run.forced
     success = [["eval/success", "eval/success_final"]] if has_success_rate(cfg) else []
     tracker.log_figure_learning_curve(
         "step", [*success, "eval/return"], run_dir / "learning_curve.png", x_label="training episodes"
     )
     tracker.log_artifact(run_dir / "final_agent.pt")
-    model_uri = tracker.log_policy(member.agent.policy, member.env.obs_dim + member.env.goal_dim)
+    model_uri = tracker.log_policy(agent.policy, env.obs_dim + env.goal_dim)
     if cfg.tracking.video_episodes:
         log_video(
             cfg,
@@ -307,11 +301,43 @@ def check_start(
     return None, tags, forced
 
 
-def run_lockstep(cfgs: list[DictConfig], extra_tags: list[dict[str, str] | None], should_stop=None) -> list[dict]:
-    """`run` for K configs that differ only in their seeds, trained in one process (`seeds_per_process=K`). Each
-    is a run of its own (run key, directory, checkpoint, MLflow run), claimed by this process first (`claim`:
-    RunClaimed if another process trains one of them) and checked (`check_start`); those finished already are
-    skipped, and the others are tracked, resume together from their checkpoints, and are finished (`finish_run`)."""
+@dataclasses.dataclass
+class StartedRun:
+    """A claimed run to be trained: its place among the process's K configs, its config, key and directory, its
+    MLflow run, its pruner (`should_stop`, which also films every `tracking.video_every`-th evaluation) and how a
+    `resume=force` changed its computation (`forced`)."""
+
+    index: int
+    cfg: DictConfig
+    key: str
+    run_dir: Path
+    tracker: tracking.RunTracker
+    should_stop: Callable[[int, dict[str, float]], bool] | None
+    forced: str | None
+
+
+@dataclasses.dataclass
+class ClaimedRuns:
+    """The K runs of one process (`claimed_runs`): the summaries of those finished already, by their place among
+    the configs (None for the others), and the others, `started`."""
+
+    summaries: dict[int, dict | None]
+    started: list[StartedRun]
+
+    def finish(self, trained: list[tuple]) -> list[dict]:
+        """Each started run finished (`finish_run`) from its (agent, env, training summary), in `started`'s order;
+        every run's summary in the configs' order."""
+        for run, (agent, env, summary) in zip(self.started, trained):
+            self.summaries[run.index] = finish_run(run, agent, env, summary)
+        return [self.summaries[i] for i in range(len(self.summaries))]
+
+
+@contextlib.contextmanager
+def claimed_runs(cfgs: list[DictConfig], extra_tags: list[dict[str, str] | None], should_stop=None):
+    """K configs that differ only in their seeds, to be trained in one process (`seeds_per_process=K`), each a run
+    of its own (run key, directory, checkpoint, MLflow run): claimed by this process first (`claim`: RunClaimed if
+    another process trains one of them) and checked (`check_start`); those finished already are skipped, and the
+    others are tracked. Yields their ClaimedRuns; on exit the MLflow runs end, then the claims."""
     summaries, pending = {}, []
     with contextlib.ExitStack() as held:  # the claims, then the MLflow runs: ended in reverse, the claims last
         for i, (cfg, tags) in enumerate(zip(cfgs, extra_tags)):
@@ -324,15 +350,12 @@ def run_lockstep(cfgs: list[DictConfig], extra_tags: list[dict[str, str] | None]
             # SLURM preemption and `kill` send SIGTERM: exit through Python so MLflow marks the runs KILLED; the
             # checkpoints and metrics.jsonl are already on disk, and re-running the command resumes them.
             signal.signal(signal.SIGTERM, _exit_on_sigterm)
-            members = []
-            for _, cfg, key, run_dir, tags, _ in pending:
-                tracker = held.enter_context(start_tracking(cfg, key, run_dir, tags))
-                stop = _every_kth_evaluation_video(cfg, run_dir, tracker, should_stop)
-                members.append(Member(cfg, run_dir, tracker, stop))
-            trained = train_lockstep(members, resume=pending[0][1].resume is not False)
-            for (i, cfg, key, run_dir, _, forced), member, summary in zip(pending, members, trained):
-                summaries[i] = finish_run(cfg, key, run_dir, member, summary, forced)
-    return [summaries[i] for i in range(len(cfgs))]
+        started = []
+        for i, cfg, key, run_dir, tags, forced in pending:
+            tracker = held.enter_context(start_tracking(cfg, key, run_dir, tags))
+            stop = _every_kth_evaluation_video(cfg, run_dir, tracker, should_stop)
+            started.append(StartedRun(i, cfg, key, run_dir, tracker, stop, forced))
+        yield ClaimedRuns(summaries, started)
 
 
 def closing_lines(cfg: DictConfig, summary: dict, run_dir: Path, tracking_uri: str) -> str:

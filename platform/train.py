@@ -24,6 +24,7 @@ from platform.checkpoint import (
     previous_of,
     save_checkpoint,
 )
+from platform.run import claimed_runs
 from platform.tracking import RunTracker
 from typing import Protocol, runtime_checkable
 
@@ -449,62 +450,11 @@ def resume_lockstep(members: list[Member], resume: bool) -> dict:
     return dict(behind)
 
 
-def train_lockstep(members: list[Member], resume: bool) -> list[dict[str, float]]:
-    """Rounds of training with an evaluation and a checkpoint every `budget.eval_every_rounds` rounds and at the end,
-    for K runs of one config with seeds s, s+1, ... in one process (`seeds_per_process=K`; K = 1 for a run alone),
-    each with its own worlds, buffer, random streams, checkpoint, metrics and MLflow run. A member's
-    `should_stop(episodes, evaluation)` is asked after every evaluation (a hyper-parameter search's pruner). They
-    collect in lock-step and their updates run as one (`components.agents.stacked`, `seed_updates=stacked`) or one
-    after another (`one_by_one`: each run's numbers are then bitwise those it makes alone); for K = 1 the agent
-    updates itself."""
-    for member in members:
-        member.build()
-    counters = resume_lockstep(members, resume)
-    envs, agents, buffers = [m.env for m in members], [m.agent for m in members], [m.buffer for m in members]
-    cfg, env, agent = members[0].cfg, envs[0], agents[0]
-    rounds = math.ceil(cfg.budget.episodes / env.num_envs)
-    stack = StackedLearners(agents) if len(members) > 1 and resolve_seed_updates(cfg) == "stacked" else None
-    warmup_items = math.ceil(agent.random_warmup_steps / agent.n_actions) * env.num_envs  # the warm-up's movements
-
-    progress = tqdm(
-        total=rounds * env.num_envs,
-        initial=counters["episodes"],
-        unit="ep",
-        disable=not cfg.progress,
-        dynamic_ncols=True,
-    )
-    evaluations, speed, stopped_early = [{} for _ in members], {}, False
-    # the training's own time, summed over the sittings a resumed run took (a checkpoint keeps it): a run's MLflow
-    # start and end would also count the time between a kill and its resume
-    seconds_before, sitting_started = counters.get("train_seconds", 0.0), time.perf_counter()
-    for round_index in range(counters["round"], rounds + 1):
-        evaluation_due = round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds
-        if evaluation_due and counters["evaluated_round"] != round_index:
-            counters["train_seconds"] = seconds_before + time.perf_counter() - sitting_started
-            if stack is not None:
-                stack.write_back()  # the optimiser states each checkpoint holds
-            evaluations = [
-                evaluate_and_checkpoint(
-                    m.env, m.agent, m.buffer, m.tracker, m.checkpoint, counters, round_index, computation(m.cfg)
-                )
-                for m in members
-            ]
-            show_progress(progress, evaluations[0], speed)
-            if round_index < rounds:  # asked of every run (each may film), stopping once all of them say so
-                asked = [m.should_stop(counters["episodes"], e) for m, e in zip(members, evaluations) if m.should_stop]
-                stopped_early = len(asked) == len(members) and all(bool(a) for a in asked)
-        if round_index == rounds or stopped_early:
-            break
-
-        learner = RoundUpdates(agents, buffers, counters, warmup_items, stack)
-        metrics = train_round(envs, agents, learner, round_index)
-        counters["episodes"] += env.num_envs
-        counters["round"] = round_index + 1
-        speeds = [log_round(m.tracker, values, counters["episodes"]) for m, values in zip(members, metrics)]
-        speed = speeds[0]  # the progress bar shows the first run's
-        progress.update(env.num_envs)
-        show_progress(progress, evaluations[0], speed)
-    progress.close()
+def end_runs(
+    members: list[Member], evaluations: list[dict], counters: dict, rounds: int, stopped_early: bool, seconds: float
+) -> list[dict[str, float]]:
+    """Each run's worlds closed, its final agent saved (final_agent.pt) and its training summary: rounds, episodes,
+    updates, whether it stopped early, its training `seconds` and its last evaluation."""
     summaries = []
     for member, evaluation in zip(members, evaluations):
         member.env.close()
@@ -515,8 +465,91 @@ def train_lockstep(members: list[Member], resume: bool) -> list[dict[str, float]
                 "episodes": counters["episodes"],
                 "updates": counters["updates"],
                 "stopped_early": stopped_early,
-                "train_seconds": seconds_before + time.perf_counter() - sitting_started,
+                "train_seconds": seconds,
                 **{f"final_eval/{k}": v for k, v in evaluation.items()},
             }
         )
     return summaries
+
+
+def run_lockstep(cfgs: list[DictConfig], extra_tags: list[dict[str, str] | None], should_stop=None) -> list[dict]:
+    """K runs of one config with seeds s, s+1, ... in one process (`seeds_per_process=K`; K = 1 for a run alone),
+    each with its own run key, directory, worlds, buffer, random streams, checkpoint, metrics and MLflow run:
+    claimed, checked and tracked (`platform.run.claimed_runs`; those finished already are skipped), then rounds of
+    training with an evaluation and a checkpoint every `budget.eval_every_rounds` rounds and at the end, then
+    finished (`ClaimedRuns.finish`). `should_stop(episodes, evaluation)` is asked after every evaluation (a
+    hyper-parameter search's pruner). The runs collect in lock-step and their updates run as one
+    (`components.agents.stacked`, `seed_updates=stacked`) or one after another (`one_by_one`: each run's numbers
+    are then bitwise those it makes alone); for K = 1 the agent updates itself. Every run's summary, in the
+    configs' order."""
+    with claimed_runs(cfgs, extra_tags, should_stop) as claimed:
+        members = [Member(run.cfg, run.run_dir, run.tracker, run.should_stop) for run in claimed.started]
+        if not members:
+            return claimed.finish([])
+        for member in members:
+            member.build()
+        counters = resume_lockstep(members, members[0].cfg.resume is not False)
+        envs, agents, buffers = [m.env for m in members], [m.agent for m in members], [m.buffer for m in members]
+        cfg, env, agent = members[0].cfg, envs[0], agents[0]
+        rounds = math.ceil(cfg.budget.episodes / env.num_envs)
+        stack = StackedLearners(agents) if len(members) > 1 and resolve_seed_updates(cfg) == "stacked" else None
+        warmup_items = math.ceil(agent.random_warmup_steps / agent.n_actions) * env.num_envs  # the warm-up's movements
+
+        progress = tqdm(
+            total=rounds * env.num_envs,
+            initial=counters["episodes"],
+            unit="ep",
+            disable=not cfg.progress,
+            dynamic_ncols=True,
+        )
+        evaluations, speed, stopped_early = [{} for _ in members], {}, False
+        # the training's own time, summed over the sittings a resumed run took (a checkpoint keeps it): a run's MLflow
+        # start and end would also count the time between a kill and its resume
+        seconds_before, sitting_started = counters.get("train_seconds", 0.0), time.perf_counter()
+        for round_index in range(counters["round"], rounds + 1):
+            evaluation_due = round_index % cfg.budget.eval_every_rounds == 0 or round_index == rounds
+            if evaluation_due and counters["evaluated_round"] != round_index:
+                counters["train_seconds"] = seconds_before + time.perf_counter() - sitting_started
+                if stack is not None:
+                    stack.write_back()  # the optimiser states each checkpoint holds
+                evaluations = [
+                    evaluate_and_checkpoint(
+                        m.env, m.agent, m.buffer, m.tracker, m.checkpoint, counters, round_index, computation(m.cfg)
+                    )
+                    for m in members
+                ]
+                show_progress(progress, evaluations[0], speed)
+                if round_index < rounds:  # asked of every run (each may film), stopping once all of them say so
+                    asked = [
+                        m.should_stop(counters["episodes"], e) for m, e in zip(members, evaluations) if m.should_stop
+                    ]
+                    stopped_early = len(asked) == len(members) and all(bool(a) for a in asked)
+            if round_index == rounds or stopped_early:
+                break
+
+            learner = RoundUpdates(agents, buffers, counters, warmup_items, stack)
+            metrics = train_round(envs, agents, learner, round_index)
+            counters["episodes"] += env.num_envs
+            counters["round"] = round_index + 1
+            speeds = [log_round(m.tracker, values, counters["episodes"]) for m, values in zip(members, metrics)]
+            speed = speeds[0]  # the progress bar shows the first run's
+            progress.update(env.num_envs)
+            show_progress(progress, evaluations[0], speed)
+        progress.close()
+        summaries = end_runs(
+            members,
+            evaluations,
+            counters,
+            rounds,
+            stopped_early,
+            seconds_before + time.perf_counter() - sitting_started,
+        )
+        return claimed.finish([(m.agent, m.env, summary) for m, summary in zip(members, summaries)])
+
+
+def run(cfg: DictConfig, extra_tags: dict[str, str] | None = None, should_stop=None) -> dict:
+    """Train one composed config, tracked in MLflow; resumable and idempotent by run key.
+
+    `extra_tags` label a sweep's child runs (row, param, value, and `mlflow.parentRunId`); `should_stop`
+    is asked after every evaluation (see `run_lockstep`)."""
+    return run_lockstep([cfg], [extra_tags], should_stop)[0]

@@ -8,7 +8,8 @@ composing it again. It runs from the repository root, where `platform` is this p
 import json
 import sys
 from pathlib import Path
-from platform.run import RunClaimed, run_lockstep
+from platform.run import RunClaimed
+from platform.train import run_lockstep
 
 import submitit
 from omegaconf import OmegaConf

@@ -5,8 +5,8 @@ import json
 import subprocess
 from pathlib import Path
 from platform.build import ConfigError, build_agent, build_buffer, resolve_device, validate
-from platform.run import run
 from platform.tracking import run_key
+from platform.train import run
 
 import pytest
 import torch

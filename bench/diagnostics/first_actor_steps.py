@@ -101,7 +101,7 @@ def run_seed(seed: int, rounds: int, overrides: list[str]) -> tuple[list[dict], 
         return metrics
 
     agent.update = instrumented  # the bench's view of each actor step; the step itself is the agent's
-    warmup = math.ceil(agent.random_warmup_steps / agent.n_actions) * env.num_envs  # as train_lockstep counts it
+    warmup = math.ceil(agent.random_warmup_steps / agent.n_actions) * env.num_envs  # as run_lockstep counts it
     for round_index in range(rounds):
         learner = RoundUpdates([agent], [buffer], counters, warmup)
         (metrics,) = train_round([env], [agent], learner, round_index)

@@ -41,7 +41,7 @@ VARIANTS = {
 
 
 class Variant:
-    """One run's env, agent and buffer, trained round by round as `train_lockstep` does for one run."""
+    """One run's env, agent and buffer, trained round by round as `run_lockstep` does for one run."""
 
     def __init__(self, precision: str, compiled: bool, seed: int):
         cfg = compose_run(

@@ -24,7 +24,8 @@ def launch_local(groups: list[list[tuple]], workers: int, tracking_uri: str) -> 
     instead)."""
     if workers <= 1:
         # torch and the components load only for in-process runs (the detached server imports this package too)
-        from platform.run import RunClaimed, run_lockstep
+        from platform.run import RunClaimed
+        from platform.train import run_lockstep
 
         for group in groups:
             try:
