@@ -39,18 +39,6 @@ FLAGS = ("current", "next")
 TIMINGS = ("insertion", "sample")
 
 
-def continuation(alpha: torch.Tensor, flag: str) -> torch.Tensor:
-    """lambda_i = 1 - alpha_i (`current`, the thesis) or 1 - alpha_{i+1} (`next`, on-policy truncation).
-
-    The last step of an episode always bootstraps: episodes end by time limit only.
-    `alpha` is [episodes, steps]; the result has the same shape.
-    """
-    decider = alpha if flag == "current" else torch.cat([alpha[:, 1:], torch.ones_like(alpha[:, :1])], dim=1)
-    lmbda = 1.0 - decider
-    lmbda[:, -1] = 0.0
-    return lmbda
-
-
 def one_step_targets(reward: torch.Tensor, next_value: torch.Tensor, gamma: float) -> torch.Tensor:
     """Eq. 6.13 / 6.16: T[i] = r[i] + gamma * Q'[i+1]. Tensors are [episodes, steps]."""
     return reward + gamma * next_value
@@ -58,7 +46,7 @@ def one_step_targets(reward: torch.Tensor, next_value: torch.Tensor, gamma: floa
 
 class AdaStepEstimator(ValueEstimatorBase):
     """Eq. 6.20 as a TorchRL value estimator: TD(lambda) over [episodes, steps] with a per-step lambda_i = 1 - alpha_i
-    (`continuation`), read from the tensordict's "lmbda" [..., 1] beside ("next", "reward") and the next values
+    (`CriticTarget.lambdas`), read from the tensordict's "lmbda" [..., 1] beside ("next", "reward") and the next values
     ("next", "state_action_value"); it writes "value_target".
 
     A subclass of `ValueEstimatorBase` rather than `TDLambdaEstimator`, whose lambda is one number: here it changes
@@ -187,11 +175,16 @@ class CriticTarget:
         return 1.0 - torch.exp(-noise_norm / self.alpha_limit)
 
     def lambdas(self, alpha: torch.Tensor) -> torch.Tensor:
-        """Per-step lambda [episodes, steps] from the alphas (`alphas`; H-TD3's high level has its own): all zeros
-        for 1-step TD, else `continuation`."""
+        """Per-step lambda [episodes, steps] from the alphas [episodes, steps] (`alphas`; H-TD3's high level has its
+        own): all zeros for 1-step TD, else lambda_i = 1 - alpha_i (`flag=current`, the thesis) or 1 - alpha_{i+1}
+        (`next`, on-policy truncation). The last step of an episode always bootstraps: episodes end by time limit
+        only."""
         if self.name == "one_step":
             return torch.zeros(alpha.shape, dtype=torch.float32, device=alpha.device)
-        return continuation(alpha, self.flag)
+        decider = alpha if self.flag == "current" else torch.cat([alpha[:, 1:], torch.ones_like(alpha[:, :1])], dim=1)
+        lmbda = 1.0 - decider
+        lmbda[:, -1] = 0.0
+        return lmbda
 
     def targets(
         self, reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float

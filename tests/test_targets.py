@@ -9,7 +9,7 @@ import math
 import pytest
 import torch
 
-from components.targets import CriticTarget, bootstrap_points, continuation, one_step_targets
+from components.targets import CriticTarget, bootstrap_points, one_step_targets
 
 GAMMA = 0.5
 REWARD = torch.tensor([[1.0, 2.0, 3.0, 4.0]])
@@ -62,7 +62,7 @@ def test_ada_step_equals_one_step_when_every_step_explores(flag):
 
 
 def test_last_step_always_bootstraps():
-    lmbda = continuation(torch.zeros(2, 5), "current")  # all greedy
+    lmbda = rule("ada_step", flag="current").lambdas(torch.zeros(2, 5))  # all greedy
     assert lmbda[:, -1].eq(0).all() and lmbda[:, :-1].eq(1).all()
 
 
