@@ -181,6 +181,7 @@ ENCODERS = Record(
             )
         ),
         "findings_of": Field(str),  # another sweep's findings, judged on this one's runs
+        "records": list_of(STRINGS),
     }
 )
 

@@ -8,6 +8,7 @@ figure: fig_3_5
 budget: thesis            # conf/encoders_training/thesis.yaml: 2500 batches of 128 per network
 workers: 2                # jobs at once, one process and one thread each (launcher.workers=N overrides)
 repetitions: 3
+records: [bench/results/ch3_fig_3_5_thesis/runs]  # finished jobs, committed: read on any clone
 d_z: [1, 4, 8, 16, 40]
 architectures: [A, B, C]
 panels:

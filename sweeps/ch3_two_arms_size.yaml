@@ -10,6 +10,7 @@ title: "Two arms, option 1, A: readout errors against the number of training fra
 budget: thesis
 workers: 2
 repetitions: 1
+records: [bench/results/ch3_two_arms_size/runs]  # finished jobs, committed: read on any clone
 overrides: [encoders_data.test_size=1000]  # after each panel's own: a panel names its data
 d_z: [8, 32]
 architectures: [A]

@@ -7,6 +7,7 @@ title: "Two arms, option 1, thesis budget: readouts, frame error by half, error 
 budget: thesis
 workers: 2
 repetitions: 3
+records: [bench/results/ch3_two_arms_thesis/runs]  # finished jobs, committed: read on any clone
 overrides: [encoders_data=two_arms, encoders_data.vision=conv, encoders_data.size=20000, encoders_data.test_size=2000]
 d_z: [2, 8, 14, 20, 32]
 architectures: [A, C]

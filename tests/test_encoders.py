@@ -4,7 +4,7 @@ training equal to one-at-a-time training, learning with teeth, config errors, an
 import subprocess
 from platform import families
 from platform.build import ConfigError
-from platform.families.encoders import components, compose_job, expand
+from platform.families.encoders import components, compose_job, expand, report, run_job
 from platform.sweep import load_sweep
 
 import pytest
@@ -105,6 +105,20 @@ def test_fig_3_4_sweep_expands_to_one_job_per_architecture_and_panel():
     assert {j.cfg.encoders_data.d_e for j in jobs} == {4, 10, 16, 22}
     # d_z reaches past every panel's d_min = d_m + n d_e with room
     assert max(sweep["d_z"]) > max(components(j.cfg)[0].d_min for j in jobs) * 1.2
+
+
+def test_the_report_from_committed_records_is_the_report_from_the_run_directories(tmp_path, tracking_store):
+    """A sweep with `records:` writes each finished job's record when it reports, and a clone that has only those
+    records (no run directory) reports the same table and verdicts."""
+    sweep = load_sweep("ch3_fig_3_4_smoke") | {"records": [str(tmp_path / "records")]}
+    overrides = [f"output_dir={tmp_path / 'runs'}", f"tracking.uri={tracking_store}"]
+    for job in expand(sweep, overrides)[:3]:  # the d_e = 4 panel: A, B, C
+        run_job(job.cfg)
+    from_runs = (report(sweep, overrides)["findings.md"]).read_text()
+    assert len(list((tmp_path / "records").glob("*.json"))) == 3
+    (tmp_path / "runs" / sweep["name"]).rename(tmp_path / "elsewhere")  # the run directories are not on this clone
+    from_records = (report(sweep, overrides)["findings.md"]).read_text()
+    assert from_records == from_runs and "| A | d_e=4 | 8 |" in from_records
 
 
 @pytest.mark.slow

@@ -30,7 +30,6 @@ from platform.families import encoders_two_arms_report as two_arms_report
 from platform.families import runs
 from platform.families.jobs import (
     SweepJob,
-    finished_runs,
     require_keys,
     run_sweep_jobs,
     split_workers,
@@ -39,7 +38,9 @@ from platform.families.jobs import (
     sweep_run,
     sweep_status,
 )
+from platform.families.reports import finished_data
 from platform.paths import run_dir
+from platform.records import write_records
 from platform.sweep import load_sweep
 from platform.sweep_kinds import Plan
 from platform.verdict import CONTRADICTED, HOLDS, INCONCLUSIVE, NO_RUNS
@@ -233,29 +234,34 @@ def plan(sweep: dict, overrides: list[str]) -> Plan:
 Curves = dict[str, np.ndarray]  # "d_z": (D,), "r_m", "r_e": (repetitions, D)
 
 
-def collect(jobs: list[Job]) -> dict[tuple[str, str], Curves]:
-    """(architecture, panel) -> its curves, from the finished MLflow runs."""
-    # seconds to import: only when reading runs
-    from mlflow import MlflowClient
+def job_results(job: Job, records: dict[str, dict]) -> dict[tuple[int, int], dict] | None:
+    """A finished job's results per (seed, d_z): from its run directory, else from the sweep's committed record;
+    None where it has not finished."""
+    path = job.run_dir / runs.FINISHED
+    raw = json.loads(path.read_text())["results"] if path.exists() else records.get(job.key, {}).get("results")
+    return None if raw is None else {tuple(int(v) for v in k.split(",")): r for k, r in raw.items()}
 
-    finished = finished_runs(jobs)
-    client = MlflowClient(tracking_uri(jobs[0].cfg)) if jobs else None
-    curves = {}
-    for job in jobs:
-        if job.key not in finished:
-            continue
-        run_id = finished[job.key].info.run_id
-        per_metric = {}
-        for name in ("r_m", "r_e"):
-            rows = []
-            for seed in range(job.cfg.repetitions):
-                history = sorted((m.step, m.value) for m in client.get_metric_history(run_id, f"{name}/seed{seed}"))
-                rows.append([value for _, value in history])
-                per_metric["d_z"] = np.array([step for step, _ in history])
-            per_metric[name] = np.array(rows)
-        per_metric["d_min"] = components(job.cfg)[0].d_min
-        curves[(job.arch, job.panel)] = per_metric
-    return curves
+
+def record_of(job: Job) -> dict:
+    """What a job's record keeps: its results, error maps (the two arms') to 4 significant digits."""
+    results = json.loads((job.run_dir / runs.FINISHED).read_text())["results"]
+    for result in results.values():
+        if "error_map" in result:
+            result["error_map"] = [[float(f"{v:.4g}") for v in row] for row in result["error_map"]]
+    return {"results": results}
+
+
+def collect(sweep: dict, jobs: list[Job]) -> dict[tuple[str, str], dict[tuple[int, int], dict]]:
+    """(architecture, panel) -> the results of its finished job."""
+    return {(job.arch, job.panel): results for job, results in finished_data(sweep, jobs, job_results)}
+
+
+def curves_of(job: Job, results: dict[tuple[int, int], dict]) -> Curves:
+    """A synthetic job's curves: r_m and r_e (repetitions, D) against its d_z, and its d_min."""
+    d_zs = sorted({d for _, d in results})
+    seeds = range(job.cfg.repetitions)
+    curve = {name: np.array([[results[(s, d)][name] for d in d_zs] for s in seeds]) for name in ("r_m", "r_e")}
+    return {"d_z": np.array(d_zs), **curve, "d_min": components(job.cfg)[0].d_min}
 
 
 def figure(sweep: dict, curves: dict[tuple[str, str], Curves], path: Path) -> Path:
@@ -426,14 +432,19 @@ def report(sweep: dict, overrides: list[str]) -> dict[str, Path]:
     """The figure, a table of r_m, r_e per d_z (mean ± std) and each finding's verdict beside the thesis's words."""
     jobs = expand(sweep, overrides)
     first = jobs[0].cfg
-    require_store(tracking_uri(first), sweep["file"])
+    if not sweep.get("records"):  # a sweep with committed records reports from them where no store is
+        require_store(tracking_uri(first), sweep["file"])
+    if sweep.get("records"):
+        print(f"report: {write_records(jobs, sweep['records'][0], record_of)} job records in {sweep['records'][0]}")
     out_dir = Path(first.output_dir).resolve() / sweep["name"] / "_report"
+    results = collect(sweep, jobs)
     if first.encoders_data.name == "two_arms":
         configs = {job.panel: job.cfg for job in jobs}
-        files = two_arms_report.report(sweep, findings_of(sweep), two_arms_results(jobs), configs, out_dir)
+        files = two_arms_report.report(sweep, findings_of(sweep), results, configs, out_dir)
         _log_report(sweep, first, files, out_dir)
         return files
-    curves = collect(jobs)
+    by_cell = {(job.arch, job.panel): job for job in jobs}
+    curves = {cell: curves_of(by_cell[cell], cell_results) for cell, cell_results in results.items()}
     files = {"figure": figure(sweep, curves, out_dir / f"{sweep.get('figure', sweep['name'])}.png")}
     schedule = first.encoders_training
     lines = [
@@ -468,21 +479,6 @@ def _log_report(sweep: dict, first: DictConfig, files: dict[str, Path], out_dir:
         uri, sweep["name"], out_dir, files, {"sweep": sweep["name"], "kind": "sweep", "family": "encoders"}
     )
     print(files["findings.md"].read_text())
-
-
-# -- the two-arm data (sections 3.3.6-3.3.10, Figs. 3.6-3.11) ----------------------------------------
-
-
-def two_arms_results(jobs: list[Job]) -> two_arms_report.Results:
-    """(arch, panel) -> {(seed, d_z): result} from the run directories of finished jobs (error maps are not
-    metrics, so they are read from the run's record rather than MLflow)."""
-    out = {}
-    for job in jobs:
-        path = job.run_dir / runs.FINISHED
-        if path.exists():
-            raw = json.loads(path.read_text())["results"]
-            out[(job.arch, job.panel)] = {tuple(int(v) for v in k.split(",")): r for k, r in raw.items()}
-    return out
 
 
 if __name__ == "__main__":
