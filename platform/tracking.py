@@ -82,6 +82,8 @@ KEYS_ADDED_LATER = {
     ("encoders_data", "camera_distance"): 3.4,
     ("encoders_data", "camera_height"): 0.8,
     ("encoders_data", "fovy"): 40,
+    # Chapter 3: the two-arms frames in [-1, 1], before z-scoring them was an option
+    ("encoders_data", "standardize_frames"): False,
 }
 METRICS_FILE = "metrics.jsonl"
 

@@ -16,6 +16,9 @@ d_z: [8, 32]
 architectures: [A]
 panels:  # the default camera's first, 2000 frames before the others: it says the most per CPU-hour
   - {label: 2000 frames, overrides: [encoders_data=two_arms, encoders_data.size=2000]}
+  # not the thesis's: the frames z-scored (encoders_data.standardize_frames), so that eq. 3.26's frame term weighs
+  # as much as proprioception's; docs/chapter3.md says why
+  - {label: 2000 frames z-scored, overrides: [encoders_data=two_arms, encoders_data.size=2000, encoders_data.standardize_frames=true]}
   - {label: 8000 frames, overrides: [encoders_data=two_arms, encoders_data.size=8000]}
   - {label: 500 frames, overrides: [encoders_data=two_arms, encoders_data.size=500]}
   - {label: 8000 frames first camera, overrides: [encoders_data=two_arms_first_camera, encoders_data.size=8000]}

@@ -46,6 +46,25 @@ def test_dataset_is_cached_under_its_parameters(spec):
     assert far.name == "two_arms_n24_test8_seed3_sep1.2_pose0.5_32x64"
 
 
+def test_standardized_frames_have_unit_pixel_variance_and_errors_in_pixel_units(spec):
+    """Not the thesis's option: the frames minus the training mean frame, over one pixel std; frame errors are still
+    reported in [-1, 1] pixel units, so a z-scored run's figures read as a raw one's."""
+    raw = spec.load()
+    z = dataclasses.replace(spec, standardize_frames=True).load()
+    assert raw.frame_scale == 1.0 and z.frame_scale > 0
+    train = slice(0, -spec.test_size)
+    torch.testing.assert_close(z.frames[train].mean(dim=0), torch.zeros(3, 32, 64), atol=1e-5, rtol=0)
+    assert z.frames[train].var(dim=0).mean().item() == pytest.approx(1.0, rel=1e-4)
+    torch.testing.assert_close(z.frames * z.frame_scale + raw.frames[train].mean(dim=0), raw.frames, atol=1e-5, rtol=0)
+    torch.testing.assert_close(z.proprio, raw.proprio)  # only the frames change
+    # the same reconstruction error in both units: the mean frame's, hand-computed on the raw pixels
+    mean_frame = raw.frames[train].mean(dim=0)
+    by_hand = ((raw.frames - mean_frame) ** 2).mean(dim=1).mean(dim=0)
+    in_pixels = realistic_training.half_frame_errors(torch.zeros_like(z.frames), z.frames, z.frame_scale)
+    assert in_pixels["frame_left"] == pytest.approx(float(by_hand[:, :32].mean()), rel=1e-4)
+    assert in_pixels["frame_right"] == pytest.approx(float(by_hand[:, 32:].mean()), rel=1e-4)
+
+
 def test_the_nearer_camera_sees_the_same_poses_larger(spec):
     """The same arm poses through the first camera (3.4 m, 40 deg) and the default one (1.7 m, 45 deg): the image
     scale grows by 3.4 / 1.7 * tan 20 / tan 22.5 = 1.76, so the pixels the arms cross grow by about 1.76^2 = 3.1."""
@@ -152,6 +171,8 @@ def test_bad_two_arms_config_is_one_line():
         components(compose_job(["encoders_data=two_arms", "encoders_data.vision=dense"]))
     with pytest.raises(ConfigError, match=r"^encoders_data\.fovy: expected an angle in \(0, 180\) deg, got 180$"):
         components(compose_job(["encoders_data=two_arms", "encoders_data.fovy=180"]))
+    with pytest.raises(ConfigError, match=r"^encoders_data\.standardize_frames: expected bool, got str 'yes'$"):
+        components(compose_job(["encoders_data=two_arms", "encoders_data.standardize_frames=yes"]))
 
 
 @pytest.mark.slow

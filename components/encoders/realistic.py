@@ -1,7 +1,8 @@
 """Realistic multimodal input, sections 3.3.6-3.3.10: two 7-DoF arms side by side, seen by a camera and felt
 through the right arm's joints.
 
-- Vision y_v: a 32 x 64 RGB frame of both arms, pixel values in [-1, 1] (section 3.3.6).
+- Vision y_v: a 32 x 64 RGB frame of both arms, pixel values in [-1, 1] (section 3.3.6). Not the thesis's, an
+  option: the frames z-scored (`standardize_frames`), as eq. 3.3 z-scores the synthetic modalities.
 - Proprioception y_p: the right arm's joint positions and velocities, z-scored.
 - Readout targets (section 3.3.8): both arms' joint positions, velocities and end-effector positions, z-scored.
   The left arm's velocity is in neither modality (Fig. 3.3): its readout must stay at chance, 1.0.
@@ -83,6 +84,7 @@ class RealisticSpec:
     camera: tuple[float, float, float]  # distance from the arms' plane m, height m, vertical field of view deg
     cache_dir: str
     vision: VisionPathway  # option 1 or 2 of section 3.3.7; not part of the frames, so not of the cache name
+    standardize_frames: bool = False  # not the thesis's: y_v z-scored at load; not part of the cache name either
 
     @property
     def name(self) -> str:
@@ -101,11 +103,12 @@ TARGETS = ("pos_l", "vel_l", "ee_l", "pos_r", "vel_r", "ee_r")  # section 3.3.8'
 
 @dataclasses.dataclass
 class RealisticData:
-    frames: torch.Tensor  # (N, 3, 32, 64) in [-1, 1]
+    frames: torch.Tensor  # (N, 3, 32, 64) in [-1, 1], or z-scored: (pixels - mean frame) / frame_scale
     proprio: torch.Tensor  # (N, 14): right arm's positions and velocities, z-scored
     targets: torch.Tensor  # (N, 34): TARGETS concatenated, z-scored
     test_size: int
     seconds_per_frame: float
+    frame_scale: float = 1.0  # a frame error times frame_scale**2 is in [-1, 1] pixel units, the figures' units
 
     SLICES = {
         "pos_l": slice(0, 7),
@@ -133,12 +136,19 @@ class RealisticData:
             }
         train = slice(0, -spec.test_size)
         z = {k: (v - v[train].mean(0)) / v[train].std(0).clamp_min(1e-6) for k, v in state.items()}
+        frame_scale = 1.0
+        if spec.standardize_frames:
+            # One scale for all pixels (a per-pixel one would blow up the near-constant floor): each pixel's
+            # variance over the training frames is then 1 on average, as each z-scored joint's is.
+            frame_scale = float(frames[train].var(dim=0).mean().sqrt())
+            frames = (frames - frames[train].mean(dim=0)) / frame_scale
         return cls(
             frames,
             torch.cat([z["pos_r"], z["vel_r"]], dim=1),
             torch.cat([z[k] for k in TARGETS], dim=1),
             spec.test_size,
             meta["seconds_per_frame"],
+            frame_scale,
         )
 
 
@@ -195,6 +205,7 @@ def two_arms_data(
     fovy: float = 45.0,
     cache_dir: str = "data/encoders",
     vision: str = "conv",
+    standardize_frames: bool = False,
 ) -> RealisticSpec:
     if size < 1 or test_size < 2:
         raise ValueError(f"encoders_data.size: expected size >= 1 and test_size >= 2, got {size}, {test_size}")
@@ -219,4 +230,5 @@ def two_arms_data(
         (float(camera_distance), float(camera_height), float(fovy)),
         cache_dir,
         pathway,
+        standardize_frames,
     )

@@ -126,10 +126,10 @@ def cross_modality_predictors(vision: VisionPathway, d_p: int) -> tuple[nn.Modul
     return deconv_decoder(d_p), conv_encoder(d_p)
 
 
-def half_frame_errors(frames_hat: torch.Tensor, frames: torch.Tensor) -> dict:
+def half_frame_errors(frames_hat: torch.Tensor, frames: torch.Tensor, frame_scale: float = 1.0) -> dict:
     """Figs. 3.8-3.11: the squared pixel error averaged over channels and test frames (a 32 x 64 map), and its
-    mean over the left and the right half."""
-    error_map = ((frames_hat - frames) ** 2).mean(dim=1).mean(dim=0)
+    mean over the left and the right half, in [-1, 1] pixel units (z-scored frames' errors times frame_scale**2)."""
+    error_map = ((frames_hat - frames) ** 2).mean(dim=1).mean(dim=0) * frame_scale**2
     return {
         "frame_left": float(error_map[:, : WIDTH // 2].mean()),
         "frame_right": float(error_map[:, WIDTH // 2 :].mean()),
@@ -159,7 +159,7 @@ def train_and_read_out(
             autoencoder = pretrain_vision(frames, schedule, generator)
             y_v, test_y_v = _apply(autoencoder.encoder, frames), _apply(autoencoder.encoder, test_frames)
             to_frames = autoencoder.decoder
-            pretrained = half_frame_errors(_apply(autoencoder, test_frames), test_frames)
+            pretrained = half_frame_errors(_apply(autoencoder, test_frames), test_frames, data.frame_scale)
             floor = {f"pretrained_{k}": pretrained[k] for k in ("frame_left", "frame_right")}
         else:
             y_v, test_y_v, to_frames = frames, test_frames, nn.Identity()
@@ -196,5 +196,5 @@ def train_and_read_out(
                 f"r_{name}": float(((predicted[:, sl] - test_targets[:, sl]) ** 2).mean())
                 for name, sl in RealisticData.SLICES.items()
             }
-            results[(seed, d_z)] = result | half_frame_errors(frames_hat, test_frames) | floor
+            results[(seed, d_z)] = result | half_frame_errors(frames_hat, test_frames, data.frame_scale) | floor
     return results

@@ -13,3 +13,7 @@ camera_height: 0.95   # m
 fovy: 45              # deg, vertical field of view
 cache_dir: data/encoders
 vision: conv          # section 3.3.7: conv = option 1 (conv E_v, deconv D_v trained jointly); pretrained = option 2
+# Not the thesis's (which leaves the frames' scale unsaid), an option: true z-scores the frames (minus the mean frame,
+# over one pixel std), as eq. 3.3 does the synthetic modalities, so that eq. 3.26's frame term weighs as much as
+# proprioception's. Frame errors are still reported in [-1, 1] pixel units. docs/chapter3.md says why.
+standardize_frames: false

@@ -204,20 +204,28 @@ def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:
     return codes
 
 
-def status(sweep: dict, overrides: list[str]) -> str:
-    def row(job: Job, state: str) -> str:
-        return f"{job.arch:<14} {job.panel:<12} {state:<10} {job.key}"
+def _panel_width(sweep: dict) -> int:
+    """The panel column fits the longest label: status and plan stay aligned whatever the labels."""
+    return max(12, *(len(panel["label"]) for panel in sweep["panels"]))
 
-    return sweep_status(expand(sweep, overrides), f"{'architecture':<14} {'panel':<12} {'state':<10} key", row)
+
+def status(sweep: dict, overrides: list[str]) -> str:
+    width = _panel_width(sweep)
+
+    def row(job: Job, state: str) -> str:
+        return f"{job.arch:<14} {job.panel:<{width}} {state:<10} {job.key}"
+
+    return sweep_status(expand(sweep, overrides), f"{'architecture':<14} {'panel':<{width}} {'state':<10} key", row)
 
 
 def plan(sweep: dict, overrides: list[str]) -> Plan:
     """The sweep's jobs (panel x architecture), those finished, and their cost from the finished jobs' wall times."""
     jobs = expand(sweep, overrides)
-    columns = f"{'panel':<16} {'architectures':<24} {'jobs':>5} {'finished':>8}"
+    width = _panel_width(sweep)
+    columns = f"{'panel':<{width}} {'architectures':<24} {'jobs':>5} {'finished':>8}"
 
     def row(panel: str, mine: list[Job], done: int) -> str:
-        return f"{panel:<16} {', '.join(job.arch for job in mine):<24} {len(mine):>5} {done:>8}"
+        return f"{panel:<{width}} {', '.join(job.arch for job in mine):<24} {len(mine):>5} {done:>8}"
 
     first = jobs[0].cfg
     schedule = first.encoders_training
