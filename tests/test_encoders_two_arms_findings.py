@@ -1,9 +1,10 @@
 """The two-arm findings' rules (platform/families/encoders_two_arms_report.py) on hand-made results."""
 
 from platform.config import ConfigError
-from platform.families.encoders_two_arms_report import evaluate, per_panel
+from platform.families.encoders_two_arms_report import READOUT_STYLE, evaluate, per_panel, size_curve
 
 import pytest
+from PIL import Image
 
 # (arch, panel) -> (seed, d_z) -> result: two repetitions at d_z 2 and 8
 RESULTS = {
@@ -54,3 +55,16 @@ def test_no_run_of_the_finding_unknown_kinds_and_one_verdict_per_panel():
         finding(kind="readout_bound", architectures=["A"], metric="r_vel_l", above=0.88), ["p", "q"], results
     )
     assert [row["id"] for row in rows] == ["F (p)", "F (q)"] and {row["verdict"] for row in rows} == {"holds"}
+
+
+def test_the_size_curve_has_a_row_per_scene_so_z_scored_frames_are_not_drawn_as_more_frames(tmp_path):
+    """Two panels of 2000 frames, one z-scored: the same size in two scenes, so two rows of one point each."""
+    cell = {(0, 8): {f"r_{name}": 0.5 for name in READOUT_STYLE}}
+    results = {("A", "500"): cell, ("A", "2000"): cell, ("A", "2000 z"): cell}
+    sizes = {"500": 500, "2000": 2000, "2000 z": 2000}
+    camera = (1.7, 0.95, 45.0)
+    one_scene = size_curve(results, sizes, dict.fromkeys(sizes, (*camera, False)), ["A"], tmp_path / "one.png")
+    scenes = {"500": (*camera, False), "2000": (*camera, False), "2000 z": (*camera, True)}
+    two_scenes = size_curve(results, sizes, scenes, ["A"], tmp_path / "two.png")
+    one_height, two_height = Image.open(one_scene).size[1], Image.open(two_scenes).size[1]
+    assert two_height == 2 * one_height  # 3.2 inches a row

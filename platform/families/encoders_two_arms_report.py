@@ -42,9 +42,11 @@ OPTION_FIGURES = {
 HALVES = (("left", "red"), ("right", "blue"))
 
 
-def camera_of(data: DictConfig) -> tuple[float, float, float]:
-    """A panel's camera: (distance m, height m, fovy deg), as `components.encoders.realistic.two_arms` takes it."""
-    return float(data.camera_distance), float(data.camera_height), float(data.fovy)
+def scene_of(data: DictConfig) -> tuple[float, float, float, bool]:
+    """What a panel's frames are, but for their number: the camera (distance m, height m, fovy deg), as
+    `components.encoders.realistic.two_arms_data` takes it, and whether they are z-scored (not the thesis's)."""
+    z_scored = bool(data.get("standardize_frames", False))
+    return float(data.camera_distance), float(data.camera_height), float(data.fovy), z_scored
 
 
 def d_zs_of(cell: dict[tuple[int, int], dict]) -> list[int]:
@@ -182,11 +184,9 @@ def cell_figures(
     return files
 
 
-def size_curve(
-    results: Results, sizes: dict[str, int], cameras: dict[str, tuple], archs: list[str], path: Path
-) -> Path:
-    """Each readout error against the number of training frames (log scale), one panel per (camera, architecture,
-    d_z): a row per camera (distance m, height m, fovy deg) among the sweep's panels."""
+def size_curve(results: Results, sizes: dict[str, int], scenes: dict[str, tuple], archs: list[str], path: Path) -> Path:
+    """Each readout error against the number of training frames (log scale), one panel per (scene, architecture,
+    d_z): a row per scene (`scene_of`: camera, z-scored or not) among the sweep's panels."""
     # matplotlib only when a figure is drawn
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -194,13 +194,13 @@ def size_curve(
     pairs = [
         (a, d) for a in archs for d in sorted({d for (aa, _), c in results.items() if aa == a for d in d_zs_of(c)})
     ]
-    rows = sorted({cameras[p] for (_, p) in results})
+    rows = sorted({scenes[p] for (_, p) in results})
     fig = Figure(figsize=(3.6 * max(len(pairs), 1), 3.2 * len(rows)), layout="constrained")
     FigureCanvasAgg(fig)
-    for row, camera in enumerate(rows):
+    for row, scene in enumerate(rows):
         for i, (arch, d_z) in enumerate(pairs):
             ax = fig.add_subplot(len(rows), len(pairs), row * len(pairs) + i + 1)
-            panels = sorted((p for (a, p) in results if a == arch and cameras[p] == camera), key=sizes.get)
+            panels = sorted((p for (a, p) in results if a == arch and scenes[p] == scene), key=sizes.get)
             x = [sizes[p] for p in panels]
             for n, (colour, style) in READOUT_STYLE.items():
                 mean = [values(results[(arch, p)], f"r_{n}", d_z).mean() for p in panels]
@@ -208,8 +208,9 @@ def size_curve(
                 ax.plot(x, mean, color=colour, linestyle=style, marker=marker, markersize=3, label=n)
             ax.axhline(1.0, color="grey", linewidth=0.8)
             ax.set_xscale("log")
-            distance, height, fovy = camera
-            ax.set_title(f"{arch}, d_z={d_z}, camera {distance:g} m, fovy {fovy:g}: readout error", fontsize=9)
+            distance, height, fovy, z_scored = scene
+            frames = ", z-scored frames" if z_scored else ""
+            ax.set_title(f"{arch}, d_z={d_z}, camera {distance:g} m, fovy {fovy:g}{frames}: readout", fontsize=9)
             ax.set_xlabel("training frames")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
@@ -235,9 +236,9 @@ def report(
         prefix = "" if len(panels) == 1 else panel.replace(" ", "_") + "_"
         files |= cell_figures(results, archs, panel, option, tuple(prefix + n for n in names), out_dir)
     sizes = {p: int(cfg.encoders_data.size) for p, cfg in configs.items()}
-    cameras = {p: camera_of(cfg.encoders_data) for p, cfg in configs.items()}
+    scenes = {p: scene_of(cfg.encoders_data) for p, cfg in configs.items()}
     if len(set(sizes.values())) > 1 and results:
-        files["size_curve.png"] = size_curve(results, sizes, cameras, archs, out_dir / "size_curve.png")
+        files["size_curve.png"] = size_curve(results, sizes, scenes, archs, out_dir / "size_curve.png")
 
     first = next(iter(configs.values()))
     schedule = first.encoders_training
