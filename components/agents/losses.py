@@ -160,18 +160,18 @@ class SequenceTD3Loss(LossModule):
         noise = self.smoothing_noise(action.shape) if next_states.noise is None else next_states.noise
         return self.qvalue_target(inputs(s, g, smooth(self.config, action, noise))).min(dim=0).values
 
-    def critic_targets(self, batch: TensorDictBase) -> torch.Tensor:
-        """[B, n] targets: the stored "target" (`timing=insertion`), or eq. 6.20 re-evaluated from the items' next
-        states with today's target networks (`sample`)."""
-        if self.target_rule.timing == "insertion":
-            return batch["target"]
-        next_states = NextStates.of_item(batch, per_step_goal(batch, self.n_actions))
-        return self.target_rule.sampled_targets(batch, self.bootstrap_values(next_states))
-
     def value_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
-        """Eq. 6.15 (Huber or MSE, `agent.critic_loss`) summed over the n steps of a movement; and mean Q."""
-        q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"]))
-        loss, mean_q = critic_objective(self.config, q, self.critic_targets(batch))  # q: [2, B, n]
+        """Eq. 6.15 (Huber or MSE, `agent.critic_loss`) summed over the n steps of a movement; and mean Q.
+
+        The [B, n] targets are the stored "target" (`timing=insertion`), or eq. 6.20 re-evaluated from the items'
+        next states with today's target networks (`sample`)."""
+        goal = per_step_goal(batch, self.n_actions)
+        if self.target_rule.timing == "insertion":
+            target = batch["target"]
+        else:
+            target = self.target_rule.sampled_targets(batch, self.bootstrap_values(NextStates.of_item(batch, goal)))
+        q = self.qvalue_network(inputs(batch["observation"], goal, batch["action"]))  # [2, B, n]
+        loss, mean_q = critic_objective(self.config, q, target)
         return loss, {"mean_q": mean_q}
 
     def actor_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
@@ -228,19 +228,17 @@ class HTD3Loss(SequenceTD3Loss):
         noise = self.smoothing_noise(z.shape) if next_states.noise is None else next_states.noise
         return self.qvalue_high_target(inputs(s, g, smooth(self.config, z, noise))).min(dim=0).values
 
-    def critic_targets_high(self, batch: TensorDictBase) -> torch.Tensor:
-        """High level [B]: the stored "high" "target", or eq. 6.26 re-evaluated with today's target networks."""
+    def value_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+        """High level, eq. 6.25 (Huber or MSE): Q_H(s_0, g, z) with the executed z, against the [B] targets: the
+        stored "high" "target", or eq. 6.26 re-evaluated with today's target networks."""
         high = batch["high"]
         if self.target_rule.timing == "insertion":
-            return high["target"]
-        return self.target_rule.sampled_targets(
-            high, self.bootstrap_values_high(NextStates.of_item(high, batch["goal"]))
-        )
-
-    def value_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
-        """High level, eq. 6.25 (Huber or MSE): Q_H(s_0, g, z) with the executed z."""
+            target = high["target"]
+        else:
+            next_values = self.bootstrap_values_high(NextStates.of_item(high, batch["goal"]))
+            target = self.target_rule.sampled_targets(high, next_values)
         q = self.qvalue_high_network(inputs(batch["observation"][:, 0], batch["goal"], batch["z"]))  # [2, B]
-        loss, mean_q = critic_objective(self.config, q[..., None], self.critic_targets_high(batch)[..., None])
+        loss, mean_q = critic_objective(self.config, q[..., None], target[..., None])
         return loss, {"mean_q": mean_q}
 
     def actor_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
