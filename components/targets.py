@@ -8,7 +8,7 @@ Both are one recursion over an episode, with the action sequences of AS/BN laid 
 where Q'[i+1] is the target critics' minimum at the next state with the target policy's action.
 1-step TD is alpha = 1 everywhere; ada-step TD sets alpha from the exploration noise, so greedy steps
 accumulate rewards Monte-Carlo style until the next exploring step.  This is TD(lambda) with a per-step
-lambda_i = 1 - alpha_i, which TorchRL's `td_lambda_return_estimate` computes (`AdaStepEstimator`).
+lambda_i = 1 - alpha_i, which TorchRL's `td_lambda_return_estimate` computes (`CriticTarget.targets`).
 
 A target is computed either once, when the episode is stored (`timing=insertion`, the thesis code), or
 again at every update from the current target networks (`timing=sample`, standard TD3).  For sampling
@@ -18,7 +18,7 @@ the discounted rewards G up to the first bootstrapping step k(i) >= i, and one b
 
 Where the values Q' are taken is one typed structure, `NextStates`, on its way from an episode
 (`NextStates.of_episode`, when `components.agents.learner.Learner.make_items` makes its replay items) to the loss
-modules' `bootstrap_values` and `critic_targets` (`components.agents.losses`): evaluated there at insertion, or
+modules' `bootstrap_values` and `value_loss` (`components.agents.losses`): evaluated there at insertion, or
 kept in the items for sample time (`CriticTarget.sample_time_fields`).
 """
 
@@ -29,7 +29,6 @@ from typing import ClassVar
 
 import torch
 from tensordict import TensorDict
-from torchrl.objectives.value import ValueEstimatorBase
 from torchrl.objectives.value.functional import td_lambda_return_estimate
 
 from components.registry import register
@@ -42,35 +41,6 @@ TIMINGS = ("insertion", "sample")
 def one_step_targets(reward: torch.Tensor, next_value: torch.Tensor, gamma: float) -> torch.Tensor:
     """Eq. 6.13 / 6.16: T[i] = r[i] + gamma * Q'[i+1]. Tensors are [episodes, steps]."""
     return reward + gamma * next_value
-
-
-class AdaStepEstimator(ValueEstimatorBase):
-    """Eq. 6.20 as a TorchRL value estimator: TD(lambda) over [episodes, steps] with a per-step lambda_i = 1 - alpha_i
-    (`CriticTarget.lambdas`), read from the tensordict's "lmbda" [..., 1] beside ("next", "reward") and the next values
-    ("next", "state_action_value"); it writes "value_target".
-
-    A subclass of `ValueEstimatorBase` rather than `TDLambdaEstimator`, whose lambda is one number: here it changes
-    from step to step with the exploration noise. The next values come in the tensordict because they are not one
-    value network's output at the next state: they are the target critics' minimum at the target policy's action,
-    which for action sequences is an element of the plan made at the movement's first state (eqs. 6.16-6.17).
-    Episodes end by time limit only, so the last step bootstraps ("done" without "terminated")."""
-
-    def __init__(self, gamma: float):
-        super().__init__(value_network=None)
-        self.gamma = gamma
-
-    def value_estimate(self, tensordict, target_params=None, next_value=None, **kwargs) -> torch.Tensor:
-        reward = tensordict["next", "reward"]
-        if next_value is None:
-            next_value = tensordict["next", "state_action_value"]
-        done = torch.zeros(reward.shape, dtype=torch.bool, device=reward.device)
-        done[:, -1] = True
-        return td_lambda_return_estimate(
-            self.gamma, tensordict["lmbda"], next_value, reward, done, torch.zeros_like(done)
-        )
-
-    def forward(self, tensordict, *, params=None, target_params=None):
-        return tensordict.set("value_target", self.value_estimate(tensordict))
 
 
 def bootstrap_points(reward: torch.Tensor, lmbda: torch.Tensor, gamma: float):
@@ -189,18 +159,23 @@ class CriticTarget:
     def targets(
         self, reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float
     ) -> torch.Tensor:
-        """The recursion over [episodes, steps]: eq. 6.13/6.16 (`one_step`) or eq. 6.20 (`ada_step`, by
-        `AdaStepEstimator`), from the target networks' values Q'[i+1] at each step's next state."""
+        """The recursion over [episodes, steps]: eq. 6.13/6.16 (`one_step`) or eq. 6.20 (`ada_step`), from the target
+        networks' values Q'[i+1] at each step's next state and the per-step lambda of `lambdas`.
+
+        Eq. 6.20 is TD(lambda) with that per-step lambda, which TorchRL's `td_lambda_return_estimate` computes
+        (TorchRL's `TDLambdaEstimator` takes one lambda for all steps; here it changes from step to step with the
+        exploration noise). The next values are given, not one value network's output at the next state: they are
+        the target critics' minimum at the target policy's action, which for action sequences is an element of the
+        plan made at the movement's first state (eqs. 6.16-6.17). Episodes end by time limit only, so the last step
+        bootstraps ("done" without "terminated")."""
         if self.name == "one_step":
             return one_step_targets(reward, next_value, gamma)
-        episodes = TensorDict(
-            {
-                "lmbda": lmbda[..., None],
-                "next": {"reward": reward[..., None], "state_action_value": next_value[..., None]},
-            },
-            batch_size=reward.shape,
+        done = torch.zeros((*reward.shape, 1), dtype=torch.bool, device=reward.device)
+        done[:, -1] = True
+        returns = td_lambda_return_estimate(
+            gamma, lmbda[..., None], next_value[..., None], reward[..., None], done, torch.zeros_like(done)
         )
-        return AdaStepEstimator(gamma).value_estimate(episodes).squeeze(-1)
+        return returns.squeeze(-1)
 
     def sample_time_fields(
         self, reward: torch.Tensor, lmbda: torch.Tensor, gamma: float, next_states: NextStates
