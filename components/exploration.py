@@ -1,4 +1,7 @@
-"""Exploration of Chapter 6: Bernoulli-sparse Gaussian noise (eq. 6.19), on the actions or on z (eqs. 6.23-6.24)."""
+"""Exploration of Chapter 6: Bernoulli-sparse Gaussian noise (eq. 6.19), on the actions or on z (eqs. 6.23-6.24).
+
+Its Gaussian draws are those of TD3's target smoothing noise, `components.targets.truncated_normal` and `normal`.
+"""
 
 from __future__ import annotations
 
@@ -11,20 +14,7 @@ from torchrl.envs.utils import ExplorationType, exploration_type
 
 from components.networks import PLAN, PRE_TANH, Z
 from components.registry import register
-
-
-def truncated_normal(shape, std: float, generator: torch.Generator) -> torch.Tensor:
-    """Normal noise truncated at two standard deviations, as TensorFlow's truncated_normal of the thesis code; on the
-    generator's device."""
-    return torch.nn.init.trunc_normal_(
-        torch.empty(shape, device=generator.device), 0.0, std, -2.0 * std, 2.0 * std, generator=generator
-    )
-
-
-def normal(shape, std: float, generator: torch.Generator) -> torch.Tensor:
-    """Untruncated N(0, std^2) noise, as TD3's exploration (Fujimoto et al. 2018); on the generator's device."""
-    return torch.randn(shape, generator=generator, device=generator.device) * std
-
+from components.targets import normal, truncated_normal
 
 NOISES = {"truncated_normal": truncated_normal, "normal": normal}
 NOISE_NORMS = ("after_clip", "before_clip")

@@ -19,7 +19,9 @@ the discounted rewards G up to the first bootstrapping step k(i) >= i, and one b
 Where the values Q' are taken is one typed structure, `NextStates`, on its way from an episode
 (`NextStates.of_episode`, when `components.agents.learner.Learner.make_items` makes its replay items) to the loss
 modules' `bootstrap_values` and `value_loss` (`components.agents.losses`): evaluated there at insertion, or
-kept in the items for sample time (`CriticTarget.sample_time_fields`).
+kept in the items for sample time (`CriticTarget.sample_time_fields`). The target action there is smoothed by
+TD3's target smoothing noise (eqs. 6.13, 6.16), whose draws are here (`truncated_normal`, the thesis code's, and
+`normal`); the exploration of eq. 6.19 draws them too.
 """
 
 from __future__ import annotations
@@ -41,6 +43,21 @@ TIMINGS = ("insertion", "sample")
 def one_step_targets(reward: torch.Tensor, next_value: torch.Tensor, gamma: float) -> torch.Tensor:
     """Eq. 6.13 / 6.16: T[i] = r[i] + gamma * Q'[i+1]. Tensors are [episodes, steps]."""
     return reward + gamma * next_value
+
+
+def truncated_normal(shape, std: float, generator: torch.Generator) -> torch.Tensor:
+    """Normal noise truncated at two standard deviations, as TensorFlow's truncated_normal of the thesis code; on the
+    generator's device. The thesis's target smoothing noise (eqs. 6.13, 6.16; drawn by the loss modules'
+    `smoothing_noise`) and its exploration noise (eq. 6.19, `components.exploration`)."""
+    return torch.nn.init.trunc_normal_(
+        torch.empty(shape, device=generator.device), 0.0, std, -2.0 * std, 2.0 * std, generator=generator
+    )
+
+
+def normal(shape, std: float, generator: torch.Generator) -> torch.Tensor:
+    """Untruncated N(0, std^2) noise, as TD3's exploration and (clipped) target smoothing noise (Fujimoto et al.
+    2018); on the generator's device."""
+    return torch.randn(shape, generator=generator, device=generator.device) * std
 
 
 def bootstrap_points(reward: torch.Tensor, lmbda: torch.Tensor, gamma: float):

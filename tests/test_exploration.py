@@ -6,8 +6,9 @@ import pytest
 import torch
 from tensordict import TensorDict
 
-from components.exploration import BernoulliGaussianNoise, truncated_normal
+from components.exploration import BernoulliGaussianNoise
 from components.networks import SequencePolicy
+from components.targets import truncated_normal
 
 # Std of a normal truncated at +-2 sigma, relative to sigma: sqrt(1 - 2 * 2 phi(2) / (2 Phi(2) - 1)).
 PHI2 = math.exp(-2.0) / math.sqrt(2 * math.pi)

@@ -27,8 +27,7 @@ from torch import nn
 from torchrl.objectives import LossModule, SoftUpdate
 
 from components.agents.config import TD3Config, TD3Options
-from components.exploration import normal, truncated_normal
-from components.targets import CriticTarget, NextStates
+from components.targets import CriticTarget, NextStates, normal, truncated_normal
 
 
 def inputs(observation: torch.Tensor, goal: torch.Tensor, *rest: torch.Tensor) -> torch.Tensor:
