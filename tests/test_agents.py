@@ -17,7 +17,6 @@ import torch
 from episodes import synthetic_episode
 
 from components.agents.htd3 import HTD3Agent
-from components.agents.losses import smooth
 from components.agents.td3 import TD3Agent
 from components.targets import NextStates
 from conftest import compose_config
@@ -518,7 +517,7 @@ def test_target_smoothing_noise_and_its_clip_by_hand(noise, clip_action):
     )
     action = torch.full((2000, 1, ACTION), 0.9)
     state = agent.smoothing_generator.get_state()
-    smoothed = smooth(agent.config, action, agent.loss_module.smoothing_noise(action.shape))
+    smoothed = agent.loss_module.smoothed(action, agent.loss_module.smoothing_noise(action.shape))
     replay = torch.Generator()
     replay.set_state(state)
     if noise == "truncated_normal":  # truncated at 2 std = 0.8

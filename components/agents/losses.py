@@ -40,13 +40,6 @@ def per_step_goal(batch: TensorDictBase, n: int) -> torch.Tensor:
     return batch["goal"][:, None].expand(-1, n, -1)
 
 
-def smooth(options: TD3Options, action: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
-    """a' + noise, the sum clipped to [-1, 1] only with `clip_smoothed_action` (TD3 clips, the thesis code does
-    not)."""
-    action = action + noise
-    return action.clamp(-1.0, 1.0) if options.clip_smoothed_action else action
-
-
 def critic_objective(options: TD3Options, q: torch.Tensor, target: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     """Eqs. 6.15, 6.25, 6.28 for q [2, B, n] against targets [B, n], summed over the n steps of a movement.
 
@@ -138,6 +131,13 @@ class SequenceTD3Loss(LossModule):
             -options.target_smoothing_clip, options.target_smoothing_clip
         )
 
+    def smoothed(self, action: torch.Tensor, noise: torch.Tensor | None) -> torch.Tensor:
+        """TD3's target policy smoothing (eqs. 6.13, 6.16) of a target action a': a' + noise, the noise drawn here
+        (`smoothing_noise`) when the next states bring none, the sum clipped to [-1, 1] only with
+        `clip_smoothed_action` (TD3 clips, the thesis code does not)."""
+        action = action + (self.smoothing_noise(action.shape) if noise is None else noise)
+        return action.clamp(-1.0, 1.0) if self.config.clip_smoothed_action else action
+
     def with_smoothing_noise(self, batch: TensorDictBase) -> TensorDictBase:
         """The sampled batch with the target smoothing noise of its sample-time targets as "boot_noise", drawn
         from this learner's generator before any step: the losses are then pure functions of (parameters,
@@ -149,15 +149,14 @@ class SequenceTD3Loss(LossModule):
     @torch.no_grad()
     def bootstrap_values(self, next_states: NextStates) -> torch.Tensor:
         """Eqs. 6.16-6.17: min_j Q'_j(s', g, v') with v' = element `position` of pi'(plan_observation, g), smoothed
-        by the next states' `noise` (drawn here when they have none).
+        by the next states' `noise` (`smoothed`: drawn there when they have none).
 
         For AS, the target action at an intermediate state is the element of the sequence that the target policy
         plans from the movement's first state; for n = 1 this is pi'(s', g) (eq. 6.13)."""
         s, g = next_states.observation, next_states.goal
         plan = self.actor_target(inputs(next_states.plan_observation, g))  # [..., n, A]
         action = torch.take_along_dim(plan, next_states.position[..., None, None], dim=-2).squeeze(-2)
-        noise = self.smoothing_noise(action.shape) if next_states.noise is None else next_states.noise
-        return self.qvalue_target(inputs(s, g, smooth(self.config, action, noise))).min(dim=0).values
+        return self.qvalue_target(inputs(s, g, self.smoothed(action, next_states.noise))).min(dim=0).values
 
     def value_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Eq. 6.15 (Huber or MSE, `agent.critic_loss`) summed over the n steps of a movement; and mean Q.
@@ -224,8 +223,7 @@ class HTD3Loss(SequenceTD3Loss):
         """High level, eqs. 6.26-6.27: min_j Q'_H,j(s', g, z') with z' = pi'_H(s', g) plus target smoothing."""
         s, g = next_states.observation, next_states.goal
         z = self.actor_target.high(inputs(s, g))
-        noise = self.smoothing_noise(z.shape) if next_states.noise is None else next_states.noise
-        return self.qvalue_high_target(inputs(s, g, smooth(self.config, z, noise))).min(dim=0).values
+        return self.qvalue_high_target(inputs(s, g, self.smoothed(z, next_states.noise))).min(dim=0).values
 
     def value_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """High level, eq. 6.25 (Huber or MSE): Q_H(s_0, g, z) with the executed z, against the [B] targets: the
