@@ -28,7 +28,7 @@ from platform.checkpoint import CHECKPOINT, load_checkpoint  # noqa: E402
 import torch  # noqa: E402
 from omegaconf import OmegaConf  # noqa: E402
 
-from components.agents.losses import inputs, per_step_goal  # noqa: E402
+from components.agents.losses import inputs  # noqa: E402
 
 
 def diagnose(run_dir: Path) -> dict:
@@ -45,7 +45,7 @@ def diagnose(run_dir: Path) -> dict:
     actor_loss, _ = agent.loss_module.actor_loss(items)
     gradient = torch.autograd.grad(actor_loss, list(agent.policy.parameters()))
     action = torch.tanh(pre_tanh).detach().requires_grad_(True)
-    q1 = agent.critic(inputs(items["observation"], per_step_goal(items, agent.n_actions), action))[0]
+    q1 = agent.critic(inputs(items["observation"], items["goal"], action))[0]
     (dq_da,) = torch.autograd.grad(q1.sum(), action)
     return {
         "run": str(run_dir),

@@ -35,7 +35,7 @@ from platform.train import RoundUpdates, build_run, train_round  # noqa: E402
 
 import torch  # noqa: E402
 
-from components.agents.losses import inputs, per_step_goal  # noqa: E402
+from components.agents.losses import inputs  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results" / "first_actor_steps"
 DEAD = 9.0  # float32 tanh(x) == +-1 exactly for |x| > about 9.01
@@ -60,7 +60,7 @@ def action_gradient(agent, batch) -> torch.Tensor:
     with torch.no_grad():
         plan = loss_module.actor_network(inputs(batch["observation"][:, 0], batch["goal"]))
     plan.requires_grad_(True)
-    q = loss_module.qvalue_network(inputs(batch["observation"], per_step_goal(batch, agent.n_actions), plan))
+    q = loss_module.qvalue_network(inputs(batch["observation"], batch["goal"], plan))
     (gradient,) = torch.autograd.grad(agent.config.actor_objective(q), plan)
     return -gradient
 

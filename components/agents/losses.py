@@ -31,13 +31,11 @@ from components.targets import CriticTarget, NextStates, normal, truncated_norma
 
 
 def inputs(observation: torch.Tensor, goal: torch.Tensor, *rest: torch.Tensor) -> torch.Tensor:
-    """The networks' input: (s, g[, action or z]) concatenated."""
+    """The networks' input: (s, g[, action or z]) concatenated. For the n steps of a movement, s [B, n, S], the
+    movement's goal [B, G] is repeated over them: each step is judged under its movement's g (eqs. 6.15-6.18)."""
+    if goal.dim() < observation.dim():
+        goal = goal[:, None].expand(-1, observation.shape[1], -1)
     return torch.cat([observation, goal, *rest], dim=-1)
-
-
-def per_step_goal(batch: TensorDictBase, n: int) -> torch.Tensor:
-    """The movement's goal [B, G] repeated over its n steps [B, n, G]."""
-    return batch["goal"][:, None].expand(-1, n, -1)
 
 
 def critic_objective(options: TD3Options, q: torch.Tensor, target: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -163,19 +161,19 @@ class SequenceTD3Loss(LossModule):
 
         The [B, n] targets are the stored "target" (`timing=insertion`), or eq. 6.20 re-evaluated from the items'
         next states with today's target networks (`sample`)."""
-        goal = per_step_goal(batch, self.n_actions)
         if self.target_rule.timing == "insertion":
             target = batch["target"]
         else:
-            target = self.target_rule.sampled_targets(batch, self.bootstrap_values(NextStates.of_item(batch, goal)))
-        q = self.qvalue_network(inputs(batch["observation"], goal, batch["action"]))  # [2, B, n]
+            next_values = self.bootstrap_values(NextStates.of_item(batch, batch["goal"]))
+            target = self.target_rule.sampled_targets(batch, next_values)
+        q = self.qvalue_network(inputs(batch["observation"], batch["goal"], batch["action"]))  # [2, B, n]
         loss, mean_q = critic_objective(self.config, q, target)
         return loss, {"mean_q": mean_q}
 
     def actor_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Minus eq. 6.18: the critics' value (both or Q1) of the n planned steps at the real states."""
         plan = self.actor_network(inputs(batch["observation"][:, 0], batch["goal"]))  # [B, n, A]
-        q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
+        q = self.qvalue_network(inputs(batch["observation"], batch["goal"], plan))
         return actor_objective(self.config, q), {}
 
     def forward(self, batch: TensorDictBase) -> TensorDict:
@@ -248,7 +246,7 @@ class HTD3Loss(SequenceTD3Loss):
         """Low level: minus eq. 6.34 with v = pi_L(z) (eq. 6.35) for the stored z, at the real intermediate states
         s_i (as eq. 6.18 for AS); z is data here, so the gradient reaches theta_L only."""
         plan = self.actor_network.decode(batch["z"])  # [B, n, A]
-        q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
+        q = self.qvalue_network(inputs(batch["observation"], batch["goal"], plan))
         return actor_objective(self.config, q), {}
 
     def forward(self, batch: TensorDictBase) -> TensorDict:
