@@ -17,7 +17,7 @@ time, each step stores where its recursion ends: with binary alpha the target is
 the discounted rewards G up to the first bootstrapping step k(i) >= i, and one bootstrap value.
 
 Where the values Q' are taken is one typed structure, `NextStates`, on its way from an episode
-(`NextStates.of_episode`, when `components.agents.learner.Learner.make_items` makes its replay items) to the loss
+(`components.agents.learner.movement_items`, when `Learner.make_items` makes its replay items) to the loss
 modules' `bootstrap_values` and `value_loss` (`components.agents.losses`): evaluated there at insertion, or
 kept in the items for sample time (`CriticTarget.sample_time_fields`). The target action there is smoothed by
 TD3's target smoothing noise (eqs. 6.13, 6.16), whose draws are here (`truncated_normal`, the thesis code's, and
@@ -30,7 +30,6 @@ import dataclasses
 from typing import ClassVar
 
 import torch
-from tensordict import TensorDict
 from torchrl.objectives.value.functional import td_lambda_return_estimate
 
 from components.registry import register
@@ -98,24 +97,6 @@ class NextStates:
     noise: torch.Tensor | None = None
 
     STORED: ClassVar[tuple[str, ...]] = ("observation", "plan_observation", "position", "noise")  # goal: the item's
-
-    @classmethod
-    def of_episode(cls, episode: TensorDict, n: int) -> NextStates:
-        """Per step t of [N, T] episodes of n-step movements: the state after it, and where the target action
-        there is planned from. The state after step t continues the movement that started at its first state, or
-        starts movement (t+1)/n itself (position 0) when t ends a movement; after the episode's last step that is
-        the final state."""
-        steps, device = episode["reward"].shape[1], episode["reward"].device
-        movement_start = torch.arange(steps, device=device) // n * n
-        next_start = torch.cat([movement_start[1:], torch.tensor([steps], device=device)])
-        next_position = torch.arange(1, steps + 1, device=device) % n
-        observations_with_last = torch.cat([episode["observation"], episode["next_observation"][:, -1:]], dim=1)
-        return cls(
-            observation=episode["next_observation"],
-            goal=episode["goal"],
-            plan_observation=observations_with_last[:, next_start],
-            position=next_position.expand(episode.batch_size[0], -1),
-        )
 
     def at(self, rows: torch.Tensor, index: torch.Tensor) -> dict[str, torch.Tensor]:
         """The fields an item keeps for sample time: each step's next states at its bootstrapping step k(i)."""

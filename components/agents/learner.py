@@ -93,9 +93,19 @@ def movement_items(
     thesis code) the targets "target" [n] are computed here, once, from the target networks of this moment
     (`loss_module.bootstrap_values`, `components.agents.losses`); with `timing=sample` each step keeps where its
     recursion bootstraps ("boot_*"), and the critic step recomputes its target at every update."""
-    after = NextStates.of_episode(episode, n)
-    lmbda = target_rule.lambdas(target_rule.alphas(episode["explored"], episode["noise_norm"]))
     reward = episode["reward"]
+    # s' = s_{t+1} after step t, where the target action is element (t + 1) mod n of the plan made at the first
+    # state of the movement s' is in (eqs. 6.16-6.17): step t's, or, when t ends it, the one s' starts (position 0);
+    # after the episode's last step, the final state (episodes are whole movements)
+    after_step = torch.arange(1, reward.shape[1] + 1, device=reward.device)
+    states = torch.cat([episode["observation"], episode["next_observation"][:, -1:]], dim=1)  # s_0 .. s_T
+    after = NextStates(
+        observation=episode["next_observation"],
+        goal=episode["goal"],
+        plan_observation=states[:, after_step // n * n],
+        position=(after_step % n).expand(reward.shape[0], -1),
+    )
+    lmbda = target_rule.lambdas(target_rule.alphas(episode["explored"], episode["noise_norm"]))
     if target_rule.timing == "insertion":  # eqs. 6.13, 6.20 from the target networks' values Q' at `after`
         next_value = loss_module.bootstrap_values(after)
         fields = {"target": target_rule.targets(reward, next_value, lmbda, gamma)}
