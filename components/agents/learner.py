@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 
 import torch
 from tensordict import TensorDict
@@ -155,17 +156,17 @@ class Learner(Checkpointed):
         self.batch_size, self.schedule = config.batch_size, config.schedule
         self.update_every_steps, self.random_warmup_steps = config.update_every_steps, config.random_warmup_steps
         self.updates_due, self.trains_actor = config.updates_due, config.trains_actor
-        self.device, self.precision = next(policy.parameters()).device, precision
+        self.device = next(policy.parameters()).device
         self.smoothing_generator = torch.Generator(device=self.device)
-
-    def autocast(self):
-        """The context of the networks' forward passes under this run's `precision`: `fp32` as they are, or `bf16`
-        under torch.autocast(bfloat16), whose matmuls run in bfloat16 on fp32 parameters (the optimisers' states
-        stay fp32 too). The networks give their outputs (values, pre-activations, plans) in their parameters' dtype
-        either way, so losses and targets are computed in fp32."""
-        if self.precision == "fp32":
-            return contextlib.nullcontext()
-        return torch.autocast(self.device.type, dtype=torch.bfloat16)
+        # `with self.autocast():` the networks' forward passes under this run's `precision`, fixed at construction:
+        # `fp32` as they are, or `bf16` under torch.autocast(bfloat16), whose matmuls run in bfloat16 on fp32
+        # parameters (the optimisers' states stay fp32 too). The networks give their outputs (values,
+        # pre-activations, plans) in their parameters' dtype either way, so losses and targets are computed in fp32.
+        self.autocast = (
+            contextlib.nullcontext
+            if precision == "fp32"
+            else functools.partial(torch.autocast, self.device.type, dtype=torch.bfloat16)
+        )
 
     def seed(self, seed: int) -> None:
         self.exploration.seed(seed + EXPLORATION_SEED_OFFSET)
