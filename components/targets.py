@@ -8,7 +8,7 @@ Both are one recursion over an episode, with the action sequences of AS/BN laid 
 where Q'[i+1] is the target critics' minimum at the next state with the target policy's action.
 1-step TD is alpha = 1 everywhere; ada-step TD sets alpha from the exploration noise, so greedy steps
 accumulate rewards Monte-Carlo style until the next exploring step.  This is TD(lambda) with a per-step
-lambda_i = 1 - alpha_i, which TorchRL's `td_lambda_return_estimate` computes (`AdaStepEstimator`).
+lambda_i = 1 - alpha_i, which TorchRL's `td_lambda_return_estimate` computes (`CriticTarget.targets`).
 
 A target is computed either once, when the episode is stored (`timing=insertion`, the thesis code), or
 again at every update from the current target networks (`timing=sample`, standard TD3).  For sampling
@@ -17,9 +17,11 @@ time, each step stores where its recursion ends: with binary alpha the target is
 the discounted rewards G up to the first bootstrapping step k(i) >= i, and one bootstrap value.
 
 Where the values Q' are taken is one typed structure, `NextStates`, on its way from an episode
-(`NextStates.of_episode`, when `components.agents.learner.Learner.make_items` makes its replay items) to the loss
-modules' `bootstrap_values` and `critic_targets` (`components.agents.losses`): evaluated there at insertion, or
-kept in the items for sample time (`CriticTarget.sample_time_fields`).
+(`components.agents.learner.movement_items`, when `Learner.make_items` makes its replay items) to the loss
+modules' `bootstrap_values` and `value_loss` (`components.agents.losses`): evaluated there at insertion, or
+kept in the items for sample time (`CriticTarget.sample_time_fields`). The target action there is smoothed by
+TD3's target smoothing noise (eqs. 6.13, 6.16), whose draws are here (`truncated_normal`, the thesis code's, and
+`normal`); the exploration of eq. 6.19 draws them too.
 """
 
 from __future__ import annotations
@@ -28,8 +30,6 @@ import dataclasses
 from typing import ClassVar
 
 import torch
-from tensordict import TensorDict
-from torchrl.objectives.value import ValueEstimatorBase
 from torchrl.objectives.value.functional import td_lambda_return_estimate
 
 from components.registry import register
@@ -44,33 +44,19 @@ def one_step_targets(reward: torch.Tensor, next_value: torch.Tensor, gamma: floa
     return reward + gamma * next_value
 
 
-class AdaStepEstimator(ValueEstimatorBase):
-    """Eq. 6.20 as a TorchRL value estimator: TD(lambda) over [episodes, steps] with a per-step lambda_i = 1 - alpha_i
-    (`CriticTarget.lambdas`), read from the tensordict's "lmbda" [..., 1] beside ("next", "reward") and the next values
-    ("next", "state_action_value"); it writes "value_target".
+def truncated_normal(shape, std: float, generator: torch.Generator) -> torch.Tensor:
+    """Normal noise truncated at two standard deviations, as TensorFlow's truncated_normal of the thesis code; on the
+    generator's device. The thesis's target smoothing noise (eqs. 6.13, 6.16; drawn by the loss modules'
+    `smoothing_noise`) and its exploration noise (eq. 6.19, `components.exploration`)."""
+    return torch.nn.init.trunc_normal_(
+        torch.empty(shape, device=generator.device), 0.0, std, -2.0 * std, 2.0 * std, generator=generator
+    )
 
-    A subclass of `ValueEstimatorBase` rather than `TDLambdaEstimator`, whose lambda is one number: here it changes
-    from step to step with the exploration noise. The next values come in the tensordict because they are not one
-    value network's output at the next state: they are the target critics' minimum at the target policy's action,
-    which for action sequences is an element of the plan made at the movement's first state (eqs. 6.16-6.17).
-    Episodes end by time limit only, so the last step bootstraps ("done" without "terminated")."""
 
-    def __init__(self, gamma: float):
-        super().__init__(value_network=None)
-        self.gamma = gamma
-
-    def value_estimate(self, tensordict, target_params=None, next_value=None, **kwargs) -> torch.Tensor:
-        reward = tensordict["next", "reward"]
-        if next_value is None:
-            next_value = tensordict["next", "state_action_value"]
-        done = torch.zeros(reward.shape, dtype=torch.bool, device=reward.device)
-        done[:, -1] = True
-        return td_lambda_return_estimate(
-            self.gamma, tensordict["lmbda"], next_value, reward, done, torch.zeros_like(done)
-        )
-
-    def forward(self, tensordict, *, params=None, target_params=None):
-        return tensordict.set("value_target", self.value_estimate(tensordict))
+def normal(shape, std: float, generator: torch.Generator) -> torch.Tensor:
+    """Untruncated N(0, std^2) noise, as TD3's exploration and (clipped) target smoothing noise (Fujimoto et al.
+    2018); on the generator's device."""
+    return torch.randn(shape, generator=generator, device=generator.device) * std
 
 
 def bootstrap_points(reward: torch.Tensor, lmbda: torch.Tensor, gamma: float):
@@ -111,24 +97,6 @@ class NextStates:
     noise: torch.Tensor | None = None
 
     STORED: ClassVar[tuple[str, ...]] = ("observation", "plan_observation", "position", "noise")  # goal: the item's
-
-    @classmethod
-    def of_episode(cls, episode: TensorDict, n: int) -> NextStates:
-        """Per step t of [N, T] episodes of n-step movements: the state after it, and where the target action
-        there is planned from. The state after step t continues the movement that started at its first state, or
-        starts movement (t+1)/n itself (position 0) when t ends a movement; after the episode's last step that is
-        the final state."""
-        steps, device = episode["reward"].shape[1], episode["reward"].device
-        movement_start = torch.arange(steps, device=device) // n * n
-        next_start = torch.cat([movement_start[1:], torch.tensor([steps], device=device)])
-        next_position = torch.arange(1, steps + 1, device=device) % n
-        observations_with_last = torch.cat([episode["observation"], episode["next_observation"][:, -1:]], dim=1)
-        return cls(
-            observation=episode["next_observation"],
-            goal=episode["goal"],
-            plan_observation=observations_with_last[:, next_start],
-            position=next_position.expand(episode.batch_size[0], -1),
-        )
 
     def at(self, rows: torch.Tensor, index: torch.Tensor) -> dict[str, torch.Tensor]:
         """The fields an item keeps for sample time: each step's next states at its bootstrapping step k(i)."""
@@ -189,18 +157,23 @@ class CriticTarget:
     def targets(
         self, reward: torch.Tensor, next_value: torch.Tensor, lmbda: torch.Tensor, gamma: float
     ) -> torch.Tensor:
-        """The recursion over [episodes, steps]: eq. 6.13/6.16 (`one_step`) or eq. 6.20 (`ada_step`, by
-        `AdaStepEstimator`), from the target networks' values Q'[i+1] at each step's next state."""
+        """The recursion over [episodes, steps]: eq. 6.13/6.16 (`one_step`) or eq. 6.20 (`ada_step`), from the target
+        networks' values Q'[i+1] at each step's next state and the per-step lambda of `lambdas`.
+
+        Eq. 6.20 is TD(lambda) with that per-step lambda, which TorchRL's `td_lambda_return_estimate` computes
+        (TorchRL's `TDLambdaEstimator` takes one lambda for all steps; here it changes from step to step with the
+        exploration noise). The next values are given, not one value network's output at the next state: they are
+        the target critics' minimum at the target policy's action, which for action sequences is an element of the
+        plan made at the movement's first state (eqs. 6.16-6.17). Episodes end by time limit only, so the last step
+        bootstraps ("done" without "terminated")."""
         if self.name == "one_step":
             return one_step_targets(reward, next_value, gamma)
-        episodes = TensorDict(
-            {
-                "lmbda": lmbda[..., None],
-                "next": {"reward": reward[..., None], "state_action_value": next_value[..., None]},
-            },
-            batch_size=reward.shape,
+        done = torch.zeros((*reward.shape, 1), dtype=torch.bool, device=reward.device)
+        done[:, -1] = True
+        returns = td_lambda_return_estimate(
+            gamma, lmbda[..., None], next_value[..., None], reward[..., None], done, torch.zeros_like(done)
         )
-        return AdaStepEstimator(gamma).value_estimate(episodes).squeeze(-1)
+        return returns.squeeze(-1)
 
     def sample_time_fields(
         self, reward: torch.Tensor, lmbda: torch.Tensor, gamma: float, next_states: NextStates

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 
 import torch
 from tensordict import TensorDict
@@ -93,9 +94,19 @@ def movement_items(
     thesis code) the targets "target" [n] are computed here, once, from the target networks of this moment
     (`loss_module.bootstrap_values`, `components.agents.losses`); with `timing=sample` each step keeps where its
     recursion bootstraps ("boot_*"), and the critic step recomputes its target at every update."""
-    after = NextStates.of_episode(episode, n)
-    lmbda = target_rule.lambdas(target_rule.alphas(episode["explored"], episode["noise_norm"]))
     reward = episode["reward"]
+    # s' = s_{t+1} after step t, where the target action is element (t + 1) mod n of the plan made at the first
+    # state of the movement s' is in (eqs. 6.16-6.17): step t's, or, when t ends it, the one s' starts (position 0);
+    # after the episode's last step, the final state (episodes are whole movements)
+    after_step = torch.arange(1, reward.shape[1] + 1, device=reward.device)
+    states = torch.cat([episode["observation"], episode["next_observation"][:, -1:]], dim=1)  # s_0 .. s_T
+    after = NextStates(
+        observation=episode["next_observation"],
+        goal=episode["goal"],
+        plan_observation=states[:, after_step // n * n],
+        position=(after_step % n).expand(reward.shape[0], -1),
+    )
+    lmbda = target_rule.lambdas(target_rule.alphas(episode["explored"], episode["noise_norm"]))
     if target_rule.timing == "insertion":  # eqs. 6.13, 6.20 from the target networks' values Q' at `after`
         next_value = loss_module.bootstrap_values(after)
         fields = {"target": target_rule.targets(reward, next_value, lmbda, gamma)}
@@ -145,17 +156,17 @@ class Learner(Checkpointed):
         self.batch_size, self.schedule = config.batch_size, config.schedule
         self.update_every_steps, self.random_warmup_steps = config.update_every_steps, config.random_warmup_steps
         self.updates_due, self.trains_actor = config.updates_due, config.trains_actor
-        self.device, self.precision = next(policy.parameters()).device, precision
+        self.device = next(policy.parameters()).device
         self.smoothing_generator = torch.Generator(device=self.device)
-
-    def autocast(self):
-        """The context of the networks' forward passes under this run's `precision`: `fp32` as they are, or `bf16`
-        under torch.autocast(bfloat16), whose matmuls run in bfloat16 on fp32 parameters (the optimisers' states
-        stay fp32 too). The networks give their outputs (values, pre-activations, plans) in their parameters' dtype
-        either way, so losses and targets are computed in fp32."""
-        if self.precision == "fp32":
-            return contextlib.nullcontext()
-        return torch.autocast(self.device.type, dtype=torch.bfloat16)
+        # `with self.autocast():` the networks' forward passes under this run's `precision`, fixed at construction:
+        # `fp32` as they are, or `bf16` under torch.autocast(bfloat16), whose matmuls run in bfloat16 on fp32
+        # parameters (the optimisers' states stay fp32 too). The networks give their outputs (values,
+        # pre-activations, plans) in their parameters' dtype either way, so losses and targets are computed in fp32.
+        self.autocast = (
+            contextlib.nullcontext
+            if precision == "fp32"
+            else functools.partial(torch.autocast, self.device.type, dtype=torch.bfloat16)
+        )
 
     def seed(self, seed: int) -> None:
         self.exploration.seed(seed + EXPLORATION_SEED_OFFSET)

@@ -27,25 +27,15 @@ from torch import nn
 from torchrl.objectives import LossModule, SoftUpdate
 
 from components.agents.config import TD3Config, TD3Options
-from components.exploration import normal, truncated_normal
-from components.targets import CriticTarget, NextStates
+from components.targets import CriticTarget, NextStates, normal, truncated_normal
 
 
 def inputs(observation: torch.Tensor, goal: torch.Tensor, *rest: torch.Tensor) -> torch.Tensor:
-    """The networks' input: (s, g[, action or z]) concatenated."""
+    """The networks' input: (s, g[, action or z]) concatenated. For the n steps of a movement, s [B, n, S], the
+    movement's goal [B, G] is repeated over them: each step is judged under its movement's g (eqs. 6.15-6.18)."""
+    if goal.dim() < observation.dim():
+        goal = goal[:, None].expand(-1, observation.shape[1], -1)
     return torch.cat([observation, goal, *rest], dim=-1)
-
-
-def per_step_goal(batch: TensorDictBase, n: int) -> torch.Tensor:
-    """The movement's goal [B, G] repeated over its n steps [B, n, G]."""
-    return batch["goal"][:, None].expand(-1, n, -1)
-
-
-def smooth(options: TD3Options, action: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
-    """a' + noise, the sum clipped to [-1, 1] only with `clip_smoothed_action` (TD3 clips, the thesis code does
-    not)."""
-    action = action + noise
-    return action.clamp(-1.0, 1.0) if options.clip_smoothed_action else action
 
 
 def critic_objective(options: TD3Options, q: torch.Tensor, target: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -139,6 +129,13 @@ class SequenceTD3Loss(LossModule):
             -options.target_smoothing_clip, options.target_smoothing_clip
         )
 
+    def smoothed(self, action: torch.Tensor, noise: torch.Tensor | None) -> torch.Tensor:
+        """TD3's target policy smoothing (eqs. 6.13, 6.16) of a target action a': a' + noise, the noise drawn here
+        (`smoothing_noise`) when the next states bring none, the sum clipped to [-1, 1] only with
+        `clip_smoothed_action` (TD3 clips, the thesis code does not)."""
+        action = action + (self.smoothing_noise(action.shape) if noise is None else noise)
+        return action.clamp(-1.0, 1.0) if self.config.clip_smoothed_action else action
+
     def with_smoothing_noise(self, batch: TensorDictBase) -> TensorDictBase:
         """The sampled batch with the target smoothing noise of its sample-time targets as "boot_noise", drawn
         from this learner's generator before any step: the losses are then pure functions of (parameters,
@@ -150,34 +147,33 @@ class SequenceTD3Loss(LossModule):
     @torch.no_grad()
     def bootstrap_values(self, next_states: NextStates) -> torch.Tensor:
         """Eqs. 6.16-6.17: min_j Q'_j(s', g, v') with v' = element `position` of pi'(plan_observation, g), smoothed
-        by the next states' `noise` (drawn here when they have none).
+        by the next states' `noise` (`smoothed`: drawn there when they have none).
 
         For AS, the target action at an intermediate state is the element of the sequence that the target policy
         plans from the movement's first state; for n = 1 this is pi'(s', g) (eq. 6.13)."""
         s, g = next_states.observation, next_states.goal
         plan = self.actor_target(inputs(next_states.plan_observation, g))  # [..., n, A]
         action = torch.take_along_dim(plan, next_states.position[..., None, None], dim=-2).squeeze(-2)
-        noise = self.smoothing_noise(action.shape) if next_states.noise is None else next_states.noise
-        return self.qvalue_target(inputs(s, g, smooth(self.config, action, noise))).min(dim=0).values
-
-    def critic_targets(self, batch: TensorDictBase) -> torch.Tensor:
-        """[B, n] targets: the stored "target" (`timing=insertion`), or eq. 6.20 re-evaluated from the items' next
-        states with today's target networks (`sample`)."""
-        if self.target_rule.timing == "insertion":
-            return batch["target"]
-        next_states = NextStates.of_item(batch, per_step_goal(batch, self.n_actions))
-        return self.target_rule.sampled_targets(batch, self.bootstrap_values(next_states))
+        return self.qvalue_target(inputs(s, g, self.smoothed(action, next_states.noise))).min(dim=0).values
 
     def value_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
-        """Eq. 6.15 (Huber or MSE, `agent.critic_loss`) summed over the n steps of a movement; and mean Q."""
-        q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), batch["action"]))
-        loss, mean_q = critic_objective(self.config, q, self.critic_targets(batch))  # q: [2, B, n]
+        """Eq. 6.15 (Huber or MSE, `agent.critic_loss`) summed over the n steps of a movement; and mean Q.
+
+        The [B, n] targets are the stored "target" (`timing=insertion`), or eq. 6.20 re-evaluated from the items'
+        next states with today's target networks (`sample`)."""
+        if self.target_rule.timing == "insertion":
+            target = batch["target"]
+        else:
+            next_values = self.bootstrap_values(NextStates.of_item(batch, batch["goal"]))
+            target = self.target_rule.sampled_targets(batch, next_values)
+        q = self.qvalue_network(inputs(batch["observation"], batch["goal"], batch["action"]))  # [2, B, n]
+        loss, mean_q = critic_objective(self.config, q, target)
         return loss, {"mean_q": mean_q}
 
     def actor_loss(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         """Minus eq. 6.18: the critics' value (both or Q1) of the n planned steps at the real states."""
         plan = self.actor_network(inputs(batch["observation"][:, 0], batch["goal"]))  # [B, n, A]
-        q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
+        q = self.qvalue_network(inputs(batch["observation"], batch["goal"], plan))
         return actor_objective(self.config, q), {}
 
     def forward(self, batch: TensorDictBase) -> TensorDict:
@@ -225,22 +221,19 @@ class HTD3Loss(SequenceTD3Loss):
         """High level, eqs. 6.26-6.27: min_j Q'_H,j(s', g, z') with z' = pi'_H(s', g) plus target smoothing."""
         s, g = next_states.observation, next_states.goal
         z = self.actor_target.high(inputs(s, g))
-        noise = self.smoothing_noise(z.shape) if next_states.noise is None else next_states.noise
-        return self.qvalue_high_target(inputs(s, g, smooth(self.config, z, noise))).min(dim=0).values
-
-    def critic_targets_high(self, batch: TensorDictBase) -> torch.Tensor:
-        """High level [B]: the stored "high" "target", or eq. 6.26 re-evaluated with today's target networks."""
-        high = batch["high"]
-        if self.target_rule.timing == "insertion":
-            return high["target"]
-        return self.target_rule.sampled_targets(
-            high, self.bootstrap_values_high(NextStates.of_item(high, batch["goal"]))
-        )
+        return self.qvalue_high_target(inputs(s, g, self.smoothed(z, next_states.noise))).min(dim=0).values
 
     def value_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
-        """High level, eq. 6.25 (Huber or MSE): Q_H(s_0, g, z) with the executed z."""
+        """High level, eq. 6.25 (Huber or MSE): Q_H(s_0, g, z) with the executed z, against the [B] targets: the
+        stored "high" "target", or eq. 6.26 re-evaluated with today's target networks."""
+        high = batch["high"]
+        if self.target_rule.timing == "insertion":
+            target = high["target"]
+        else:
+            next_values = self.bootstrap_values_high(NextStates.of_item(high, batch["goal"]))
+            target = self.target_rule.sampled_targets(high, next_values)
         q = self.qvalue_high_network(inputs(batch["observation"][:, 0], batch["goal"], batch["z"]))  # [2, B]
-        loss, mean_q = critic_objective(self.config, q[..., None], self.critic_targets_high(batch)[..., None])
+        loss, mean_q = critic_objective(self.config, q[..., None], target[..., None])
         return loss, {"mean_q": mean_q}
 
     def actor_loss_high(self, batch: TensorDictBase) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
@@ -253,7 +246,7 @@ class HTD3Loss(SequenceTD3Loss):
         """Low level: minus eq. 6.34 with v = pi_L(z) (eq. 6.35) for the stored z, at the real intermediate states
         s_i (as eq. 6.18 for AS); z is data here, so the gradient reaches theta_L only."""
         plan = self.actor_network.decode(batch["z"])  # [B, n, A]
-        q = self.qvalue_network(inputs(batch["observation"], per_step_goal(batch, self.n_actions), plan))
+        q = self.qvalue_network(inputs(batch["observation"], batch["goal"], plan))
         return actor_objective(self.config, q), {}
 
     def forward(self, batch: TensorDictBase) -> TensorDict:
