@@ -25,7 +25,7 @@ from platform import tracking
 from platform.checkpoint import load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run
 from platform.families import runs
-from platform.families.jobs import SweepJob, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
+from platform.families.jobs import SweepJob, require_keys, sweep_in_workers, sweep_jobs, sweep_plan, sweep_status
 from platform.sweep_kinds import Plan
 
 import torch
@@ -143,12 +143,8 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One run per seed, each config composed and checked before anything runs."""
     require_keys(sweep, SWEEP_KEYS)
     check_findings(sweep.get("findings", []))
-    jobs = []
-    for seed in range(sweep["seeds"]):
-        cfg = sweep_run(sweep, overrides, [f"seed={seed}"], compose_job, check)
-        key, run_dir = runs.job_identity(cfg)
-        jobs.append(Job(key, cfg, run_dir, seed))
-    return jobs
+    cells = (([f"seed={seed}"], None, (seed,)) for seed in range(sweep["seeds"]))
+    return sweep_jobs(sweep, overrides, cells, compose_job, check, runs.job_identity, Job)
 
 
 def check_findings(findings: list[dict]) -> None:

@@ -27,7 +27,7 @@ from platform.build import build, component_kwargs, factory_arguments
 from platform.checkpoint import load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run
 from platform.families import runs
-from platform.families.jobs import SweepJob, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
+from platform.families.jobs import SweepJob, require_keys, sweep_in_workers, sweep_jobs, sweep_plan, sweep_status
 from platform.sweep_kinds import Plan
 
 from omegaconf import DictConfig, OmegaConf
@@ -202,15 +202,17 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One run per (seed, joint, sigma), seed- then joint-major (a partly run sweep has whole joints' figures),
     each config composed and checked before anything runs."""
     require_keys(sweep, SWEEP_KEYS)
-    jobs = []
-    for seed in range(sweep["seeds"]):
-        for joint in sweep["joints"]:
-            for sigma in sweep["sigmas"]:
-                own = [f"joint={joint}", f"sigma={sigma}", f"seed={seed}"]
-                cfg = sweep_run(sweep, overrides, own, compose_job, check, f"sweep joint {joint}, sigma {sigma}")
-                key, run_dir = runs.job_identity(cfg)
-                jobs.append(Job(key, cfg, run_dir, joint, float(sigma), seed))
-    return jobs
+    cells = (
+        (
+            [f"joint={joint}", f"sigma={sigma}", f"seed={seed}"],
+            f"sweep joint {joint}, sigma {sigma}",
+            (joint, float(sigma), seed),
+        )
+        for seed in range(sweep["seeds"])
+        for joint in sweep["joints"]
+        for sigma in sweep["sigmas"]
+    )
+    return sweep_jobs(sweep, overrides, cells, compose_job, check, runs.job_identity, Job)
 
 
 def describe(job: Job) -> str:

@@ -23,7 +23,7 @@ from pathlib import Path
 from platform.checkpoint import load_checkpoint, save_checkpoint
 from platform.config import ConfigError, compose_run
 from platform.families import runs
-from platform.families.jobs import SweepJob, require_keys, sweep_in_workers, sweep_plan, sweep_run, sweep_status
+from platform.families.jobs import SweepJob, require_keys, sweep_in_workers, sweep_jobs, sweep_plan, sweep_status
 from platform.sweep_kinds import Plan
 
 import torch
@@ -124,16 +124,17 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One run per (row, learner, seed), seed-major (a partly run sweep has every curve at fewer seeds), each
     config composed and checked before anything runs."""
     require_keys(sweep, SWEEP_KEYS)
-    jobs = []
-    for seed in range(sweep["seeds"]):
-        for row in sweep["rows"]:
-            for learner in sweep["learners"]:
-                own = [f"learner={learner}", *row["overrides"], f"seed={seed}"]
-                where = f"sweep row {row['label']!r}, learner {learner}"
-                cfg = sweep_run(sweep, overrides, own, compose_job, check, where)
-                key, run_dir = runs.job_identity(cfg)
-                jobs.append(Job(key, cfg, run_dir, row["label"], learner, seed))
-    return jobs
+    cells = (
+        (
+            [f"learner={learner}", *row["overrides"], f"seed={seed}"],
+            f"sweep row {row['label']!r}, learner {learner}",
+            (row["label"], learner, seed),
+        )
+        for seed in range(sweep["seeds"])
+        for row in sweep["rows"]
+        for learner in sweep["learners"]
+    )
+    return sweep_jobs(sweep, overrides, cells, compose_job, check, runs.job_identity, Job)
 
 
 def describe(job: Job) -> str:

@@ -34,8 +34,8 @@ from platform.families.jobs import (
     run_sweep_jobs,
     split_workers,
     sweep_in_workers,
+    sweep_jobs,
     sweep_plan,
-    sweep_run,
     sweep_status,
 )
 from platform.families.reports import finished_data
@@ -157,22 +157,18 @@ def expand(sweep: dict, overrides: list[str]) -> list[Job]:
     """One job per (panel, architecture), panel by panel (a partly run grid has whole columns of its figure),
     each config composed and validated before anything runs."""
     require_keys(sweep, SWEEP_KEYS)
-    jobs = []
     d_z = "[" + ",".join(str(int(d)) for d in sweep["d_z"]) + "]"
-    for panel in sweep["panels"]:
-        for arch in sweep["architectures"]:
-            own = [
-                f"encoders_training={sweep['budget']}",
-                f"encoders_arch={arch}",
-                *panel["overrides"],
-                f"d_z={d_z}",
-                f"repetitions={sweep['repetitions']}",
-            ]
-            where = f"sweep panel {panel['label']!r}, architecture {arch}"
-            cfg = sweep_run(sweep, overrides, own, compose_job, components, where)
-            key, run_dir = job_identity(cfg)
-            jobs.append(Job(key, cfg, run_dir, arch, panel["label"]))
-    return jobs
+    budget, repetitions = f"encoders_training={sweep['budget']}", f"repetitions={sweep['repetitions']}"
+    cells = (
+        (
+            [budget, f"encoders_arch={arch}", *panel["overrides"], f"d_z={d_z}", repetitions],
+            f"sweep panel {panel['label']!r}, architecture {arch}",
+            (arch, panel["label"]),
+        )
+        for panel in sweep["panels"]
+        for arch in sweep["architectures"]
+    )
+    return sweep_jobs(sweep, overrides, cells, compose_job, components, job_identity, Job)
 
 
 def run_sweep(sweep: dict, overrides: list[str]) -> list[int]:

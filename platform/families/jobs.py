@@ -9,7 +9,7 @@ import json
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from platform import tracking
@@ -17,6 +17,7 @@ from platform.checkpoint import CHECKPOINT
 from platform.config import ConfigError, no_store, store_exists, tracking_uri
 from platform.paths import ROOT
 from platform.sweep_kinds import Plan, measured_cost, title
+from typing import TypeVar
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -30,32 +31,41 @@ class SweepJob:
     run_dir: Path  # the run's directory
 
 
+Job = TypeVar("Job", bound=SweepJob)
+
+
 def require_keys(sweep: dict, keys: Sequence[str]) -> None:
     for key in keys:
         if key not in sweep:
             raise ConfigError(f"sweep.{key}: missing in sweep {sweep.get('name')!r}")
 
 
-def sweep_run(
+def sweep_jobs(
     sweep: dict,
     overrides: list[str],
-    own: list[str],
+    cells: Iterable[tuple[list[str], str | None, tuple]],
     compose: Callable[[list[str]], DictConfig],
     check: Callable[[DictConfig], object],
-    where: str | None = None,
-) -> DictConfig:
-    """One run of a sweep, composed from its `own` overrides, then the sweep's `overrides`, then the command
-    line's (but `launcher.workers`, the launcher's), in the sweep's experiment, and checked: a bad key is one
-    ConfigError line, naming the sweep's cell `where`."""
+    identity: Callable[[DictConfig], tuple[str, Path]],
+    job: Callable[..., Job],
+) -> list[Job]:
+    """A family sweep's runs, one per cell `(own overrides, where, coordinates)`, all composed and checked before
+    anything runs: each from its `own` overrides, then the sweep's `overrides`, then the command line's (but
+    `launcher.workers`, the launcher's), in the sweep's experiment; a bad key is one ConfigError line, naming the
+    cell `where`. Each is `job(key, cfg, run_dir, *coordinates)`, keyed by the family's `identity`."""
     _, overrides = split_workers(sweep, overrides)
-    cfg = compose([*own, *sweep.get("overrides", []), *overrides, f"tracking.experiment={sweep['name']}"])
-    try:
-        check(cfg)
-    except ConfigError as error:
-        if where is None:
-            raise
-        raise ConfigError(f"{error} ({where})") from None
-    return cfg
+    jobs = []
+    for own, where, coordinates in cells:
+        cfg = compose([*own, *sweep.get("overrides", []), *overrides, f"tracking.experiment={sweep['name']}"])
+        try:
+            check(cfg)
+        except ConfigError as error:
+            if where is None:
+                raise
+            raise ConfigError(f"{error} ({where})") from None
+        key, run_dir = identity(cfg)
+        jobs.append(job(key, cfg, run_dir, *coordinates))
+    return jobs
 
 
 def split_workers(sweep: dict, overrides: list[str]) -> tuple[int, list[str]]:
