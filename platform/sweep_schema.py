@@ -140,16 +140,27 @@ OPTUNA = Record(
     }
 )
 
-ENCODERS = Record(
-    {
+
+def family_record(family: str, own: dict[str, Field | Record]) -> Record:
+    """A family's sweep file: the keys every family's sweep has alike (its name and title; workers, overrides and
+    records, read by platform/families/jobs.py and reports.py), then the family's `own`."""
+    shared = {
         "name": required(str),
-        "family": required(str, choices=("encoders",)),
+        "family": required(str, choices=(family,)),
         "title": Field(str),
+        "workers": Field(int),
+        "overrides": list_of(STRINGS),
+        "records": list_of(STRINGS),
+    }
+    return Record({**shared, **own})
+
+
+ENCODERS = family_record(
+    "encoders",
+    {
         "figure": Field(str),
         "budget": required(str),
         "repetitions": required(int),
-        "workers": Field(int),
-        "overrides": list_of(STRINGS),
         "d_z": list_of(Field(int), required=True),
         "architectures": list_of(STRINGS, required=True),
         "panels": list_of(
@@ -181,26 +192,20 @@ ENCODERS = Record(
             )
         ),
         "findings_of": Field(str),  # another sweep's findings, judged on this one's runs
-        "records": list_of(STRINGS),
-    }
+    },
 )
 
 
-CURIOSITY = Record(
+CURIOSITY = family_record(
+    "curiosity",
     {
-        "name": required(str),
-        "family": required(str, choices=("curiosity",)),
-        "title": Field(str),
         "seeds": required(int),
         "learners": list_of(STRINGS, required=True),
-        "workers": Field(int),
-        "overrides": list_of(STRINGS),
         "episode_steps": Field(int),
         "rows": list_of(
             Record({"label": required(str), "panel": Field(str), "overrides": list_of(STRINGS, required=True)}),
             required=True,
         ),
-        "records": list_of(STRINGS),
         "findings": list_of(
             Record(  # the keys of the finding kinds of platform/families/curiosity_report.py
                 {
@@ -227,17 +232,12 @@ CURIOSITY = Record(
                 }
             )
         ),
-    }
+    },
 )
-BINOCULAR = Record(
+BINOCULAR = family_record(
+    "binocular",
     {
-        "name": required(str),
-        "family": required(str, choices=("binocular",)),
-        "title": Field(str),
         "seeds": required(int),
-        "workers": Field(int),
-        "overrides": list_of(STRINGS),
-        "records": list_of(STRINGS),
         "findings": list_of(
             Record(  # the keys of the finding kinds of platform/families/binocular_report.py
                 {
@@ -251,20 +251,15 @@ BINOCULAR = Record(
                 }
             )
         ),
-    }
+    },
 )
 
-BINOCULAR_OFFLINE = Record(
+BINOCULAR_OFFLINE = family_record(
+    "binocular_offline",
     {
-        "name": required(str),
-        "family": required(str, choices=("binocular_offline",)),
-        "title": Field(str),
         "seeds": required(int),
         "joints": list_of(STRINGS, required=True),
         "sigmas": list_of(Field(NUMBER), required=True),
-        "workers": Field(int),
-        "overrides": list_of(STRINGS),
-        "records": list_of(STRINGS),
         "findings": list_of(
             Record(  # the keys of the finding kinds of platform/families/binocular_offline_report.py
                 {
@@ -281,7 +276,7 @@ BINOCULAR_OFFLINE = Record(
                 }
             )
         ),
-    }
+    },
 )
 FAMILY_SCHEMAS = {
     "encoders": ENCODERS,
