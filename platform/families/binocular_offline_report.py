@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from platform.families.reports import finished_data, pyplot, report_folder, save_figure, write_findings
+from platform.families.reports import finished_cells, pyplot, save_figure, write_findings
 from platform.families.runs import FINISHED
 from platform.verdict import NO_RUNS, share_verdict
 
@@ -173,10 +173,7 @@ def figure(sweep: dict, curves: dict[tuple[str, float], dict], path: Path) -> Pa
 
 def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
     """fig_5_2.png and findings.md in the sweep's report folder; returns the files."""
-    runs: dict[tuple[str, float], list[dict]] = {}
-    for job, run in finished_data(sweep, jobs, run_curves):
-        runs.setdefault((job.joint, job.sigma), []).append(run)
-    out = report_folder(sweep, jobs, len(runs), record_of)
+    runs, out = finished_cells(sweep, jobs, run_curves, lambda job: (job.joint, job.sigma), record_of)
     if out is None:
         return {}
     curves = {cell: mean_curves(found) for cell, found in runs.items()}

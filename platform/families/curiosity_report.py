@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 from platform import tracking
-from platform.families.reports import finished_data, pyplot, report_folder, save_figure, write_findings
+from platform.families.reports import finished_cells, pyplot, save_figure, write_findings
 from platform.families.runs import FINISHED
 from platform.verdict import CONTRADICTED, HOLDS, INCONCLUSIVE, NO_RUNS, three_way
 
@@ -161,10 +161,7 @@ def figure(sweep: dict, curves: dict, learner: str, path: Path) -> Path:
 
 def write_report(sweep: dict, jobs: list) -> dict[str, Path]:
     """fig_4_1_<learner>.png per learner and findings.md in the sweep's report folder; returns the files."""
-    curves: dict[tuple[str, str], list[dict]] = {}
-    for job, run in finished_data(sweep, jobs, run_curves):
-        curves.setdefault((job.row, job.learner), []).append(run)
-    out = report_folder(sweep, jobs, len(curves), record_of)
+    curves, out = finished_cells(sweep, jobs, run_curves, lambda job: (job.row, job.learner), record_of)
     if out is None:
         return {}
     files = {

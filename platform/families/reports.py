@@ -41,6 +41,21 @@ def report_folder(sweep: dict, jobs: Sequence, finished: int, record_of: Callabl
     return Path(jobs[0].cfg.output_dir).resolve() / sweep["name"] / "report"
 
 
+def finished_cells(
+    sweep: dict,
+    jobs: Sequence,
+    data_of: Callable[[object, dict[str, dict]], object],
+    cell_of: Callable[[object], tuple],
+    record_of: Callable[[object], dict],
+) -> tuple[dict[tuple, list], Path | None]:
+    """The finished runs' data (`finished_data`) by their cell `cell_of(job)`, in the jobs' order, and the report
+    folder (`report_folder`: None where no run finished)."""
+    cells: dict[tuple, list] = {}
+    for job, data in finished_data(sweep, jobs, data_of):
+        cells.setdefault(cell_of(job), []).append(data)
+    return cells, report_folder(sweep, jobs, len(cells), record_of)
+
+
 def pyplot():
     """matplotlib.pyplot on the headless Agg backend."""
     import matplotlib  # matplotlib only when a figure is drawn
