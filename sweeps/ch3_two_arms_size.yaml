@@ -20,6 +20,7 @@ panels:  # the default camera's first, 2000 frames before the others: it says th
   # as much as proprioception's; docs/chapter3.md says why
   - {label: 2000 frames z-scored, overrides: [encoders_data=two_arms, encoders_data.size=2000, encoders_data.standardize_frames=true]}
   - {label: 8000 frames, overrides: [encoders_data=two_arms, encoders_data.size=8000]}
+  - {label: 8000 frames z-scored, overrides: [encoders_data=two_arms, encoders_data.size=8000, encoders_data.standardize_frames=true]}
   - {label: 500 frames, overrides: [encoders_data=two_arms, encoders_data.size=500]}
   - {label: 8000 frames first camera, overrides: [encoders_data=two_arms_first_camera, encoders_data.size=8000]}
   - {label: 2000 frames first camera, overrides: [encoders_data=two_arms_first_camera, encoders_data.size=2000]}
