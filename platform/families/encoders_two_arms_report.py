@@ -210,7 +210,7 @@ def size_curve(results: Results, sizes: dict[str, int], scenes: dict[str, tuple]
             ax.set_xscale("log")
             distance, height, fovy, z_scored = scene
             frames = ", z-scored frames" if z_scored else ""
-            ax.set_title(f"{arch}, d_z={d_z}, camera {distance:g} m, fovy {fovy:g}{frames}: readout", fontsize=9)
+            ax.set_title(f"{arch}, d_z={d_z}, camera {distance:g} m, {fovy:g} deg{frames}", fontsize=8)
             ax.set_xlabel("training frames")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
