@@ -26,10 +26,12 @@ from components.encoders.architectures import VisionPathway  # noqa: E402
 from components.encoders.realistic import RealisticData, two_arms_data  # noqa: E402
 from components.encoders.realistic_training import (  # noqa: E402
     JointAutoencoder,
+    fit,
     half_frame_errors,
     mlp,
     summed_mse,
 )
+from components.encoders.training import Schedule  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results" / "ch3_two_arms_size" / "joint_learning"
 # name: (frame term's weight, frames z-scored); proprioception's term is weighted 1/2 in each
@@ -52,34 +54,28 @@ def train(variant: str, frames: int, batches: int, every: int, d_z: int) -> dict
     torch.manual_seed(0)
     generator = torch.Generator().manual_seed(0)
     network = JointAutoencoder(VisionPathway("conv", pretrained=False), d_z, p.shape[1])
-    encode, decode = network.encode, network.decode
     optimiser = torch.optim.Adam(network.parameters(), lr=1e-3)
     curve, started = [], time.perf_counter()
     for batch in range(1, batches + 1):
         rows = torch.randint(len(v), (128,), generator=generator)
-        v_hat, p_hat = decode(encode(v[rows], p[rows]))
+        v_hat, p_hat = network.decode(network.encode(v[rows], p[rows]))
         loss = w_v * summed_mse(v_hat, v[rows]) + 0.5 * summed_mse(p_hat, p[rows])
         optimiser.zero_grad(set_to_none=True)
         loss.backward()
         optimiser.step()
         if batch % every == 0 or batch == batches:
             with torch.no_grad():
-                test_v_hat, test_p_hat = decode(encode(test_v, test_p))
+                test_v_hat, test_p_hat = network.decode(network.encode(test_v, test_p))
                 errors = half_frame_errors(test_v_hat, test_v, data.frame_scale)  # in [-1, 1] pixel units
                 point = {"batch": batch, "frame_left": errors["frame_left"], "frame_right": errors["frame_right"]}
                 point["proprio"] = float(((test_p_hat - test_p) ** 2).mean())
             curve.append(point)
             print(variant, point, f"{time.perf_counter() - started:.0f} s", flush=True)
     with torch.no_grad():
-        codes, test_codes = encode(v, p), encode(test_v, test_p)
+        codes, test_codes = network.encode(v, p), network.encode(test_v, test_p)
     readout = mlp(codes.shape[1], targets.shape[1])
-    optimiser = torch.optim.Adam(readout.parameters(), lr=1e-3)
-    for _ in range(batches):
-        rows = torch.randint(len(v), (128,), generator=generator)
-        loss = summed_mse(readout(codes[rows]), targets[rows])
-        optimiser.zero_grad(set_to_none=True)
-        loss.backward()
-        optimiser.step()
+    schedule = Schedule(batches=batches, batch_size=128, lr=1e-3)  # the figures' readout, eq. 3.28
+    fit([readout], lambda rows: summed_mse(readout(codes[rows]), targets[rows]), len(v), schedule, generator)
     with torch.no_grad():
         predicted = readout(test_codes)
     read = {f"r_{k}": float(((predicted[:, s] - test_targets[:, s]) ** 2).mean()) for k, s in data.SLICES.items()}
