@@ -45,8 +45,7 @@ HALVES = (("left", "red"), ("right", "blue"))
 def scene_of(data: DictConfig) -> tuple[float, float, float, bool]:
     """What a panel's frames are, but for their number: the camera (distance m, height m, fovy deg), as
     `components.encoders.realistic.two_arms_data` takes it, and whether they are z-scored (not the thesis's)."""
-    z_scored = bool(data.get("standardize_frames", False))
-    return float(data.camera_distance), float(data.camera_height), float(data.fovy), z_scored
+    return float(data.camera_distance), float(data.camera_height), float(data.fovy), bool(data.standardize_frames)
 
 
 def d_zs_of(cell: dict[tuple[int, int], dict]) -> list[int]:
